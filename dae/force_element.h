@@ -1,0 +1,33 @@
+// A force element (spring, damper, ...) acting on one or two bodies, evaluated on local
+// coordinates and velocities like a Constraint. Gravity and the control inputs are handled by
+// the model itself (gravity is constant, inputs enter through the constant input matrix B).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace dae {
+
+struct ForceData {
+  Eigen::VectorXd force;  // 3k generalized forces (fx, fy, torque per body), entering f
+  Eigen::MatrixXd d_dq;   // 3k x 3k
+  Eigen::MatrixXd d_dv;   // 3k x 3k
+};
+
+class ForceElement {
+ public:
+  explicit ForceElement(std::string name) : name_(std::move(name)) {}
+  virtual ~ForceElement() = default;
+  const std::string& name() const { return name_; }
+  virtual std::vector<int> bodies() const = 0;  // kGround excluded
+  // Potential energy (for energy checks); dampers return 0.
+  virtual double PotentialEnergy(const Eigen::VectorXd& ql) const = 0;
+  virtual void Calc(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl, ForceData* data) const = 0;
+
+ private:
+  std::string name_;
+};
+
+}  // namespace dae

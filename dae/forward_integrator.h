@@ -1,0 +1,91 @@
+// Forward integration of the descriptor equations with SUNDIALS IDAS (variable-order,
+// variable-step BDF), sparse analytic Newton matrix, KLU. Consistent initial values are computed
+// by projecting (q0, v0) onto Phi = 0 and Phi_q v = 0 and solving the augmented system
+// (Suh eq. 4.15) for q''(t0), lambda(t0). The integration restarts at every control breakpoint
+// (one IDAS memory per segment); with record_for_adjoint each segment keeps its IDAS adjoint
+// checkpoints (IDAAdjInit) so that ocp:: can integrate the adjoint backward on it.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "dae/control_function.h"
+#include "dae/descriptor_model.h"
+#include "dae/integrator_options.h"
+#include "dae/trajectory.h"
+
+namespace dae {
+
+// An integrand integrated alongside the forward solution (IDAS quadrature, error-controlled):
+// the running cost of an optimal control problem, for instance.
+class QuadratureIntegrand {
+ public:
+  virtual ~QuadratureIntegrand() = default;
+  virtual int size() const = 0;
+  virtual void Eval(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                    const Eigen::VectorXd& lambda, const Eigen::VectorXd& u,
+                    Eigen::VectorXd* out) const = 0;
+};
+
+// A consistent state at one time: q, v on the constraint manifold, v' = q'' and lambda from the
+// augmented system (mu = 0 for GGL).
+struct ConsistentState {
+  double t = 0.0;
+  Eigen::VectorXd q, v, a, lambda;
+};
+
+enum class IntegrationStatus { kSuccess, kFailure };
+
+struct IntegrationResult {
+  IntegrationStatus status = IntegrationStatus::kSuccess;
+  std::string message;  // on failure: what IDAS said, at which time, which segment
+};
+
+class ForwardIntegrator {
+ public:
+  ForwardIntegrator(const DescriptorModel& model, const IntegratorOptions& options);
+  ~ForwardIntegrator();
+  ForwardIntegrator(const ForwardIntegrator&) = delete;
+  ForwardIntegrator& operator=(const ForwardIntegrator&) = delete;
+
+  // Projects (q0, v0) onto the position and velocity constraints (Gauss-Newton, minimal
+  // M-weighted change) and solves the augmented system. Throws InputError naming the bodies and
+  // joints involved when the state cannot be made consistent (projection diverges, or moves the
+  // state by more than `max_correction`).
+  ConsistentState MakeConsistent(double t, const Eigen::VectorXd& q0, const Eigen::VectorXd& v0,
+                                 const ControlFunction& u, int segment = 0,
+                                 double max_correction = 1e-2) const;
+
+  // Integrates from the consistent state x0 (x0.t = t0) to tf, restarting at u's breakpoints.
+  // The output grid must lie in [t0, tf]; at a breakpoint the right-limit values are reported.
+  // quadrature may be null.
+  IntegrationResult Solve(const ConsistentState& x0, double tf, const ControlFunction& u,
+                          const std::vector<double>& output_times,
+                          const QuadratureIntegrand* quadrature, Trajectory* out,
+                          bool record_for_adjoint = false);
+
+  // ---- access for the adjoint (valid after Solve with record_for_adjoint) ----
+  const DescriptorModel& model() const;
+  const IntegratorOptions& options() const;
+  int num_segments() const;
+  double segment_begin(int k) const;
+  double segment_end(int k) const;
+  void* segment_memory(int k);  // the IDAS memory holding segment k's checkpoints
+  // State at the ends of segment k as IDAS left it (left limit at the end, right at the begin).
+  const ConsistentState& segment_begin_state(int k) const;
+  const ConsistentState& segment_end_state(int k) const;
+  // Layout of the IDAS vector y: q at 0, v at nq, lambda at 2 nq, mu (GGL only) at 2 nq + nlambda.
+  int size() const;
+  int offset_v() const;
+  int offset_lambda() const;
+  int offset_mu() const;  // -1 for kIndex3
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace dae

@@ -1,16 +1,20 @@
 include(GoogleTest)
-# One gtest binary per test file: dmoc_add_test(name source... LIBS libs... [LABELS labels...])
+# One gtest binary per test file: dmoc_add_test(name SOURCES src... LIBS libs...)
 function(dmoc_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                       PROPERTIES LABELS "${T_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endfunction()
 
+# Add a folder's tests only when the library they test exists (the tree grows folder by folder).
+set(_libs_dae dmoc_dae)
+set(_libs_ocp dmoc_ocp)
+set(_libs_problems dmoc_problems)
+set(_libs_apps dmoc_app)
 foreach(dir dae ocp problems apps)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+  file(GLOB _srcs ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cc)
+  if(_srcs AND TARGET ${_libs_${dir}})
     add_subdirectory(${dir})
   endif()
 endforeach()

@@ -1,0 +1,5 @@
+file(GLOB OCP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+if(OCP_SOURCES)
+  add_library(dmoc_ocp STATIC ${OCP_SOURCES})
+  target_link_libraries(dmoc_ocp PUBLIC dmoc_dae)
+endif()

@@ -1,0 +1,35 @@
+// The interface between an optimal control problem and the optimisers: J(c) and dJ/dc for the
+// control coefficients c, the bounds on c, and the metric of the control space (the Gram matrix
+// G of the control basis, G_kl = integral phi_k phi_l dt), so that G^-1 dJ/dc is the L2 gradient
+// of J with respect to u(t): the stationarity residual of Suh's sweep, and a mesh-independent
+// initial Hessian for quasi-Newton methods.
+#pragma once
+
+#include <string>
+
+#include <Eigen/Core>
+
+namespace ocp {
+
+struct EvaluationCounters {
+  long forward_solves = 0;
+  long backward_solves = 0;
+};
+
+class Objective {
+ public:
+  virtual ~Objective() = default;
+  virtual int num_parameters() const = 0;
+  // Lower and upper bounds on c (-inf / +inf where unbounded).
+  virtual Eigen::VectorXd lower_bounds() const = 0;
+  virtual Eigen::VectorXd upper_bounds() const = 0;
+  // J(c), and dJ/dc when gradient is non-null (one forward and one backward solve).
+  // Returns false (with *error set) when the integration failed; never throws for that.
+  virtual bool Evaluate(const Eigen::VectorXd& c, double* cost, Eigen::VectorXd* gradient,
+                        std::string* error) = 0;
+  // x = G^-1 b with the Gram matrix of the control basis.
+  virtual Eigen::VectorXd ApplyInverseGram(const Eigen::VectorXd& b) const = 0;
+  virtual const EvaluationCounters& counters() const = 0;
+};
+
+}  // namespace ocp

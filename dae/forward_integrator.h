@@ -52,11 +52,13 @@ class ForwardIntegrator {
   ForwardIntegrator& operator=(const ForwardIntegrator&) = delete;
 
   // Projects (q0, v0) onto the position and velocity constraints (Gauss-Newton, minimal
-  // M-weighted change) and solves the augmented system. Throws InputError naming the bodies and
-  // joints involved when the state cannot be made consistent (projection diverges, or moves the
-  // state by more than `max_correction`).
+  // M-weighted change; the coordinates listed in held_q and the velocities in held_v are kept
+  // exactly as given) and solves the augmented system. Throws InputError naming the bodies and
+  // joints involved when the state cannot be made consistent (projection diverges, or moves a
+  // coordinate by more than `max_correction`, or the held set leaves the constraints unsolvable).
   ConsistentState MakeConsistent(double t, const Eigen::VectorXd& q0, const Eigen::VectorXd& v0,
-                                 const ControlFunction& u, int segment = 0,
+                                 const ControlFunction& u, const std::vector<int>& held_q = {},
+                                 const std::vector<int>& held_v = {},
                                  double max_correction = 1e-2) const;
 
   // Integrates from the consistent state x0 (x0.t = t0) to tf, restarting at u's breakpoints.

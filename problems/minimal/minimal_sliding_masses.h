@@ -6,12 +6,13 @@
 // Descriptor model (bodies "mass1", "mass2" at y = 0, theta = 0; gravity (0, -g)):
 //   q = [x1, y1, th1, x2, y2, th2] = [x, 0, 0, x, 0, 0]
 //   lambda = [guide1.fn, guide1.m, guide2.fn, guide2.m, tie.f]
-//   guide i = translational joint of mass i along the ground x axis, written as
-//             Phi = [y_i, th_i] (body i = the mass, normal +y): fn = force of the guide on the
-//             mass along +y, m = its moment. From M q'' - Phi_q^T lambda = f:
-//             m_i y_i'' - fn = -m_i g  =>  fn = m_i g;   I_i th_i'' - m = 0  =>  m = 0.
-//             (A guide written ground-first, or with its normal pointing to -y, flips fn; a
-//             Haug-type guide whose Phi also depends on th_i adds fn times the offset to m.)
+//   guide i = dae::TranslationalJoint with the ground as body i (axis through the origin along
+//             +x, normal u = +y) and mass i as body j at its centre:
+//             Phi = [u^T (p_mass - 0), 0 - th_mass] = [y_i, -th_i]. From M q'' - Phi_q^T lambda = f:
+//             m_i y_i'' - fn = -m_i g  =>  fn = m_i g (the guide pushes the mass up);
+//             I_i th_i'' + m = 0       =>  m = 0.
+//             (With the mass as body i instead, fn = -m_i g and m = x_i m_i g: Phi1 then also
+//             depends on th_i through the mass-fixed axis.)
 //   tie     = LinearConstraint x1 - x2 = 0:  m1 x1'' = -k1 x1 + u + f,  m2 x2'' = -k2 x2 - f,
 //             so f = m1 x'' + k1 x - u = -(m2 x'' + k2 x). (Suh's lambda is -f.)
 #pragma once

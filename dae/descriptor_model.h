@@ -50,6 +50,9 @@ struct ModelData {
   // Workspace owned by the model's implementation.
   std::vector<ConstraintData> constraint_data;
   std::vector<ForceData> force_data;
+  // Local coordinates/velocities gathered for each element (sized by CreateData, no allocation
+  // per call).
+  std::vector<Eigen::VectorXd> constraint_q, constraint_v, force_q, force_v;
 };
 
 class DescriptorModel {

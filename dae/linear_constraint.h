@@ -1,0 +1,38 @@
+// A linear equation on body coordinates: sum_k c_k q_k - constant = 0 (one row, zero Hessian).
+// Each term names a body, a coordinate of it (0 = x, 1 = y, 2 = theta) and a coefficient; a
+// coordinate may appear in several terms (the coefficients add). Used for couplings such as the
+// sliding masses' x2 - x1 = 0. With M q'' - Phi_q^T lambda = f the multiplier "f" adds the
+// generalized force c_k * lambda to coordinate q_k.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "dae/constraint.h"
+
+namespace dae {
+
+struct LinearTerm {
+  int body = 0;
+  int coordinate = 0;  // 0: x, 1: y, 2: theta
+  double coefficient = 0.0;
+};
+
+class LinearConstraint : public Constraint {
+ public:
+  LinearConstraint(std::string name, std::vector<LinearTerm> terms, double constant = 0.0);
+
+  int size() const override { return 1; }
+  std::vector<int> bodies() const override { return bodies_; }
+  std::vector<std::string> multiplier_suffixes() const override { return {"f"}; }
+  void Calc(const Eigen::VectorXd& ql, ConstraintData* data) const override;
+
+ private:
+  std::vector<int> bodies_;
+  Eigen::RowVectorXd row_;  // coefficients on the local coordinates
+  double constant_;
+};
+
+}  // namespace dae

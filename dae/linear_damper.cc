@@ -1,0 +1,54 @@
+#include "dae/linear_damper.h"
+
+#include <cmath>
+
+#include "dae/input_error.h"
+
+namespace dae {
+
+LinearDamper::LinearDamper(std::string name, int body_i, const Eigen::Vector2d& s_i, int body_j,
+                           const Eigen::Vector2d& s_j, double damping)
+    : ForceElement(std::move(name)), damping_(damping) {
+  const std::string where = "force '" + this->name() + "'";
+  if (!s_i.allFinite() || !s_j.allFinite()) {
+    throw InputError(where, "attachment points must be finite");
+  }
+  if (!std::isfinite(damping) || damping < 0.0) {
+    throw InputError(where, "damping must be finite and non-negative, got " +
+                                std::to_string(damping));
+  }
+  point_i_.body = body_i;
+  point_i_.s = s_i;
+  point_j_.body = body_j;
+  point_j_.s = s_j;
+  bodies_ = LayOutTwoPoints(&point_i_, &point_j_);
+}
+
+void LinearDamper::Calc(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl,
+                        ForceData* data) const {
+  const int n = static_cast<int>(ql.size());
+  const BodyPoint* points[2] = {&point_i_, &point_j_};
+  const double signs[2] = {1.0, -1.0};
+  Eigen::MatrixXd jd = Eigen::MatrixXd::Zero(2, n);  // d(p_i - p_j)/dq_local
+  Eigen::MatrixXd wq = Eigen::MatrixXd::Zero(2, n);  // dw/dq_local
+  for (int side = 0; side < 2; ++side) {
+    const BodyPoint& p = *points[side];
+    if (p.grounded()) continue;
+    jd.block<2, 2>(0, p.local) = signs[side] * Eigen::Matrix2d::Identity();
+    jd.col(p.local + 2) = signs[side] * p.ArmDerivative(ql);
+    // d(A'(theta) s omega)/dtheta = -A(theta) s omega.
+    wq.col(p.local + 2) = -signs[side] * p.Arm(ql) * vl[p.local + 2];
+  }
+  const Eigen::Vector2d w = jd * vl;
+  data->force = -damping_ * jd.transpose() * w;
+  data->d_dv = -damping_ * jd.transpose() * jd;
+  data->d_dq = -damping_ * jd.transpose() * wq;
+  // d(J_d^T)/dtheta w: the theta rows of J_d^T rotate with the body.
+  for (int side = 0; side < 2; ++side) {
+    const BodyPoint& p = *points[side];
+    if (p.grounded()) continue;
+    data->d_dq(p.local + 2, p.local + 2) += damping_ * signs[side] * p.Arm(ql).dot(w);
+  }
+}
+
+}  // namespace dae

@@ -1,0 +1,80 @@
+#include "dae/linear_spring.h"
+
+#include <cmath>
+
+#include "dae/input_error.h"
+
+namespace dae {
+
+LinearSpring::LinearSpring(std::string name, int body_i, const Eigen::Vector2d& s_i, int body_j,
+                           const Eigen::Vector2d& s_j, double stiffness, double rest_length)
+    : ForceElement(std::move(name)), stiffness_(stiffness), rest_length_(rest_length) {
+  const std::string where = "force '" + this->name() + "'";
+  if (!s_i.allFinite() || !s_j.allFinite()) {
+    throw InputError(where, "attachment points must be finite");
+  }
+  if (!std::isfinite(stiffness) || stiffness < 0.0) {
+    throw InputError(where, "stiffness must be finite and non-negative, got " +
+                                std::to_string(stiffness));
+  }
+  if (!std::isfinite(rest_length) || rest_length < 0.0) {
+    throw InputError(where, "rest length must be finite and non-negative, got " +
+                                std::to_string(rest_length));
+  }
+  point_i_.body = body_i;
+  point_i_.s = s_i;
+  point_j_.body = body_j;
+  point_j_.s = s_j;
+  bodies_ = LayOutTwoPoints(&point_i_, &point_j_);
+}
+
+double LinearSpring::PotentialEnergy(const Eigen::VectorXd& ql) const {
+  const Eigen::Vector2d d = point_i_.Position(ql) - point_j_.Position(ql);
+  const double stretch = rest_length_ > 0.0 ? d.norm() - rest_length_ : d.norm();
+  return 0.5 * stiffness_ * stretch * stretch;
+}
+
+void LinearSpring::Calc(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl,
+                        ForceData* data) const {
+  const int n = static_cast<int>(ql.size());
+  const Eigen::Vector2d d = point_i_.Position(ql) - point_j_.Position(ql);
+  // g = dV/dd, hd = d2V/dd2.
+  Eigen::Vector2d g;
+  Eigen::Matrix2d hd;
+  if (rest_length_ > 0.0) {
+    const double len = d.norm();
+    if (len > 0.0) {
+      const Eigen::Vector2d dir = d / len;
+      g = stiffness_ * (len - rest_length_) * dir;
+      hd = stiffness_ * ((1.0 - rest_length_ / len) * Eigen::Matrix2d::Identity() +
+                         (rest_length_ / len) * dir * dir.transpose());
+    } else {
+      g.setZero();
+      hd = stiffness_ * Eigen::Matrix2d::Identity();
+    }
+  } else {
+    g = stiffness_ * d;
+    hd = stiffness_ * Eigen::Matrix2d::Identity();
+  }
+
+  Eigen::MatrixXd jd = Eigen::MatrixXd::Zero(2, n);  // dd/dq_local
+  const BodyPoint* points[2] = {&point_i_, &point_j_};
+  const double signs[2] = {1.0, -1.0};
+  for (int side = 0; side < 2; ++side) {
+    const BodyPoint& p = *points[side];
+    if (p.grounded()) continue;
+    jd.block<2, 2>(0, p.local) = signs[side] * Eigen::Matrix2d::Identity();
+    jd.col(p.local + 2) = signs[side] * p.ArmDerivative(ql);
+  }
+  data->force = -jd.transpose() * g;
+  data->d_dq = -jd.transpose() * hd * jd;
+  // Curvature of d: d2d/dtheta_i^2 = -A_i s_i, d2d/dtheta_j^2 = +A_j s_j.
+  for (int side = 0; side < 2; ++side) {
+    const BodyPoint& p = *points[side];
+    if (p.grounded()) continue;
+    data->d_dq(p.local + 2, p.local + 2) += signs[side] * g.dot(p.Arm(ql));
+  }
+  data->d_dv.setZero(n, n);
+}
+
+}  // namespace dae

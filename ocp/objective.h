@@ -27,6 +27,12 @@ class Objective {
   // Returns false (with *error set) when the integration failed; never throws for that.
   virtual bool Evaluate(const Eigen::VectorXd& c, double* cost, Eigen::VectorXd* gradient,
                         std::string* error) = 0;
+  // Hd = (d2J/dc2) d at c, when the problem can supply it (e.g. a second-order adjoint).
+  // Returns false when it cannot (the default); Newton-CG then differences two gradients.
+  virtual bool HessianVectorProduct(const Eigen::VectorXd& c, const Eigen::VectorXd& d,
+                                    Eigen::VectorXd* Hd) {
+    return false;
+  }
   // x = G^-1 b with the Gram matrix of the control basis.
   virtual Eigen::VectorXd ApplyInverseGram(const Eigen::VectorXd& b) const = 0;
   virtual const EvaluationCounters& counters() const = 0;

@@ -22,6 +22,17 @@ struct IntegratorOptions {
   double initial_step = 0.0; // 0: chosen by the integrator
   int max_order = 5;
 
+  // Absolute tolerances of the other components, as multiples of atol. Components left out of
+  // the local error test (multipliers always, velocities for index 3) still enter IDAS's Newton
+  // convergence test with these weights (DESIGN.md 1, table).
+  double velocity_atol_factor = 1.0;
+  double multiplier_atol_factor = 1e6;
+  // Whether the velocities enter the local error test. kAuto: yes for kGGL, no for kIndex3.
+  enum class VelocityErrorTest { kAuto, kInclude, kExclude };
+  VelocityErrorTest velocity_error_test = VelocityErrorTest::kAuto;
+  // IDAAdjInit: steps between adjoint checkpoints (record_for_adjoint).
+  int checkpoint_steps = 100;
+
   bool IsValid(std::string* error) const;
 };
 

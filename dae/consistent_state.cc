@@ -1,0 +1,210 @@
+#include "dae/consistent_state.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include "dae/input_error.h"
+
+namespace dae {
+namespace {
+
+const char* kWhere = "initial state";
+
+std::string Format(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.3g", x);
+  return buf;
+}
+
+std::vector<int> FreeIndices(int n, const std::vector<int>& held, const char* what) {
+  std::vector<char> is_held(n, 0);
+  for (int i : held) {
+    if (i < 0 || i >= n)
+      throw InputError(kWhere, std::string("held ") + what + " index " + std::to_string(i) +
+                                   " out of range [0, " + std::to_string(n) + ")");
+    is_held[i] = 1;
+  }
+  std::vector<int> free;
+  for (int i = 0; i < n; ++i)
+    if (!is_held[i]) free.push_back(i);
+  return free;
+}
+
+// Columns `cols` of a dense matrix.
+Eigen::MatrixXd Columns(const Eigen::MatrixXd& a, const std::vector<int>& cols) {
+  Eigen::MatrixXd out(a.rows(), cols.size());
+  for (size_t j = 0; j < cols.size(); ++j) out.col(j) = a.col(cols[j]);
+  return out;
+}
+
+// Solves the M-weighted minimum-norm problem  min 1/2 d^T M_F d  s.t.  G_F d = b  for the free
+// coordinates F: d = M_F^-1 G_F^T nu, S nu = b with S = G_F M_F^-1 G_F^T. Throws InputError if
+// G_F has dependent rows, naming the joint of the first dependent row.
+Eigen::VectorXd MinNormCorrection(const DescriptorModel& model, const Eigen::MatrixXd& g,
+                                  const Eigen::VectorXd& minv, const std::vector<int>& free,
+                                  const Eigen::VectorXd& b, const char* context) {
+  const Eigen::MatrixXd gf = Columns(g, free);
+  Eigen::VectorXd minv_f(free.size());
+  for (size_t j = 0; j < free.size(); ++j) minv_f[j] = minv[free[j]];
+  // Rank check on G_F^T M_F^-1/2 (columns = constraint rows): column-pivoted QR names the rows
+  // that depend on the others.
+  const Eigen::MatrixXd scaled = (minv_f.cwiseSqrt().asDiagonal() * gf.transpose());
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(scaled);
+  qr.setThreshold(1e-10);
+  if (qr.rank() < gf.rows()) {
+    const int row = qr.colsPermutation().indices()[qr.rank()];
+    throw InputError(kWhere, JointOfRow(model, row) + " cannot be satisfied " + context +
+                                 ": its constraint rows depend on the others (Phi_q has rank " +
+                                 std::to_string(qr.rank()) + " < " + std::to_string(gf.rows()) +
+                                 " on the free coordinates)");
+  }
+  const Eigen::MatrixXd s = gf * minv_f.asDiagonal() * gf.transpose();
+  const Eigen::VectorXd nu = s.ldlt().solve(b);
+  return minv_f.asDiagonal() * (gf.transpose() * nu);
+}
+
+// Name of the body owning coordinate i, plus the coordinate name.
+std::string BodyOfCoordinate(const DescriptorModel& model, int i, bool velocity) {
+  const auto names = velocity ? model.velocity_names() : model.coordinate_names();
+  return "body '" + model.body(i / 3).name + "' (" + names[i] + ")";
+}
+
+}  // namespace
+
+std::string JointOfRow(const DescriptorModel& model, int row) {
+  for (int k = model.num_constraints() - 1; k >= 0; --k)
+    if (row >= model.constraint_offset(k)) return "joint '" + model.constraint(k).name() + "'";
+  return "constraint row " + std::to_string(row);
+}
+
+void SolveAugmentedSystem(const DescriptorModel& model, const Eigen::VectorXd& q,
+                          const Eigen::VectorXd& v, const Eigen::VectorXd& u, ModelData* data,
+                          Eigen::VectorXd* a, Eigen::VectorXd* lambda) {
+  const int nl = model.nlambda();
+  const Eigen::VectorXd minv = model.mass_diagonal().cwiseInverse();
+  model.CalcDerivatives(q, v, Eigen::VectorXd::Zero(nl), u, data);
+  if (nl == 0) {
+    *lambda = Eigen::VectorXd();
+    *a = minv.cwiseProduct(data->f);
+    return;
+  }
+  const Eigen::MatrixXd g(data->phi_q);
+  // S lambda = -(Phi_q v)_q v - G M^-1 f,  a = M^-1 (f + G^T lambda).
+  const Eigen::VectorXd rhs = -(data->phi_q_v_q * v) - g * minv.cwiseProduct(data->f);
+  // Same rank check as for the projections (the model checked full rank only at its q0).
+  const Eigen::MatrixXd scaled = minv.cwiseSqrt().asDiagonal() * g.transpose();
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(scaled);
+  qr.setThreshold(1e-10);
+  if (qr.rank() < nl) {
+    const int row = qr.colsPermutation().indices()[qr.rank()];
+    throw InputError(kWhere, JointOfRow(model, row) +
+                                 ": the constraint Jacobian loses full row rank here (rank " +
+                                 std::to_string(qr.rank()) + " < " + std::to_string(nl) +
+                                 "), so the multipliers are not determined");
+  }
+  const Eigen::MatrixXd s = g * minv.asDiagonal() * g.transpose();
+  *lambda = s.ldlt().solve(rhs);
+  *a = minv.cwiseProduct(data->f + g.transpose() * *lambda);
+}
+
+ConsistentState ProjectToConsistentState(const DescriptorModel& model, double t,
+                                         const Eigen::VectorXd& q0, const Eigen::VectorXd& v0,
+                                         const Eigen::VectorXd& u, const std::vector<int>& held_q,
+                                         const std::vector<int>& held_v,
+                                         const ConsistencyOptions& options) {
+  const int nq = model.nq(), nl = model.nlambda();
+  if (q0.size() != nq || v0.size() != nq)
+    throw InputError(kWhere, "q and v must have " + std::to_string(nq) + " entries (got " +
+                                 std::to_string(q0.size()) + " and " + std::to_string(v0.size()) +
+                                 ")");
+  if (u.size() != model.nu())
+    throw InputError(kWhere, "the control must have " + std::to_string(model.nu()) +
+                                 " entries (got " + std::to_string(u.size()) + ")");
+  if (!q0.allFinite() || !v0.allFinite()) throw InputError(kWhere, "q or v is not finite");
+  ModelData data = model.CreateData();
+  const Eigen::VectorXd minv = model.mass_diagonal().cwiseInverse();
+  const Eigen::VectorXd zero_l = Eigen::VectorXd::Zero(nl);
+  const std::vector<int> free_q = FreeIndices(nq, held_q, "coordinate");
+  const std::vector<int> free_v = FreeIndices(nq, held_v, "velocity");
+
+  ConsistentState x;
+  x.t = t;
+  x.q = q0;
+  if (nl > 0) {
+    // 1. Positions. e = q - q0 on the free set; each step solves G_F d = G_F e - Phi for the
+    // total correction d of minimal M-norm, with a backtracking safeguard on |Phi|.
+    const double tol = options.position_tolerance * std::max(1.0, q0.lpNorm<Eigen::Infinity>());
+    model.CalcDerivatives(x.q, v0, zero_l, u, &data);
+    double res = data.phi.lpNorm<Eigen::Infinity>();
+    int it = 0;
+    for (; it < options.max_iterations && res > tol; ++it) {
+      const Eigen::MatrixXd g(data.phi_q);
+      Eigen::VectorXd e(free_q.size());
+      for (size_t j = 0; j < free_q.size(); ++j) e[j] = x.q[free_q[j]] - q0[free_q[j]];
+      const Eigen::VectorXd b = Columns(g, free_q) * e - data.phi;
+      const Eigen::VectorXd step =
+          MinNormCorrection(model, g, minv, free_q, b, "with the held coordinates") - e;
+      double alpha = 1.0;
+      Eigen::VectorXd trial = x.q;
+      for (int half = 0; half < 30; ++half, alpha *= 0.5) {
+        trial = x.q;
+        for (size_t j = 0; j < free_q.size(); ++j) trial[free_q[j]] += alpha * step[j];
+        model.Calc(trial, v0, u, &data);
+        if (data.phi.allFinite() && data.phi.lpNorm<Eigen::Infinity>() < res) break;
+      }
+      x.q = trial;
+      model.CalcDerivatives(x.q, v0, zero_l, u, &data);
+      const double new_res = data.phi.lpNorm<Eigen::Infinity>();
+      if (!(new_res < res)) {  // no progress, not even with a tiny step
+        res = new_res;
+        ++it;
+        break;
+      }
+      res = new_res;
+    }
+    if (!(res <= tol)) {
+      int row = 0;
+      data.phi.cwiseAbs().maxCoeff(&row);
+      throw InputError(kWhere, "cannot satisfy " + JointOfRow(model, row) + " (|Phi| = " +
+                                   Format(res) + " after " + std::to_string(it) +
+                                   " iterations)");
+    }
+  }
+  {
+    int i = 0;
+    const double move = (x.q - q0).cwiseAbs().maxCoeff(&i);
+    if (move > options.max_correction)
+      throw InputError(kWhere, BodyOfCoordinate(model, i, false) + " must move by " +
+                                   Format(move) + " to satisfy the constraints (more than " +
+                                   Format(options.max_correction) +
+                                   "): the initial state is inconsistent");
+  }
+
+  // 2. Velocities: one linear projection onto Phi_q v = 0.
+  x.v = v0;
+  if (nl > 0) {
+    model.CalcDerivatives(x.q, v0, zero_l, u, &data);
+    const Eigen::MatrixXd g(data.phi_q);
+    const Eigen::VectorXd d =
+        MinNormCorrection(model, g, minv, free_v, -(g * v0), "with the held velocities");
+    for (size_t j = 0; j < free_v.size(); ++j) x.v[free_v[j]] += d[j];
+    int i = 0;
+    const double change = (x.v - v0).cwiseAbs().maxCoeff(&i);
+    if (change > options.max_correction)
+      throw InputError(kWhere, BodyOfCoordinate(model, i, true) + " must change its velocity by " +
+                                   Format(change) +
+                                   " to satisfy the velocity constraints (more than " +
+                                   Format(options.max_correction) +
+                                   "): the initial state is inconsistent");
+  }
+
+  // 3. Accelerations and multipliers.
+  SolveAugmentedSystem(model, x.q, x.v, u, &data, &x.a, &x.lambda);
+  return x;
+}
+
+}  // namespace dae

@@ -1,0 +1,532 @@
+#include "dae/forward_integrator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <limits>
+
+#include <idas/idas.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include "dae/consistent_state.h"
+#include "dae/idas_util.h"
+#include "dae/input_error.h"
+#include "dae/newton_matrix.h"
+
+namespace dae {
+namespace {
+
+std::string Num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.6g", x);
+  return buf;
+}
+
+}  // namespace
+
+struct ForwardIntegrator::Impl {
+  Impl(const DescriptorModel& m, const IntegratorOptions& o) : model(m), options(o) {}
+
+  // One IDAS problem per segment, created on first use and re-initialised (IDAReInit) on later
+  // calls, so that each keeps its own adjoint checkpoints.
+  struct Segment {
+    Impl* owner = nullptr;
+    IdaMemoryPtr mem;
+    NVectorPtr y, yp, id, atol, yq;
+    SunMatrixPtr a;
+    SunLinearSolverPtr ls;
+    IdaErrorLog log;
+    int num_quadratures = -1;  // -1: no IDAQuadInit yet
+    bool adjoint_initialized = false;
+    double t_begin = 0.0, t_end = 0.0;
+    int control_segment = 0;
+    ConsistentState begin_state, end_state;
+  };
+
+  const DescriptorModel& model;
+  IntegratorOptions options;
+  int nq = 0, nl = 0, nu = 0, n = 0;
+  bool ggl = false;
+  SunContext ctx;
+  ModelData data;
+  JacobianBlocks blocks;
+  std::unique_ptr<ForwardNewtonMatrix> newton;
+  // Valid during Solve and, with record_for_adjoint, for the backward pass after it (IDAS
+  // re-integrates the forward problem between checkpoints).
+  const ControlFunction* control = nullptr;
+  const QuadratureIntegrand* quadrature = nullptr;
+  std::vector<std::unique_ptr<Segment>> segments;
+  int num_segments = 0;
+  std::string callback_error;  // an exception or pattern violation inside a callback
+  Eigen::VectorXd u, mu, quad_out;
+
+  Segment* GetSegment(int k, std::string* error);
+  std::string InitSegment(Segment* s, const ConsistentState& x0, bool record);
+  void Unpack(N_Vector y, Eigen::VectorXd* q, Eigen::VectorXd* v, Eigen::VectorXd* lambda) const;
+  void Sample(const Segment& s, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+              const Eigen::VectorXd& lambda, int col, Trajectory* out);
+  bool VelocitiesInErrorTest() const {
+    using V = IntegratorOptions::VelocityErrorTest;
+    if (options.velocity_error_test == V::kInclude) return true;
+    if (options.velocity_error_test == V::kExclude) return false;
+    return ggl;
+  }
+
+  static int Residual(double t, N_Vector yy, N_Vector yp, N_Vector rr, void* user_data);
+  static int Jacobian(double t, double c_j, N_Vector yy, N_Vector yp, N_Vector rr, SUNMatrix J,
+                      void* user_data, N_Vector, N_Vector, N_Vector);
+  static int QuadratureRhs(double t, N_Vector yy, N_Vector yp, N_Vector rq, void* user_data);
+};
+
+// ---- callbacks (no exception may cross the C frames of IDAS) --------------------------------
+
+int ForwardIntegrator::Impl::Residual(double t, N_Vector yy, N_Vector yp, N_Vector rr,
+                                      void* user_data) {
+  auto* s = static_cast<Impl::Segment*>(user_data);
+  Impl& m = *s->owner;
+  try {
+    const double* y = N_VGetArrayPointer(yy);
+    const double* d = N_VGetArrayPointer(yp);
+    double* r = N_VGetArrayPointer(rr);
+    const int nq = m.nq, nl = m.nl;
+    Eigen::Map<const Eigen::VectorXd> q(y, nq), v(y + nq, nq), lambda(y + 2 * nq, nl);
+    Eigen::Map<const Eigen::VectorXd> qp(d, nq), vp(d + nq, nq);
+    m.control->Eval(t, s->control_segment, &m.u, nullptr);
+    // The residual needs Phi_q (for Phi_q^T lambda), which only CalcDerivatives provides.
+    m.model.CalcDerivatives(q, v, lambda, m.u, &m.data);
+    Eigen::Map<Eigen::VectorXd> f1(r, nq), f2(r + nq, nq), f3(r + 2 * nq, nl);
+    f1 = qp - v;
+    f2 = m.model.mass_diagonal().cwiseProduct(vp) - m.data.phi_q.transpose() * lambda - m.data.f;
+    f3 = m.data.phi;
+    if (m.ggl) {
+      Eigen::Map<const Eigen::VectorXd> mu(y + 2 * nq + nl, nl);
+      f1 += m.data.phi_q.transpose() * mu;
+      Eigen::Map<Eigen::VectorXd>(r + 2 * nq + nl, nl) = m.data.phi_q * v;
+    }
+    // Non-finite values: recoverable, IDAS retries with a smaller step.
+    return Eigen::Map<Eigen::VectorXd>(r, m.n).allFinite() ? 0 : 1;
+  } catch (const std::exception& e) {
+    m.callback_error = std::string("residual at t = ") + Num(t) + ": " + e.what();
+    return -1;
+  }
+}
+
+int ForwardIntegrator::Impl::Jacobian(double t, double c_j, N_Vector yy, N_Vector, N_Vector,
+                                      SUNMatrix J, void* user_data, N_Vector, N_Vector,
+                                      N_Vector) {
+  auto* s = static_cast<Impl::Segment*>(user_data);
+  Impl& m = *s->owner;
+  try {
+    const double* y = N_VGetArrayPointer(yy);
+    const int nq = m.nq, nl = m.nl;
+    const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(y, nq);
+    const Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(y + nq, nq);
+    const Eigen::VectorXd lambda = Eigen::Map<const Eigen::VectorXd>(y + 2 * nq, nl);
+    if (m.ggl) m.mu = Eigen::Map<const Eigen::VectorXd>(y + 2 * nq + nl, nl);
+    m.control->Eval(t, s->control_segment, &m.u, nullptr);
+    FillJacobianBlocks(m.model, q, v, lambda, m.u, m.ggl ? &m.mu : nullptr, &m.data, &m.blocks);
+    std::string error;
+    if (!m.newton->Fill(c_j, J, &error)) {
+      m.callback_error = error;
+      return -1;
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    m.callback_error = std::string("Jacobian at t = ") + Num(t) + ": " + e.what();
+    return -1;
+  }
+}
+
+int ForwardIntegrator::Impl::QuadratureRhs(double t, N_Vector yy, N_Vector, N_Vector rq,
+                                           void* user_data) {
+  auto* s = static_cast<Impl::Segment*>(user_data);
+  Impl& m = *s->owner;
+  try {
+    const double* y = N_VGetArrayPointer(yy);
+    const int nq = m.nq, nl = m.nl;
+    const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(y, nq);
+    const Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(y + nq, nq);
+    const Eigen::VectorXd lambda = Eigen::Map<const Eigen::VectorXd>(y + 2 * nq, nl);
+    m.control->Eval(t, s->control_segment, &m.u, nullptr);
+    m.quadrature->Eval(t, q, v, lambda, m.u, &m.quad_out);
+    if (m.quad_out.size() != N_VGetLength(rq)) {
+      m.callback_error = "quadrature integrand returned " + std::to_string(m.quad_out.size()) +
+                         " values, size() says " + std::to_string(N_VGetLength(rq));
+      return -1;
+    }
+    AsEigen(rq) = m.quad_out;
+    return m.quad_out.allFinite() ? 0 : 1;
+  } catch (const std::exception& e) {
+    m.callback_error = std::string("quadrature at t = ") + Num(t) + ": " + e.what();
+    return -1;
+  }
+}
+
+// ---- segments --------------------------------------------------------------------------------
+
+ForwardIntegrator::Impl::Segment* ForwardIntegrator::Impl::GetSegment(int k, std::string* error) {
+  while (static_cast<int>(segments.size()) <= k) {
+    auto s = std::make_unique<Segment>();
+    s->owner = this;
+    SUNContext c = ctx.get();
+    s->y = MakeNVector(n, c);
+    s->yp = MakeNVector(n, c);
+    s->id = MakeNVector(n, c);
+    s->atol = MakeNVector(n, c);
+    s->mem.reset(IDACreate(c));
+    if (!s->mem) {
+      *error = "IDACreate failed";
+      return nullptr;
+    }
+    segments.push_back(std::move(s));
+  }
+  return segments[k].get();
+}
+
+std::string ForwardIntegrator::Impl::InitSegment(Segment* s, const ConsistentState& x0,
+                                                 bool record) {
+  void* mem = s->mem.get();
+  // y = [q, v, lambda, mu = 0], y' = [v, a, 0, 0]: lambda' is not known (it would need the
+  // third derivative of the constraints) and does not enter the residual.
+  auto y = AsEigen(s->y.get()), yp = AsEigen(s->yp.get());
+  y.setZero();
+  yp.setZero();
+  y.segment(0, nq) = x0.q;
+  y.segment(nq, nq) = x0.v;
+  y.segment(2 * nq, nl) = x0.lambda;
+  yp.segment(0, nq) = x0.v;
+  yp.segment(nq, nq) = x0.a;
+
+  std::string err;
+  const bool first = !s->ls;
+  if (first) {
+    s->log.Attach(mem);
+    if (!(err = IdaCheck(IDAInit(mem, &Impl::Residual, x0.t, s->y.get(), s->yp.get()), "IDAInit",
+                         &s->log))
+             .empty())
+      return err;
+    // Differential (1) or algebraic (0); algebraic parts are left out of the error test.
+    auto id = AsEigen(s->id.get());
+    id.setZero();
+    id.segment(0, nq).setOnes();
+    if (VelocitiesInErrorTest()) id.segment(nq, nq).setOnes();
+    auto atol = AsEigen(s->atol.get());
+    atol.segment(0, nq).setConstant(options.atol);
+    atol.segment(nq, nq).setConstant(options.atol * options.velocity_atol_factor);
+    atol.segment(2 * nq, n - 2 * nq).setConstant(options.atol * options.multiplier_atol_factor);
+    if (!(err = IdaCheck(IDASVtolerances(mem, options.rtol, s->atol.get()), "IDASVtolerances",
+                         &s->log))
+             .empty())
+      return err;
+    IDASetUserData(mem, s);
+    IDASetId(mem, s->id.get());
+    IDASetSuppressAlg(mem, SUNTRUE);
+    IDASetMaxOrd(mem, options.max_order);
+    s->a.reset(SUNSparseMatrix(n, n, newton->nnz(), CSC_MAT, ctx.get()));
+    s->ls.reset(SUNLinSol_KLU(s->y.get(), s->a.get(), ctx.get()));
+    if (!s->a || !s->ls) return "creating the sparse matrix / KLU solver failed";
+    if (!(err = IdaCheck(IDASetLinearSolver(mem, s->ls.get(), s->a.get()), "IDASetLinearSolver",
+                         &s->log))
+             .empty())
+      return err;
+    IDASetJacFn(mem, &Impl::Jacobian);
+  } else {
+    if (!(err = IdaCheck(IDAReInit(mem, x0.t, s->y.get(), s->yp.get()), "IDAReInit", &s->log))
+             .empty())
+      return err;
+  }
+  if (options.initial_step > 0.0) IDASetInitStep(mem, options.initial_step);
+  IDASetStopTime(mem, s->t_end);
+
+  const int nquad = quadrature ? quadrature->size() : 0;
+  if (nquad > 0) {
+    if (s->num_quadratures != nquad) {
+      if (s->num_quadratures > 0) IDAQuadFree(mem);
+      s->yq = MakeNVector(nquad, ctx.get());
+      if (!(err = IdaCheck(IDAQuadInit(mem, &Impl::QuadratureRhs, s->yq.get()), "IDAQuadInit",
+                           &s->log))
+               .empty())
+        return err;
+      s->num_quadratures = nquad;
+    } else {
+      N_VConst(0.0, s->yq.get());
+      if (!(err = IdaCheck(IDAQuadReInit(mem, s->yq.get()), "IDAQuadReInit", &s->log)).empty())
+        return err;
+    }
+    IDASetQuadErrCon(mem, SUNTRUE);
+    IDAQuadSStolerances(mem, options.rtol, options.atol);
+  } else if (s->num_quadratures > 0) {
+    IDAQuadFree(mem);
+    s->num_quadratures = -1;
+  }
+
+  if (record) {
+    if (!s->adjoint_initialized) {
+      if (!(err = IdaCheck(IDAAdjInit(mem, options.checkpoint_steps, IDA_HERMITE), "IDAAdjInit",
+                           &s->log))
+               .empty())
+        return err;
+      s->adjoint_initialized = true;
+    } else if (!(err = IdaCheck(IDAAdjReInit(mem), "IDAAdjReInit", &s->log)).empty()) {
+      return err;
+    }
+  }
+  return "";
+}
+
+void ForwardIntegrator::Impl::Unpack(N_Vector yv, Eigen::VectorXd* q, Eigen::VectorXd* v,
+                                     Eigen::VectorXd* lambda) const {
+  auto y = AsEigen(yv);
+  *q = y.segment(0, nq);
+  *v = y.segment(nq, nq);
+  *lambda = y.segment(2 * nq, nl);
+}
+
+void ForwardIntegrator::Impl::Sample(const Segment& s, double t, const Eigen::VectorXd& q,
+                                     const Eigen::VectorXd& v, const Eigen::VectorXd& lambda,
+                                     int col, Trajectory* out) {
+  control->Eval(t, s.control_segment, &u, nullptr);
+  out->t[col] = t;
+  out->u.col(col) = u;
+  out->q.col(col) = q;
+  out->v.col(col) = v;
+  out->lambda.col(col) = lambda;
+  model.CalcDerivatives(q, v, lambda, u, &data);
+  out->phi_norm[col] = nl ? data.phi.lpNorm<Eigen::Infinity>() : 0.0;
+  out->phi_dot_norm[col] = nl ? (data.phi_q * v).lpNorm<Eigen::Infinity>() : 0.0;
+}
+
+// ---- ForwardIntegrator -----------------------------------------------------------------------
+
+ForwardIntegrator::ForwardIntegrator(const DescriptorModel& model, const IntegratorOptions& options)
+    : impl_(std::make_unique<Impl>(model, options)) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError("integrator options", error);
+  Impl& m = *impl_;
+  m.nq = model.nq();
+  m.nl = model.nlambda();
+  m.nu = model.nu();
+  m.ggl = options.formulation == Formulation::kGGL;
+  m.n = 2 * m.nq + (m.ggl ? 2 : 1) * m.nl;
+  m.data = model.CreateData();
+  // The patterns are fixed by the model at Finalize; one evaluation fixes those of the blocks.
+  m.mu = Eigen::VectorXd::Zero(m.nl);
+  FillJacobianBlocks(model, model.InitialPositions(), model.InitialVelocities(),
+                     Eigen::VectorXd::Zero(m.nl), Eigen::VectorXd::Zero(m.nu),
+                     m.ggl ? &m.mu : nullptr, &m.data, &m.blocks);
+  m.newton = std::make_unique<ForwardNewtonMatrix>(&m.blocks, m.nq, m.nl, m.ggl);
+}
+
+ForwardIntegrator::~ForwardIntegrator() = default;
+
+const DescriptorModel& ForwardIntegrator::model() const { return impl_->model; }
+const IntegratorOptions& ForwardIntegrator::options() const { return impl_->options; }
+int ForwardIntegrator::num_segments() const { return impl_->num_segments; }
+double ForwardIntegrator::segment_begin(int k) const { return impl_->segments.at(k)->t_begin; }
+double ForwardIntegrator::segment_end(int k) const { return impl_->segments.at(k)->t_end; }
+void* ForwardIntegrator::segment_memory(int k) { return impl_->segments.at(k)->mem.get(); }
+const ConsistentState& ForwardIntegrator::segment_begin_state(int k) const {
+  return impl_->segments.at(k)->begin_state;
+}
+const ConsistentState& ForwardIntegrator::segment_end_state(int k) const {
+  return impl_->segments.at(k)->end_state;
+}
+int ForwardIntegrator::size() const { return impl_->n; }
+int ForwardIntegrator::offset_v() const { return impl_->nq; }
+int ForwardIntegrator::offset_lambda() const { return 2 * impl_->nq; }
+int ForwardIntegrator::offset_mu() const {
+  return impl_->ggl ? 2 * impl_->nq + impl_->nl : -1;
+}
+
+ConsistentState ForwardIntegrator::MakeConsistent(double t, const Eigen::VectorXd& q0,
+                                                  const Eigen::VectorXd& v0,
+                                                  const ControlFunction& u,
+                                                  const std::vector<int>& held_q,
+                                                  const std::vector<int>& held_v,
+                                                  double max_correction) const {
+  const Impl& m = *impl_;
+  if (u.nu() != m.nu)
+    throw InputError("control", "has " + std::to_string(u.nu()) + " inputs, the model " +
+                                    std::to_string(m.nu));
+  // The right-limit value at a breakpoint: the segment index counts the breakpoints <= t.
+  const std::vector<double> bps = u.Breakpoints();
+  const int segment = static_cast<int>(std::upper_bound(bps.begin(), bps.end(), t) - bps.begin());
+  Eigen::VectorXd uv;
+  u.Eval(t, segment, &uv, nullptr);
+  ConsistencyOptions co;
+  co.max_correction = max_correction;
+  return ProjectToConsistentState(m.model, t, q0, v0, uv, held_q, held_v, co);
+}
+
+IntegrationResult ForwardIntegrator::Solve(const ConsistentState& x0, double tf,
+                                           const ControlFunction& u,
+                                           const std::vector<double>& output_times,
+                                           const QuadratureIntegrand* quadrature, Trajectory* out,
+                                           bool record_for_adjoint) {
+  Impl& m = *impl_;
+  // ---- input checks (InputError) ----
+  if (u.nu() != m.nu)
+    throw InputError("control", "has " + std::to_string(u.nu()) + " inputs, the model " +
+                                    std::to_string(m.nu));
+  if (x0.q.size() != m.nq || x0.v.size() != m.nq || x0.a.size() != m.nq ||
+      x0.lambda.size() != m.nl)
+    throw InputError("initial state", "q, v, a must have " + std::to_string(m.nq) +
+                                          " entries and lambda " + std::to_string(m.nl) +
+                                          " (use MakeConsistent)");
+  const double t0 = x0.t;
+  if (!(tf > t0)) throw InputError("time horizon", "tf = " + Num(tf) + " must exceed t0 = " + Num(t0));
+  const double eps = 1e-12 * std::max({1.0, std::abs(t0), std::abs(tf)});
+  for (size_t j = 0; j < output_times.size(); ++j) {
+    const double t = output_times[j];
+    if (!(t >= t0 - eps && t <= tf + eps))
+      throw InputError("output times", "t = " + Num(t) + " outside [" + Num(t0) + ", " + Num(tf) + "]");
+    if (j > 0 && t < output_times[j - 1])
+      throw InputError("output times", "must be non-decreasing (t[" + std::to_string(j) +
+                                           "] = " + Num(t) + " < " + Num(output_times[j - 1]) + ")");
+  }
+  if (quadrature && quadrature->size() < 0)
+    throw InputError("quadrature", "negative size");
+
+  // ---- segments ----
+  const std::vector<double> all_bps = u.Breakpoints();
+  std::vector<double> bounds = {t0};
+  for (double b : all_bps)
+    if (b > t0 + eps && b < tf - eps && b > bounds.back() + eps) bounds.push_back(b);
+  bounds.push_back(tf);
+  const int nseg = static_cast<int>(bounds.size()) - 1;
+
+  m.control = &u;
+  m.quadrature = quadrature && quadrature->size() > 0 ? quadrature : nullptr;
+  m.callback_error.clear();
+  m.num_segments = 0;
+
+  const int nt = static_cast<int>(output_times.size());
+  out->t.assign(nt, 0.0);
+  out->u.setConstant(m.nu, nt, std::numeric_limits<double>::quiet_NaN());
+  out->q.setConstant(m.nq, nt, std::numeric_limits<double>::quiet_NaN());
+  out->v.setConstant(m.nq, nt, std::numeric_limits<double>::quiet_NaN());
+  out->lambda.setConstant(m.nl, nt, std::numeric_limits<double>::quiet_NaN());
+  out->phi_norm.setConstant(nt, std::numeric_limits<double>::quiet_NaN());
+  out->phi_dot_norm.setConstant(nt, std::numeric_limits<double>::quiet_NaN());
+  const int nquad = m.quadrature ? m.quadrature->size() : 0;
+  out->quadratures.assign(nquad, 0.0);
+  out->stats = IntegratorStats();
+
+  IntegrationResult result;
+  auto fail = [&](int k, double t, const std::string& what) {
+    result.status = IntegrationStatus::kFailure;
+    result.message = "forward integration failed at t = " + Num(t) + " in segment " +
+                     std::to_string(k + 1) + " of " + std::to_string(nseg) + " [" +
+                     Num(bounds[k]) + ", " + Num(bounds[k + 1]) + "]: " + what;
+    if (!m.callback_error.empty()) result.message += " (" + m.callback_error + ")";
+    return result;
+  };
+
+  ConsistentState state = x0;
+  int next_out = 0;
+  Eigen::VectorXd q, v, lambda;
+  for (int k = 0; k < nseg; ++k) {
+    std::string error;
+    Impl::Segment* s = m.GetSegment(k, &error);
+    if (!s) return fail(k, bounds[k], error);
+    m.num_segments = k + 1;
+    s->t_begin = bounds[k];
+    s->t_end = bounds[k + 1];
+    s->control_segment = static_cast<int>(
+        std::upper_bound(all_bps.begin(), all_bps.end(), s->t_begin + eps) - all_bps.begin());
+    if (k > 0) {
+      // Right limit at the breakpoint: q, v continuous, a and lambda from the new segment's u.
+      try {
+        Eigen::VectorXd uk;
+        u.Eval(s->t_begin, s->control_segment, &uk, nullptr);
+        ConsistencyOptions co;
+        co.max_correction = std::numeric_limits<double>::infinity();
+        state = ProjectToConsistentState(m.model, s->t_begin, state.q, state.v, uk, {}, {}, co);
+      } catch (const std::exception& e) {
+        return fail(k, s->t_begin, std::string("restart at the breakpoint: ") + e.what());
+      }
+    }
+    s->begin_state = state;
+    s->log.Clear();
+    if (!(error = m.InitSegment(s, state, record_for_adjoint)).empty())
+      return fail(k, s->t_begin, error);
+    void* mem = s->mem.get();
+
+    const bool last = k + 1 == nseg;
+    double tret = s->t_begin;
+    auto advance = [&](double tout) -> int {
+      long steps = 0;
+      IDAGetNumSteps(mem, &steps);
+      IDASetMaxNumSteps(mem, std::max(1L, m.options.max_steps - steps));
+      if (record_for_adjoint) {
+        int ncheck = 0;
+        return IDASolveF(mem, tout, &tret, s->y.get(), s->yp.get(), IDA_NORMAL, &ncheck);
+      }
+      return IDASolve(mem, tout, &tret, s->y.get(), s->yp.get(), IDA_NORMAL);
+    };
+    auto ida_fail = [&](int flag, const char* call) {
+      double tcur = tret;
+      IDAGetCurrentTime(mem, &tcur);
+      std::string what = std::string(call) + " returned " + IdaFlagName(flag);
+      if (!s->log.last().empty()) what += ": " + s->log.last();
+      long steps = 0;
+      IDAGetNumSteps(mem, &steps);
+      if (flag == IDA_TOO_MUCH_WORK && steps >= m.options.max_steps)
+        what += " (max_steps = " + std::to_string(m.options.max_steps) + " per segment)";
+      return fail(k, tcur, what);
+    };
+
+    // Outputs on this segment: [t_begin, t_end) with the right limit at t_begin, and t_end too
+    // on the last segment.
+    bool stepped = false;
+    for (; next_out < nt; ++next_out) {
+      const double t = output_times[next_out];
+      if (!(last ? t <= s->t_end + eps : t < s->t_end - eps)) break;
+      if (t <= s->t_begin + eps && !stepped) {
+        m.Sample(*s, s->t_begin, state.q, state.v, state.lambda, next_out, out);
+        continue;
+      }
+      const double tout = std::min(std::max(t, s->t_begin), s->t_end);
+      if (tout > tret || !stepped) {
+        const int flag = advance(tout);
+        if (flag < 0) return ida_fail(flag, record_for_adjoint ? "IDASolveF" : "IDASolve");
+        stepped = true;
+      } else {
+        // Already integrated past tout (duplicate output time): interpolate.
+        if (IDAGetDky(mem, tout, 0, s->y.get()) < 0) return ida_fail(-1, "IDAGetDky");
+      }
+      m.Unpack(s->y.get(), &q, &v, &lambda);
+      m.Sample(*s, t, q, v, lambda, next_out, out);
+    }
+    // Up to the segment end (IDASetStopTime: exactly, not overshooting the breakpoint).
+    if (!stepped || tret < s->t_end) {
+      const int flag = advance(s->t_end);
+      if (flag < 0) return ida_fail(flag, record_for_adjoint ? "IDASolveF" : "IDASolve");
+    }
+    s->end_state.t = s->t_end;
+    m.Unpack(s->y.get(), &s->end_state.q, &s->end_state.v, &s->end_state.lambda);
+    s->end_state.a = AsEigen(s->yp.get()).segment(m.nq, m.nq);
+    state = s->end_state;
+
+    if (nquad > 0) {
+      double tq = 0.0;
+      if (IDAGetQuad(mem, &tq, s->yq.get()) < 0) return ida_fail(-1, "IDAGetQuad");
+      auto yq = AsEigen(s->yq.get());
+      for (int i = 0; i < nquad; ++i) out->quadratures[i] += yq[i];
+    }
+    IntegratorStats st;
+    IDAGetNumSteps(mem, &st.steps);
+    IDAGetNumResEvals(mem, &st.residual_evals);
+    IDAGetNumJacEvals(mem, &st.jacobian_evals);
+    IDAGetNumLinSolvSetups(mem, &st.factorizations);
+    IDAGetNumNonlinSolvIters(mem, &st.nonlinear_iters);
+    IDAGetNumErrTestFails(mem, &st.error_test_fails);
+    IDAGetNumNonlinSolvConvFails(mem, &st.nonlinear_conv_fails);
+    out->stats.Add(st);
+  }
+  return result;
+}
+
+}  // namespace dae

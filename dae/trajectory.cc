@@ -1,0 +1,15 @@
+#include "dae/trajectory.h"
+
+namespace dae {
+
+void IntegratorStats::Add(const IntegratorStats& o) {
+  steps += o.steps;
+  residual_evals += o.residual_evals;
+  jacobian_evals += o.jacobian_evals;
+  factorizations += o.factorizations;
+  nonlinear_iters += o.nonlinear_iters;
+  error_test_fails += o.error_test_fails;
+  nonlinear_conv_fails += o.nonlinear_conv_fails;
+}
+
+}  // namespace dae

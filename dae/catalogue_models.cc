@@ -85,12 +85,12 @@ DescriptorModel MakeSlidingMasses(double m1, double k1, double m2, double k2, do
   for (int i = 0; i < 2; ++i) {
     const std::string k = std::to_string(i + 1);
     model.AddConstraint(
-        std::make_unique<TranslationalJoint>("slide" + k, kGround, zero, x_axis, mass[i], zero));
+        std::make_unique<TranslationalJoint>("guide" + k, kGround, zero, x_axis, mass[i], zero));
     model.AddForceElement(
         std::make_unique<LinearSpring>("spring" + k, mass[i], zero, kGround, zero, stiffness[i]));
   }
   model.AddConstraint(std::make_unique<LinearConstraint>(
-      "tie", std::vector<LinearTerm>{{mass[1], 0, 1.0}, {mass[0], 0, -1.0}}, 0.0));
+      "tie", std::vector<LinearTerm>{{mass[0], 0, 1.0}, {mass[1], 0, -1.0}}, 0.0));
   Input u;
   u.name = "u";
   u.kind = InputKind::kForceX;
@@ -113,10 +113,10 @@ DescriptorModel MakeChain(int n) {
                                        (2 * k - 1) * kHalfLength * e, theta, zero, 0.0));
     if (k == 1) {
       model.AddConstraint(std::make_unique<RevoluteJoint>(
-          "pin1", link, Eigen::Vector2d(-kHalfLength, 0.0), kGround, zero));
+          "joint1", link, Eigen::Vector2d(-kHalfLength, 0.0), kGround, zero));
     } else {
       model.AddConstraint(std::make_unique<RevoluteJoint>(
-          "pin" + id, link - 1, Eigen::Vector2d(kHalfLength, 0.0), link,
+          "joint" + id, link - 1, Eigen::Vector2d(kHalfLength, 0.0), link,
           Eigen::Vector2d(-kHalfLength, 0.0)));
     }
     model.AddInput(Torque("u" + id, link));

@@ -27,18 +27,21 @@ DescriptorModel MakeTwoLinkArm(double m1, double l1, double m2, double l2, doubl
                                double th2);
 
 // SM: bodies "mass1", "mass2" at (x0, 0, 0) moving with (v0, 0, 0); translational joints
-// "slide1", "slide2" (axis on the ground through the origin along x, point = the mass centre:
-// y = 0 and theta = 0, "slideK.fn" carries the weight); zero-length springs "spring1" (k1),
-// "spring2" (k2) from each mass centre to the ground origin; constraint "tie" written as
-// Phi = x2 - x1 = 0, which reproduces Suh's printed equations m1 x1'' + k1 x1 + lambda = u,
-// m2 x2'' + k2 x2 - lambda = 0; force input "u" along x on mass1. The masses' inertia (they do
-// not rotate) is that of a unit square block, m / 6.
+// "guide1", "guide2" (the ground as body i with its axis through the origin along x, the mass
+// centre as body j's point: Phi = [y, -theta], "guideK.fn" = m_K g carries the weight, "guideK.m"
+// = 0); zero-length springs "spring1" (k1), "spring2" (k2) from each mass centre to the ground
+// origin; constraint "tie" Phi = x1 - x2 = 0, so m1 x1'' = -k1 x1 + u + tie.f and
+// m2 x2'' = -k2 x2 - tie.f (Suh's printed lambda is -tie.f; the costs use lambda^2); force input
+// "u" along x on mass1. The masses' inertia (they do not rotate) is that of a unit square
+// block, m / 6. lambda = [guide1.fn, guide1.m, guide2.fn, guide2.m, tie.f], as in
+// problems/minimal/minimal_sliding_masses.h.
 DescriptorModel MakeSlidingMasses(double m1, double k1, double m2, double k2, double x0,
                                   double v0);
 
-// CH-N: n links "link1".."linkN" (m = 1, half-length 0.25), joint "pin1" (link1's (-l, 0) to the
-// ground origin) and "pinK" (link K-1's (l, 0) minus link K's (-l, 0)); absolute torques
-// "u1".."uN"; all links at theta = -pi/2 + 0.3, at rest. Throws InputError for n < 1.
+// CH-N: n links "link1".."linkN" (m = 1, half-length 0.25), joint "joint1" (link1's (-l, 0) to
+// the ground origin: force of the ground on link 1) and "jointK" (link K-1's (l, 0) minus link
+// K's (-l, 0): force of link K on link K-1); absolute torques "u1".."uN"; all links at
+// theta = -pi/2 + 0.3, at rest. Throws InputError for n < 1.
 DescriptorModel MakeChain(int n);
 
 }  // namespace dae

@@ -83,8 +83,8 @@ class Collector {
       log += line;
     }
     const BlockCheck* w = result_.worst();
-    std::snprintf(line, sizeof line, "max error %.3e%s%s\n", result_.max_error,
-                  w ? " in " : "", w ? w->block.c_str() : "");
+    std::snprintf(line, sizeof line, "max error %.3e%s%s\n", result_.max_error, w ? " in " : "",
+                  w ? w->block.c_str() : "");
     log += line;
     result_.log = log;
     return result_;
@@ -98,7 +98,8 @@ class Collector {
 std::vector<std::string> LocalNames(int n) {
   static const char* kCoordinate[3] = {"x", "y", "theta"};
   std::vector<std::string> names;
-  for (int i = 0; i < n; ++i) names.push_back("body" + std::to_string(i / 3) + "." + kCoordinate[i % 3]);
+  for (int i = 0; i < n; ++i)
+    names.push_back("body" + std::to_string(i / 3) + "." + kCoordinate[i % 3]);
   return names;
 }
 
@@ -113,8 +114,7 @@ const BlockCheck* DerivativeCheckResult::worst() const {
 }
 
 DerivativeCheckResult CheckModelDerivatives(const DescriptorModel& model, const Eigen::VectorXd& q,
-                                            const Eigen::VectorXd& v,
-                                            const Eigen::VectorXd& lambda,
+                                            const Eigen::VectorXd& v, const Eigen::VectorXd& lambda,
                                             const Eigen::VectorXd& u,
                                             const DerivativeCheckOptions& options) {
   ModelData data = model.CreateData();
@@ -171,20 +171,27 @@ DerivativeCheckResult CheckConstraintDerivatives(const Constraint& constraint,
   const int m = constraint.size(), n = static_cast<int>(ql.size());
   const auto cols = LocalNames(n);
   std::vector<std::string> rows;
-  for (const auto& s : constraint.multiplier_suffixes()) rows.push_back(constraint.name() + "." + s);
+  for (const auto& s : constraint.multiplier_suffixes())
+    rows.push_back(constraint.name() + "." + s);
 
   ConstraintData work;
   Collector c(options);
-  c.Compare("jac", data.jac, NumericalJacobian([&](const Eigen::VectorXd& x) {
-              constraint.Calc(x, &work);
-              return work.phi;
-            }, ql, options.step), rows, cols);
+  c.Compare("jac", data.jac,
+            NumericalJacobian(
+                [&](const Eigen::VectorXd& x) {
+                  constraint.Calc(x, &work);
+                  return work.phi;
+                },
+                ql, options.step),
+            rows, cols);
   for (int i = 0; i < m; ++i) {
     const std::string block = "hess[" + std::to_string(i) + "]";
-    const Eigen::MatrixXd numeric = NumericalJacobian([&](const Eigen::VectorXd& x) {
-      constraint.Calc(x, &work);
-      return Eigen::VectorXd(work.jac.row(i).transpose());
-    }, ql, options.step);
+    const Eigen::MatrixXd numeric = NumericalJacobian(
+        [&](const Eigen::VectorXd& x) {
+          constraint.Calc(x, &work);
+          return Eigen::VectorXd(work.jac.row(i).transpose());
+        },
+        ql, options.step);
     c.Compare(block, data.hess[i], numeric, cols, cols);
     c.Compare(block + " symmetry", data.hess[i], data.hess[i].transpose(), cols, cols);
   }
@@ -200,18 +207,28 @@ DerivativeCheckResult CheckForceDerivatives(const ForceElement& force, const Eig
   const auto names = LocalNames(n);
   ForceData work;
   Collector c(options);
-  c.Compare("d_dq", data.d_dq, NumericalJacobian([&](const Eigen::VectorXd& x) {
-              force.Calc(x, vl, &work);
-              return work.force;
-            }, ql, options.step), names, names);
-  c.Compare("d_dv", data.d_dv, NumericalJacobian([&](const Eigen::VectorXd& x) {
-              force.Calc(ql, x, &work);
-              return work.force;
-            }, vl, options.step), names, names);
+  c.Compare("d_dq", data.d_dq,
+            NumericalJacobian(
+                [&](const Eigen::VectorXd& x) {
+                  force.Calc(x, vl, &work);
+                  return work.force;
+                },
+                ql, options.step),
+            names, names);
+  c.Compare("d_dv", data.d_dv,
+            NumericalJacobian(
+                [&](const Eigen::VectorXd& x) {
+                  force.Calc(ql, x, &work);
+                  return work.force;
+                },
+                vl, options.step),
+            names, names);
   force.Calc(ql, Eigen::VectorXd::Zero(n), &work);
-  const Eigen::MatrixXd grad = NumericalJacobian([&](const Eigen::VectorXd& x) {
-    return Eigen::VectorXd::Constant(1, force.PotentialEnergy(x));
-  }, ql, options.step);
+  const Eigen::MatrixXd grad = NumericalJacobian(
+      [&](const Eigen::VectorXd& x) {
+        return Eigen::VectorXd::Constant(1, force.PotentialEnergy(x));
+      },
+      ql, options.step);
   c.Compare("-dV/dq at v = 0", Eigen::MatrixXd(work.force), Eigen::MatrixXd(-grad.transpose()),
             names, {"force"});
   return c.Finish();

@@ -1,6 +1,7 @@
 // Checks analytic derivatives against numerical ones, for a whole DescriptorModel or one element.
 // Numerical derivatives are central differences with one Richardson extrapolation,
-//   D = (4 D(h/2) - D(h)) / 3,  D(h) = (F(x + h e_j) - F(x - h e_j)) / (2 h),  h = step max(1, |x_j|),
+//   D = (4 D(h/2) - D(h)) / 3,  D(h) = (F(x + h e_j) - F(x - h e_j)) / (2 h),
+//   h = step max(1, |x_j|),
 // whose truncation error is O(h^4): with the default step 1e-3 both it and the rounding error
 // (about 1e-13 |F|) are far below the 1e-7 a sign or factor mistake would show.
 //

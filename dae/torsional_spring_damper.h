@@ -1,7 +1,8 @@
 // Torsional spring-damper on the relative rotation of body i and body j (either may be kGround,
 // whose angle is 0):
 //
-//     phi = theta_i - theta_j - rest_angle,    torque on body i  tau = -k phi - c (omega_i - omega_j),
+//     phi = theta_i - theta_j - rest_angle,
+//     torque on body i  tau = -k phi - c (omega_i - omega_j),
 //
 // body j receives -tau. V = k/2 phi^2 (the damping part dissipates c (omega_i - omega_j)^2).
 #pragma once

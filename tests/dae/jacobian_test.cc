@@ -1,10 +1,10 @@
 // Analytic derivatives of every joint and force element, and of the assembled model, against
 // Richardson-extrapolated central differences (dae/derivative_checker.h).
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <memory>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "dae/catalogue_models.h"
 #include "dae/derivative_checker.h"
@@ -77,17 +77,15 @@ TEST(JacobianTest, TranslationalJoint) {
   ExpectConstraintDerivatives(
       TranslationalJoint("axis_on_ground", kGround, rng.Point(), rng.Point(), 0, rng.Point()),
       &rng);
-  ExpectConstraintDerivatives(
-      TranslationalJoint("point_on_ground", 0, rng.Point(), rng.Point(), kGround, rng.Point(),
-                         -1.0),
-      &rng);
+  ExpectConstraintDerivatives(TranslationalJoint("point_on_ground", 0, rng.Point(), rng.Point(),
+                                                 kGround, rng.Point(), -1.0),
+                              &rng);
 }
 
 TEST(JacobianTest, LinearConstraint) {
   Random rng(13);
   ExpectConstraintDerivatives(
-      LinearConstraint("mixed", {{2, 0, 1.5}, {0, 2, -0.5}, {2, 0, 0.25}, {0, 1, 3.0}}, 0.7),
-      &rng);
+      LinearConstraint("mixed", {{2, 0, 1.5}, {0, 2, -0.5}, {2, 0, 0.25}, {0, 1, 3.0}}, 0.7), &rng);
 }
 
 TEST(JacobianTest, LinearSpring) {
@@ -95,8 +93,8 @@ TEST(JacobianTest, LinearSpring) {
   ExpectForceDerivatives(LinearSpring("zero_length", 0, rng.Point(), 1, rng.Point(), 7.0), &rng);
   ExpectForceDerivatives(LinearSpring("rest_length", 0, rng.Point(), 1, rng.Point(), 7.0, 0.8),
                          &rng);
-  ExpectForceDerivatives(
-      LinearSpring("to_ground", 0, rng.Point(), kGround, rng.Point(), 3.0, 0.5), &rng);
+  ExpectForceDerivatives(LinearSpring("to_ground", 0, rng.Point(), kGround, rng.Point(), 3.0, 0.5),
+                         &rng);
   ExpectForceDerivatives(LinearSpring("from_ground", kGround, rng.Point(), 0, rng.Point(), 3.0),
                          &rng);
 }
@@ -158,15 +156,15 @@ DescriptorModel MixedModel() {
                                                       kGround, Eigen::Vector2d(0.1, -0.2)));
   model.AddConstraint(std::make_unique<RevoluteJoint>("rev", 0, Eigen::Vector2d(0.4, 0.0), 1,
                                                       Eigen::Vector2d(-0.2, 0.1)));
-  model.AddConstraint(std::make_unique<TranslationalJoint>(
-      "slider", 1, Eigen::Vector2d(0.1, 0.2), Eigen::Vector2d(1.0, 0.5), 2,
-      Eigen::Vector2d(-0.1, 0.3), 0.2));
+  model.AddConstraint(std::make_unique<TranslationalJoint>("slider", 1, Eigen::Vector2d(0.1, 0.2),
+                                                           Eigen::Vector2d(1.0, 0.5), 2,
+                                                           Eigen::Vector2d(-0.1, 0.3), 0.2));
   model.AddConstraint(std::make_unique<LinearConstraint>(
       "lin", std::vector<LinearTerm>{{2, 1, 1.0}, {0, 0, -0.5}}, 0.1));
   model.AddForceElement(std::make_unique<LinearSpring>("spring0", 2, Eigen::Vector2d(0.2, 0.1),
                                                        kGround, Eigen::Vector2d(1.0, 1.0), 5.0));
-  model.AddForceElement(std::make_unique<LinearSpring>(
-      "spring1", 0, Eigen::Vector2d(0.1, 0.0), 2, Eigen::Vector2d(0.0, -0.1), 3.0, 0.6));
+  model.AddForceElement(std::make_unique<LinearSpring>("spring1", 0, Eigen::Vector2d(0.1, 0.0), 2,
+                                                       Eigen::Vector2d(0.0, -0.1), 3.0, 0.6));
   model.AddForceElement(std::make_unique<LinearDamper>("damper", 1, Eigen::Vector2d(0.3, 0.0), 2,
                                                        Eigen::Vector2d(0.0, 0.2), 1.2));
   model.AddForceElement(std::make_unique<TorsionalSpringDamper>("torsion", 0, 1, 2.0, 0.1, 0.4));
@@ -179,9 +177,9 @@ DescriptorModel MixedModel() {
 
 void ExpectModelDerivatives(const DescriptorModel& model, Random* rng, const std::string& what) {
   for (int draw = 0; draw < kDraws; ++draw) {
-    const DerivativeCheckResult r = CheckModelDerivatives(
-        model, rng->Coordinates(model.nq()), rng->Vector(model.nv(), 3.0),
-        rng->Vector(model.nlambda(), 5.0), rng->Vector(model.nu(), 2.0));
+    const DerivativeCheckResult r =
+        CheckModelDerivatives(model, rng->Coordinates(model.nq()), rng->Vector(model.nv(), 3.0),
+                              rng->Vector(model.nlambda(), 5.0), rng->Vector(model.nu(), 2.0));
     EXPECT_LT(r.max_error, kDerivativeTolerance) << what << ", draw " << draw << "\n" << r.log;
     EXPECT_EQ(r.blocks.size(), 6u);
   }
@@ -230,19 +228,19 @@ TEST(JacobianTest, PatternsAreFixed) {
   ModelData data = model.CreateData();
   auto same_pattern = [](const SparseMatrix& a, const SparseMatrix& b) {
     return a.rows() == b.rows() && a.cols() == b.cols() && a.nonZeros() == b.nonZeros() &&
-           a.isCompressed() && std::equal(a.outerIndexPtr(), a.outerIndexPtr() + a.cols() + 1,
-                                          b.outerIndexPtr()) &&
+           a.isCompressed() &&
+           std::equal(a.outerIndexPtr(), a.outerIndexPtr() + a.cols() + 1, b.outerIndexPtr()) &&
            std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(), b.innerIndexPtr());
   };
   const double* values = data.phi_q.valuePtr();
   for (int draw = 0; draw < 3; ++draw) {
     // Zero velocities and multipliers: numerically zero blocks must keep their entries.
     const bool zero = draw == 0;
-    model.CalcDerivatives(rng.Coordinates(model.nq()),
-                          zero ? Eigen::VectorXd::Zero(model.nv()) : rng.Vector(model.nv(), 1.0),
-                          zero ? Eigen::VectorXd::Zero(model.nlambda())
-                               : rng.Vector(model.nlambda(), 1.0),
-                          rng.Vector(model.nu(), 1.0), &data);
+    model.CalcDerivatives(
+        rng.Coordinates(model.nq()),
+        zero ? Eigen::VectorXd::Zero(model.nv()) : rng.Vector(model.nv(), 1.0),
+        zero ? Eigen::VectorXd::Zero(model.nlambda()) : rng.Vector(model.nlambda(), 1.0),
+        rng.Vector(model.nu(), 1.0), &data);
     EXPECT_TRUE(same_pattern(data.phi_q, fresh.phi_q));
     EXPECT_TRUE(same_pattern(data.phi_q_v_q, fresh.phi_q));
     EXPECT_TRUE(same_pattern(data.phiT_lambda_q, fresh.phiT_lambda_q));

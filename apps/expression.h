@@ -1,0 +1,49 @@
+// Scalar expressions in problem files: numbers or formulas over named parameters,
+//
+//   expr    := term (('+' | '-') term)*
+//   term    := unary (('*' | '/') unary)*
+//   unary   := ('-' | '+') unary | power
+//   power   := primary ('^' unary)?            (right-associative: 2^3^2 = 2^9, -2^2 = -4)
+//   primary := number | name | name '(' expr (',' expr)* ')' | '(' expr ')'
+//
+// Functions: sqrt sin cos tan exp log abs atan2(y, x); the constant pi. Every other name is
+// looked up in the caller's scope (the file's `parameters:`, or t in a time-dependent guess).
+// A recursive-descent parser that evaluates while it parses: expressions are short and are
+// evaluated once per file (or once per grid node).
+#pragma once
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace apps {
+
+// A syntax or evaluation error at a 1-based character position of the expression text.
+class ExpressionError : public std::runtime_error {
+ public:
+  ExpressionError(size_t position, const std::string& message)
+      : std::runtime_error(message), position_(position) {}
+  size_t position() const { return position_; }
+
+ private:
+  size_t position_;
+};
+
+// How names are resolved: Resolve returns false for an unknown name; Names lists the known
+// ones for the "did you mean" hint.
+struct ExpressionScope {
+  std::function<bool(const std::string& name, double* value)> resolve;
+  std::function<std::vector<std::string>()> names;
+};
+
+// Evaluates `text`. Throws ExpressionError on a syntax error, an unknown name or function, a
+// wrong number of function arguments. The result may be non-finite (log(-1), 1/0): callers
+// decide whether that is allowed.
+double EvaluateExpression(const std::string& text, const ExpressionScope& scope);
+
+// True when `text` is an identifier usable as a parameter name ([A-Za-z_][A-Za-z0-9_]*) and not
+// a function name or pi.
+bool IsValidParameterName(const std::string& text);
+
+}  // namespace apps

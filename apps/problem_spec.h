@@ -1,0 +1,151 @@
+// The contents of a problem file (README "Problem files"), parsed and validated but not yet
+// built into a model: plain data with every expression evaluated, every name checked against
+// the names the file defines, and the file path of every entry kept for later messages.
+//
+// Names: a body `rod` has coordinates rod.x, rod.y, rod.theta and velocities rod.vx, rod.vy,
+// rod.omega; a joint `pin` has multipliers pin.<suffix> (revolute: fx, fy), which with
+// M q'' - Phi_q^T lambda = f are the force the joint's `other` body exerts on its `body`.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "dae/descriptor_model.h"
+#include "dae/integrator_options.h"
+#include "ocp/control_parameterization.h"
+
+namespace apps {
+
+struct BodySpec {
+  std::string name;
+  std::string path;  // "bodies.rod"
+  double mass = 0.0;
+  double inertia = 0.0;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  // centre of mass at t0
+  double angle = 0.0;
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
+  double angular_velocity = 0.0;
+};
+
+enum class JointType { kRevolute, kTranslational, kLinear };
+
+struct LinearTerm {
+  std::string coordinate;  // "mass1.x"
+  double coefficient = 0.0;
+};
+
+struct JointSpec {
+  std::string name;
+  std::string path;
+  JointType type = JointType::kRevolute;
+  // Revolute and translational: Phi written as (point on body) - (point on other).
+  std::string body;
+  std::string other = "ground";
+  Eigen::Vector2d point = Eigen::Vector2d::Zero();        // body-fixed, on `body`
+  Eigen::Vector2d other_point = Eigen::Vector2d::Zero();  // body-fixed on `other` (or ground)
+  Eigen::Vector2d axis = Eigen::Vector2d::UnitX();        // translational: body-fixed on `body`
+  // Linear: sum_k coefficient_k * q[coordinate_k] + constant = 0.
+  std::vector<LinearTerm> terms;
+  double constant = 0.0;
+};
+
+enum class ForceType { kSpring, kDamper, kTorsional };
+
+struct ForceSpec {
+  std::string name;
+  std::string path;
+  ForceType type = ForceType::kSpring;
+  std::string body;
+  std::string other = "ground";
+  Eigen::Vector2d point = Eigen::Vector2d::Zero();
+  Eigen::Vector2d other_point = Eigen::Vector2d::Zero();
+  double stiffness = 0.0;    // spring, torsional
+  double damping = 0.0;      // damper, torsional
+  double rest_length = 0.0;  // spring
+  double rest_angle = 0.0;   // torsional: relative angle theta_body - theta_other at rest
+};
+
+struct InputSpec {
+  std::string name;
+  std::string path;
+  dae::InputKind kind = dae::InputKind::kTorque;
+  std::string body;
+  std::string reaction_body;  // empty: none
+};
+
+struct InitialStateSpec {
+  // Coordinates and velocities the consistency projection keeps exactly (the others move).
+  std::vector<std::string> hold;
+  double max_correction = 1e-2;
+};
+
+struct ControlSpec {
+  ocp::ControlKind kind = ocp::ControlKind::kPiecewiseLinear;
+  int intervals = 100;
+  // Initial guess as a full coefficient vector (layout of ControlParameterization: c[k*nu + j]),
+  // from constants or expressions in t sampled on the grid.
+  Eigen::VectorXd initial_coefficients;
+  // Box bounds per input, -inf/+inf where unbounded.
+  Eigen::VectorXd lower, upper;
+};
+
+enum class CostKind { kControl, kReaction, kPosition, kVelocity };
+
+// One cost term: weights * squares of the named quantities against targets. Running terms are
+// the r inside J = h + 1/2 * integral r dt; terminal terms are h = 1/2 sum w (x(tf) - target)^2.
+struct CostTermSpec {
+  std::string path;  // "cost.running.1"
+  CostKind kind = CostKind::kControl;
+  // kControl: input names; kReaction: joint names; kPosition: coordinate names ("rod.x");
+  // kVelocity: velocity names ("rod.omega").
+  std::vector<std::string> names;
+  // kReaction only: multiplier suffixes to keep ("fx"); empty: all of each joint.
+  std::vector<std::string> components;
+  std::vector<double> weights;  // one per name
+  std::vector<double> targets;  // one per name (kControl, kReaction: 0)
+};
+
+struct SolverSpec {
+  std::string method = "lbfgs";
+  int max_iterations = 200;
+  double gradient_tolerance = 1e-8;  // on the relative stationarity norm
+  double cost_tolerance = 1e-12;     // on the relative change of J
+  dae::IntegratorOptions integrator;
+  // Which keys the file set (so that only those override the solver's own defaults).
+  std::vector<std::string> given;
+};
+
+struct ProblemSpec {
+  std::string file;  // the file as named on the command line (prefix of every message)
+  std::string name;
+  std::string description;
+  std::vector<std::pair<std::string, double>> parameters;  // evaluated, in file order
+  Eigen::Vector2d gravity{0.0, -9.81};
+  std::vector<BodySpec> bodies;
+  std::vector<JointSpec> joints;
+  std::vector<ForceSpec> forces;
+  std::vector<InputSpec> inputs;
+  InitialStateSpec initial_state;
+  double t0 = 0.0;
+  double tf = 1.0;
+  ControlSpec control;
+  std::vector<CostTermSpec> running_cost;
+  std::vector<CostTermSpec> terminal_cost;
+  SolverSpec solver;
+  std::string reference_model;  // empty: none
+
+  // Derived names, in model order.
+  std::vector<std::string> CoordinateNames() const;
+  std::vector<std::string> VelocityNames() const;
+  std::vector<std::string> InputNames() const;
+  std::vector<std::string> JointNames() const;
+  std::vector<std::string> BodyNames() const;
+};
+
+// Suffixes of the coordinates and velocities of a body, in q order.
+extern const char* const kCoordinateSuffixes[3];  // "x", "y", "theta"
+extern const char* const kVelocitySuffixes[3];    // "vx", "vy", "omega"
+
+}  // namespace apps

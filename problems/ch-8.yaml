@@ -1,0 +1,68 @@
+# CH-8: chain of 8 uniform links hanging from a ground pin, an absolute torque on every link
+# (scaling benchmark, shared/PROBLEMS.md). Joint pin1 holds link1 to the ground, pin<k> holds
+# link<k> to link<k-1>; pin<k>.fx/fy is the force of link<k-1> (or the ground) on link<k>.
+# Generated: the same pattern for every N.
+name: ch-8
+description: "Pendulum chain of 8 links, cost sum u^2 + 0.01 sum |joint forces|^2, links to -pi/2 at rest"
+parameters:
+  m: 1             # link mass
+  l: 0.25          # half-length
+  theta0: -pi/2 + 0.3   # initial angle of every link
+  theta_d: -pi/2   # target angle of every link
+  alpha: 100
+  beta: 100
+gravity: [0, -9.81]
+bodies:
+  link1: {mass: m, inertia: m*l^2/3, angle: theta0, position: [1*l*cos(theta0), 1*l*sin(theta0)]}
+  link2: {mass: m, inertia: m*l^2/3, angle: theta0, position: [3*l*cos(theta0), 3*l*sin(theta0)]}
+  link3: {mass: m, inertia: m*l^2/3, angle: theta0, position: [5*l*cos(theta0), 5*l*sin(theta0)]}
+  link4: {mass: m, inertia: m*l^2/3, angle: theta0, position: [7*l*cos(theta0), 7*l*sin(theta0)]}
+  link5: {mass: m, inertia: m*l^2/3, angle: theta0, position: [9*l*cos(theta0), 9*l*sin(theta0)]}
+  link6: {mass: m, inertia: m*l^2/3, angle: theta0, position: [11*l*cos(theta0), 11*l*sin(theta0)]}
+  link7: {mass: m, inertia: m*l^2/3, angle: theta0, position: [13*l*cos(theta0), 13*l*sin(theta0)]}
+  link8: {mass: m, inertia: m*l^2/3, angle: theta0, position: [15*l*cos(theta0), 15*l*sin(theta0)]}
+joints:
+  pin1: {type: revolute, body: link1, point: [-l, 0], other: ground, other_point: [0, 0]}
+  pin2: {type: revolute, body: link2, point: [-l, 0], other: link1, other_point: [l, 0]}
+  pin3: {type: revolute, body: link3, point: [-l, 0], other: link2, other_point: [l, 0]}
+  pin4: {type: revolute, body: link4, point: [-l, 0], other: link3, other_point: [l, 0]}
+  pin5: {type: revolute, body: link5, point: [-l, 0], other: link4, other_point: [l, 0]}
+  pin6: {type: revolute, body: link6, point: [-l, 0], other: link5, other_point: [l, 0]}
+  pin7: {type: revolute, body: link7, point: [-l, 0], other: link6, other_point: [l, 0]}
+  pin8: {type: revolute, body: link8, point: [-l, 0], other: link7, other_point: [l, 0]}
+inputs:
+  u1: {type: torque, body: link1}
+  u2: {type: torque, body: link2}
+  u3: {type: torque, body: link3}
+  u4: {type: torque, body: link4}
+  u5: {type: torque, body: link5}
+  u6: {type: torque, body: link6}
+  u7: {type: torque, body: link7}
+  u8: {type: torque, body: link8}
+initial_state:
+  hold: [link1.theta, link2.theta, link3.theta, link4.theta, link5.theta, link6.theta, link7.theta, link8.theta,
+         link1.omega, link2.omega, link3.omega, link4.omega, link5.omega, link6.omega, link7.omega, link8.omega]
+horizon: {t0: 0, tf: 1}
+control:
+  parameterization: piecewise_linear
+  intervals: 50
+  initial_guess: 0
+cost:
+  running:
+    - {type: control, inputs: all, weight: 1}
+    - {type: reaction, joints: all, weight: 0.01}
+  terminal:
+    - type: position
+      coordinates: [link1.theta, link2.theta, link3.theta, link4.theta, link5.theta, link6.theta, link7.theta, link8.theta]
+      target: theta_d
+      weight: alpha
+    - type: velocity
+      velocities: [link1.omega, link2.omega, link3.omega, link4.omega, link5.omega, link6.omega, link7.omega, link8.omega]
+      target: 0
+      weight: beta
+solver:
+  method: lbfgs
+  max_iterations: 200
+  gradient_tolerance: 1e-8
+  integrator: {formulation: ggl, rtol: 1e-9, atol: 1e-11}
+reference: {model: chain}

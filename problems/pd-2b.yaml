@@ -1,0 +1,47 @@
+# PD-2b: simple pendulum with a reaction-force cost and a terminal penalty (Suh 5.2,
+# shared/PROBLEMS.md). Multipliers pin.fx, pin.fy are the force the ground exerts on the rod.
+name: pd-2b
+description: Simple pendulum (Suh 5.2), cost u^2 + |pin force|^2, swing to theta = -1.57 at rest
+parameters:
+  m: 10            # rod mass
+  l: 1             # half-length: centre of mass to pin
+  theta0: -0.5236  # initial angle
+  omega0: 1        # initial angular velocity
+  theta_d: -1.57   # target angle
+  alpha: 100       # terminal weight on positions
+  beta: 100        # terminal weight on velocities
+gravity: [0, -9.81]
+bodies:
+  rod:
+    mass: m
+    inertia: m*l^2/3
+    position: [l*cos(theta0), l*sin(theta0)]
+    angle: theta0
+    velocity: [-l*sin(theta0)*omega0, l*cos(theta0)*omega0]
+    angular_velocity: omega0
+joints:
+  pin: {type: revolute, body: rod, point: [-l, 0], other: ground, other_point: [0, 0]}
+inputs:
+  u: {type: torque, body: rod}
+initial_state:
+  hold: [rod.theta, rod.omega]   # given; x, y and their rates follow from the pin
+horizon: {t0: 0, tf: 1}
+control:
+  parameterization: piecewise_linear
+  intervals: 100
+  initial_guess: {u: 0}
+cost:
+  running:                       # J = h + 1/2 * integral of the sum of these
+    - {type: control, inputs: [u], weight: 1}
+    - {type: reaction, joints: [pin], weight: 1}
+  terminal:                      # each h = weight/2 * sum (x(tf) - target)^2
+    - type: position
+      target: {rod.x: l*cos(theta_d), rod.y: l*sin(theta_d), rod.theta: theta_d}
+      weight: alpha
+    - {type: velocity, velocities: all, target: 0, weight: beta}
+solver:
+  method: lbfgs
+  max_iterations: 200
+  gradient_tolerance: 1e-8
+  integrator: {formulation: ggl, rtol: 1e-9, atol: 1e-11}
+reference: {model: pendulum}

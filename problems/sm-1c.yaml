@@ -1,0 +1,37 @@
+# SM-1c: two sliding masses on springs, constrained to equal displacement (Suh 5.1,
+# shared/PROBLEMS.md). Each mass slides along x on a translational guide; its spring is a
+# zero-length spring to the ground origin (on the guide line), so it pulls with -k x.
+# The tie is Phi = mass1.x - mass2.x = 0 (Suh prints x2 - x1: tie.f has the opposite sign of
+# his lambda; the cost squares it).
+name: sm-1c
+description: "Two sliding masses (Suh 5.1), cost u^2 + tie force^2, linear-quadratic"
+parameters: {m1: 0.5, k1: 1, m2: 0.5, k2: 10, x0: 1, v0: 0}
+bodies:
+  mass1: {mass: m1, inertia: 1, position: [x0, 0], velocity: [v0, 0]}  # inertia: rotation is locked
+  mass2: {mass: m2, inertia: 1, position: [x0, 0], velocity: [v0, 0]}
+joints:
+  guide1: {type: translational, body: mass1, axis: [1, 0], other: ground}
+  guide2: {type: translational, body: mass2, axis: [1, 0], other: ground}
+  tie: {type: linear, terms: {mass1.x: 1, mass2.x: -1}}
+forces:
+  spring1: {type: spring, body: mass1, other: ground, stiffness: k1, rest_length: 0}
+  spring2: {type: spring, body: mass2, other: ground, stiffness: k2, rest_length: 0}
+inputs:
+  u: {type: force_x, body: mass1}
+initial_state:
+  hold: [mass1.x, mass1.vx]
+horizon: {t0: 0, tf: 1}
+control:
+  parameterization: piecewise_linear
+  intervals: 100
+  initial_guess: {u: 0}
+cost:
+  running:
+    - {type: control, inputs: [u], weight: 1}
+    - {type: reaction, joints: [tie], weight: 1}
+solver:
+  method: lbfgs
+  max_iterations: 200
+  gradient_tolerance: 1e-8
+  integrator: {formulation: ggl, rtol: 1e-9, atol: 1e-11}
+reference: {model: sliding_masses}

@@ -414,6 +414,7 @@ void DescriptorModel::Finalize() {
 
 int DescriptorModel::nq() const { return impl_->nq(); }
 int DescriptorModel::nlambda() const {
+  if (impl_->finalized) return impl_->nlambda;
   int n = 0;
   for (const auto& c : impl_->constraints) n += c->size();
   return n;
@@ -450,6 +451,7 @@ int DescriptorModel::constraint_offset(int k) const {
   if (k < 0 || k >= num_constraints()) {
     throw InputError("DescriptorModel", "constraint index " + std::to_string(k) + " out of range");
   }
+  if (impl_->finalized) return impl_->offsets[k];
   int offset = 0;
   for (int i = 0; i < k; ++i) offset += impl_->constraints[i]->size();
   return offset;

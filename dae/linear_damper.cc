@@ -6,6 +6,11 @@
 
 namespace dae {
 
+namespace {
+// d(p_i - p_j)/dq_local: at most two bodies, kept off the heap.
+using PointJacobian = Eigen::Matrix<double, 2, Eigen::Dynamic, 0, 2, 6>;
+}  // namespace
+
 LinearDamper::LinearDamper(std::string name, int body_i, const Eigen::Vector2d& s_i, int body_j,
                            const Eigen::Vector2d& s_j, double damping)
     : ForceElement(std::move(name)), damping_(damping) {
@@ -29,8 +34,8 @@ void LinearDamper::Calc(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl,
   const int n = static_cast<int>(ql.size());
   const BodyPoint* points[2] = {&point_i_, &point_j_};
   const double signs[2] = {1.0, -1.0};
-  Eigen::MatrixXd jd = Eigen::MatrixXd::Zero(2, n);  // d(p_i - p_j)/dq_local
-  Eigen::MatrixXd wq = Eigen::MatrixXd::Zero(2, n);  // dw/dq_local
+  PointJacobian jd = PointJacobian::Zero(2, n);  // d(p_i - p_j)/dq_local
+  PointJacobian wq = PointJacobian::Zero(2, n);  // dw/dq_local
   for (int side = 0; side < 2; ++side) {
     const BodyPoint& p = *points[side];
     if (p.grounded()) continue;

@@ -6,6 +6,11 @@
 
 namespace dae {
 
+namespace {
+// d(p_i - p_j)/dq_local: at most two bodies, kept off the heap.
+using PointJacobian = Eigen::Matrix<double, 2, Eigen::Dynamic, 0, 2, 6>;
+}  // namespace
+
 LinearSpring::LinearSpring(std::string name, int body_i, const Eigen::Vector2d& s_i, int body_j,
                            const Eigen::Vector2d& s_j, double stiffness, double rest_length)
     : ForceElement(std::move(name)), stiffness_(stiffness), rest_length_(rest_length) {
@@ -57,7 +62,7 @@ void LinearSpring::Calc(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl,
     hd = stiffness_ * Eigen::Matrix2d::Identity();
   }
 
-  Eigen::MatrixXd jd = Eigen::MatrixXd::Zero(2, n);  // dd/dq_local
+  PointJacobian jd = PointJacobian::Zero(2, n);  // dd/dq_local
   const BodyPoint* points[2] = {&point_i_, &point_j_};
   const double signs[2] = {1.0, -1.0};
   for (int side = 0; side < 2; ++side) {

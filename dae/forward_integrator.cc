@@ -59,11 +59,15 @@ struct ForwardIntegrator::Impl {
   const QuadratureIntegrand* quadrature = nullptr;
   std::vector<std::unique_ptr<Segment>> segments;
   int num_segments = 0;
+  double horizon = 1.0;  // tf - t0 of the last Solve: the time scale of the weight scaling
   std::string callback_error;  // an exception or pattern violation inside a callback
   Eigen::VectorXd u, mu, quad_out;
 
   Segment* GetSegment(int k, std::string* error);
   std::string InitSegment(Segment* s, const ConsistentState& x0, bool record);
+  void EstimateRates(const Segment& s, const ConsistentState& x, Eigen::VectorXd* a_dot,
+                     Eigen::VectorXd* lambda_dot);
+  double InitialStep(const Segment& s, const ConsistentState& x, const Eigen::VectorXd& a_dot) const;
   void Unpack(N_Vector y, Eigen::VectorXd* q, Eigen::VectorXd* v, Eigen::VectorXd* lambda) const;
   void Sample(const Segment& s, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
               const Eigen::VectorXd& lambda, int col, Trajectory* out);
@@ -71,12 +75,33 @@ struct ForwardIntegrator::Impl {
     using V = IntegratorOptions::VelocityErrorTest;
     if (options.velocity_error_test == V::kInclude) return true;
     if (options.velocity_error_test == V::kExclude) return false;
-    return ggl;
+    return ggl || options.scale_weights_by_step;
   }
 
   static int Residual(double t, N_Vector yy, N_Vector yp, N_Vector rr, void* user_data);
   static int Jacobian(double t, double c_j, N_Vector yy, N_Vector yp, N_Vector rr, SUNMatrix J,
                       void* user_data, N_Vector, N_Vector, N_Vector);
+  // IDAS error weights (IDAWFtolerances), called before every step; see
+  // IntegratorOptions::scale_weights_by_step.
+  static int ErrorWeights(N_Vector y, N_Vector ewt, void* user_data) {
+    auto* s = static_cast<Segment*>(user_data);
+    const Impl& m = *s->owner;
+    const auto yy = AsEigen(y), at = AsEigen(s->atol.get());
+    auto w = AsEigen(ewt);
+    w = 1.0 / (m.options.rtol * yy.array().abs() + at.array());
+    if (m.options.scale_weights_by_step) {
+      double h = 0.0;
+      IDAGetCurrentStep(s->mem.get(), &h);
+      const double r = std::min(1.0, std::abs(h) / m.horizon);
+      if (m.ggl) {
+        w.segment(2 * m.nq, 2 * m.nl) *= r;
+      } else {
+        w.segment(m.nq, m.nq) *= r;
+        w.segment(2 * m.nq, m.nl) *= r * r;
+      }
+    }
+    return 0;
+  }
   static int QuadratureRhs(double t, N_Vector yy, N_Vector yp, N_Vector rq, void* user_data);
 };
 
@@ -87,26 +112,10 @@ int ForwardIntegrator::Impl::Residual(double t, N_Vector yy, N_Vector yp, N_Vect
   auto* s = static_cast<Impl::Segment*>(user_data);
   Impl& m = *s->owner;
   try {
-    const double* y = N_VGetArrayPointer(yy);
-    const double* d = N_VGetArrayPointer(yp);
-    double* r = N_VGetArrayPointer(rr);
-    const int nq = m.nq, nl = m.nl;
-    Eigen::Map<const Eigen::VectorXd> q(y, nq), v(y + nq, nq), lambda(y + 2 * nq, nl);
-    Eigen::Map<const Eigen::VectorXd> qp(d, nq), vp(d + nq, nq);
     m.control->Eval(t, s->control_segment, &m.u, nullptr);
-    // The residual needs Phi_q (for Phi_q^T lambda), which only CalcDerivatives provides.
-    m.model.CalcDerivatives(q, v, lambda, m.u, &m.data);
-    Eigen::Map<Eigen::VectorXd> f1(r, nq), f2(r + nq, nq), f3(r + 2 * nq, nl);
-    f1 = qp - v;
-    f2 = m.model.mass_diagonal().cwiseProduct(vp) - m.data.phi_q.transpose() * lambda - m.data.f;
-    f3 = m.data.phi;
-    if (m.ggl) {
-      Eigen::Map<const Eigen::VectorXd> mu(y + 2 * nq + nl, nl);
-      f1 += m.data.phi_q.transpose() * mu;
-      Eigen::Map<Eigen::VectorXd>(r + 2 * nq + nl, nl) = m.data.phi_q * v;
-    }
+    ForwardResidual(m.model, m.ggl, AsEigen(yy), AsEigen(yp), m.u, &m.data, AsEigen(rr));
     // Non-finite values: recoverable, IDAS retries with a smaller step.
-    return Eigen::Map<Eigen::VectorXd>(r, m.n).allFinite() ? 0 : 1;
+    return AsEigen(rr).allFinite() ? 0 : 1;
   } catch (const std::exception& e) {
     m.callback_error = std::string("residual at t = ") + Num(t) + ": " + e.what();
     return -1;
@@ -188,8 +197,10 @@ ForwardIntegrator::Impl::Segment* ForwardIntegrator::Impl::GetSegment(int k, std
 std::string ForwardIntegrator::Impl::InitSegment(Segment* s, const ConsistentState& x0,
                                                  bool record) {
   void* mem = s->mem.get();
-  // y = [q, v, lambda, mu = 0], y' = [v, a, 0, 0]: lambda' is not known (it would need the
-  // third derivative of the constraints) and does not enter the residual.
+  // y = [q, v, lambda, mu = 0], y' = [v, a, lambda', 0]. lambda' (which does not enter the
+  // residual, only IDAS's predictor) and a' come from a difference of the augmented system.
+  Eigen::VectorXd a_dot, lambda_dot;
+  EstimateRates(*s, x0, &a_dot, &lambda_dot);
   auto y = AsEigen(s->y.get()), yp = AsEigen(s->yp.get());
   y.setZero();
   yp.setZero();
@@ -198,6 +209,7 @@ std::string ForwardIntegrator::Impl::InitSegment(Segment* s, const ConsistentSta
   y.segment(2 * nq, nl) = x0.lambda;
   yp.segment(0, nq) = x0.v;
   yp.segment(nq, nq) = x0.a;
+  yp.segment(2 * nq, nl) = lambda_dot;
 
   std::string err;
   const bool first = !s->ls;
@@ -216,8 +228,8 @@ std::string ForwardIntegrator::Impl::InitSegment(Segment* s, const ConsistentSta
     atol.segment(0, nq).setConstant(options.atol);
     atol.segment(nq, nq).setConstant(options.atol * options.velocity_atol_factor);
     atol.segment(2 * nq, n - 2 * nq).setConstant(options.atol * options.multiplier_atol_factor);
-    if (!(err = IdaCheck(IDASVtolerances(mem, options.rtol, s->atol.get()), "IDASVtolerances",
-                         &s->log))
+    // The weights are computed by ErrorWeights (atol vector, optional step scaling).
+    if (!(err = IdaCheck(IDAWFtolerances(mem, &Impl::ErrorWeights), "IDAWFtolerances", &s->log))
              .empty())
       return err;
     IDASetUserData(mem, s);
@@ -237,7 +249,8 @@ std::string ForwardIntegrator::Impl::InitSegment(Segment* s, const ConsistentSta
              .empty())
       return err;
   }
-  if (options.initial_step > 0.0) IDASetInitStep(mem, options.initial_step);
+  IDASetInitStep(mem, options.initial_step > 0.0 ? options.initial_step
+                                                : InitialStep(*s, x0, a_dot));
   IDASetStopTime(mem, s->t_end);
 
   const int nquad = quadrature ? quadrature->size() : 0;
@@ -274,6 +287,50 @@ std::string ForwardIntegrator::Impl::InitSegment(Segment* s, const ConsistentSta
     }
   }
   return "";
+}
+
+// a' and lambda' at a consistent state by a forward difference of the augmented system along the
+// second-order Taylor path (q + d v + d^2/2 a, v + d a): error O(d), enough for a predictor and a
+// step-size estimate.
+void ForwardIntegrator::Impl::EstimateRates(const Segment& s, const ConsistentState& x,
+                                            Eigen::VectorXd* a_dot, Eigen::VectorXd* lambda_dot) {
+  const double d = 1e-6 * std::max(1e-3, s.t_end - s.t_begin);
+  a_dot->setZero(nq);
+  lambda_dot->setZero(nl);
+  try {
+    Eigen::VectorXd ud, a1, l1;
+    control->Eval(x.t + d, s.control_segment, &ud, nullptr);
+    const Eigen::VectorXd q1 = x.q + d * x.v + 0.5 * d * d * x.a, v1 = x.v + d * x.a;
+    SolveAugmentedSystem(model, q1, v1, ud, &data, &a1, &l1);
+    *a_dot = (a1 - x.a) / d;
+    *lambda_dot = (l1 - x.lambda) / d;
+  } catch (const std::exception&) {
+    // Leave zeros: IDAS copes, only less efficiently.
+  }
+}
+
+// The first step of IDAS is backward Euler, local error ~ h^2/2 y''. IDAS's own estimate only
+// bounds |h y'| and, for a system starting at rest, gives steps so small (1e-13) that the Newton
+// matrix (conditioned like 1/h^2 for GGL, 1/h^3 for index 3) no longer yields converged
+// multipliers. Estimate instead the step whose local error passes the test with margin.
+double ForwardIntegrator::Impl::InitialStep(const Segment& s, const ConsistentState& x,
+                                            const Eigen::VectorXd& a_dot) const {
+  auto wrms = [&](const Eigen::VectorXd& e, const Eigen::VectorXd& ref, double atol) {
+    const Eigen::ArrayXd w = options.rtol * ref.array().abs() + atol;
+    return std::sqrt((e.array() / w).square().mean());
+  };
+  const double length = s.t_end - s.t_begin;
+  double h = 0.01 * length;
+  const double nq2 = wrms(x.a, x.q, options.atol);  // q'' = a
+  if (nq2 > 0.0) h = std::min(h, 0.5 * std::sqrt(2.0 / nq2));
+  if (VelocitiesInErrorTest()) {
+    const double nv2 = wrms(a_dot, x.v, options.atol * options.velocity_atol_factor);
+    // Index 3 with scaled weights tests h/T times the velocity error: h^3 |a'| / (2T) <= 1.
+    const bool scaled = !ggl && options.scale_weights_by_step;
+    if (nv2 > 0.0)
+      h = std::min(h, scaled ? 0.5 * std::cbrt(2.0 * horizon / nv2) : 0.5 * std::sqrt(2.0 / nv2));
+  }
+  return h;
 }
 
 void ForwardIntegrator::Impl::Unpack(N_Vector yv, Eigen::VectorXd* q, Eigen::VectorXd* v,
@@ -401,6 +458,7 @@ IntegrationResult ForwardIntegrator::Solve(const ConsistentState& x0, double tf,
   m.quadrature = quadrature && quadrature->size() > 0 ? quadrature : nullptr;
   m.callback_error.clear();
   m.num_segments = 0;
+  m.horizon = tf - t0;
 
   const int nt = static_cast<int>(output_times.size());
   out->t.assign(nt, 0.0);

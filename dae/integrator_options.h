@@ -22,12 +22,19 @@ struct IntegratorOptions {
   double initial_step = 0.0; // 0: chosen by the integrator
   int max_order = 5;
 
-  // Absolute tolerances of the other components, as multiples of atol. Components left out of
-  // the local error test (multipliers always, velocities for index 3) still enter IDAS's Newton
-  // convergence test with these weights (DESIGN.md 1, table).
+  // IDAS error weights, w_i = 1 / (rtol |y_i| + atol_i), atol_i = atol times these factors on
+  // v and on lambda (and mu). The multipliers are never in the local error test (IDASetSuppressAlg)
+  // but enter the Newton convergence test through w.
   double velocity_atol_factor = 1.0;
-  double multiplier_atol_factor = 1e6;
-  // Whether the velocities enter the local error test. kAuto: yes for kGGL, no for kIndex3.
+  double multiplier_atol_factor = 1.0;
+  // Scale the weights of the higher-index components by the step: w_i *= (h / (tf - t0))^k,
+  // k = 1 for the index-2 components (GGL: lambda, mu; index 3: v), k = 2 for index-3 lambda.
+  // The classical scaling for BDF on higher-index DAEs (Hairer, Lubich, Roche 1989): the Newton
+  // matrix is conditioned like 1/h^k in these components, so without it IDAS's small first
+  // steps cannot converge at tight tolerances (measured: README, "Forward integration").
+  bool scale_weights_by_step = true;
+  // Whether the velocities enter the local error test. kAuto: yes, except index 3 without
+  // scale_weights_by_step (the seed's setting, DESIGN.md 1 table).
   enum class VelocityErrorTest { kAuto, kInclude, kExclude };
   VelocityErrorTest velocity_error_test = VelocityErrorTest::kAuto;
   // IDAAdjInit: steps between adjoint checkpoints (record_for_adjoint).

@@ -222,6 +222,24 @@ SparseMatrix BlockSparseAssembler::ToEigen(const double* slot_values) const {
   return m;
 }
 
+void ForwardResidual(const DescriptorModel& model, bool ggl,
+                     const Eigen::Ref<const Eigen::VectorXd>& y,
+                     const Eigen::Ref<const Eigen::VectorXd>& yp, const Eigen::VectorXd& u,
+                     ModelData* data, Eigen::Ref<Eigen::VectorXd> r) {
+  const int nq = model.nq(), nl = model.nlambda();
+  const auto q = y.segment(0, nq), v = y.segment(nq, nq), lambda = y.segment(2 * nq, nl);
+  // Phi_q (for Phi_q^T lambda) comes only with CalcDerivatives.
+  model.CalcDerivatives(q, v, lambda, u, data);
+  r.segment(0, nq) = yp.segment(0, nq) - v;
+  r.segment(nq, nq) = model.mass_diagonal().cwiseProduct(yp.segment(nq, nq)) -
+                      data->phi_q.transpose() * lambda - data->f;
+  r.segment(2 * nq, nl) = data->phi;
+  if (ggl) {
+    r.segment(0, nq) += data->phi_q.transpose() * y.segment(2 * nq + nl, nl);
+    r.segment(2 * nq + nl, nl) = data->phi_q * v;
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 
 ForwardNewtonMatrix::ForwardNewtonMatrix(const JacobianBlocks* b, int nq, int nlambda, bool ggl) {

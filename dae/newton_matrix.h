@@ -132,6 +132,12 @@ class BlockSparseAssembler {
   std::vector<int> col_start_, row_index_;
 };
 
+// The forward residual F(t, y, y') of one formulation (layout above; ggl adds mu and F4), with
+// u = u(t) given. data is the model's workspace. This is the residual IDAS integrates.
+void ForwardResidual(const DescriptorModel& model, bool ggl, const Eigen::Ref<const Eigen::VectorXd>& y,
+                     const Eigen::Ref<const Eigen::VectorXd>& yp, const Eigen::VectorXd& u,
+                     ModelData* data, Eigen::Ref<Eigen::VectorXd> r);
+
 // The forward Newton matrix dF/dy + c_j dF/dy' of one formulation (layout above), refilled from
 // `blocks` (which the caller re-evaluates with FillJacobianBlocks at each Jacobian call).
 class ForwardNewtonMatrix {

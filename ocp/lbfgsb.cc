@@ -1,0 +1,146 @@
+#include "ocp/lbfgsb.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <string>
+
+#include "ocp/box_line_search.h"
+#include "ocp/minimizer_monitor.h"
+
+namespace ocp {
+
+namespace {
+
+// Pairs with s^T y below this fraction of |g^T s| carry no usable curvature.
+constexpr double kMinCurvatureRatio = 1e-8;
+// A reduced pair is skipped when its cosine s^T y / (|s| |y|) is below this.
+constexpr double kMinReducedCosine = 1e-12;
+
+class LbfgsMemory {
+ public:
+  explicit LbfgsMemory(int capacity) : capacity_(capacity) {}
+  bool empty() const { return pairs_.empty(); }
+  void Clear() { pairs_.clear(); }
+
+  // Stores (s, y) when it has positive curvature; returns whether it did.
+  bool Update(const Eigen::VectorXd& s, const Eigen::VectorXd& y, const Eigen::VectorXd& g) {
+    const double sy = s.dot(y);
+    if (!(sy > kMinCurvatureRatio * std::abs(g.dot(s)))) return false;
+    if (static_cast<int>(pairs_.size()) == capacity_) pairs_.pop_front();
+    pairs_.push_back({s, y});
+    return true;
+  }
+
+  // -H_FF g_F on the free mask (1 free, 0 held), zero outside F.
+  Eigen::VectorXd Direction(const Eigen::VectorXd& g, const Eigen::VectorXd& mask,
+                            const Objective& objective) const {
+    const int m = static_cast<int>(pairs_.size());
+    std::vector<Eigen::VectorXd> s(m), y(m);
+    std::vector<double> rho(m, 0.0), alpha(m, 0.0);
+    for (int i = 0; i < m; ++i) {
+      s[i] = pairs_[i].s.cwiseProduct(mask);
+      y[i] = pairs_[i].y.cwiseProduct(mask);
+      const double sy = s[i].dot(y[i]);
+      if (sy > kMinReducedCosine * s[i].norm() * y[i].norm() && sy > 0.0) rho[i] = 1.0 / sy;
+    }
+    Eigen::VectorXd q = g.cwiseProduct(mask);
+    for (int i = m - 1; i >= 0; --i) {
+      if (rho[i] == 0.0) continue;
+      alpha[i] = rho[i] * s[i].dot(q);
+      q -= alpha[i] * y[i];
+    }
+    double gamma = 1.0;
+    for (int i = m - 1; i >= 0; --i) {
+      if (rho[i] == 0.0) continue;
+      const double yHy = y[i].dot(objective.ApplyInverseGram(y[i]).cwiseProduct(mask));
+      if (yHy > 0.0) gamma = 1.0 / (rho[i] * yHy);
+      break;
+    }
+    Eigen::VectorXd r = gamma * objective.ApplyInverseGram(q).cwiseProduct(mask);
+    for (int i = 0; i < m; ++i) {
+      if (rho[i] == 0.0) continue;
+      const double beta = rho[i] * y[i].dot(r);
+      r += (alpha[i] - beta) * s[i];
+    }
+    return -r;
+  }
+
+ private:
+  struct Pair {
+    Eigen::VectorXd s, y;
+  };
+  int capacity_;
+  std::deque<Pair> pairs_;
+};
+
+}  // namespace
+
+void MinimizeLbfgsb(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
+                    SolverSummary* summary) {
+  MinimizerMonitor monitor(options, objective, c, summary);
+  const BoxConstraints& box = monitor.box();
+  Eigen::VectorXd x = *c, g;
+  double f = 0.0;
+  std::string error;
+  if (!monitor.Evaluate(x, &f, &g, &error)) {
+    monitor.Finish(TerminationType::kEvaluationFailure, "initial point: " + error);
+    return;
+  }
+  double gradient_norm = monitor.StationarityNorm(x, g);
+  IterationRecord initial;
+  initial.cost = f;
+  initial.gradient_norm = gradient_norm;
+  monitor.Record(initial);
+
+  LbfgsMemory memory(options.lbfgs_memory);
+  while (!monitor.StopBeforeIteration(f, gradient_norm)) {
+    const Eigen::VectorXd mask = box.EpsilonFreeMask(x, g, objective->ApplyInverseGram(g));
+    Eigen::VectorXd d = memory.Direction(g, mask, *objective);
+    box.CompleteDirection(x, g, mask, &d);
+    double slope = g.dot(d);
+    if (!(slope < 0.0) && !memory.empty()) {
+      // Rounding made the quasi-Newton direction useless: start the model again.
+      memory.Clear();
+      d = memory.Direction(g, mask, *objective);
+      box.CompleteDirection(x, g, mask, &d);
+      slope = g.dot(d);
+    }
+    if (!(slope < 0.0)) {
+      monitor.Finish(TerminationType::kLineSearchFailure,
+                     "no descent direction (g^T d = " + std::to_string(slope) +
+                         "); the gradient is zero on the free variables to rounding");
+      break;
+    }
+    const double initial_step = memory.empty() ? std::min(1.0, 1.0 / std::sqrt(-slope)) : 1.0;
+    BoxStep step = BoxLineSearch(&monitor, x, f, g, d, initial_step);
+    if (!step.ok()) {
+      if (!memory.empty()) {
+        memory.Clear();
+        continue;
+      }
+      monitor.Finish(step.search.status == LineSearchStatus::kEvaluationFailure
+                         ? TerminationType::kEvaluationFailure
+                         : TerminationType::kLineSearchFailure,
+                     "line search: " + step.search.message);
+      break;
+    }
+    memory.Update(step.c - x, step.gradient - g, g);
+    IterationRecord record;
+    record.cost = step.cost;
+    record.cost_change = f - step.cost;
+    record.step_norm = (step.c - x).lpNorm<Eigen::Infinity>();
+    record.step_size = step.search.step;
+    record.inner_iterations = step.search.evaluations;
+    x = step.c;
+    g = step.gradient;
+    f = step.cost;
+    gradient_norm = monitor.StationarityNorm(x, g);
+    record.gradient_norm = gradient_norm;
+    monitor.Record(record);
+    if (monitor.ConvergedAfterStep(record.cost_change, f, gradient_norm)) break;
+  }
+  *c = x;
+}
+
+}  // namespace ocp

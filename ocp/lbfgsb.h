@@ -1,0 +1,36 @@
+// Projected L-BFGS in the metric of the control space (Method::kLbfgs).
+//
+// Unconstrained, the direction is d = -H g from the two-loop recursion over the last m pairs
+// s = c_{k+1} - c_k, y = g_{k+1} - g_k, with the initial inverse Hessian
+//     H0 = gamma G^-1,   gamma = s^T y / (y^T G^-1 y)   (newest pair),
+// so H0 g is the L2 gradient of J: the quasi-Newton model starts from the right operator and
+// the iteration count does not grow with the number of control intervals. Until a pair exists
+// (and after a reset) the step is the L2 steepest descent -G^-1 g with first trial
+// t0 = min(1, 1 / ||G^-1 g||_G); afterwards t0 = 1. The step length satisfies the strong Wolfe
+// conditions (wolfe_line_search.h); a pair with s^T y <= 1e-8 |g^T s| is not stored.
+//
+// With bounds (two-metric projection, Bertsekas; L-BFGS-B's active set without its Cauchy
+// point): the epsilon-active set A (box_constraints.h) is held at its bounds and the two-loop
+// runs in the free subspace F on the pairs restricted to F, i.e. d_F = -H_FF g_F with the
+// reduced pairs (Z^T s, Z^T y) and H0 = gamma (G^-1)_FF. Once the active set settles the pairs
+// describe the reduced Hessian, so convergence stays superlinear. The step is the Wolfe search
+// when the first trial stays in the box, else the Armijo search on the projection arc, which
+// adds many bounds in one iteration (box_line_search.h).
+//
+// A failed line search clears the memory and retries once with the steepest-descent step; a
+// second failure ends the solve (kLineSearchFailure, or kEvaluationFailure when every trial
+// failed to evaluate). Called by ocp::Minimize; usable directly with the same contract.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "ocp/objective.h"
+#include "ocp/solver_options.h"
+#include "ocp/solver_summary.h"
+
+namespace ocp {
+
+void MinimizeLbfgsb(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
+                    SolverSummary* summary);
+
+}  // namespace ocp

@@ -1,0 +1,72 @@
+// Bookkeeping shared by the minimisers behind ocp::Minimize: counted and timed evaluations,
+// the stationarity norm, the stopping tests of SolverOptions, the iteration log (summary,
+// stdout, callback) and the final summary fields. The minimisers only do mathematics.
+#pragma once
+
+#include <chrono>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "ocp/box_constraints.h"
+#include "ocp/objective.h"
+#include "ocp/solver_options.h"
+#include "ocp/solver_summary.h"
+
+namespace ocp {
+
+class MinimizerMonitor {
+ public:
+  // Checks the input and resets *summary; projects *c onto the bounds. Throws dae::InputError
+  // for invalid options, a c of the wrong size, or inconsistent bounds.
+  MinimizerMonitor(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
+                   SolverSummary* summary);
+
+  const SolverOptions& options() const { return options_; }
+  Objective* objective() { return objective_; }
+  const BoxConstraints& box() const { return box_; }
+  SolverSummary* summary() { return summary_; }
+
+  // Objective::Evaluate, counted and timed; a non-finite cost or gradient is a failure too.
+  bool Evaluate(const Eigen::VectorXd& c, double* cost, Eigen::VectorXd* gradient,
+                std::string* error);
+  // Objective::HessianVectorProduct, counted; false when the objective does not offer it.
+  bool ObjectiveHessianVectorProduct(const Eigen::VectorXd& c, const Eigen::VectorXd& d,
+                                     Eigen::VectorXd* Hd);
+  bool EvaluationsLeft() const { return summary_->num_evaluations < options_.max_evaluations; }
+
+  // sqrt(g_F^T G^-1 g_F), g_F = g without the binding set (box_constraints.h).
+  double StationarityNorm(const Eigen::VectorXd& c, const Eigen::VectorXd& g) const;
+  static double Relative(double norm, double cost);
+
+  // Appends the record after filling iteration, counters and times; prints it and calls the
+  // callback. The first call records the initial point (cost, gradient_norm set by the caller).
+  void Record(IterationRecord record);
+
+  // Checks before iteration k + 1: converged at the current point (gradient), max_iterations,
+  // max_evaluations, time limit. True (and the summary's termination set) when the solve ends.
+  bool StopBeforeIteration(double cost, double gradient_norm);
+  // Checks after an accepted step: gradient and cost tolerances. True when converged.
+  bool ConvergedAfterStep(double cost_change, double cost, double gradient_norm);
+
+  // Ends the solve: termination, message, final values, counters and times.
+  void Finish(TerminationType type, const std::string& message);
+
+ private:
+  double Seconds() const;
+
+  // Runs before the members are built: the checks that must precede BoxConstraints.
+  static const SolverOptions& Checked(const SolverOptions& options, Objective* objective,
+                                      Eigen::VectorXd* c, SolverSummary* summary);
+
+  SolverOptions options_;
+  Objective* objective_;
+  SolverSummary* summary_;
+  BoxConstraints box_;
+  EvaluationCounters counters_at_start_;
+  std::chrono::steady_clock::time_point start_;
+  double last_record_seconds_ = 0.0;
+  long evaluations_at_last_record_ = 0;
+};
+
+}  // namespace ocp

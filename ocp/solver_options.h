@@ -1,0 +1,100 @@
+// Options of ocp::Minimize: one struct with documented defaults, checked by IsValid (Ceres
+// style). Every tolerance is relative to the size of J (floor 1) and every norm is taken in the
+// metric of the control space, so the same options serve coarse and fine control grids.
+#pragma once
+
+#include <functional>
+#include <limits>
+#include <string>
+
+#include "dae/integrator_options.h"
+#include "ocp/iteration_record.h"
+
+namespace ocp {
+
+enum class Method {
+  // Projected L-BFGS with a Wolfe line search, initial inverse Hessian gamma * G^-1 (lbfgsb.h).
+  kLbfgs,
+  // Suh's forward-backward sweep: c <- P(c - omega G^-1 dJ/dc) (sweep_solver.h).
+  kSweep,
+  // Truncated Newton: G^-1-preconditioned CG on Hessian-vector products (newton_cg.h).
+  kNewtonCg,
+};
+
+const char* MethodName(Method method);                    // "lbfgs" | "sweep" | "newton-cg"
+bool ParseMethod(const std::string& name, Method* method);  // inverse of MethodName
+
+struct SolverOptions {
+  Method method = Method::kLbfgs;
+
+  // ---- Stopping (all methods) ---------------------------------------------------------------
+  // Number of iterations (accepted steps); 0 only evaluates the initial point.
+  int max_iterations = 200;
+  // Upper limit on Objective::Evaluate calls (each is one forward and, with a gradient, one
+  // backward solve), including line-search trials and Hessian-vector differences.
+  int max_evaluations = 2000;
+  // Converged when the relative stationarity norm
+  //     ||G^-1 g_F||_G / max(1, |J|),   ||G^-1 g_F||_G = sqrt(g_F^T G^-1 g_F),
+  // falls to this value. g = dJ/dc, G the Gram matrix of the control basis, so G^-1 g is the
+  // L2 gradient of J with respect to u(t) and its G-norm does not grow with the number of
+  // control intervals; g_F is g with the components at an active bound (gradient pointing out
+  // of the box) set to zero, so the norm vanishes exactly at a KKT point.
+  double gradient_tolerance = 1e-6;
+  // Converged when an accepted step changes J by |dJ| <= cost_tolerance * max(1, |J|). Near a
+  // minimiser dJ ~ |g|^2 / curvature, so a cost test much looser than gradient_tolerance^2
+  // stops early; the default only catches a J that no longer changes beyond rounding.
+  double cost_tolerance = 1e-14;
+  // Wall-clock limit of the whole solve, checked before every iteration.
+  double time_limit_seconds = std::numeric_limits<double>::infinity();
+
+  // ---- L-BFGS ---------------------------------------------------------------------------------
+  // Number of (s, y) pairs kept.
+  int lbfgs_memory = 10;
+
+  // ---- Line search (L-BFGS and Newton-CG) ----------------------------------------------------
+  // Strong Wolfe conditions on phi(alpha) = J(c + alpha d):
+  //   phi(alpha) <= phi(0) + c1 alpha phi'(0),  |phi'(alpha)| <= c2 |phi'(0)|,  0 < c1 < c2 < 1.
+  double line_search_sufficient_decrease = 1e-4;  // c1
+  double line_search_curvature = 0.9;             // c2
+  // Trials per line search (each one Evaluate with gradient).
+  int line_search_max_evaluations = 20;
+  // Relative noise of J: trial values within line_search_cost_noise * |J| of each other are
+  // compared by their directional derivatives instead (approximate Wolfe conditions,
+  // wolfe_line_search.h). Keep it above the relative accuracy of J (integration tolerances).
+  double line_search_cost_noise = 1e-8;
+
+  // ---- Sweep ----------------------------------------------------------------------------------
+  // Initial relaxation omega of c <- P(c - omega G^-1 dJ/dc); halved whenever J would increase.
+  double sweep_relaxation = 1.0;
+  // Halvings of omega allowed within one iteration before giving up (kLineSearchFailure).
+  int sweep_max_halvings = 30;
+
+  // ---- Newton-CG ------------------------------------------------------------------------------
+  // CG iterations (Hessian-vector products) per Newton step.
+  int newton_cg_max_cg_iterations = 50;
+  // Forcing term: CG stops when ||r||_G^-1 <= eta ||g||_G^-1 with
+  // eta = min(newton_cg_max_forcing, ||g|| / ||g_0||) (superlinear local convergence).
+  double newton_cg_max_forcing = 0.1;
+  // When the objective offers no HessianVectorProduct: H d ~ (g(c + h d) - g(c)) / h with
+  // h = newton_cg_difference_step * max(1, ||c||_inf) / ||d||_inf (one gradient per product),
+  // or the central difference (g(c + h d) - g(c - h d)) / 2h (two gradients, O(h^2) error).
+  double newton_cg_difference_step = 1e-5;
+  bool newton_cg_central_differences = false;
+
+  // ---- Logging --------------------------------------------------------------------------------
+  // Print the iteration table (FormatIterationHeader / FormatIterationLine) as the solve runs.
+  bool log_to_stdout = false;
+  // Called after every iteration (iteration 0 included) with the record just appended.
+  std::function<void(const IterationRecord&)> iteration_callback;
+
+  // ---- Integration ----------------------------------------------------------------------------
+  // Tolerances of the forward and backward solves behind each evaluation; an optimiser asked
+  // for 1e-6 in J needs integration tolerances around 1e-9 (DESIGN.md 3). Used by the problem
+  // that builds the Objective; the optimisers themselves do not read it.
+  dae::IntegratorOptions integrator;
+
+  // True when every option is in range; otherwise false with *error naming the option and value.
+  bool IsValid(std::string* error) const;
+};
+
+}  // namespace ocp

@@ -1,0 +1,75 @@
+// What ocp::Minimize did: how it ended, the iteration log, the costs and the counters (Ceres
+// style). Non-convergence is reported here, never thrown.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ocp/iteration_record.h"
+#include "ocp/solver_options.h"
+
+namespace ocp {
+
+enum class TerminationType {
+  // Relative stationarity norm <= gradient_tolerance, or |dJ| <= cost_tolerance * max(1, |J|).
+  kConverged,
+  // max_iterations or max_evaluations reached first.
+  kNoConvergence,
+  // No step along the search direction decreased J (sweep: omega halved sweep_max_halvings
+  // times). The last accepted point is returned; often the gradient is too inexact to go on.
+  kLineSearchFailure,
+  // Objective::Evaluate failed at the initial point, or at every trial of a line search.
+  kEvaluationFailure,
+  // time_limit_seconds exceeded.
+  kTimeLimit,
+};
+
+const char* TerminationTypeName(TerminationType type);  // "CONVERGENCE", "NO_CONVERGENCE", ...
+
+struct SolverSummary {
+  Method method = Method::kLbfgs;
+  TerminationType termination_type = TerminationType::kNoConvergence;
+  std::string message;  // why the solve stopped, with the numbers that decided it
+
+  int num_parameters = 0;
+  bool bounded = false;  // some bound on c is finite
+
+  // iterations[0] is the initial point; one record per accepted step after it.
+  std::vector<IterationRecord> iterations;
+  int num_iterations = 0;  // accepted steps
+
+  double initial_cost = 0.0;
+  double final_cost = 0.0;
+  double initial_gradient_norm = 0.0;  // ||G^-1 g_F||_G, see IterationRecord
+  double final_gradient_norm = 0.0;
+  double final_relative_gradient_norm = 0.0;
+
+  // Objective::Evaluate calls, of which with a gradient, and of which failed.
+  long num_evaluations = 0;
+  long num_gradient_evaluations = 0;
+  long num_failed_evaluations = 0;
+  // Hessian-vector products (Newton-CG): from the objective, or by differences of gradients
+  // (then also counted in num_gradient_evaluations).
+  long num_hessian_vector_products = 0;
+  long num_cg_iterations = 0;
+  // Difference of Objective::counters() over the solve.
+  long forward_solves = 0;
+  long backward_solves = 0;
+
+  double total_time_seconds = 0.0;
+  double evaluation_time_seconds = 0.0;  // inside Evaluate / HessianVectorProduct
+
+  // The returned c is the best accepted point (everything but an initial evaluation failure).
+  bool IsSolutionUsable() const;
+  // One line: method, termination, iterations, costs, evaluations, time.
+  std::string BriefReport() const;
+  // Problem size, the iteration table, costs, counters, timings and the termination message.
+  std::string FullReport() const;
+};
+
+// The fixed-width live log, one line per IterationRecord:
+//   iter      cost      cost_change  |gradient|   |step|     alpha    fwd    bwd    time
+std::string FormatIterationHeader();
+std::string FormatIterationLine(const IterationRecord& record);
+
+}  // namespace ocp

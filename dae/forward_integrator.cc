@@ -41,6 +41,7 @@ struct ForwardIntegrator::Impl {
     int num_quadratures = -1;  // -1: no IDAQuadInit yet
     bool adjoint_initialized = false;
     double t_begin = 0.0, t_end = 0.0;
+    double h0 = 0.0;  // initial step of the current run
     int control_segment = 0;
     ConsistentState begin_state, end_state;
   };
@@ -90,8 +91,11 @@ struct ForwardIntegrator::Impl {
     auto w = AsEigen(ewt);
     w = 1.0 / (m.options.rtol * yy.array().abs() + at.array());
     if (m.options.scale_weights_by_step) {
-      double h = 0.0;
-      IDAGetCurrentStep(s->mem.get(), &h);
+      // Before the first step IDAS's current step is stale (0, or the last call's): use h0.
+      long steps = 0;
+      IDAGetNumSteps(s->mem.get(), &steps);
+      double h = s->h0;
+      if (steps > 0) IDAGetCurrentStep(s->mem.get(), &h);
       const double r = std::min(1.0, std::abs(h) / m.horizon);
       if (m.ggl) {
         w.segment(2 * m.nq, 2 * m.nl) *= r;
@@ -249,8 +253,8 @@ std::string ForwardIntegrator::Impl::InitSegment(Segment* s, const ConsistentSta
              .empty())
       return err;
   }
-  IDASetInitStep(mem, options.initial_step > 0.0 ? options.initial_step
-                                                : InitialStep(*s, x0, a_dot));
+  s->h0 = options.initial_step > 0.0 ? options.initial_step : InitialStep(*s, x0, a_dot);
+  IDASetInitStep(mem, s->h0);
   IDASetStopTime(mem, s->t_end);
 
   const int nquad = quadrature ? quadrature->size() : 0;

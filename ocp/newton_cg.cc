@@ -24,31 +24,33 @@ class HessianVectorProduct {
       use_objective_ = false;  // not offered (or failed): differences from now on
     }
     const SolverOptions& options = monitor_->options();
-    const BoxConstraints& box = monitor_->box();
     const double v_norm = v.lpNorm<Eigen::Infinity>();
     if (!(v_norm > 0.0)) {
       *Hv = Eigen::VectorXd::Zero(v.size());
       return true;
     }
-    double h = options.newton_cg_difference_step *
-               std::max(1.0, c.lpNorm<Eigen::Infinity>()) / v_norm;
-    // Stay inside the box: the objective may not be defined outside it.
-    const bool forward_fits = box.MaxFeasibleStep(c, v) >= h;
-    const bool backward_fits = box.MaxFeasibleStep(c, -v) >= h;
+    const double h = options.newton_cg_difference_step *
+                     std::max(1.0, c.lpNorm<Eigen::Infinity>()) / v_norm;
+    // The difference points may leave the box by h v: J is smooth across the bounds (they are
+    // limits on the control, not on where the model is defined), and projecting them would
+    // difference a different function. A failed evaluation tries the other side.
     double cost = 0.0;
     std::string error;
     Eigen::VectorXd g_plus, g_minus;
     ++monitor_->summary()->num_hessian_vector_products;
-    if (options.newton_cg_central_differences && forward_fits && backward_fits) {
-      if (!monitor_->Evaluate(c + h * v, &cost, &g_plus, &error) ||
-          !monitor_->Evaluate(c - h * v, &cost, &g_minus, &error))
-        return false;
+    const bool plus_ok = monitor_->Evaluate(c + h * v, &cost, &g_plus, &error);
+    if (plus_ok && options.newton_cg_central_differences &&
+        monitor_->Evaluate(c - h * v, &cost, &g_minus, &error)) {
       *Hv = (g_plus - g_minus) / (2.0 * h);
       return true;
     }
-    if (!forward_fits && backward_fits) h = -h;
-    if (!monitor_->Evaluate(box.Project(c + h * v), &cost, &g_plus, &error)) return false;
-    *Hv = (g_plus - g) / h;
+    if (plus_ok) {
+      *Hv = (g_plus - g) / h;
+      return true;
+    }
+    if (!monitor_->EvaluationsLeft() || !monitor_->Evaluate(c - h * v, &cost, &g_minus, &error))
+      return false;
+    *Hv = (g - g_minus) / h;
     return true;
   }
 

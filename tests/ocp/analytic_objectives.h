@@ -197,16 +197,17 @@ class RosenbrockObjective : public CountingObjective {
   }
 };
 
-// Nonlinear pendulum swing, q'' = -sin q + u, discretised by symplectic Euler with `substeps`
+// Nonlinear pendulum, q'' = -k sin q + b u, discretised by symplectic Euler with `substeps`
 // steps per piecewise-constant control interval, J = 1/2 integral u^2 dt + w/2 |x(T) - target|^2
 // with the exact discrete adjoint gradient: a smooth optimal control problem with a non-quadratic
-// J, for comparing evaluation counts.
+// J, for comparing evaluation counts. With k = 3 g / (4 l) and b = 3 / (4 m l^2) it is the rod of
+// PD-2 in q = theta + pi/2 (PROBLEMS.md).
 class PendulumObjective : public CountingObjective {
  public:
   PendulumObjective(const ControlBasis& basis, int substeps, double weight, Eigen::Vector2d x0,
-                    Eigen::Vector2d target)
+                    Eigen::Vector2d target, double k = 1.0, double b = 1.0)
       : CountingObjective(basis.size()), basis_(basis), substeps_(substeps), weight_(weight),
-        x0_(x0), target_(target) {}
+        x0_(x0), target_(target), k_(k), b_(b) {}
   Eigen::VectorXd ApplyInverseGram(const Eigen::VectorXd& v) const override {
     return basis_.gram_llt.solve(v);
   }
@@ -219,7 +220,7 @@ class PendulumObjective : public CountingObjective {
     for (int k = 0; k < N; ++k) {
       const double dt = (basis_.nodes[k + 1] - basis_.nodes[k]) / substeps_;
       for (int j = 0; j < substeps_; ++j) {
-        const double v1 = v.back() + dt * (-std::sin(q.back()) + c[k]);
+        const double v1 = v.back() + dt * (-k_ * std::sin(q.back()) + b_ * c[k]);
         q.push_back(q.back() + dt * v1);
         v.push_back(v1);
         dts.push_back(dt);
@@ -231,8 +232,8 @@ class PendulumObjective : public CountingObjective {
     *gradient = basis_.gram * c;
     double lq = weight_ * miss[0], lv = weight_ * miss[1];
     for (int n = static_cast<int>(dts.size()) - 1; n >= 0; --n) {
-      const double dt = dts[n], cq = std::cos(q[n]);
-      (*gradient)[n / substeps_] += lq * dt * dt + lv * dt;
+      const double dt = dts[n], cq = k_ * std::cos(q[n]);
+      (*gradient)[n / substeps_] += b_ * (lq * dt * dt + lv * dt);
       const double lq_prev = lq * (1.0 - dt * dt * cq) - lv * dt * cq;
       const double lv_prev = lq * dt + lv;
       lq = lq_prev;
@@ -246,6 +247,7 @@ class PendulumObjective : public CountingObjective {
   int substeps_;
   double weight_;
   Eigen::Vector2d x0_, target_;
+  double k_, b_;
 };
 
 // Wraps an objective and fails to evaluate ("integration failed") wherever measure(c) > limit,

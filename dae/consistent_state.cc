@@ -1,11 +1,10 @@
 #include "dae/consistent_state.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
-
-#include <Eigen/Dense>
 
 #include "dae/input_error.h"
 
@@ -170,16 +169,15 @@ ConsistentState ProjectToConsistentState(const DescriptorModel& model, double t,
       int row = 0;
       data.phi.cwiseAbs().maxCoeff(&row);
       throw InputError(kWhere, "cannot satisfy " + JointOfRow(model, row) + " (|Phi| = " +
-                                   Format(res) + " after " + std::to_string(it) +
-                                   " iterations)");
+                                   Format(res) + " after " + std::to_string(it) + " iterations)");
     }
   }
   {
     int i = 0;
     const double move = (x.q - q0).cwiseAbs().maxCoeff(&i);
     if (move > options.max_correction)
-      throw InputError(kWhere, BodyOfCoordinate(model, i, false) + " must move by " +
-                                   Format(move) + " to satisfy the constraints (more than " +
+      throw InputError(kWhere, BodyOfCoordinate(model, i, false) + " must move by " + Format(move) +
+                                   " to satisfy the constraints (more than " +
                                    Format(options.max_correction) +
                                    "): the initial state is inconsistent");
   }
@@ -195,11 +193,10 @@ ConsistentState ProjectToConsistentState(const DescriptorModel& model, double t,
     int i = 0;
     const double change = (x.v - v0).cwiseAbs().maxCoeff(&i);
     if (change > options.max_correction)
-      throw InputError(kWhere, BodyOfCoordinate(model, i, true) + " must change its velocity by " +
-                                   Format(change) +
-                                   " to satisfy the velocity constraints (more than " +
-                                   Format(options.max_correction) +
-                                   "): the initial state is inconsistent");
+      throw InputError(kWhere,
+                       BodyOfCoordinate(model, i, true) + " must change its velocity by " +
+                           Format(change) + " to satisfy the velocity constraints (more than " +
+                           Format(options.max_correction) + "): the initial state is inconsistent");
   }
 
   // 3. Accelerations and multipliers.

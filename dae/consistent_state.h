@@ -11,9 +11,8 @@
 //     solved through the Schur complement S = Phi_q M^-1 Phi_q^T.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "dae/descriptor_model.h"
 #include "dae/forward_integrator.h"

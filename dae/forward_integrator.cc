@@ -1,14 +1,14 @@
 #include "dae/forward_integrator.h"
 
+#include <idas/idas.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <exception>
 #include <limits>
-
-#include <idas/idas.h>
-#include <sunlinsol/sunlinsol_klu.h>
-#include <sunmatrix/sunmatrix_sparse.h>
 
 #include "dae/consistent_state.h"
 #include "dae/idas_util.h"
@@ -60,7 +60,7 @@ struct ForwardIntegrator::Impl {
   const QuadratureIntegrand* quadrature = nullptr;
   std::vector<std::unique_ptr<Segment>> segments;
   int num_segments = 0;
-  double horizon = 1.0;  // tf - t0 of the last Solve: the time scale of the weight scaling
+  double horizon = 1.0;        // tf - t0 of the last Solve: the time scale of the weight scaling
   std::string callback_error;  // an exception or pattern violation inside a callback
   Eigen::VectorXd u, mu, quad_out;
 
@@ -68,7 +68,8 @@ struct ForwardIntegrator::Impl {
   std::string InitSegment(Segment* s, const ConsistentState& x0, bool record);
   void EstimateRates(const Segment& s, const ConsistentState& x, Eigen::VectorXd* a_dot,
                      Eigen::VectorXd* lambda_dot);
-  double InitialStep(const Segment& s, const ConsistentState& x, const Eigen::VectorXd& a_dot) const;
+  double InitialStep(const Segment& s, const ConsistentState& x,
+                     const Eigen::VectorXd& a_dot) const;
   void Unpack(N_Vector y, Eigen::VectorXd* q, Eigen::VectorXd* v, Eigen::VectorXd* lambda) const;
   void Sample(const Segment& s, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
               const Eigen::VectorXd& lambda, int col, Trajectory* out);
@@ -118,8 +119,12 @@ int ForwardIntegrator::Impl::Residual(double t, N_Vector yy, N_Vector yp, N_Vect
   try {
     m.control->Eval(t, s->control_segment, &m.u, nullptr);
     ForwardResidual(m.model, m.ggl, AsEigen(yy), AsEigen(yp), m.u, &m.data, AsEigen(rr));
-    // Non-finite values: recoverable, IDAS retries with a smaller step.
-    return AsEigen(rr).allFinite() ? 0 : 1;
+    // Non-finite values come from the model or the control, not from a too-large step (a
+    // recoverable return would let IDAS creep towards the bad time with ever smaller steps).
+    if (AsEigen(rr).allFinite()) return 0;
+    m.callback_error = "the residual is not finite at t = " + Num(t) + " (control u = " +
+                       Num(m.u.size() ? m.u[0] : 0.0) + (m.u.size() > 1 ? ", ..." : "") + ")";
+    return -1;
   } catch (const std::exception& e) {
     m.callback_error = std::string("residual at t = ") + Num(t) + ": " + e.what();
     return -1;
@@ -127,8 +132,7 @@ int ForwardIntegrator::Impl::Residual(double t, N_Vector yy, N_Vector yp, N_Vect
 }
 
 int ForwardIntegrator::Impl::Jacobian(double t, double c_j, N_Vector yy, N_Vector, N_Vector,
-                                      SUNMatrix J, void* user_data, N_Vector, N_Vector,
-                                      N_Vector) {
+                                      SUNMatrix J, void* user_data, N_Vector, N_Vector, N_Vector) {
   auto* s = static_cast<Impl::Segment*>(user_data);
   Impl& m = *s->owner;
   try {
@@ -170,7 +174,9 @@ int ForwardIntegrator::Impl::QuadratureRhs(double t, N_Vector yy, N_Vector, N_Ve
       return -1;
     }
     AsEigen(rq) = m.quad_out;
-    return m.quad_out.allFinite() ? 0 : 1;
+    if (m.quad_out.allFinite()) return 0;
+    m.callback_error = "the quadrature integrand is not finite at t = " + Num(t);
+    return -1;
   } catch (const std::exception& e) {
     m.callback_error = std::string("quadrature at t = ") + Num(t) + ": " + e.what();
     return -1;
@@ -397,20 +403,15 @@ const ConsistentState& ForwardIntegrator::segment_end_state(int k) const {
 int ForwardIntegrator::size() const { return impl_->n; }
 int ForwardIntegrator::offset_v() const { return impl_->nq; }
 int ForwardIntegrator::offset_lambda() const { return 2 * impl_->nq; }
-int ForwardIntegrator::offset_mu() const {
-  return impl_->ggl ? 2 * impl_->nq + impl_->nl : -1;
-}
+int ForwardIntegrator::offset_mu() const { return impl_->ggl ? 2 * impl_->nq + impl_->nl : -1; }
 
-ConsistentState ForwardIntegrator::MakeConsistent(double t, const Eigen::VectorXd& q0,
-                                                  const Eigen::VectorXd& v0,
-                                                  const ControlFunction& u,
-                                                  const std::vector<int>& held_q,
-                                                  const std::vector<int>& held_v,
-                                                  double max_correction) const {
+ConsistentState ForwardIntegrator::MakeConsistent(
+    double t, const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ControlFunction& u,
+    const std::vector<int>& held_q, const std::vector<int>& held_v, double max_correction) const {
   const Impl& m = *impl_;
   if (u.nu() != m.nu)
-    throw InputError("control", "has " + std::to_string(u.nu()) + " inputs, the model " +
-                                    std::to_string(m.nu));
+    throw InputError(
+        "control", "has " + std::to_string(u.nu()) + " inputs, the model " + std::to_string(m.nu));
   // The right-limit value at a breakpoint: the segment index counts the breakpoints <= t.
   const std::vector<double> bps = u.Breakpoints();
   const int segment = static_cast<int>(std::upper_bound(bps.begin(), bps.end(), t) - bps.begin());
@@ -429,26 +430,26 @@ IntegrationResult ForwardIntegrator::Solve(const ConsistentState& x0, double tf,
   Impl& m = *impl_;
   // ---- input checks (InputError) ----
   if (u.nu() != m.nu)
-    throw InputError("control", "has " + std::to_string(u.nu()) + " inputs, the model " +
-                                    std::to_string(m.nu));
-  if (x0.q.size() != m.nq || x0.v.size() != m.nq || x0.a.size() != m.nq ||
-      x0.lambda.size() != m.nl)
+    throw InputError(
+        "control", "has " + std::to_string(u.nu()) + " inputs, the model " + std::to_string(m.nu));
+  if (x0.q.size() != m.nq || x0.v.size() != m.nq || x0.a.size() != m.nq || x0.lambda.size() != m.nl)
     throw InputError("initial state", "q, v, a must have " + std::to_string(m.nq) +
                                           " entries and lambda " + std::to_string(m.nl) +
                                           " (use MakeConsistent)");
   const double t0 = x0.t;
-  if (!(tf > t0)) throw InputError("time horizon", "tf = " + Num(tf) + " must exceed t0 = " + Num(t0));
+  if (!(tf > t0))
+    throw InputError("time horizon", "tf = " + Num(tf) + " must exceed t0 = " + Num(t0));
   const double eps = 1e-12 * std::max({1.0, std::abs(t0), std::abs(tf)});
   for (size_t j = 0; j < output_times.size(); ++j) {
     const double t = output_times[j];
     if (!(t >= t0 - eps && t <= tf + eps))
-      throw InputError("output times", "t = " + Num(t) + " outside [" + Num(t0) + ", " + Num(tf) + "]");
+      throw InputError("output times",
+                       "t = " + Num(t) + " outside [" + Num(t0) + ", " + Num(tf) + "]");
     if (j > 0 && t < output_times[j - 1])
-      throw InputError("output times", "must be non-decreasing (t[" + std::to_string(j) +
-                                           "] = " + Num(t) + " < " + Num(output_times[j - 1]) + ")");
+      throw InputError("output times", "must be non-decreasing (t[" + std::to_string(j) + "] = " +
+                                           Num(t) + " < " + Num(output_times[j - 1]) + ")");
   }
-  if (quadrature && quadrature->size() < 0)
-    throw InputError("quadrature", "negative size");
+  if (quadrature && quadrature->size() < 0) throw InputError("quadrature", "negative size");
 
   // ---- segments ----
   const std::vector<double> all_bps = u.Breakpoints();
@@ -480,8 +481,8 @@ IntegrationResult ForwardIntegrator::Solve(const ConsistentState& x0, double tf,
   auto fail = [&](int k, double t, const std::string& what) {
     result.status = IntegrationStatus::kFailure;
     result.message = "forward integration failed at t = " + Num(t) + " in segment " +
-                     std::to_string(k + 1) + " of " + std::to_string(nseg) + " [" +
-                     Num(bounds[k]) + ", " + Num(bounds[k + 1]) + "]: " + what;
+                     std::to_string(k + 1) + " of " + std::to_string(nseg) + " [" + Num(bounds[k]) +
+                     ", " + Num(bounds[k + 1]) + "]: " + what;
     if (!m.callback_error.empty()) result.message += " (" + m.callback_error + ")";
     return result;
   };
@@ -489,104 +490,111 @@ IntegrationResult ForwardIntegrator::Solve(const ConsistentState& x0, double tf,
   ConsistentState state = x0;
   int next_out = 0;
   Eigen::VectorXd q, v, lambda;
-  for (int k = 0; k < nseg; ++k) {
-    std::string error;
-    Impl::Segment* s = m.GetSegment(k, &error);
-    if (!s) return fail(k, bounds[k], error);
-    m.num_segments = k + 1;
-    s->t_begin = bounds[k];
-    s->t_end = bounds[k + 1];
-    s->control_segment = static_cast<int>(
-        std::upper_bound(all_bps.begin(), all_bps.end(), s->t_begin + eps) - all_bps.begin());
-    if (k > 0) {
-      // Right limit at the breakpoint: q, v continuous, a and lambda from the new segment's u.
-      try {
-        Eigen::VectorXd uk;
-        u.Eval(s->t_begin, s->control_segment, &uk, nullptr);
-        ConsistencyOptions co;
-        co.max_correction = std::numeric_limits<double>::infinity();
-        state = ProjectToConsistentState(m.model, s->t_begin, state.q, state.v, uk, {}, {}, co);
-      } catch (const std::exception& e) {
-        return fail(k, s->t_begin, std::string("restart at the breakpoint: ") + e.what());
+  int k = 0;
+  // User code (control, quadrature) may throw outside the IDAS callbacks too (sampling, restart):
+  // that is a failed solve, reported, not an exception.
+  try {
+    for (; k < nseg; ++k) {
+      std::string error;
+      Impl::Segment* s = m.GetSegment(k, &error);
+      if (!s) return fail(k, bounds[k], error);
+      m.num_segments = k + 1;
+      s->t_begin = bounds[k];
+      s->t_end = bounds[k + 1];
+      s->control_segment = static_cast<int>(
+          std::upper_bound(all_bps.begin(), all_bps.end(), s->t_begin + eps) - all_bps.begin());
+      if (k > 0) {
+        // Right limit at the breakpoint: q, v continuous, a and lambda from the new segment's u.
+        try {
+          Eigen::VectorXd uk;
+          u.Eval(s->t_begin, s->control_segment, &uk, nullptr);
+          ConsistencyOptions co;
+          co.max_correction = std::numeric_limits<double>::infinity();
+          state = ProjectToConsistentState(m.model, s->t_begin, state.q, state.v, uk, {}, {}, co);
+        } catch (const std::exception& e) {
+          return fail(k, s->t_begin, std::string("restart at the breakpoint: ") + e.what());
+        }
       }
-    }
-    s->begin_state = state;
-    s->log.Clear();
-    if (!(error = m.InitSegment(s, state, record_for_adjoint)).empty())
-      return fail(k, s->t_begin, error);
-    void* mem = s->mem.get();
+      s->begin_state = state;
+      s->log.Clear();
+      if (!(error = m.InitSegment(s, state, record_for_adjoint)).empty())
+        return fail(k, s->t_begin, error);
+      void* mem = s->mem.get();
 
-    const bool last = k + 1 == nseg;
-    double tret = s->t_begin;
-    auto advance = [&](double tout) -> int {
-      long steps = 0;
-      IDAGetNumSteps(mem, &steps);
-      IDASetMaxNumSteps(mem, std::max(1L, m.options.max_steps - steps));
-      if (record_for_adjoint) {
-        int ncheck = 0;
-        return IDASolveF(mem, tout, &tret, s->y.get(), s->yp.get(), IDA_NORMAL, &ncheck);
-      }
-      return IDASolve(mem, tout, &tret, s->y.get(), s->yp.get(), IDA_NORMAL);
-    };
-    auto ida_fail = [&](int flag, const char* call) {
-      double tcur = tret;
-      IDAGetCurrentTime(mem, &tcur);
-      std::string what = std::string(call) + " returned " + IdaFlagName(flag);
-      if (!s->log.last().empty()) what += ": " + s->log.last();
-      long steps = 0;
-      IDAGetNumSteps(mem, &steps);
-      if (flag == IDA_TOO_MUCH_WORK && steps >= m.options.max_steps)
-        what += " (max_steps = " + std::to_string(m.options.max_steps) + " per segment)";
-      return fail(k, tcur, what);
-    };
+      const bool last = k + 1 == nseg;
+      double tret = s->t_begin;
+      auto advance = [&](double tout) -> int {
+        long steps = 0;
+        IDAGetNumSteps(mem, &steps);
+        IDASetMaxNumSteps(mem, std::max(1L, m.options.max_steps - steps));
+        if (record_for_adjoint) {
+          int ncheck = 0;
+          return IDASolveF(mem, tout, &tret, s->y.get(), s->yp.get(), IDA_NORMAL, &ncheck);
+        }
+        return IDASolve(mem, tout, &tret, s->y.get(), s->yp.get(), IDA_NORMAL);
+      };
+      auto ida_fail = [&](int flag, const char* call) {
+        double tcur = tret;
+        IDAGetCurrentTime(mem, &tcur);
+        std::string what = std::string(call) + " returned " + IdaFlagName(flag);
+        if (!s->log.last().empty()) what += ": " + s->log.last();
+        long steps = 0;
+        IDAGetNumSteps(mem, &steps);
+        if (flag == IDA_TOO_MUCH_WORK && steps >= m.options.max_steps)
+          what += " (max_steps = " + std::to_string(m.options.max_steps) + " per segment)";
+        return fail(k, tcur, what);
+      };
 
-    // Outputs on this segment: [t_begin, t_end) with the right limit at t_begin, and t_end too
-    // on the last segment.
-    bool stepped = false;
-    for (; next_out < nt; ++next_out) {
-      const double t = output_times[next_out];
-      if (!(last ? t <= s->t_end + eps : t < s->t_end - eps)) break;
-      if (t <= s->t_begin + eps && !stepped) {
-        m.Sample(*s, s->t_begin, state.q, state.v, state.lambda, next_out, out);
-        continue;
+      // Outputs on this segment: [t_begin, t_end) with the right limit at t_begin, and t_end too
+      // on the last segment.
+      bool stepped = false;
+      for (; next_out < nt; ++next_out) {
+        const double t = output_times[next_out];
+        if (!(last ? t <= s->t_end + eps : t < s->t_end - eps)) break;
+        if (t <= s->t_begin + eps && !stepped) {
+          m.Sample(*s, s->t_begin, state.q, state.v, state.lambda, next_out, out);
+          continue;
+        }
+        const double tout = std::min(std::max(t, s->t_begin), s->t_end);
+        if (tout > tret || !stepped) {
+          const int flag = advance(tout);
+          if (flag < 0) return ida_fail(flag, record_for_adjoint ? "IDASolveF" : "IDASolve");
+          stepped = true;
+        } else {
+          // Already integrated past tout (duplicate output time): interpolate.
+          if (IDAGetDky(mem, tout, 0, s->y.get()) < 0) return ida_fail(-1, "IDAGetDky");
+        }
+        m.Unpack(s->y.get(), &q, &v, &lambda);
+        m.Sample(*s, t, q, v, lambda, next_out, out);
       }
-      const double tout = std::min(std::max(t, s->t_begin), s->t_end);
-      if (tout > tret || !stepped) {
-        const int flag = advance(tout);
+      // Up to the segment end (IDASetStopTime: exactly, not overshooting the breakpoint).
+      if (!stepped || tret < s->t_end) {
+        const int flag = advance(s->t_end);
         if (flag < 0) return ida_fail(flag, record_for_adjoint ? "IDASolveF" : "IDASolve");
-        stepped = true;
-      } else {
-        // Already integrated past tout (duplicate output time): interpolate.
-        if (IDAGetDky(mem, tout, 0, s->y.get()) < 0) return ida_fail(-1, "IDAGetDky");
       }
-      m.Unpack(s->y.get(), &q, &v, &lambda);
-      m.Sample(*s, t, q, v, lambda, next_out, out);
-    }
-    // Up to the segment end (IDASetStopTime: exactly, not overshooting the breakpoint).
-    if (!stepped || tret < s->t_end) {
-      const int flag = advance(s->t_end);
-      if (flag < 0) return ida_fail(flag, record_for_adjoint ? "IDASolveF" : "IDASolve");
-    }
-    s->end_state.t = s->t_end;
-    m.Unpack(s->y.get(), &s->end_state.q, &s->end_state.v, &s->end_state.lambda);
-    s->end_state.a = AsEigen(s->yp.get()).segment(m.nq, m.nq);
-    state = s->end_state;
+      s->end_state.t = s->t_end;
+      m.Unpack(s->y.get(), &s->end_state.q, &s->end_state.v, &s->end_state.lambda);
+      s->end_state.a = AsEigen(s->yp.get()).segment(m.nq, m.nq);
+      state = s->end_state;
 
-    if (nquad > 0) {
-      double tq = 0.0;
-      if (IDAGetQuad(mem, &tq, s->yq.get()) < 0) return ida_fail(-1, "IDAGetQuad");
-      auto yq = AsEigen(s->yq.get());
-      for (int i = 0; i < nquad; ++i) out->quadratures[i] += yq[i];
+      if (nquad > 0) {
+        double tq = 0.0;
+        if (IDAGetQuad(mem, &tq, s->yq.get()) < 0) return ida_fail(-1, "IDAGetQuad");
+        auto yq = AsEigen(s->yq.get());
+        for (int i = 0; i < nquad; ++i) out->quadratures[i] += yq[i];
+      }
+      IntegratorStats st;
+      IDAGetNumSteps(mem, &st.steps);
+      IDAGetNumResEvals(mem, &st.residual_evals);
+      IDAGetNumJacEvals(mem, &st.jacobian_evals);
+      IDAGetNumLinSolvSetups(mem, &st.factorizations);
+      IDAGetNumNonlinSolvIters(mem, &st.nonlinear_iters);
+      IDAGetNumErrTestFails(mem, &st.error_test_fails);
+      IDAGetNumNonlinSolvConvFails(mem, &st.nonlinear_conv_fails);
+      out->stats.Add(st);
     }
-    IntegratorStats st;
-    IDAGetNumSteps(mem, &st.steps);
-    IDAGetNumResEvals(mem, &st.residual_evals);
-    IDAGetNumJacEvals(mem, &st.jacobian_evals);
-    IDAGetNumLinSolvSetups(mem, &st.factorizations);
-    IDAGetNumNonlinSolvIters(mem, &st.nonlinear_iters);
-    IDAGetNumErrTestFails(mem, &st.error_test_fails);
-    IDAGetNumNonlinSolvConvFails(mem, &st.nonlinear_conv_fails);
-    out->stats.Add(st);
+  } catch (const std::exception& e) {
+    return fail(std::min(k, nseg - 1), k < nseg ? bounds[k] : tf, e.what());
   }
   return result;
 }

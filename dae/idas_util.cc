@@ -28,7 +28,9 @@ std::string IdaFlagName(int flag) {
   return s;
 }
 
-void IdaErrorLog::Attach(void* ida_mem) { IDASetErrHandlerFn(ida_mem, &IdaErrorLog::Handler, this); }
+void IdaErrorLog::Attach(void* ida_mem) {
+  IDASetErrHandlerFn(ida_mem, &IdaErrorLog::Handler, this);
+}
 
 void IdaErrorLog::Handler(int error_code, const char* module, const char* function, char* msg,
                           void* user_data) {

@@ -3,17 +3,16 @@
 // Numerical trouble is reported as text by the caller's status, never thrown (CONVENTIONS).
 #pragma once
 
-#include <memory>
-#include <string>
-#include <type_traits>
-
-#include <Eigen/Core>
-
 #include <idas/idas.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_linearsolver.h>
 #include <sundials/sundials_matrix.h>
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <type_traits>
 
 namespace dae {
 
@@ -47,7 +46,8 @@ struct IdaMemoryDeleter {
 
 using NVectorPtr = std::unique_ptr<std::remove_pointer_t<N_Vector>, NVectorDeleter>;
 using SunMatrixPtr = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, SunMatrixDeleter>;
-using SunLinearSolverPtr = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, SunLinearSolverDeleter>;
+using SunLinearSolverPtr =
+    std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, SunLinearSolverDeleter>;
 using IdaMemoryPtr = std::unique_ptr<void, IdaMemoryDeleter>;
 
 // A serial N_Vector of length n, zero-initialised.

@@ -33,8 +33,10 @@ bool IntegratorOptions::IsValid(std::string* error) const {
   };
   if (formulation != Formulation::kIndex3 && formulation != Formulation::kGGL)
     return fail("formulation must be index3 or ggl");
-  if (!(rtol > 0.0 && rtol < 1.0)) return fail("rtol must lie in (0, 1), got " + std::to_string(rtol));
-  if (!(atol > 0.0 && std::isfinite(atol))) return fail("atol must be positive, got " + std::to_string(atol));
+  if (!(rtol > 0.0 && rtol < 1.0))
+    return fail("rtol must lie in (0, 1), got " + std::to_string(rtol));
+  if (!(atol > 0.0 && std::isfinite(atol)))
+    return fail("atol must be positive, got " + std::to_string(atol));
   if (max_steps < 1) return fail("max_steps must be at least 1, got " + std::to_string(max_steps));
   if (!(initial_step >= 0.0 && std::isfinite(initial_step)))
     return fail("initial_step must be >= 0 (0: automatic), got " + std::to_string(initial_step));

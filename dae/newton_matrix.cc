@@ -1,10 +1,10 @@
 #include "dae/newton_matrix.h"
 
+#include <sunmatrix/sunmatrix_sparse.h>
+
 #include <algorithm>
 #include <stdexcept>
 #include <utility>
-
-#include <sunmatrix/sunmatrix_sparse.h>
 
 namespace dae {
 
@@ -56,7 +56,8 @@ void BlockSparseAssembler::AddTerm(Term t) {
                              "x" + std::to_string(c) + " in a " + std::to_string(br) + "x" +
                              std::to_string(bc) + " block");
   } else {
-    if (br != bc) throw std::logic_error("BlockSparseAssembler: diagonal term in a non-square block");
+    if (br != bc)
+      throw std::logic_error("BlockSparseAssembler: diagonal term in a non-square block");
     if (t.kind == Kind::kDiagonal && t.diagonal->size() != br)
       throw std::logic_error("BlockSparseAssembler: diagonal of wrong size");
   }

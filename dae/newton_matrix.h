@@ -29,13 +29,12 @@
 // refills only the values afterwards (KLU keeps its symbolic factorization across refills).
 #pragma once
 
-#include <string>
-#include <vector>
+#include <sundials/sundials_matrix.h>
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
-
-#include <sundials/sundials_matrix.h>
+#include <string>
+#include <vector>
 
 #include "dae/descriptor_model.h"
 
@@ -45,14 +44,14 @@ namespace dae {
 // sparsity patterns are those the model fixed at Finalize (plus unions for K), so an assembler
 // built on one JacobianBlocks can be refilled from later evaluations of the same object.
 struct JacobianBlocks {
-  Eigen::VectorXd mass;         // diag(M), nq
-  SparseMatrix phi_q;           // G
-  SparseMatrix phiT_lambda_q;   // (Phi_q^T lambda)_q, as the model gives it
-  SparseMatrix f_q;             // f_q, as the model gives it
-  SparseMatrix f_v;             // f_v
-  SparseMatrix phi_q_v_q;       // (Phi_q v)_q
-  SparseMatrix K;               // -(Phi_q^T lambda)_q - f_q
-  SparseMatrix phiT_mu_q;       // (Phi_q^T mu)_q, only when FillJacobianBlocks got a mu
+  Eigen::VectorXd mass;        // diag(M), nq
+  SparseMatrix phi_q;          // G
+  SparseMatrix phiT_lambda_q;  // (Phi_q^T lambda)_q, as the model gives it
+  SparseMatrix f_q;            // f_q, as the model gives it
+  SparseMatrix f_v;            // f_v
+  SparseMatrix phi_q_v_q;      // (Phi_q v)_q
+  SparseMatrix K;              // -(Phi_q^T lambda)_q - f_q
+  SparseMatrix phiT_mu_q;      // (Phi_q^T mu)_q, only when FillJacobianBlocks got a mu
 };
 
 // Evaluates the model's derivatives at (q, v, lambda, u) into blocks (data is the model's
@@ -134,7 +133,8 @@ class BlockSparseAssembler {
 
 // The forward residual F(t, y, y') of one formulation (layout above; ggl adds mu and F4), with
 // u = u(t) given. data is the model's workspace. This is the residual IDAS integrates.
-void ForwardResidual(const DescriptorModel& model, bool ggl, const Eigen::Ref<const Eigen::VectorXd>& y,
+void ForwardResidual(const DescriptorModel& model, bool ggl,
+                     const Eigen::Ref<const Eigen::VectorXd>& y,
                      const Eigen::Ref<const Eigen::VectorXd>& yp, const Eigen::VectorXd& u,
                      ModelData* data, Eigen::Ref<Eigen::VectorXd> r);
 

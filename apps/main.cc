@@ -1,19 +1,50 @@
-// dmoc: the command line (README "Command line").
+// dmoc: the command line (README "Command line"). Parses the arguments with CLI11 and hands
+// over to apps/commands.h; every invalid input ends here as one line on stderr, exit code 2.
 #include <cstdio>
-#include <iostream>
+#include <exception>
+#include <string>
+#include <vector>
 
-#include "apps/problem_file.h"
+#include <CLI/CLI.hpp>
+
+#include "apps/commands.h"
 #include "dae/input_error.h"
 
 int main(int argc, char** argv) {
+  CLI::App app{"dmoc: optimal control of planar multibody systems in descriptor coordinates"};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "all subcommands' options");
+
+  apps::RunOptions run;
+  auto add_run_options = [&](CLI::App* sub, bool outputs) {
+    sub->add_option("FILE", run.file, "problem file (YAML or JSON)")->required();
+    sub->add_option("--set", run.overrides,
+                    "override a value of the file by its dotted path: --set bodies.rod.mass=5 "
+                    "(repeatable)")
+        ->take_all()
+        ->allow_extra_args(false);
+    if (outputs) {
+      sub->add_option("--out", run.out, "output directory (default out/<problem name>)");
+      sub->add_flag("--plot", run.plot, "also write PNG figures");
+    }
+  };
+  CLI::App* check = app.add_subcommand("check", "validate a problem file and its model");
+  add_run_options(check, false);
+  CLI::App* simulate = app.add_subcommand("simulate", "forward simulation only");
+  add_run_options(simulate, true);
+  simulate->add_option("--controls", run.controls,
+                       "CSV with columns t and one per input (default: the file's initial guess)");
+
+  CLI11_PARSE(app, argc, argv);
   try {
-    std::vector<std::string> sets;
-    for (int i = 2; i < argc; ++i) sets.push_back(argv[i]);
-    apps::ProblemSpec spec = apps::ReadProblemFile(argv[1], sets);
-    std::printf("%s: %zu bodies\n", spec.name.c_str(), spec.bodies.size());
+    if (check->parsed()) return apps::RunCheck(run);
+    if (simulate->parsed()) return apps::RunSimulate(run);
   } catch (const dae::InputError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return 2;
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return apps::kExitInputError;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return apps::kExitNumericalFailure;
   }
-  return 0;
+  return apps::kExitInputError;
 }

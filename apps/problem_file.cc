@@ -174,7 +174,7 @@ class Reader {
     ReadBodies(At("bodies"));
     if (root_.Has("joints")) ReadJoints(At("joints"));
     if (root_.Has("forces")) ReadForces(At("forces"));
-    if (root_.Has("inputs")) ReadInputs(At("inputs"));
+    ReadInputs(At("inputs"));
     if (root_.Has("initial_state")) ReadInitialState(At("initial_state"));
     ReadHorizon(At("horizon"));
     ReadControl(root_.Has("control") ? At("control") : SpecNode(YAML::Node(YAML::NodeType::Map), file_, "control", parameters_.scope()));
@@ -199,7 +199,7 @@ class Reader {
     const std::string name = node.String();
     if (name == kGroundName) {
       if (allow_ground) return name;
-      node.Fail("must be a body, not the ground (the ground goes in 'other')");
+      node.Fail("must be a body, not the ground");
     }
     std::vector<std::string> known = spec_.BodyNames();
     if (allow_ground) known.push_back(kGroundName);
@@ -242,9 +242,13 @@ class Reader {
         } else {
           j.ExpectMap({"type", "body", "point", "axis", "other", "other_point"});
         }
-        joint.body = BodyName(j.Get("body"), false);
+        joint.body = BodyName(j.Get("body"), true);
         if (j.Has("other")) joint.other = BodyName(j.Get("other"), true);
-        if (joint.other == joint.body) j.Get("other").Fail("a joint needs two different bodies");
+        if (joint.other == joint.body) {
+          (j.Has("other") ? j.Get("other") : j).Fail(
+              joint.body == kGroundName ? "a joint needs at least one body besides the ground"
+                                        : "a joint needs two different bodies");
+        }
         if (j.Has("point")) joint.point = j.Get("point").Vector2();
         if (j.Has("other_point")) joint.other_point = j.Get("other_point").Vector2();
         if (j.Has("axis")) {
@@ -304,9 +308,13 @@ class Reader {
                   DidYouMean(t, {"spring", "damper", "torsional"}) +
                   "; known: 'spring', 'damper', 'torsional'");
       }
-      force.body = BodyName(f.Get("body"), false);
+      force.body = BodyName(f.Get("body"), true);
       if (f.Has("other")) force.other = BodyName(f.Get("other"), true);
-      if (force.other == force.body) f.Get("other").Fail("a force element needs two different bodies");
+      if (force.other == force.body) {
+        (f.Has("other") ? f.Get("other") : f).Fail(
+            force.body == kGroundName ? "a force element needs at least one body besides the ground"
+                                      : "a force element needs two different bodies");
+      }
       if (f.Has("point")) force.point = f.Get("point").Vector2();
       if (f.Has("other_point")) force.other_point = f.Get("other_point").Vector2();
       spec_.forces.push_back(force);
@@ -314,7 +322,9 @@ class Reader {
   }
 
   void ReadInputs(const SpecNode& node) {
-    for (const auto& [name, in] : node.Entries()) {
+    const auto entries = node.Entries();
+    if (entries.empty()) node.Fail("a problem needs at least one input");
+    for (const auto& [name, in] : entries) {
       CheckName(in, name, "input");
       in.ExpectMap({"type", "body", "reaction_body"});
       InputSpec input;
@@ -620,7 +630,7 @@ YAML::Node LoadYamlFile(const std::string& file) {
   try {
     return YAML::Load(in);
   } catch (const YAML::ParserException& e) {
-    throw dae::InputError(file + ":" + std::to_string(e.mark.line + 1) + ":" +
+    throw dae::InputError(file + ": line " + std::to_string(e.mark.line + 1) + ", column " +
                               std::to_string(e.mark.column + 1),
                           "YAML syntax error: " + e.msg);
   } catch (const YAML::Exception& e) {

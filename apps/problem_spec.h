@@ -40,13 +40,15 @@ struct JointSpec {
   std::string name;
   std::string path;
   JointType type = JointType::kRevolute;
-  // Revolute and translational: Phi written as (point on body) - (point on other).
+  // Revolute and translational: Phi written as (point on body) - (point on other); either may be
+  // "ground" (not both). A translational joint's axis belongs to `body`, `other`'s point slides
+  // on it, and the relative angle stays at its initial value.
   std::string body;
   std::string other = "ground";
   Eigen::Vector2d point = Eigen::Vector2d::Zero();        // body-fixed, on `body`
   Eigen::Vector2d other_point = Eigen::Vector2d::Zero();  // body-fixed on `other` (or ground)
   Eigen::Vector2d axis = Eigen::Vector2d::UnitX();        // translational: body-fixed on `body`
-  // Linear: sum_k coefficient_k * q[coordinate_k] + constant = 0.
+  // Linear: sum_k coefficient_k * q[coordinate_k] - constant = 0.
   std::vector<LinearTerm> terms;
   double constant = 0.0;
 };

@@ -11,7 +11,9 @@
 
 namespace apps {
 
-std::string FormatNumber(double value) { return fmt::format("{}", value); }
+std::string FormatNumber(double value) {
+  return std::isnan(value) ? "nan" : fmt::format("{}", value);
+}
 
 SpecNode::SpecNode(YAML::Node node, std::string file, std::string path,
                    const ExpressionScope* scope)

@@ -6,7 +6,7 @@
 
 namespace apps {
 
-// Levenshtein distance (insertions, deletions, substitutions; case-sensitive).
+// Edit distance: insertions, deletions, substitutions and swaps of neighbours (case-sensitive).
 int EditDistance(const std::string& a, const std::string& b);
 
 // " (did you mean 'x'?)" for the closest candidate within a small edit distance (one edit per

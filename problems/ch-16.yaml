@@ -1,6 +1,6 @@
 # CH-16: chain of 16 uniform links hanging from a ground pin, an absolute torque on every link
-# (scaling benchmark, shared/PROBLEMS.md). Joint pin1 holds link1 to the ground, pin<k> holds
-# link<k> to link<k-1>; pin<k>.fx/fy is the force of link<k-1> (or the ground) on link<k>.
+# (scaling benchmark, shared/PROBLEMS.md). joint1 holds link1 to the ground (joint1.fx/fy: force
+# of the ground on link1); joint<k> joins link<k-1> to link<k> (force of link<k> on link<k-1>).
 # Generated: the same pattern for every N.
 name: ch-16
 description: "Pendulum chain of 16 links, cost sum u^2 + 0.01 sum |joint forces|^2, links to -pi/2 at rest"
@@ -30,22 +30,22 @@ bodies:
   link15: {mass: m, inertia: m*l^2/3, angle: theta0, position: [29*l*cos(theta0), 29*l*sin(theta0)]}
   link16: {mass: m, inertia: m*l^2/3, angle: theta0, position: [31*l*cos(theta0), 31*l*sin(theta0)]}
 joints:
-  pin1: {type: revolute, body: link1, point: [-l, 0], other: ground, other_point: [0, 0]}
-  pin2: {type: revolute, body: link2, point: [-l, 0], other: link1, other_point: [l, 0]}
-  pin3: {type: revolute, body: link3, point: [-l, 0], other: link2, other_point: [l, 0]}
-  pin4: {type: revolute, body: link4, point: [-l, 0], other: link3, other_point: [l, 0]}
-  pin5: {type: revolute, body: link5, point: [-l, 0], other: link4, other_point: [l, 0]}
-  pin6: {type: revolute, body: link6, point: [-l, 0], other: link5, other_point: [l, 0]}
-  pin7: {type: revolute, body: link7, point: [-l, 0], other: link6, other_point: [l, 0]}
-  pin8: {type: revolute, body: link8, point: [-l, 0], other: link7, other_point: [l, 0]}
-  pin9: {type: revolute, body: link9, point: [-l, 0], other: link8, other_point: [l, 0]}
-  pin10: {type: revolute, body: link10, point: [-l, 0], other: link9, other_point: [l, 0]}
-  pin11: {type: revolute, body: link11, point: [-l, 0], other: link10, other_point: [l, 0]}
-  pin12: {type: revolute, body: link12, point: [-l, 0], other: link11, other_point: [l, 0]}
-  pin13: {type: revolute, body: link13, point: [-l, 0], other: link12, other_point: [l, 0]}
-  pin14: {type: revolute, body: link14, point: [-l, 0], other: link13, other_point: [l, 0]}
-  pin15: {type: revolute, body: link15, point: [-l, 0], other: link14, other_point: [l, 0]}
-  pin16: {type: revolute, body: link16, point: [-l, 0], other: link15, other_point: [l, 0]}
+  joint1: {type: revolute, body: link1, point: [-l, 0], other: ground, other_point: [0, 0]}
+  joint2: {type: revolute, body: link1, point: [l, 0], other: link2, other_point: [-l, 0]}
+  joint3: {type: revolute, body: link2, point: [l, 0], other: link3, other_point: [-l, 0]}
+  joint4: {type: revolute, body: link3, point: [l, 0], other: link4, other_point: [-l, 0]}
+  joint5: {type: revolute, body: link4, point: [l, 0], other: link5, other_point: [-l, 0]}
+  joint6: {type: revolute, body: link5, point: [l, 0], other: link6, other_point: [-l, 0]}
+  joint7: {type: revolute, body: link6, point: [l, 0], other: link7, other_point: [-l, 0]}
+  joint8: {type: revolute, body: link7, point: [l, 0], other: link8, other_point: [-l, 0]}
+  joint9: {type: revolute, body: link8, point: [l, 0], other: link9, other_point: [-l, 0]}
+  joint10: {type: revolute, body: link9, point: [l, 0], other: link10, other_point: [-l, 0]}
+  joint11: {type: revolute, body: link10, point: [l, 0], other: link11, other_point: [-l, 0]}
+  joint12: {type: revolute, body: link11, point: [l, 0], other: link12, other_point: [-l, 0]}
+  joint13: {type: revolute, body: link12, point: [l, 0], other: link13, other_point: [-l, 0]}
+  joint14: {type: revolute, body: link13, point: [l, 0], other: link14, other_point: [-l, 0]}
+  joint15: {type: revolute, body: link14, point: [l, 0], other: link15, other_point: [-l, 0]}
+  joint16: {type: revolute, body: link15, point: [l, 0], other: link16, other_point: [-l, 0]}
 inputs:
   u1: {type: torque, body: link1}
   u2: {type: torque, body: link2}

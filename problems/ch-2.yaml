@@ -1,6 +1,6 @@
 # CH-2: chain of 2 uniform links hanging from a ground pin, an absolute torque on every link
-# (scaling benchmark, shared/PROBLEMS.md). Joint pin1 holds link1 to the ground, pin<k> holds
-# link<k> to link<k-1>; pin<k>.fx/fy is the force of link<k-1> (or the ground) on link<k>.
+# (scaling benchmark, shared/PROBLEMS.md). joint1 holds link1 to the ground (joint1.fx/fy: force
+# of the ground on link1); joint<k> joins link<k-1> to link<k> (force of link<k> on link<k-1>).
 # Generated: the same pattern for every N.
 name: ch-2
 description: "Pendulum chain of 2 links, cost sum u^2 + 0.01 sum |joint forces|^2, links to -pi/2 at rest"
@@ -16,8 +16,8 @@ bodies:
   link1: {mass: m, inertia: m*l^2/3, angle: theta0, position: [1*l*cos(theta0), 1*l*sin(theta0)]}
   link2: {mass: m, inertia: m*l^2/3, angle: theta0, position: [3*l*cos(theta0), 3*l*sin(theta0)]}
 joints:
-  pin1: {type: revolute, body: link1, point: [-l, 0], other: ground, other_point: [0, 0]}
-  pin2: {type: revolute, body: link2, point: [-l, 0], other: link1, other_point: [l, 0]}
+  joint1: {type: revolute, body: link1, point: [-l, 0], other: ground, other_point: [0, 0]}
+  joint2: {type: revolute, body: link1, point: [l, 0], other: link2, other_point: [-l, 0]}
 inputs:
   u1: {type: torque, body: link1}
   u2: {type: torque, body: link2}

@@ -1,6 +1,6 @@
 # CH-32: chain of 32 uniform links hanging from a ground pin, an absolute torque on every link
-# (scaling benchmark, shared/PROBLEMS.md). Joint pin1 holds link1 to the ground, pin<k> holds
-# link<k> to link<k-1>; pin<k>.fx/fy is the force of link<k-1> (or the ground) on link<k>.
+# (scaling benchmark, shared/PROBLEMS.md). joint1 holds link1 to the ground (joint1.fx/fy: force
+# of the ground on link1); joint<k> joins link<k-1> to link<k> (force of link<k> on link<k-1>).
 # Generated: the same pattern for every N.
 name: ch-32
 description: "Pendulum chain of 32 links, cost sum u^2 + 0.01 sum |joint forces|^2, links to -pi/2 at rest"
@@ -46,38 +46,38 @@ bodies:
   link31: {mass: m, inertia: m*l^2/3, angle: theta0, position: [61*l*cos(theta0), 61*l*sin(theta0)]}
   link32: {mass: m, inertia: m*l^2/3, angle: theta0, position: [63*l*cos(theta0), 63*l*sin(theta0)]}
 joints:
-  pin1: {type: revolute, body: link1, point: [-l, 0], other: ground, other_point: [0, 0]}
-  pin2: {type: revolute, body: link2, point: [-l, 0], other: link1, other_point: [l, 0]}
-  pin3: {type: revolute, body: link3, point: [-l, 0], other: link2, other_point: [l, 0]}
-  pin4: {type: revolute, body: link4, point: [-l, 0], other: link3, other_point: [l, 0]}
-  pin5: {type: revolute, body: link5, point: [-l, 0], other: link4, other_point: [l, 0]}
-  pin6: {type: revolute, body: link6, point: [-l, 0], other: link5, other_point: [l, 0]}
-  pin7: {type: revolute, body: link7, point: [-l, 0], other: link6, other_point: [l, 0]}
-  pin8: {type: revolute, body: link8, point: [-l, 0], other: link7, other_point: [l, 0]}
-  pin9: {type: revolute, body: link9, point: [-l, 0], other: link8, other_point: [l, 0]}
-  pin10: {type: revolute, body: link10, point: [-l, 0], other: link9, other_point: [l, 0]}
-  pin11: {type: revolute, body: link11, point: [-l, 0], other: link10, other_point: [l, 0]}
-  pin12: {type: revolute, body: link12, point: [-l, 0], other: link11, other_point: [l, 0]}
-  pin13: {type: revolute, body: link13, point: [-l, 0], other: link12, other_point: [l, 0]}
-  pin14: {type: revolute, body: link14, point: [-l, 0], other: link13, other_point: [l, 0]}
-  pin15: {type: revolute, body: link15, point: [-l, 0], other: link14, other_point: [l, 0]}
-  pin16: {type: revolute, body: link16, point: [-l, 0], other: link15, other_point: [l, 0]}
-  pin17: {type: revolute, body: link17, point: [-l, 0], other: link16, other_point: [l, 0]}
-  pin18: {type: revolute, body: link18, point: [-l, 0], other: link17, other_point: [l, 0]}
-  pin19: {type: revolute, body: link19, point: [-l, 0], other: link18, other_point: [l, 0]}
-  pin20: {type: revolute, body: link20, point: [-l, 0], other: link19, other_point: [l, 0]}
-  pin21: {type: revolute, body: link21, point: [-l, 0], other: link20, other_point: [l, 0]}
-  pin22: {type: revolute, body: link22, point: [-l, 0], other: link21, other_point: [l, 0]}
-  pin23: {type: revolute, body: link23, point: [-l, 0], other: link22, other_point: [l, 0]}
-  pin24: {type: revolute, body: link24, point: [-l, 0], other: link23, other_point: [l, 0]}
-  pin25: {type: revolute, body: link25, point: [-l, 0], other: link24, other_point: [l, 0]}
-  pin26: {type: revolute, body: link26, point: [-l, 0], other: link25, other_point: [l, 0]}
-  pin27: {type: revolute, body: link27, point: [-l, 0], other: link26, other_point: [l, 0]}
-  pin28: {type: revolute, body: link28, point: [-l, 0], other: link27, other_point: [l, 0]}
-  pin29: {type: revolute, body: link29, point: [-l, 0], other: link28, other_point: [l, 0]}
-  pin30: {type: revolute, body: link30, point: [-l, 0], other: link29, other_point: [l, 0]}
-  pin31: {type: revolute, body: link31, point: [-l, 0], other: link30, other_point: [l, 0]}
-  pin32: {type: revolute, body: link32, point: [-l, 0], other: link31, other_point: [l, 0]}
+  joint1: {type: revolute, body: link1, point: [-l, 0], other: ground, other_point: [0, 0]}
+  joint2: {type: revolute, body: link1, point: [l, 0], other: link2, other_point: [-l, 0]}
+  joint3: {type: revolute, body: link2, point: [l, 0], other: link3, other_point: [-l, 0]}
+  joint4: {type: revolute, body: link3, point: [l, 0], other: link4, other_point: [-l, 0]}
+  joint5: {type: revolute, body: link4, point: [l, 0], other: link5, other_point: [-l, 0]}
+  joint6: {type: revolute, body: link5, point: [l, 0], other: link6, other_point: [-l, 0]}
+  joint7: {type: revolute, body: link6, point: [l, 0], other: link7, other_point: [-l, 0]}
+  joint8: {type: revolute, body: link7, point: [l, 0], other: link8, other_point: [-l, 0]}
+  joint9: {type: revolute, body: link8, point: [l, 0], other: link9, other_point: [-l, 0]}
+  joint10: {type: revolute, body: link9, point: [l, 0], other: link10, other_point: [-l, 0]}
+  joint11: {type: revolute, body: link10, point: [l, 0], other: link11, other_point: [-l, 0]}
+  joint12: {type: revolute, body: link11, point: [l, 0], other: link12, other_point: [-l, 0]}
+  joint13: {type: revolute, body: link12, point: [l, 0], other: link13, other_point: [-l, 0]}
+  joint14: {type: revolute, body: link13, point: [l, 0], other: link14, other_point: [-l, 0]}
+  joint15: {type: revolute, body: link14, point: [l, 0], other: link15, other_point: [-l, 0]}
+  joint16: {type: revolute, body: link15, point: [l, 0], other: link16, other_point: [-l, 0]}
+  joint17: {type: revolute, body: link16, point: [l, 0], other: link17, other_point: [-l, 0]}
+  joint18: {type: revolute, body: link17, point: [l, 0], other: link18, other_point: [-l, 0]}
+  joint19: {type: revolute, body: link18, point: [l, 0], other: link19, other_point: [-l, 0]}
+  joint20: {type: revolute, body: link19, point: [l, 0], other: link20, other_point: [-l, 0]}
+  joint21: {type: revolute, body: link20, point: [l, 0], other: link21, other_point: [-l, 0]}
+  joint22: {type: revolute, body: link21, point: [l, 0], other: link22, other_point: [-l, 0]}
+  joint23: {type: revolute, body: link22, point: [l, 0], other: link23, other_point: [-l, 0]}
+  joint24: {type: revolute, body: link23, point: [l, 0], other: link24, other_point: [-l, 0]}
+  joint25: {type: revolute, body: link24, point: [l, 0], other: link25, other_point: [-l, 0]}
+  joint26: {type: revolute, body: link25, point: [l, 0], other: link26, other_point: [-l, 0]}
+  joint27: {type: revolute, body: link26, point: [l, 0], other: link27, other_point: [-l, 0]}
+  joint28: {type: revolute, body: link27, point: [l, 0], other: link28, other_point: [-l, 0]}
+  joint29: {type: revolute, body: link28, point: [l, 0], other: link29, other_point: [-l, 0]}
+  joint30: {type: revolute, body: link29, point: [l, 0], other: link30, other_point: [-l, 0]}
+  joint31: {type: revolute, body: link30, point: [l, 0], other: link31, other_point: [-l, 0]}
+  joint32: {type: revolute, body: link31, point: [l, 0], other: link32, other_point: [-l, 0]}
 inputs:
   u1: {type: torque, body: link1}
   u2: {type: torque, body: link2}

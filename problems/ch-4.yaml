@@ -1,6 +1,6 @@
 # CH-4: chain of 4 uniform links hanging from a ground pin, an absolute torque on every link
-# (scaling benchmark, shared/PROBLEMS.md). Joint pin1 holds link1 to the ground, pin<k> holds
-# link<k> to link<k-1>; pin<k>.fx/fy is the force of link<k-1> (or the ground) on link<k>.
+# (scaling benchmark, shared/PROBLEMS.md). joint1 holds link1 to the ground (joint1.fx/fy: force
+# of the ground on link1); joint<k> joins link<k-1> to link<k> (force of link<k> on link<k-1>).
 # Generated: the same pattern for every N.
 name: ch-4
 description: "Pendulum chain of 4 links, cost sum u^2 + 0.01 sum |joint forces|^2, links to -pi/2 at rest"
@@ -18,10 +18,10 @@ bodies:
   link3: {mass: m, inertia: m*l^2/3, angle: theta0, position: [5*l*cos(theta0), 5*l*sin(theta0)]}
   link4: {mass: m, inertia: m*l^2/3, angle: theta0, position: [7*l*cos(theta0), 7*l*sin(theta0)]}
 joints:
-  pin1: {type: revolute, body: link1, point: [-l, 0], other: ground, other_point: [0, 0]}
-  pin2: {type: revolute, body: link2, point: [-l, 0], other: link1, other_point: [l, 0]}
-  pin3: {type: revolute, body: link3, point: [-l, 0], other: link2, other_point: [l, 0]}
-  pin4: {type: revolute, body: link4, point: [-l, 0], other: link3, other_point: [l, 0]}
+  joint1: {type: revolute, body: link1, point: [-l, 0], other: ground, other_point: [0, 0]}
+  joint2: {type: revolute, body: link1, point: [l, 0], other: link2, other_point: [-l, 0]}
+  joint3: {type: revolute, body: link2, point: [l, 0], other: link3, other_point: [-l, 0]}
+  joint4: {type: revolute, body: link3, point: [l, 0], other: link4, other_point: [-l, 0]}
 inputs:
   u1: {type: torque, body: link1}
   u2: {type: torque, body: link2}

@@ -1,6 +1,6 @@
 # CH-8: chain of 8 uniform links hanging from a ground pin, an absolute torque on every link
-# (scaling benchmark, shared/PROBLEMS.md). Joint pin1 holds link1 to the ground, pin<k> holds
-# link<k> to link<k-1>; pin<k>.fx/fy is the force of link<k-1> (or the ground) on link<k>.
+# (scaling benchmark, shared/PROBLEMS.md). joint1 holds link1 to the ground (joint1.fx/fy: force
+# of the ground on link1); joint<k> joins link<k-1> to link<k> (force of link<k> on link<k-1>).
 # Generated: the same pattern for every N.
 name: ch-8
 description: "Pendulum chain of 8 links, cost sum u^2 + 0.01 sum |joint forces|^2, links to -pi/2 at rest"
@@ -22,14 +22,14 @@ bodies:
   link7: {mass: m, inertia: m*l^2/3, angle: theta0, position: [13*l*cos(theta0), 13*l*sin(theta0)]}
   link8: {mass: m, inertia: m*l^2/3, angle: theta0, position: [15*l*cos(theta0), 15*l*sin(theta0)]}
 joints:
-  pin1: {type: revolute, body: link1, point: [-l, 0], other: ground, other_point: [0, 0]}
-  pin2: {type: revolute, body: link2, point: [-l, 0], other: link1, other_point: [l, 0]}
-  pin3: {type: revolute, body: link3, point: [-l, 0], other: link2, other_point: [l, 0]}
-  pin4: {type: revolute, body: link4, point: [-l, 0], other: link3, other_point: [l, 0]}
-  pin5: {type: revolute, body: link5, point: [-l, 0], other: link4, other_point: [l, 0]}
-  pin6: {type: revolute, body: link6, point: [-l, 0], other: link5, other_point: [l, 0]}
-  pin7: {type: revolute, body: link7, point: [-l, 0], other: link6, other_point: [l, 0]}
-  pin8: {type: revolute, body: link8, point: [-l, 0], other: link7, other_point: [l, 0]}
+  joint1: {type: revolute, body: link1, point: [-l, 0], other: ground, other_point: [0, 0]}
+  joint2: {type: revolute, body: link1, point: [l, 0], other: link2, other_point: [-l, 0]}
+  joint3: {type: revolute, body: link2, point: [l, 0], other: link3, other_point: [-l, 0]}
+  joint4: {type: revolute, body: link3, point: [l, 0], other: link4, other_point: [-l, 0]}
+  joint5: {type: revolute, body: link4, point: [l, 0], other: link5, other_point: [-l, 0]}
+  joint6: {type: revolute, body: link5, point: [l, 0], other: link6, other_point: [-l, 0]}
+  joint7: {type: revolute, body: link6, point: [l, 0], other: link7, other_point: [-l, 0]}
+  joint8: {type: revolute, body: link7, point: [l, 0], other: link8, other_point: [-l, 0]}
 inputs:
   u1: {type: torque, body: link1}
   u2: {type: torque, body: link2}

@@ -1,17 +1,18 @@
 # SM-1b: two sliding masses on springs, constrained to equal displacement (Suh 5.1,
 # shared/PROBLEMS.md). Each mass slides along x on a translational guide; its spring is a
 # zero-length spring to the ground origin (on the guide line), so it pulls with -k x.
-# The tie is Phi = mass1.x - mass2.x = 0 (Suh prints x2 - x1: tie.f has the opposite sign of
-# his lambda; the cost squares it).
+# The tie is Phi = mass1.x - mass2.x = 0 (Suh prints x2 - x1: tie.f is minus his lambda; the
+# cost squares it). guideK.fn carries the weight m_K g.
 name: sm-1b
 description: "Two sliding masses (Suh 5.1), cost u^2 + tie force^2: u* = 0 and tie force 0 since k1/m1 = k2/m2"
 parameters: {m1: 10, k1: 20, m2: 5, k2: 10, x0: 1, v0: 2}
 bodies:
-  mass1: {mass: m1, inertia: 1, position: [x0, 0], velocity: [v0, 0]}  # inertia: rotation is locked
-  mass2: {mass: m2, inertia: 1, position: [x0, 0], velocity: [v0, 0]}
+  mass1: {mass: m1, inertia: m1/6, position: [x0, 0], velocity: [v0, 0]}  # a unit square block
+  mass2: {mass: m2, inertia: m2/6, position: [x0, 0], velocity: [v0, 0]}
 joints:
-  guide1: {type: translational, body: mass1, axis: [1, 0], other: ground}
-  guide2: {type: translational, body: mass2, axis: [1, 0], other: ground}
+  # The ground carries the guide's axis (through the origin, along x); the mass centre stays on it.
+  guide1: {type: translational, body: ground, axis: [1, 0], other: mass1}
+  guide2: {type: translational, body: ground, axis: [1, 0], other: mass2}
   tie: {type: linear, terms: {mass1.x: 1, mass2.x: -1}}
 forces:
   spring1: {type: spring, body: mass1, other: ground, stiffness: k1, rest_length: 0}

@@ -1,0 +1,38 @@
+// The subcommands of dmoc (README "Command line"). Each returns the process exit code:
+//   0 success, 1 numerical failure (integration, optimiser), 2 invalid input (thrown as
+//   dae::InputError and reported by main as one line).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace apps {
+
+constexpr int kExitOk = 0;
+constexpr int kExitNumericalFailure = 1;
+constexpr int kExitInputError = 2;
+
+struct RunOptions {
+  std::string file;
+  std::vector<std::string> overrides;  // --set PATH=VALUE, in order
+  std::string out;                     // output directory; empty: out/<problem name>
+  bool plot = false;
+  bool quiet = false;                  // no iteration log
+  std::string controls;                // simulate: a control CSV instead of the initial guess
+};
+
+int RunCheck(const RunOptions& options);
+int RunSimulate(const RunOptions& options);
+int RunSolve(const RunOptions& options);
+int RunReference(const RunOptions& options);
+int RunCompare(const std::string& dir_a, const std::string& dir_b);
+
+struct BatchOptions {
+  std::string manifest;
+  int jobs = 1;
+  std::string out;
+  bool quiet = false;
+};
+int RunBatch(const BatchOptions& options);
+
+}  // namespace apps

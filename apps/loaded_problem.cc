@@ -1,0 +1,161 @@
+#include "apps/loaded_problem.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include "apps/model_builder.h"
+#include "apps/outputs.h"
+#include "apps/problem_builder.h"
+#include "apps/problem_file.h"
+#include "dae/input_error.h"
+#include "ocp/cost_terms.h"
+
+namespace apps {
+namespace {
+
+// g = r / 2, the integrand of J, for the forward integrator's quadrature.
+class RunningCostIntegrand : public dae::QuadratureIntegrand {
+ public:
+  explicit RunningCostIntegrand(const ocp::CostFunctional& cost) : cost_(cost) {}
+  int size() const override { return 1; }
+  void Eval(double, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+            const Eigen::VectorXd& lambda, const Eigen::VectorXd& u,
+            Eigen::VectorXd* out) const override {
+    out->resize(1);
+    (*out)[0] = cost_.Running(q, v, lambda, u);
+  }
+
+ private:
+  const ocp::CostFunctional& cost_;
+};
+
+class TabulatedControl : public dae::ControlFunction {
+ public:
+  TabulatedControl(std::vector<double> t, Eigen::MatrixXd u, double t0, double tf)
+      : t_(std::move(t)), u_(std::move(u)) {
+    for (size_t k = 0; k < t_.size(); ++k) {
+      if (t_[k] > t0 && t_[k] < tf) breakpoints_.push_back(t_[k]);
+    }
+    // Segment k of the integration starts at segment_begin_[k].
+    segment_begin_.push_back(t0);
+    segment_begin_.insert(segment_begin_.end(), breakpoints_.begin(), breakpoints_.end());
+  }
+  int nu() const override { return static_cast<int>(u_.rows()); }
+  std::vector<double> Breakpoints() const override { return breakpoints_; }
+  void Eval(double t, int segment, Eigen::VectorXd* u, Eigen::VectorXd* u_dot) const override {
+    // The interval of the table that holds the segment, so that a breakpoint gets the one-sided
+    // value of its segment.
+    const double begin = segment_begin_[std::min<size_t>(segment, segment_begin_.size() - 1)];
+    size_t k = std::upper_bound(t_.begin(), t_.end(), begin) - t_.begin();
+    if (t_.size() == 1 || k == 0 || k >= t_.size()) {
+      const size_t row = k == 0 ? 0 : t_.size() - 1;
+      *u = u_.col(static_cast<Eigen::Index>(row));
+      if (u_dot) u_dot->setZero(u_.rows());
+      return;
+    }
+    const double h = t_[k] - t_[k - 1];
+    const double s = (t - t_[k - 1]) / h;
+    const auto a = u_.col(static_cast<Eigen::Index>(k - 1));
+    const auto b = u_.col(static_cast<Eigen::Index>(k));
+    *u = (1.0 - s) * a + s * b;
+    if (u_dot) *u_dot = (b - a) / h;
+  }
+
+ private:
+  std::vector<double> t_;
+  Eigen::MatrixXd u_;
+  std::vector<double> breakpoints_, segment_begin_;
+};
+
+}  // namespace
+
+LoadedProblem LoadProblem(const std::string& file, const std::vector<std::string>& overrides) {
+  LoadedProblem p;
+  p.spec = ReadProblemFile(file, overrides);
+  p.overrides = overrides;
+  p.model = std::make_shared<const dae::DescriptorModel>(BuildModel(p.spec));
+  p.problem = BuildProblem(p.spec, p.model);
+  return p;
+}
+
+std::vector<double> OutputTimes(const LoadedProblem& p) {
+  return p.problem.MakeParameterization().nodes();
+}
+
+std::unique_ptr<dae::ControlFunction> InitialGuessControl(const LoadedProblem& p) {
+  // ParameterizedControl keeps a reference to its parameterisation: own both.
+  struct Owning : dae::ControlFunction {
+    Owning(ocp::ControlParameterization par, Eigen::VectorXd c)
+        : parameterization(std::move(par)), control(parameterization, std::move(c)) {}
+    int nu() const override { return control.nu(); }
+    std::vector<double> Breakpoints() const override { return control.Breakpoints(); }
+    void Eval(double t, int s, Eigen::VectorXd* u, Eigen::VectorXd* u_dot) const override {
+      control.Eval(t, s, u, u_dot);
+    }
+    ocp::ControlParameterization parameterization;
+    ocp::ParameterizedControl control;
+  };
+  return std::make_unique<Owning>(p.problem.MakeParameterization(),
+                                  p.problem.InitialCoefficients());
+}
+
+std::unique_ptr<dae::ControlFunction> TabulatedControlFromCsv(const LoadedProblem& p,
+                                                              const std::string& csv) {
+  const CsvTable table = ReadCsv(csv);
+  const int tcol = table.Column("t");
+  if (tcol < 0) throw dae::InputError(csv, "no column 't'");
+  if (table.rows.empty()) throw dae::InputError(csv, "no rows");
+  std::vector<double> t;
+  for (const auto& row : table.rows) {
+    if (!t.empty() && !(row[tcol] > t.back())) {
+      throw dae::InputError(csv, "t must increase, got " + std::to_string(row[tcol]) +
+                                     " after " + std::to_string(t.back()));
+    }
+    t.push_back(row[tcol]);
+  }
+  const std::vector<std::string> inputs = p.spec.InputNames();
+  Eigen::MatrixXd u(inputs.size(), table.rows.size());
+  for (size_t j = 0; j < inputs.size(); ++j) {
+    const int col = table.Column(inputs[j]);
+    if (col < 0) {
+      throw dae::InputError(csv, "no column for input '" + inputs[j] + "' of " + p.spec.file);
+    }
+    for (size_t k = 0; k < table.rows.size(); ++k) u(j, k) = table.rows[k][col];
+  }
+  return std::make_unique<TabulatedControl>(std::move(t), std::move(u), p.spec.t0, p.spec.tf);
+}
+
+SimulationResult Simulate(const LoadedProblem& p, const dae::ControlFunction& u) {
+  const auto start = std::chrono::steady_clock::now();
+  SimulationResult r;
+  dae::ForwardIntegrator integrator(*p.model, p.spec.solver.integrator);
+  r.initial = WithFile(p.spec.file, [&]() {
+    return integrator.MakeConsistent(p.spec.t0, p.problem.InitialPositions(),
+                                     p.problem.InitialVelocities(), u, p.problem.held_q,
+                                     p.problem.held_v, p.spec.initial_state.max_correction);
+  });
+  const ocp::CostFunctional cost = p.problem.MakeCost();
+  const RunningCostIntegrand integrand(cost);
+  const dae::IntegrationResult result = integrator.Solve(r.initial, p.spec.tf, u, OutputTimes(p),
+                                                         &integrand, &r.trajectory);
+  r.ok = result.status == dae::IntegrationStatus::kSuccess;
+  r.message = result.message;
+  if (r.ok) {
+    const dae::Trajectory& tr = r.trajectory;
+    const Eigen::Index last = static_cast<Eigen::Index>(tr.t.size()) - 1;
+    r.running_cost = tr.quadratures.empty() ? 0.0 : tr.quadratures[0];
+    r.terminal_cost = cost.Terminal(tr.q.col(last), tr.v.col(last));
+    r.cost = r.running_cost + r.terminal_cost;
+    r.max_constraint_violation = std::max(tr.phi_norm.size() ? tr.phi_norm.maxCoeff() : 0.0,
+                                          tr.phi_dot_norm.size() ? tr.phi_dot_norm.maxCoeff() : 0.0);
+    if (!std::isfinite(r.cost)) {
+      r.ok = false;
+      r.message = "the cost is not finite (J = " + std::to_string(r.cost) + ")";
+    }
+  }
+  r.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+}  // namespace apps

@@ -1,0 +1,58 @@
+// A problem file read, built and validated: the spec, the model and the ocp::Problem, plus the
+// forward simulation every command shares (simulate, the final pass of solve, batch jobs).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "apps/problem_spec.h"
+#include "dae/control_function.h"
+#include "dae/descriptor_model.h"
+#include "dae/forward_integrator.h"
+#include "dae/trajectory.h"
+#include "ocp/problem.h"
+
+namespace apps {
+
+struct LoadedProblem {
+  ProblemSpec spec;
+  std::vector<std::string> overrides;  // the --set assignments applied
+  std::shared_ptr<const dae::DescriptorModel> model;
+  ocp::Problem problem;
+};
+
+// Reads, overrides, parses, builds the model and the problem. Throws dae::InputError with the
+// file in every message.
+LoadedProblem LoadProblem(const std::string& file, const std::vector<std::string>& overrides);
+
+// The output grid of trajectory.csv: the control grid nodes t0 .. tf.
+std::vector<double> OutputTimes(const LoadedProblem& p);
+
+struct SimulationResult {
+  bool ok = false;
+  std::string message;  // on failure: what the integrator said
+  dae::ConsistentState initial;
+  dae::Trajectory trajectory;
+  double cost = 0.0;           // J = terminal + running
+  double running_cost = 0.0;   // 1/2 integral r dt
+  double terminal_cost = 0.0;  // h(q(tf), v(tf))
+  double max_constraint_violation = 0.0;  // max over the output grid of |Phi| and |Phi_q v|
+  double wall_seconds = 0.0;
+};
+
+// Makes the initial state consistent (InputError if it cannot be), integrates with the file's
+// integrator options and evaluates J along the way (the running cost as an IDAS quadrature).
+SimulationResult Simulate(const LoadedProblem& p, const dae::ControlFunction& u);
+
+// The file's initial guess as a control function.
+std::unique_ptr<dae::ControlFunction> InitialGuessControl(const LoadedProblem& p);
+
+// A control read from a CSV file with a column t and one column per input (other columns are
+// ignored, so a trajectory.csv of an earlier run works): linear interpolation in t, constant
+// beyond the first and last rows, breakpoints at the interior sample times. Throws InputError
+// naming the file when a column is missing or t is not increasing.
+std::unique_ptr<dae::ControlFunction> TabulatedControlFromCsv(const LoadedProblem& p,
+                                                              const std::string& csv);
+
+}  // namespace apps

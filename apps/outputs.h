@@ -1,0 +1,46 @@
+// The files dmoc writes: DIR/trajectory.csv, DIR/summary.json (and the batch results). Every file
+// is written to a temporary file in its target directory and renamed into place, so a reader
+// (or a re-run after a crash) sees either the old file, or the complete new one, never half.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "dae/descriptor_model.h"
+#include "dae/trajectory.h"
+
+namespace apps {
+
+// Creates the directory (and parents). Throws dae::InputError(dir, ...) if that fails.
+void MakeDirectories(const std::string& dir);
+
+// Writes `content` to `path` atomically (temporary file in the same directory, fsync, rename).
+// Throws dae::InputError(path, ...) on failure, leaving no temporary file behind.
+void WriteFileAtomically(const std::string& path, const std::string& content);
+
+// Reads a whole file; throws dae::InputError(path, ...) when it cannot be read.
+std::string ReadWholeFile(const std::string& path);
+
+// Column names of trajectory.csv: t, inputs, coordinates, velocities, multipliers.
+std::vector<std::string> TrajectoryColumns(const dae::DescriptorModel& model);
+
+// trajectory.csv: header TrajectoryColumns, one row per output time, numbers in shortest
+// round-trip form.
+std::string TrajectoryCsv(const dae::DescriptorModel& model, const dae::Trajectory& trajectory);
+
+// A numeric CSV table with a header (trajectory.csv, control files).
+struct CsvTable {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  int Column(const std::string& name) const;  // -1 if absent
+};
+// Throws dae::InputError("<path>:<line>", ...) on a malformed file.
+CsvTable ReadCsv(const std::string& path);
+
+// The multiplier sign convention, stated in every summary.json.
+extern const char* const kMultiplierConvention;
+
+}  // namespace apps

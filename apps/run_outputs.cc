@@ -1,0 +1,72 @@
+#include "apps/run_outputs.h"
+
+#include <cmath>
+
+#include "apps/outputs.h"
+#include "apps/plot.h"
+#include "ocp/control_parameterization.h"
+
+namespace apps {
+namespace {
+nlohmann::json Number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
+}  // namespace
+
+nlohmann::json MakeSummary(const LoadedProblem& p, const SimulationResult& sim,
+                           const RunInfo& info) {
+  const dae::IntegratorOptions& io = p.spec.solver.integrator;
+  const dae::IntegratorStats& st = sim.trajectory.stats;
+  nlohmann::json j;
+  j["problem"] = p.spec.name;
+  j["file"] = p.spec.file;
+  j["overrides"] = p.overrides;
+  j["command"] = info.command;
+  j["J"] = Number(sim.cost);
+  j["J_running"] = Number(sim.running_cost);
+  j["J_terminal"] = Number(sim.terminal_cost);
+  j["converged"] = info.converged;
+  j["stop_reason"] = info.stop_reason;
+  j["message"] = info.message;
+  j["iterations"] = info.iterations;
+  j["forward_solves"] = info.forward_solves;
+  j["backward_solves"] = info.backward_solves;
+  j["gradient_norm"] = Number(info.gradient_norm);
+  j["wall_seconds"] = info.wall_seconds;
+  j["max_constraint_violation"] = Number(sim.max_constraint_violation);
+  j["control"] = {{"parameterization", ocp::ControlKindName(p.spec.control.kind)},
+                  {"intervals", p.spec.control.intervals},
+                  {"t0", p.spec.t0},
+                  {"tf", p.spec.tf}};
+  j["integrator"] = {{"formulation", dae::FormulationName(io.formulation)},
+                     {"rtol", io.rtol},
+                     {"atol", io.atol},
+                     {"steps", st.steps},
+                     {"residual_evals", st.residual_evals},
+                     {"jacobian_evals", st.jacobian_evals}};
+  j["multiplier_convention"] = kMultiplierConvention;
+  j["columns"] = TrajectoryColumns(*p.model);
+  return j;
+}
+
+std::vector<std::string> WriteRunOutputs(const std::string& dir, const LoadedProblem& p,
+                                         const SimulationResult& sim, const RunInfo& info,
+                                         bool plot) {
+  MakeDirectories(dir);
+  std::vector<std::string> written;
+  WriteFileAtomically(dir + "/trajectory.csv", TrajectoryCsv(*p.model, sim.trajectory));
+  written.push_back(dir + "/trajectory.csv");
+  WriteFileAtomically(dir + "/summary.json", MakeSummary(p, sim, info).dump(2) + "\n");
+  written.push_back(dir + "/summary.json");
+  if (plot) {
+    for (const std::string& f : WriteTrajectoryPlots(dir, *p.model, sim.trajectory, p.spec.name)) {
+      written.push_back(f);
+    }
+  }
+  return written;
+}
+
+std::string OutputDirectory(const std::string& out, const LoadedProblem& p,
+                            const std::string& suffix) {
+  return out.empty() ? "out/" + p.spec.name + suffix : out;
+}
+
+}  // namespace apps

@@ -1,0 +1,41 @@
+// Writing one run's outputs into its directory: trajectory.csv, then summary.json (last, so a
+// summary.json means the run's outputs are complete), then the plots when asked for. Every file
+// is written atomically (outputs.h).
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/loaded_problem.h"
+
+namespace apps {
+
+// What the optimiser (or the command) says about the run, for summary.json.
+struct RunInfo {
+  std::string command;      // "solve", "simulate", "reference"
+  bool converged = false;
+  std::string stop_reason;  // "CONVERGENCE", "NO_CONVERGENCE", ..., "SIMULATION"
+  std::string message;
+  int iterations = 0;
+  long forward_solves = 0;
+  long backward_solves = 0;
+  double gradient_norm = std::nan("");  // NaN: not computed (written as null)
+  double wall_seconds = 0.0;
+};
+
+// The summary as JSON (also what batch reads back).
+nlohmann::json MakeSummary(const LoadedProblem& p, const SimulationResult& sim,
+                           const RunInfo& info);
+
+// Creates `dir`, writes trajectory.csv and summary.json, and the PNG figures when `plot`.
+// Returns the list of files written (for the final message).
+std::vector<std::string> WriteRunOutputs(const std::string& dir, const LoadedProblem& p,
+                                         const SimulationResult& sim, const RunInfo& info,
+                                         bool plot);
+
+// out/<problem name> (plus a suffix such as "-reference") when `out` is empty.
+std::string OutputDirectory(const std::string& out, const LoadedProblem& p,
+                            const std::string& suffix = "");
+
+}  // namespace apps

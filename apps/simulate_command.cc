@@ -1,0 +1,38 @@
+// dmoc simulate FILE: one forward solve with the file's initial guess (or a control CSV).
+#include <fmt/format.h>
+
+#include "apps/commands.h"
+#include "apps/loaded_problem.h"
+#include "apps/run_outputs.h"
+
+namespace apps {
+
+int RunSimulate(const RunOptions& options) {
+  const LoadedProblem p = LoadProblem(options.file, options.overrides);
+  const auto control = options.controls.empty() ? InitialGuessControl(p)
+                                                : TabulatedControlFromCsv(p, options.controls);
+  const SimulationResult sim = Simulate(p, *control);
+  if (!sim.ok) {
+    fmt::print(stderr, "error: {}: integration failed: {}\n", p.spec.file, sim.message);
+    return kExitNumericalFailure;
+  }
+  RunInfo info;
+  info.command = "simulate";
+  info.converged = true;
+  info.stop_reason = "SIMULATION";
+  info.message = options.controls.empty() ? "forward simulation with the initial guess"
+                                          : "forward simulation with the controls of " +
+                                                options.controls;
+  info.forward_solves = 1;
+  info.wall_seconds = sim.wall_seconds;
+  const std::string dir = OutputDirectory(options.out, p);
+  const std::vector<std::string> files = WriteRunOutputs(dir, p, sim, info, options.plot);
+  fmt::print("{}: simulated [{}, {}] in {:.3f} s ({} steps): J = {:.10g} (running {:.6g}, "
+             "terminal {:.6g}), max constraint violation {:.2g}\n",
+             p.spec.name, p.spec.t0, p.spec.tf, sim.wall_seconds, sim.trajectory.stats.steps,
+             sim.cost, sim.running_cost, sim.terminal_cost, sim.max_constraint_violation);
+  for (const std::string& f : files) fmt::print("  wrote {}\n", f);
+  return kExitOk;
+}
+
+}  // namespace apps

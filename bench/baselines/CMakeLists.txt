@@ -1,0 +1,15 @@
+# The direct-collocation + IPOPT baseline (minimal coordinates) that dmoc's times are compared
+# with. Independent of dae/, ocp/ and problems/ by design. Skipped, not failed, without IPOPT
+# (Debian: coinor-libipopt-dev).
+pkg_check_modules(IPOPT QUIET IMPORTED_TARGET ipopt)
+if(NOT IPOPT_FOUND)
+  message(STATUS "bench/baselines: pkg-config ipopt not found, collocation baseline skipped")
+  return()
+endif()
+
+add_library(dmoc_baseline_collocation STATIC collocation.cc)
+target_include_directories(dmoc_baseline_collocation PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(dmoc_baseline_collocation PUBLIC PkgConfig::IPOPT)
+
+add_executable(collocation_baseline collocation_baseline.cc)
+target_link_libraries(collocation_baseline PRIVATE dmoc_baseline_collocation CLI11::CLI11)

@@ -140,30 +140,46 @@ ConsistentState ProjectToConsistentState(const DescriptorModel& model, double t,
     model.CalcDerivatives(x.q, v0, zero_l, u, &data);
     double res = data.phi.lpNorm<Eigen::Infinity>();
     int it = 0;
-    for (; it < options.max_iterations && res > tol; ++it) {
+    // Phi converges quadratically, the stationarity (the tangential part of the step) linearly:
+    // iterate until both the residual and the step are small. Once feasible, full steps are
+    // taken (they move along the manifold, |Phi| grows only to second order and is restored by
+    // the next step); before, backtracking on |Phi|.
+    const double step_tol = 1e-12 * std::max(1.0, q0.lpNorm<Eigen::Infinity>());
+    Eigen::VectorXd feasible;  // last iterate with |Phi| <= tol
+    if (res <= tol) feasible = x.q;
+    for (; it < options.max_iterations; ++it) {
       const Eigen::MatrixXd g(data.phi_q);
       Eigen::VectorXd e(free_q.size());
       for (size_t j = 0; j < free_q.size(); ++j) e[j] = x.q[free_q[j]] - q0[free_q[j]];
       const Eigen::VectorXd b = Columns(g, free_q) * e - data.phi;
       const Eigen::VectorXd step =
           MinNormCorrection(model, g, minv, free_q, b, "with the held coordinates") - e;
+      if (res <= tol && step.lpNorm<Eigen::Infinity>() <= step_tol) break;
       double alpha = 1.0;
       Eigen::VectorXd trial = x.q;
       for (int half = 0; half < 30; ++half, alpha *= 0.5) {
         trial = x.q;
         for (size_t j = 0; j < free_q.size(); ++j) trial[free_q[j]] += alpha * step[j];
         model.Calc(trial, v0, u, &data);
-        if (data.phi.allFinite() && data.phi.lpNorm<Eigen::Infinity>() < res) break;
+        if (!data.phi.allFinite()) continue;
+        if (res <= tol || data.phi.lpNorm<Eigen::Infinity>() < res) break;
       }
       x.q = trial;
       model.CalcDerivatives(x.q, v0, zero_l, u, &data);
       const double new_res = data.phi.lpNorm<Eigen::Infinity>();
-      if (!(new_res < res)) {  // no progress, not even with a tiny step
+      if (res > tol && !(new_res < res)) {  // no progress, not even with a tiny step
         res = new_res;
         ++it;
         break;
       }
       res = new_res;
+      if (res <= tol) feasible = x.q;
+    }
+    if (res > tol &&
+        feasible.size() > 0) {  // stopped by the iteration limit after a tangential step
+      x.q = feasible;
+      model.CalcDerivatives(x.q, v0, zero_l, u, &data);
+      res = data.phi.lpNorm<Eigen::Infinity>();
     }
     if (!(res <= tol)) {
       int row = 0;

@@ -1,0 +1,422 @@
+#include "ocp/adjoint_solver.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+
+#include <idas/idas.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include "dae/idas_util.h"
+#include "dae/input_error.h"
+
+namespace ocp {
+
+namespace {
+std::string Num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.6g", x);
+  return buf;
+}
+}  // namespace
+
+struct AdjointSolver::Impl {
+  Impl(dae::ForwardIntegrator* f, const CostFunctional& c, const ControlParameterization& p,
+       const AdjointOptions& o)
+      : forward(f), cost(c), param(p), options(o),
+        adjoint(f->model(), f->options().formulation, c), projector(&adjoint) {}
+
+  // One backward problem per forward segment (per IDAS memory).
+  struct Segment {
+    Impl* owner = nullptr;
+    int k = 0;
+    int control_segment = 0;
+    void* mem = nullptr;  // the forward memory the backward problem was created on
+    int which = -1;
+    bool quad_initialized = false;
+    dae::NVectorPtr yB, ypB, qB, idB, atolB;
+    dae::SunMatrixPtr A;
+    dae::SunLinearSolverPtr ls;
+    dae::IdaErrorLog log;  // of the backward IDAS memory
+  };
+
+  dae::ForwardIntegrator* forward;
+  const CostFunctional& cost;
+  const ControlParameterization& param;
+  AdjointOptions options;
+  dae::SunContext ctx;
+  AdjointDae adjoint;
+  AdjointProjector projector;
+  std::vector<std::unique_ptr<Segment>> segments;
+  const dae::ControlFunction* control = nullptr;
+  std::string callback_error;
+  Eigen::VectorXd u, g_u;
+
+  std::string Prepare(Segment* s, const ProjectedAdjoint& start, double t_end, double scale);
+
+  static int Residual(double t, N_Vector yy, N_Vector yp, N_Vector yB, N_Vector ypB, N_Vector rrB,
+                      void* user_data);
+  static int Jacobian(double t, double cj, N_Vector yy, N_Vector yp, N_Vector yB, N_Vector ypB,
+                      N_Vector rrB, SUNMatrix J, void* user_data, N_Vector, N_Vector, N_Vector);
+  static int QuadratureRhs(double t, N_Vector yy, N_Vector yp, N_Vector yB, N_Vector ypB,
+                           N_Vector rhsQB, void* user_data);
+  // Error weights of the backward problem (IDAWFtolerances on the backward IDAS memory), the
+  // mirror of the forward's: w = 1 / (rtol |a| + atol), and with scale_weights_by_step the
+  // higher-index components scaled by (h / T)^k (GGL: a_lambda, a_mu with k = 1; index 3: a_q
+  // with k = 1, a_lambda with k = 2). Without it IDAS's first backward steps (~1e-11) meet a
+  // Newton matrix conditioned like 1/h^2 and do not converge.
+  static int ErrorWeights(N_Vector y, N_Vector ewt, void* user_data);
+  double rtol = 0.0, horizon = 1.0;
+  static thread_local Segment* current;  // the backward problem being integrated
+};
+
+thread_local AdjointSolver::Impl::Segment* AdjointSolver::Impl::current = nullptr;
+
+int AdjointSolver::Impl::ErrorWeights(N_Vector y, N_Vector ewt, void*) {
+  Segment* s = current;
+  if (!s) return -1;
+  const Impl& m = *s->owner;
+  const auto yy = dae::AsEigen(y), at = dae::AsEigen(s->atolB.get());
+  auto w = dae::AsEigen(ewt);
+  w = 1.0 / (m.rtol * yy.array().abs() + at.array());
+  if (m.forward->options().scale_weights_by_step) {
+    double h = 0.0;
+    IDAGetCurrentStep(IDAGetAdjIDABmem(s->mem, s->which), &h);
+    const double r = std::min(1.0, std::abs(h) / m.horizon);
+    const int nq = m.adjoint.nq(), nl = m.adjoint.nlambda();
+    if (m.adjoint.ggl()) {
+      w.segment(2 * nq, 2 * nl) *= r;
+    } else {
+      w.segment(0, nq) *= r;
+      w.segment(2 * nq, nl) *= r * r;
+    }
+  }
+  return 0;
+}
+
+// ---- callbacks (no exception may cross IDAS) -------------------------------------------------
+
+int AdjointSolver::Impl::Residual(double t, N_Vector yy, N_Vector, N_Vector yB, N_Vector ypB,
+                                  N_Vector rrB, void* user_data) {
+  auto* s = static_cast<Segment*>(user_data);
+  Impl& m = *s->owner;
+  try {
+    m.control->Eval(t, s->control_segment, &m.u, nullptr);
+    m.adjoint.SetForwardPoint(N_VGetArrayPointer(yy), m.u);
+    m.adjoint.Residual(N_VGetArrayPointer(yB), N_VGetArrayPointer(ypB), N_VGetArrayPointer(rrB));
+    return dae::AsEigen(rrB).allFinite() ? 0 : 1;
+  } catch (const std::exception& e) {
+    m.callback_error = std::string("adjoint residual at t = ") + Num(t) + ": " + e.what();
+    return -1;
+  }
+}
+
+int AdjointSolver::Impl::Jacobian(double t, double cj, N_Vector yy, N_Vector, N_Vector, N_Vector,
+                                  N_Vector, SUNMatrix J, void* user_data, N_Vector, N_Vector,
+                                  N_Vector) {
+  auto* s = static_cast<Segment*>(user_data);
+  Impl& m = *s->owner;
+  try {
+    m.control->Eval(t, s->control_segment, &m.u, nullptr);
+    m.adjoint.SetForwardPoint(N_VGetArrayPointer(yy), m.u);
+    std::string error;
+    if (!m.adjoint.FillJacobian(cj, J, &error)) {
+      m.callback_error = "adjoint Jacobian: " + error;
+      return -1;
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    m.callback_error = std::string("adjoint Jacobian at t = ") + Num(t) + ": " + e.what();
+    return -1;
+  }
+}
+
+int AdjointSolver::Impl::QuadratureRhs(double t, N_Vector yy, N_Vector, N_Vector yB, N_Vector,
+                                       N_Vector rhsQB, void* user_data) {
+  auto* s = static_cast<Segment*>(user_data);
+  Impl& m = *s->owner;
+  try {
+    const int nq = m.adjoint.nq(), nl = m.adjoint.nlambda(), nu = m.param.nu();
+    const double* y = N_VGetArrayPointer(yy);
+    const Eigen::Map<const Eigen::VectorXd> q(y, nq), v(y + nq, nq), lambda(y + 2 * nq, nl);
+    const Eigen::Map<const Eigen::VectorXd> a_v(N_VGetArrayPointer(yB) + nq, nq);
+    m.control->Eval(t, s->control_segment, &m.u, nullptr);
+    m.cost.RunningGradient(q, v, lambda, m.u, nullptr, nullptr, nullptr, &m.g_u);
+    // Stationarity integrand g_u - B^T a_v (F_u = -B in F2), times the active basis functions.
+    const Eigen::VectorXd r = m.g_u - m.adjoint.model().input_matrix().transpose() * a_v;
+    double phi[2];
+    m.param.BasisValues(t, s->control_segment, phi);
+    auto out = dae::AsEigen(rhsQB);
+    for (int i = 0; i < m.param.num_active(); ++i) out.segment(i * nu, nu) = -phi[i] * r;
+    return out.allFinite() ? 0 : 1;
+  } catch (const std::exception& e) {
+    m.callback_error = std::string("gradient quadrature at t = ") + Num(t) + ": " + e.what();
+    return -1;
+  }
+}
+
+// ---- set-up of one backward problem ----------------------------------------------------------
+
+std::string AdjointSolver::Impl::Prepare(Segment* s, const ProjectedAdjoint& start, double t_end,
+                                         double scale) {
+  void* mem = forward->segment_memory(s->k);
+  const int n = adjoint.size(), nq = adjoint.nq();
+  const int nquad = param.num_active() * param.nu();
+  const dae::IntegratorOptions& fo = forward->options();
+  const double rtol = options.rtol > 0.0 ? options.rtol : fo.rtol;
+  const double atol = (options.atol > 0.0 ? options.atol : fo.atol) * scale;
+  std::string err;
+  auto check = [&](int flag, const char* call) {
+    err = dae::IdaCheck(flag, call);
+    return err.empty();
+  };
+
+  if (s->mem != mem || s->which < 0) {
+    // First use on this forward memory.
+    SUNContext c = ctx.get();
+    s->mem = mem;
+    s->yB = dae::MakeNVector(n, c);
+    s->ypB = dae::MakeNVector(n, c);
+    s->idB = dae::MakeNVector(n, c);
+    s->atolB = dae::MakeNVector(n, c);
+    s->qB = dae::MakeNVector(nquad, c);
+    dae::AsEigen(s->yB.get()) = start.a;
+    dae::AsEigen(s->ypB.get()) = start.a_dot;
+    if (!check(IDACreateB(mem, &s->which), "IDACreateB")) return err;
+    if (!check(IDAInitB(mem, s->which, &Impl::Residual, t_end, s->yB.get(), s->ypB.get()),
+               "IDAInitB"))
+      return err;
+    s->log.Attach(IDAGetAdjIDABmem(mem, s->which));
+    if (!check(IDASetUserDataB(mem, s->which, s), "IDASetUserDataB")) return err;
+    s->A.reset(SUNSparseMatrix(n, n, adjoint.nnz(), CSC_MAT, c));
+    s->ls.reset(SUNLinSol_KLU(s->yB.get(), s->A.get(), c));
+    if (!s->A || !s->ls) return "creating the backward sparse matrix / KLU solver failed";
+    if (!check(IDASetLinearSolverB(mem, s->which, s->ls.get(), s->A.get()), "IDASetLinearSolverB"))
+      return err;
+    if (!check(IDASetJacFnB(mem, s->which, &Impl::Jacobian), "IDASetJacFnB")) return err;
+    // Differential parts in the error test: a_v always (it carries the position-level adjoint
+    // constraint G a_v = g_lambda); a_q for GGL (G a_q = 0 is index 2 as well) but not for index
+    // 3, where a_q is one level up, like the forward velocities.
+    auto id = dae::AsEigen(s->idB.get());
+    id.setZero();
+    const bool aq_in_test = adjoint.ggl() || fo.scale_weights_by_step;
+    if (aq_in_test) id.segment(0, nq).setOnes();
+    id.segment(nq, nq).setOnes();
+    if (!check(IDASetIdB(mem, s->which, s->idB.get()), "IDASetIdB")) return err;
+    if (!check(IDASetSuppressAlgB(mem, s->which, SUNTRUE), "IDASetSuppressAlgB")) return err;
+    IDASetMaxOrdB(mem, s->which, fo.max_order);
+    dae::AsEigen(s->qB.get()).setZero();
+    if (!check(IDAQuadInitB(mem, s->which, &Impl::QuadratureRhs, s->qB.get()), "IDAQuadInitB"))
+      return err;
+  } else {
+    dae::AsEigen(s->yB.get()) = start.a;
+    dae::AsEigen(s->ypB.get()) = start.a_dot;
+    if (!check(IDAReInitB(mem, s->which, t_end, s->yB.get(), s->ypB.get()), "IDAReInitB"))
+      return err;
+    dae::AsEigen(s->qB.get()).setZero();
+    if (!check(IDAQuadReInitB(mem, s->which, s->qB.get()), "IDAQuadReInitB")) return err;
+  }
+  auto at = dae::AsEigen(s->atolB.get());
+  at.segment(0, nq).setConstant(atol * (adjoint.ggl() ? 1.0 : fo.velocity_atol_factor));
+  at.segment(nq, nq).setConstant(atol);
+  at.segment(2 * nq, n - 2 * nq).setConstant(atol * fo.multiplier_atol_factor);
+  this->rtol = rtol;
+  horizon = param.tf() - param.t0();
+  if (!check(IDAWFtolerances(IDAGetAdjIDABmem(mem, s->which), &Impl::ErrorWeights),
+             "IDAWFtolerances (backward)"))
+    return err;
+  // The forward's step at the segment end: the time scale of the solution there, a far better
+  // first backward step than IDAS's estimate from |a'| alone.
+  double h_forward = 0.0;
+  IDAGetLastStep(mem, &h_forward);
+  const double length = t_end - forward->segment_begin(s->k);
+  double h0 = std::abs(h_forward);
+  if (!(h0 > 0.0)) h0 = 1e-3 * length;
+  h0 = std::clamp(h0, 1e-10 * length, 0.01 * length);
+  IDASetInitStepB(mem, s->which, -h0);  // backward: towards smaller t
+  IDASetMaxNumStepsB(mem, s->which, fo.max_steps);
+  IDASetQuadErrConB(mem, s->which, options.quadrature_error_control ? SUNTRUE : SUNFALSE);
+  if (!check(IDAQuadSStolerancesB(mem, s->which, rtol, atol), "IDAQuadSStolerancesB")) return err;
+  return "";
+}
+
+// ---- AdjointSolver ---------------------------------------------------------------------------
+
+AdjointSolver::AdjointSolver(dae::ForwardIntegrator* forward, const CostFunctional& cost,
+                             const ControlParameterization& parameterization,
+                             const AdjointOptions& options)
+    : impl_(std::make_unique<Impl>(forward, cost, parameterization, options)) {
+  if (parameterization.nu() != forward->model().nu())
+    throw dae::InputError("control", "parameterisation has " +
+                                         std::to_string(parameterization.nu()) +
+                                         " inputs, the model " +
+                                         std::to_string(forward->model().nu()));
+}
+
+AdjointSolver::~AdjointSolver() = default;
+const AdjointOptions& AdjointSolver::options() const { return impl_->options; }
+void AdjointSolver::set_options(const AdjointOptions& options) { impl_->options = options; }
+AdjointDae& AdjointSolver::dae() { return impl_->adjoint; }
+
+AdjointResult AdjointSolver::Solve(const dae::ControlFunction& u, Eigen::VectorXd* gradient,
+                                   const std::vector<double>& output_times,
+                                   AdjointTrajectory* trajectory) {
+  Impl& m = *impl_;
+  AdjointResult result;
+  m.control = &u;
+  m.callback_error.clear();
+  dae::ForwardIntegrator& fwd = *m.forward;
+  const int nseg = fwd.num_segments();
+  const int nq = m.adjoint.nq(), nu = m.param.nu(), n = m.adjoint.size();
+  gradient->setZero(m.param.num_parameters());
+  auto fail = [&](int k, const std::string& what) {
+    result.ok = false;
+    result.message = "adjoint integration failed in segment " + std::to_string(k + 1) + " of " +
+                     std::to_string(nseg) + ": " + what;
+    if (!m.callback_error.empty()) result.message += " (" + m.callback_error + ")";
+    return result;
+  };
+  if (nseg < 1) return fail(0, "no recorded forward solution");
+
+  const std::vector<double> bps = u.Breakpoints();
+  const double t0 = fwd.segment_begin(0), tf = fwd.segment_end(nseg - 1);
+  const double eps = 1e-12 * std::max({1.0, std::abs(t0), std::abs(tf)});
+  if (m.param.intervals() != nseg ||
+      std::abs(m.param.t0() - t0) > eps || std::abs(m.param.tf() - tf) > eps)
+    return fail(0, "the forward solution has " + std::to_string(nseg) +
+                       " segments on [" + Num(t0) + ", " + Num(tf) + "], the parameterisation " +
+                       std::to_string(m.param.intervals()) + " intervals on [" +
+                       Num(m.param.t0()) + ", " + Num(m.param.tf()) + "]");
+
+  const int nt = static_cast<int>(output_times.size());
+  if (trajectory) {
+    trajectory->t = output_times;
+    trajectory->a.setConstant(n, nt, NAN);
+    trajectory->stationarity.setConstant(nu, nt, NAN);
+  }
+  auto record = [&](int col, const Eigen::VectorXd& a, double t, int cseg) {
+    Eigen::VectorXd uu, gu;
+    u.Eval(t, cseg, &uu, nullptr);
+    const Eigen::VectorXd z = Eigen::VectorXd::Zero(nq);
+    m.cost.RunningGradient(z, z, Eigen::VectorXd::Zero(m.adjoint.nlambda()), uu, nullptr,
+                           nullptr, nullptr, &gu);
+    trajectory->a.col(col) = a;
+    trajectory->stationarity.col(col) =
+        gu - m.adjoint.model().input_matrix().transpose() * a.segment(nq, nq);
+  };
+  int next_out = nt - 1;  // outputs are visited backward
+
+  while (static_cast<int>(m.segments.size()) < nseg) {
+    auto s = std::make_unique<Impl::Segment>();
+    s->owner = &m;
+    s->k = static_cast<int>(m.segments.size());
+    m.segments.push_back(std::move(s));
+  }
+
+  Eigen::VectorXd a_plus;
+  double scale = 1.0;
+  ProjectedAdjoint start;
+  for (int k = nseg - 1; k >= 0; --k) {
+    Impl::Segment* s = m.segments[k].get();
+    const double tb = fwd.segment_begin(k), te = fwd.segment_end(k);
+    s->control_segment =
+        static_cast<int>(std::upper_bound(bps.begin(), bps.end(), tb + eps) - bps.begin());
+    const dae::ConsistentState& xe = fwd.segment_end_state(k);
+    ForwardPoint x;
+    x.t = te;
+    x.q = xe.q;
+    x.v = xe.v;
+    x.lambda = xe.lambda;
+    u.Eval(te, s->control_segment, &x.u, &x.u_dot);
+    try {
+      if (k == nseg - 1) {
+        Eigen::VectorXd h_q, h_v;
+        m.cost.TerminalGradient(x.q, x.v, &h_q, &h_v);
+        m.projector.Terminal(x, h_q, h_v, m.options.terminal, &start);
+        scale = std::max(1.0, start.a.segment(0, 2 * nq).lpNorm<Eigen::Infinity>());
+      } else {
+        m.projector.Breakpoint(x, a_plus, m.options.breakpoints, &start);
+      }
+    } catch (const std::exception& e) {
+      return fail(k, std::string("projection of the adjoint: ") + e.what());
+    }
+    if (!start.a.allFinite()) return fail(k, "the projected adjoint is not finite");
+    result.max_projection_residual =
+        std::max({result.max_projection_residual, start.position_residual,
+                  start.velocity_residual});
+
+    const std::string err = m.Prepare(s, start, te, scale);
+    if (!err.empty()) return fail(k, err);
+    void* mem = s->mem;
+    Impl::current = s;
+    s->log.Clear();
+
+    // Outputs on this segment, latest first: (tb, te), plus te on the last segment and tb
+    // (the right limit) on every segment.
+    for (; trajectory && next_out >= 0; --next_out) {
+      const double t = output_times[next_out];
+      if (t < tb - eps) break;
+      if (k < nseg - 1 && t >= te - eps) break;  // belongs to the next segment (right limit)
+      if (t >= te - eps) {
+        record(next_out, start.a, te, s->control_segment);
+        continue;
+      }
+      if (t <= tb + eps) break;  // handled after the segment's solve
+      if (IDASolveB(mem, t, IDA_NORMAL) < 0) return fail(k, "IDASolveB to output time");
+      double tret = 0.0;
+      if (IDAGetB(mem, s->which, &tret, s->yB.get(), s->ypB.get()) < 0)
+        return fail(k, "IDAGetB");
+      record(next_out, dae::AsEigen(s->yB.get()), t, s->control_segment);
+    }
+
+    const int flag = IDASolveB(mem, tb, IDA_NORMAL);
+    Impl::current = nullptr;
+    if (flag < 0) {
+      std::string what = std::string("IDASolveB returned ") + dae::IdaFlagName(flag);
+      if (!s->log.last().empty()) what += ": " + s->log.last();
+      return fail(k, what);
+    }
+    double tret = 0.0;
+    if (IDAGetB(mem, s->which, &tret, s->yB.get(), s->ypB.get()) < 0) return fail(k, "IDAGetB");
+    if (IDAGetQuadB(mem, s->which, &tret, s->qB.get()) < 0) return fail(k, "IDAGetQuadB");
+    a_plus = dae::AsEigen(s->yB.get());
+    const auto qb = dae::AsEigen(s->qB.get());
+    const int first = m.param.first_basis(s->control_segment);
+    for (int i = 0; i < m.param.num_active(); ++i)
+      gradient->segment(m.param.index(first + i, 0), nu) += qb.segment(i * nu, nu);
+
+    for (; trajectory && next_out >= 0; --next_out) {
+      const double t = output_times[next_out];
+      if (t < tb - eps) break;
+      record(next_out, a_plus, tb, s->control_segment);
+    }
+
+    void* bmem = IDAGetAdjIDABmem(mem, s->which);
+    if (bmem) {
+      dae::IntegratorStats st;
+      IDAGetNumSteps(bmem, &st.steps);
+      IDAGetNumResEvals(bmem, &st.residual_evals);
+      IDAGetNumJacEvals(bmem, &st.jacobian_evals);
+      IDAGetNumLinSolvSetups(bmem, &st.factorizations);
+      IDAGetNumNonlinSolvIters(bmem, &st.nonlinear_iters);
+      IDAGetNumErrTestFails(bmem, &st.error_test_fails);
+      IDAGetNumNonlinSolvConvFails(bmem, &st.nonlinear_conv_fails);
+      result.stats.Add(st);
+      if (std::getenv("DMOC_DEBUG_ADJOINT")) {
+        double h0 = 0, hl = 0;
+        int qlast = 0;
+        IDAGetActualInitStep(bmem, &h0);
+        IDAGetLastStep(bmem, &hl);
+        IDAGetLastOrder(bmem, &qlast);
+        std::fprintf(stderr, "backward segment %d: steps %ld etf %ld ncf %ld h0 %.3g hlast %.3g q %d\n", k,
+                     st.steps, st.error_test_fails, st.nonlinear_conv_fails, h0, hl, qlast);
+      }
+    }
+  }
+  return result;
+}
+
+}  // namespace ocp

@@ -1,0 +1,91 @@
+// The backward (adjoint) integration with IDAS and the exact gradient of J with respect to the
+// control coefficients (DESIGN.md 2.1 - 2.3):
+//
+//     dJ/dc_k = integral (g_u - a_v^T B) phi_k dt
+//
+// after a forward dae::ForwardIntegrator::Solve(..., record_for_adjoint = true). The forward
+// integration restarts at every control node, one IDAS memory per interval; here, for each
+// segment k = last..0, one backward problem lives on segment_memory(k) (IDACreateB once, then
+// IDAReInitB / IDAQuadReInitB on later evaluations):
+//   1. its final value at the segment end: at tf the consistent terminal conditions, at an
+//      interior node the re-projection of the right-limit value a(t_b+) (terminal_conditions.h);
+//   2. IDASolveB to the segment begin with the adjoint DAE of adjoint_dae.h (sparse KLU Newton
+//      matrix assembled from the forward blocks, transposed), algebraic parts out of the error
+//      test, tolerances like the forward's scaled by the adjoint's magnitude;
+//   3. the quadrature of the integrand of the coefficients active on the segment (1 basis
+//      function per input for piecewise-constant controls, 2 for piecewise-linear); IDAS
+//      integrates fQB = -integrand from the segment end, so IDAGetQuadB returns +integral.
+// Numerical trouble is reported in AdjointResult, never thrown.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "dae/control_function.h"
+#include "dae/forward_integrator.h"
+#include "dae/trajectory.h"
+#include "ocp/control_parameterization.h"
+#include "ocp/cost_terms.h"
+#include "ocp/terminal_conditions.h"
+
+namespace ocp {
+
+struct AdjointOptions {
+  // Projections at tf and at the control nodes; kNone only to measure their effect.
+  AdjointProjection terminal = AdjointProjection::kConsistent;
+  AdjointProjection breakpoints = AdjointProjection::kConsistent;
+  // Backward tolerances; <= 0: those of the forward integrator. The absolute tolerances are
+  // multiplied by max(1, |a(tf)|_inf) so that they are relative to the adjoint's size.
+  double rtol = 0.0;
+  double atol = 0.0;
+  // When true the backward quadratures take part in the error test (recommended: the gradient
+  // is then controlled, not just the adjoint).
+  bool quadrature_error_control = true;
+};
+
+// The adjoint on an output grid (for solutions and plots), right limits at nodes.
+struct AdjointTrajectory {
+  std::vector<double> t;
+  Eigen::MatrixXd a;            // size() x nt, layout [a_q, a_v, a_lambda (, a_mu)]
+  Eigen::MatrixXd stationarity; // nu x nt: g_u - B^T a_v (zero at an unconstrained optimum)
+};
+
+struct AdjointResult {
+  bool ok = true;
+  std::string message;
+  dae::IntegratorStats stats;
+  // Largest residual of the adjoint constraints after the terminal / breakpoint projections.
+  double max_projection_residual = 0.0;
+};
+
+class AdjointSolver {
+ public:
+  // forward, cost and parameterization must outlive the solver. forward's formulation decides
+  // the adjoint's.
+  AdjointSolver(dae::ForwardIntegrator* forward, const CostFunctional& cost,
+                const ControlParameterization& parameterization,
+                const AdjointOptions& options = AdjointOptions());
+  ~AdjointSolver();
+  AdjointSolver(const AdjointSolver&) = delete;
+  AdjointSolver& operator=(const AdjointSolver&) = delete;
+
+  // dJ/dc for the control u (= the parameterisation with coefficients c) of the last forward
+  // solve, which must have been recorded for the adjoint and whose control object must still be
+  // alive. output_times (optional, increasing in [t0, tf]) fills *trajectory.
+  AdjointResult Solve(const dae::ControlFunction& u, Eigen::VectorXd* gradient,
+                      const std::vector<double>& output_times = {},
+                      AdjointTrajectory* trajectory = nullptr);
+
+  const AdjointOptions& options() const;
+  void set_options(const AdjointOptions& options);
+  AdjointDae& dae();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ocp

@@ -1,0 +1,141 @@
+#include "ocp/ocp_objective.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+
+#include "dae/input_error.h"
+
+namespace ocp {
+
+namespace {
+
+const Problem& Validated(const Problem& p) {
+  p.Validate();
+  return p;
+}
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+}  // namespace
+
+// g = r / 2 as the forward quadrature, divided by a fixed scale. IDAS's quadrature error test
+// uses the forward atol as an absolute tolerance; restarted from 0 at every control node, an
+// integral of size 1e3 (PD-2b) then forces first steps so small that the higher-index
+// components no longer converge. Dividing by the size of the integral at the first evaluation
+// makes that tolerance relative.
+class OcpObjective::RunningIntegrand : public dae::QuadratureIntegrand {
+ public:
+  explicit RunningIntegrand(const CostFunctional& cost) : cost_(cost) {}
+  int size() const override { return 1; }
+  void Eval(double, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+            const Eigen::VectorXd& lambda, const Eigen::VectorXd& u,
+            Eigen::VectorXd* out) const override {
+    out->resize(1);
+    (*out)[0] = cost_.Running(q, v, lambda, u) / scale;
+  }
+  double scale = 0.0;  // 0: not yet set
+
+ private:
+  const CostFunctional& cost_;
+};
+
+OcpObjective::OcpObjective(const Problem& problem, const dae::IntegratorOptions& integrator,
+                           const AdjointOptions& adjoint)
+    : problem_(Validated(problem)), param_(problem_.MakeParameterization()),
+      cost_(problem_.MakeCost()) {
+  integrand_ = std::make_unique<RunningIntegrand>(cost_);
+  forward_ = std::make_unique<dae::ForwardIntegrator>(*problem_.model, integrator);
+  adjoint_ = std::make_unique<AdjointSolver>(forward_.get(), cost_, param_, adjoint);
+}
+
+OcpObjective::~OcpObjective() = default;
+
+int OcpObjective::num_parameters() const { return param_.num_parameters(); }
+
+Eigen::VectorXd OcpObjective::lower_bounds() const {
+  return param_.ExpandBounds(problem_.control.lower, -INFINITY);
+}
+
+Eigen::VectorXd OcpObjective::upper_bounds() const {
+  return param_.ExpandBounds(problem_.control.upper, INFINITY);
+}
+
+Eigen::VectorXd OcpObjective::ApplyInverseGram(const Eigen::VectorXd& b) const {
+  return param_.ApplyInverseGram(b);
+}
+
+bool OcpObjective::Evaluate(const Eigen::VectorXd& c, double* cost, Eigen::VectorXd* gradient,
+                            std::string* error) {
+  return Simulate(c, {}, nullptr, cost, gradient, nullptr, error);
+}
+
+bool OcpObjective::Simulate(const Eigen::VectorXd& c, const std::vector<double>& times,
+                            dae::Trajectory* trajectory, double* cost, Eigen::VectorXd* gradient,
+                            AdjointTrajectory* adjoint, std::string* error) {
+  if (c.size() != num_parameters())
+    throw dae::InputError("control coefficients", "expected " +
+                                                      std::to_string(num_parameters()) +
+                                                      " values, got " + std::to_string(c.size()));
+  const auto start = std::chrono::steady_clock::now();
+  control_ = std::make_unique<ParameterizedControl>(param_, c);
+  dae::Trajectory local;
+  dae::Trajectory* traj = trajectory ? trajectory : &local;
+  ++counters_.forward_solves;
+  dae::IntegrationResult fr;
+  try {
+    const dae::ConsistentState x0 = forward_->MakeConsistent(
+        problem_.t0, problem_.InitialPositions(), problem_.InitialVelocities(), *control_,
+        problem_.held_q, problem_.held_v);
+    if (integrand_->scale == 0.0) {
+      Eigen::VectorXd u0;
+      control_->Eval(problem_.t0, 0, &u0, nullptr);
+      const double g0 = cost_.Running(x0.q, x0.v, x0.lambda, u0);
+      integrand_->scale = std::max(1.0, std::abs(g0) * (problem_.tf - problem_.t0));
+    }
+    fr = forward_->Solve(x0, problem_.tf, *control_, times, integrand_.get(), traj,
+                         gradient != nullptr);
+  } catch (const dae::InputError& e) {
+    // The initial state is the problem's, so this is an input error, but Evaluate must not
+    // throw for numerical trouble: report it.
+    if (error) *error = e.what();
+    return false;
+  }
+  forward_stats_.Add(traj->stats);
+  forward_seconds_ += Seconds(start);
+  if (fr.status != dae::IntegrationStatus::kSuccess) {
+    if (error) *error = fr.message;
+    return false;
+  }
+  const int last = forward_->num_segments() - 1;
+  const dae::ConsistentState& xf = forward_->segment_end_state(last);
+  terminal_cost_ = cost_.Terminal(xf.q, xf.v);
+  running_cost_ = traj->quadratures.empty() ? 0.0 : integrand_->scale * traj->quadratures[0];
+  *cost = terminal_cost_ + running_cost_;
+  if (!std::isfinite(*cost)) {
+    if (error) *error = "the cost is not finite";
+    return false;
+  }
+  if (!gradient) return true;
+
+  const auto bstart = std::chrono::steady_clock::now();
+  ++counters_.backward_solves;
+  last_adjoint_ = adjoint_->Solve(*control_, gradient, adjoint ? times : std::vector<double>(),
+                                  adjoint);
+  backward_stats_.Add(last_adjoint_.stats);
+  backward_seconds_ += Seconds(bstart);
+  if (!last_adjoint_.ok) {
+    if (error) *error = last_adjoint_.message;
+    return false;
+  }
+  if (!gradient->allFinite()) {
+    if (error) *error = "the gradient is not finite";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace ocp

@@ -1,0 +1,83 @@
+// The optimal control problem as an ocp::Objective for the optimisers: c -> J(c), dJ/dc.
+//
+//     J(c) = h(q(tf), v(tf)) + integral_t0^tf g dt,   g = r / 2 (PROBLEMS.md),
+//
+// one forward IDAS solve (the running integral as an error-controlled quadrature) and, for the
+// gradient, one backward solve (adjoint_solver.h). The initial state is made consistent for
+// every evaluation (lambda(t0) depends on u(t0)); the projection of (q0, v0) does not depend on c.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "dae/forward_integrator.h"
+#include "dae/integrator_options.h"
+#include "dae/trajectory.h"
+#include "ocp/adjoint_solver.h"
+#include "ocp/control_parameterization.h"
+#include "ocp/cost_terms.h"
+#include "ocp/objective.h"
+#include "ocp/problem.h"
+
+namespace ocp {
+
+class OcpObjective : public Objective {
+ public:
+  // Validates the problem (throws dae::InputError) and the options.
+  OcpObjective(const Problem& problem, const dae::IntegratorOptions& integrator,
+               const AdjointOptions& adjoint = AdjointOptions());
+  ~OcpObjective() override;
+
+  int num_parameters() const override;
+  Eigen::VectorXd lower_bounds() const override;
+  Eigen::VectorXd upper_bounds() const override;
+  bool Evaluate(const Eigen::VectorXd& c, double* cost, Eigen::VectorXd* gradient,
+                std::string* error) override;
+  Eigen::VectorXd ApplyInverseGram(const Eigen::VectorXd& b) const override;
+  const EvaluationCounters& counters() const override { return counters_; }
+
+  // Evaluate with outputs: the forward solution on `times` (and, when adjoint is non-null, the
+  // adjoint and the stationarity residual there; needs gradient non-null too).
+  bool Simulate(const Eigen::VectorXd& c, const std::vector<double>& times,
+                dae::Trajectory* trajectory, double* cost, Eigen::VectorXd* gradient,
+                AdjointTrajectory* adjoint, std::string* error);
+
+  const Problem& problem() const { return problem_; }
+  const ControlParameterization& parameterization() const { return param_; }
+  const CostFunctional& cost() const { return cost_; }
+  dae::ForwardIntegrator& integrator() { return *forward_; }
+  AdjointSolver& adjoint_solver() { return *adjoint_; }
+
+  // Of the last successful evaluation.
+  double terminal_cost() const { return terminal_cost_; }
+  double running_cost() const { return running_cost_; }
+  const AdjointResult& last_adjoint_result() const { return last_adjoint_; }
+  // Accumulated over all evaluations.
+  const dae::IntegratorStats& forward_stats() const { return forward_stats_; }
+  const dae::IntegratorStats& backward_stats() const { return backward_stats_; }
+  double forward_seconds() const { return forward_seconds_; }
+  double backward_seconds() const { return backward_seconds_; }
+
+ private:
+  class RunningIntegrand;
+
+  Problem problem_;
+  ControlParameterization param_;
+  CostFunctional cost_;
+  std::unique_ptr<RunningIntegrand> integrand_;
+  std::unique_ptr<dae::ForwardIntegrator> forward_;
+  std::unique_ptr<AdjointSolver> adjoint_;
+  // The control of the last forward solve: IDAS re-integrates the forward problem between
+  // checkpoints during the backward solve, so it must stay alive until then.
+  std::unique_ptr<ParameterizedControl> control_;
+  EvaluationCounters counters_;
+  double terminal_cost_ = 0.0, running_cost_ = 0.0;
+  AdjointResult last_adjoint_;
+  dae::IntegratorStats forward_stats_, backward_stats_;
+  double forward_seconds_ = 0.0, backward_seconds_ = 0.0;
+};
+
+}  // namespace ocp

@@ -1,0 +1,85 @@
+// Consistent values of the adjoint at the final time and at control breakpoints (DESIGN.md 2.2).
+//
+// From the boundary term of the Lagrangian, h_q dq + h_v dv + a_q^T dq + a_v^T M dv = 0 for all
+// admissible variations (G dq = 0, G dv + Gv_q dq = 0, G = Phi_q, Gv_q = (Phi_q v)_q = Phidot_q):
+//
+//   TC1:  [ M  -G^T ] [ a_v ]   [ b_v        ]
+//         [ G   0   ] [ nu1 ] = [ g_lambda^T ]          M a_v = b_v + G^T nu1
+//   TC2:  a_q = b_q + Gv_q^T nu1 + G^T nu2, nu2 such that the velocity-level adjoint
+//         constraint holds:  kGGL:    G a_q = 0;
+//                            kIndex3: d/dt (G a_v - g_lambda^T) = 0, i.e.
+//              Gv_q a_v + G M^-1 (-a_q - f_v^T a_v + g_v^T) - d/dt g_lambda^T = 0.
+//
+// At tf, b_q = -h_q^T and b_v = -h_v^T. At a breakpoint t_b, integrating backward, b_q = a_q(t_b+)
+// and b_v = M a_v(t_b+) (the right-limit values), and all forward quantities are the left limits
+// (u, lambda, lambda' on the earlier segment): a(t_b-) starts the earlier segment.
+//
+// The algebraic parts and the derivatives follow from the differentiated adjoint constraints:
+//   kGGL:    G M^-1 G^T a_mu     = d/dt g_lambda^T - Gv_q a_v - G M^-1 (-a_q - f_v^T a_v + g_v^T)
+//            G G^T a_lambda      = -Gv_q a_q - G (K^T a_v + Gv_q^T a_mu + g_q^T)
+//   kIndex3: a_lambda is determined only at the acceleration level (second derivative of the
+//            adjoint constraint); it is estimated (least squares on the level-2 condition with
+//            the known terms, or the right-limit value at a breakpoint) and IDAS's first
+//            corrector iterations settle it (a_lambda is excluded from the error test).
+// with a_q' and a_v' from FB_q = 0 and FB_v = 0 (adjoint_dae.h). d/dt g_lambda = W lambda' needs
+// lambda' of the forward solution: a central difference of the augmented-system lambda(q, v, u)
+// (Suh eq. 4.15) along (v, v', u') — first derivatives of the model only.
+#pragma once
+
+#include <string>
+
+#include <Eigen/Core>
+
+#include "dae/descriptor_model.h"
+#include "ocp/adjoint_dae.h"
+#include "ocp/cost_terms.h"
+
+namespace ocp {
+
+// The forward solution at one time, as one-sided limits on segment `segment`.
+struct ForwardPoint {
+  double t = 0.0;
+  Eigen::VectorXd q, v, lambda, u, u_dot;
+};
+
+// How the adjoint values at tf and at breakpoints are obtained. kNone exists to measure what the
+// projections buy: naive transversality at tf (M a_v = -h_v^T, a_q = -h_q^T, Suh eq. 3.30) and
+// a(t_b-) = a(t_b+) at breakpoints.
+enum class AdjointProjection { kConsistent, kNone };
+
+struct ProjectedAdjoint {
+  Eigen::VectorXd a;      // [a_q, a_v, a_lambda (, a_mu)]
+  Eigen::VectorXd a_dot;  // its time derivative (algebraic parts 0)
+  Eigen::VectorXd nu1, nu2;
+  // max |G a_v - g_lambda^T| and of the velocity-level constraint after the projection.
+  double position_residual = 0.0;
+  double velocity_residual = 0.0;
+};
+
+class AdjointProjector {
+ public:
+  // dae is used for its blocks and cost gradient (its forward point is overwritten).
+  explicit AdjointProjector(AdjointDae* dae);
+
+  // b_q = -h_q^T, b_v = -h_v^T at x = forward state at tf.
+  void Terminal(const ForwardPoint& x, const Eigen::VectorXd& h_q, const Eigen::VectorXd& h_v,
+                AdjointProjection projection, ProjectedAdjoint* out);
+  // a(t_b-) from a_plus = a(t_b+), x_left = forward state at t_b on the earlier segment.
+  void Breakpoint(const ForwardPoint& x_left, const Eigen::VectorXd& a_plus,
+                  AdjointProjection projection, ProjectedAdjoint* out);
+
+  // lambda and v' of the augmented system at (q, v, u).
+  void Augmented(const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& u,
+                 Eigen::VectorXd* lambda, Eigen::VectorXd* accel);
+  // lambda' along the forward solution through x (central difference, step `time_step`).
+  Eigen::VectorXd LambdaRate(const ForwardPoint& x);
+  double time_step = 1e-5;
+
+ private:
+  void Project(const ForwardPoint& x, const Eigen::VectorXd& b_q, const Eigen::VectorXd& b_v,
+               bool project, const Eigen::VectorXd* a_lambda_guess, ProjectedAdjoint* out);
+
+  AdjointDae* dae_;
+};
+
+}  // namespace ocp

@@ -7,7 +7,7 @@ if(NOT IPOPT_FOUND)
   return()
 endif()
 
-add_library(dmoc_baseline_collocation STATIC collocation.cc)
+add_library(dmoc_baseline_collocation STATIC collocation.cc self_check.cc)
 target_include_directories(dmoc_baseline_collocation PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dmoc_baseline_collocation PUBLIC PkgConfig::IPOPT)
 

@@ -62,29 +62,24 @@ struct ArmModel {
     a[1] = (m11 * b2 - m12 * b1) / det;
   }
 
-  // Centre-of-mass velocities and accelerations of both links.
+  // Centre-of-mass accelerations (X1'', Y1'', X2'', Y2'') of both links given a.
   template <class T>
-  static void Kinematics(const T* x, const T* a, T* vel, T* acc) {
+  static void CentreAccelerations(const T* x, const T* a, T* acc) {
     const T s1 = sin(x[0]), c1 = cos(x[0]);
     const T s2 = sin(x[1]), c2 = cos(x[1]);
     const T w1 = x[2], w2 = x[3];
     // Link 1 centre: l1 e(th1); the joint: 2 l1 e(th1); link 2 centre adds l2 e(th2).
-    const T vx1 = -kL1 * s1 * w1, vy1 = kL1 * c1 * w1;
-    const T ax1 = -kL1 * (s1 * a[0] + c1 * w1 * w1);
-    const T ay1 = kL1 * (c1 * a[0] - s1 * w1 * w1);
-    const T vx2 = 2.0 * vx1 - kL2 * s2 * w2;
-    const T vy2 = 2.0 * vy1 + kL2 * c2 * w2;
-    const T ax2 = 2.0 * ax1 - kL2 * (s2 * a[1] + c2 * w2 * w2);
-    const T ay2 = 2.0 * ay1 + kL2 * (c2 * a[1] - s2 * w2 * w2);
-    vel[0] = vx1, vel[1] = vy1, vel[2] = vx2, vel[3] = vy2;
-    acc[0] = ax1, acc[1] = ay1, acc[2] = ax2, acc[3] = ay2;
+    acc[0] = -kL1 * (s1 * a[0] + c1 * w1 * w1);
+    acc[1] = kL1 * (c1 * a[0] - s1 * w1 * w1);
+    acc[2] = 2.0 * acc[0] - kL2 * (s2 * a[1] + c2 * w2 * w2);
+    acc[3] = 2.0 * acc[1] + kL2 * (c2 * a[1] - s2 * w2 * w2);
   }
 
   // lambda1..4 (Suh's convention) from the minimal state and a = Acceleration(x, u).
   template <class T>
   static void Multipliers(const T* x, const T* a, T* lambda) {
-    T vel[4], acc[4];
-    Kinematics(x, a, vel, acc);
+    T acc[4];
+    CentreAccelerations(x, a, acc);
     lambda[2] = -kM2 * acc[2];
     lambda[3] = -kM2 * (acc[3] + kG);
     lambda[0] = lambda[2] - kM1 * acc[0];

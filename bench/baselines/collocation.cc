@@ -57,6 +57,7 @@ BaselineResult Solve(int N, int repetitions, const CollocationOptions& options) 
   app->Options()->SetStringValue("linear_solver", options.linear_solver);
   app->Options()->SetStringValue("hessian_approximation", "exact");
   app->Options()->SetIntegerValue("max_iter", options.max_iter);
+  app->Options()->SetNumericValue("nlp_scaling_max_gradient", options.nlp_scaling_max_gradient);
   app->Options()->SetIntegerValue("print_level", options.print_level);
   app->Options()->SetStringValue("sb", "yes");  // no banner
   app->Options()->SetStringValue("derivative_test", options.derivative_test);

@@ -7,7 +7,7 @@
 //     running cost by the matching Simpson rule, J = h(x(tf)) + 1/2 int r dt,
 //   - exact sparse constraint Jacobian and exact Hessian of the Lagrangian (dual numbers),
 //   - initial guess u = 0 and the free swing (RK4) at every collocation point,
-//   - IPOPT: tol 1e-8, mu_strategy adaptive, MUMPS, print_level 0.
+//   - IPOPT: tol 1e-8, mu_strategy adaptive, MUMPS, nlp_scaling_max_gradient 3, print_level 0.
 // The dynamics are written here from the catalogue in minimal coordinates (pendulum_model.h,
 // arm_model.h); nothing is shared with dae/, ocp/ or problems/.
 //
@@ -40,6 +40,11 @@ struct CollocationOptions {
   double tol = 1e-8;                     // IPOPT tol (scaled NLP error)
   std::string mu_strategy = "adaptive";  // IPOPT mu_strategy
   std::string linear_solver = "mumps";   // what the Debian build of IPOPT 3.11 has
+  // Objective scaled so that its largest initial gradient entry is at most this (IPOPT
+  // nlp_scaling_max_gradient, default 100). 3 from a sweep of MP-3b over N = 40..400: 13.7 IPOPT
+  // iterations on average and always the J* extremal, against 16.7 and once (N = 180) the
+  // wrong extremal with 100; PD-2b takes 4 instead of 5 iterations, J moves by < 1e-10.
+  double nlp_scaling_max_gradient = 3.0;
   int max_iter = 500;
   int print_level = 0;
   std::string derivative_test = "none";  // IPOPT derivative_test: "second-order" checks all

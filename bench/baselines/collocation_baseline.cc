@@ -1,6 +1,6 @@
 // collocation_baseline: solves catalogue problems by Hermite-Simpson collocation + IPOPT and
 // prints J, its error to J*, IPOPT iterations and the median solve time; with --u, u(t) too.
-// Exit status 1 if any solve did not converge.
+// Exit status 1 if any solve did not converge (or, with --self-check, a check failed).
 #include <IpoptConfig.h>
 
 #include <cmath>
@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bench/baselines/collocation.h"
+#include "bench/baselines/self_check.h"
 
 int main(int argc, char** argv) {
   CLI::App cli("Direct-collocation (Hermite-Simpson, piecewise-constant u) + IPOPT baseline");
@@ -26,17 +27,37 @@ int main(int argc, char** argv) {
   cli.add_flag("--u", print_u, "print u(t) on the grid after each solve");
   cli.add_option("--tol", options.tol, "IPOPT tol");
   cli.add_option("--mu-strategy", options.mu_strategy, "IPOPT mu_strategy");
+  cli.add_option("--max-gradient", options.nlp_scaling_max_gradient,
+                 "IPOPT nlp_scaling_max_gradient");
   cli.add_option("--print-level", options.print_level, "IPOPT print_level");
   cli.add_option("--derivative-test", options.derivative_test,
                  "IPOPT derivative_test (none, first-order, second-order)");
   cli.add_option("--ipopt-options", options.options_file,
                  "IPOPT options file applied after the defaults (for tuning)");
+  bool self_check = false;
+  cli.add_flag("--self-check", self_check,
+               "check the models against the descriptor equations and the NLP derivatives "
+               "against central differences (N = 6), then exit");
   CLI11_PARSE(cli, argc, argv);
 
+  if (self_check) {
+    bool passed = true;
+    for (const std::string& id : ids) {
+      const baselines::SelfCheckResult c = baselines::SelfCheck(id, 6);
+      std::printf("%-6s descriptor residual %.2e  gradient %.2e  jacobian %.2e  hessian %.2e  %s\n",
+                  id.c_str(), c.descriptor_residual, c.gradient_error, c.jacobian_error,
+                  c.hessian_error, c.passed ? "passed" : "FAILED");
+      passed = passed && c.passed;
+    }
+    return passed ? 0 : 1;
+  }
+
   std::printf("# Hermite-Simpson collocation, piecewise-constant u, IPOPT %s (%s, tol %g, "
-              "mu_strategy %s), exact Jacobian and Hessian; %u hardware threads\n",
+              "mu_strategy %s, nlp_scaling_max_gradient %g), exact Jacobian and Hessian; "
+              "%u hardware threads\n",
               IPOPT_VERSION, options.linear_solver.c_str(), options.tol,
-              options.mu_strategy.c_str(), std::thread::hardware_concurrency());
+              options.mu_strategy.c_str(), options.nlp_scaling_max_gradient,
+              std::thread::hardware_concurrency());
   std::printf("# J: NLP objective; J_sim: the same u re-simulated (RK4, 64 steps/interval); "
               "time, cpu: median wall and process CPU time of %d solves after a warm-up\n", repetitions);
   std::printf("%-6s %5s %5s %16s %10s %16s %10s %10s %10s %10s  %s\n", "id", "N", "iter", "J",

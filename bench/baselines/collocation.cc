@@ -4,6 +4,7 @@
 #include <IpSolveStatistics.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <ctime>
 #include <stdexcept>
@@ -136,6 +137,12 @@ void CheckArguments(int N, int repetitions) {
                                 " < 1");
 }
 
+// Catalogue ids are lower case in file names ("pd-2b"), upper case in PROBLEMS.md ("PD-2b").
+std::string Lower(std::string id) {
+  for (char& c : id) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return id;
+}
+
 [[noreturn]] void UnknownId(const std::string& id) {
   throw std::invalid_argument("collocation baseline: unknown problem id '" + id +
                               "' (known: pd-2b, mp-3b)");
@@ -147,22 +154,25 @@ BaselineResult SolveCollocation(const std::string& id, int N, int repetitions) {
   return SolveCollocation(id, N, repetitions, CollocationOptions());
 }
 
-BaselineResult SolveCollocation(const std::string& id, int N, int repetitions,
+BaselineResult SolveCollocation(const std::string& name, int N, int repetitions,
                                 const CollocationOptions& options) {
   CheckArguments(N, repetitions);
+  const std::string id = Lower(name);
   if (id == "pd-2b") return Solve<PendulumModel>(N, repetitions, options);
   if (id == "mp-3b") return Solve<ArmModel>(N, repetitions, options);
   UnknownId(id);
 }
 
-double SimulatedCost(const std::string& id, const std::vector<double>& u, int N) {
+double SimulatedCost(const std::string& name, const std::vector<double>& u, int N) {
+  const std::string id = Lower(name);
   if (N < 1) throw std::invalid_argument("SimulatedCost: N = " + std::to_string(N) + " < 1");
   if (id == "pd-2b") return Simulate<PendulumModel>(u, N);
   if (id == "mp-3b") return Simulate<ArmModel>(u, N);
   UnknownId(id);
 }
 
-double ReferenceCost(const std::string& id) {
+double ReferenceCost(const std::string& name) {
+  const std::string id = Lower(name);
   if (id == "pd-2b") return PendulumModel::kReferenceJ;
   if (id == "mp-3b") return ArmModel::kReferenceJ;
   UnknownId(id);

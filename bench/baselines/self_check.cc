@@ -1,6 +1,7 @@
 #include "bench/baselines/self_check.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -138,7 +139,9 @@ SelfCheckResult Check(int N) {
 
 }  // namespace
 
-SelfCheckResult SelfCheck(const std::string& id, int N) {
+SelfCheckResult SelfCheck(const std::string& name, int N) {
+  std::string id = name;
+  for (char& c : id) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (N < 1) throw std::invalid_argument("SelfCheck: N = " + std::to_string(N) + " < 1");
   if (id == "pd-2b") return Check<PendulumModel>(N);
   if (id == "mp-3b") return Check<ArmModel>(N);

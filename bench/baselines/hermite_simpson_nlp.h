@@ -262,17 +262,16 @@ class HermiteSimpsonNlp : public Ipopt::TNLP {
               xe = StateIndex(k + 1);
     const int row_m = 2 * nx * k, row_e = row_m + nx;
     for (int i = 0; i < nx; ++i) {
-      const double d = 1.0;
       // c_m row i.
       for (int j = 0; j < nx; ++j)
         if (i == j || FxNonzero(i, j))
-          emit(row_m + i, xk + j, -0.5 * (i == j) * d - h / 8.0 * Fx(jk, i, j));
+          emit(row_m + i, xk + j, -0.5 * (i == j) - h / 8.0 * Fx(jk, i, j));
       for (int j = 0; j < nu; ++j)
         if (FuNonzero(i, j)) emit(row_m + i, uk + j, -h / 8.0 * (Fu(jk, i, j) - Fu(je, i, j)));
       emit(row_m + i, xm + i, 1.0);
       for (int j = 0; j < nx; ++j)
         if (i == j || FxNonzero(i, j))
-          emit(row_m + i, xe + j, -0.5 * (i == j) * d + h / 8.0 * Fx(je, i, j));
+          emit(row_m + i, xe + j, -0.5 * (i == j) + h / 8.0 * Fx(je, i, j));
       // c_e row i.
       for (int j = 0; j < nx; ++j)
         if (i == j || FxNonzero(i, j))

@@ -400,6 +400,7 @@ const ConsistentState& ForwardIntegrator::segment_begin_state(int k) const {
 const ConsistentState& ForwardIntegrator::segment_end_state(int k) const {
   return impl_->segments.at(k)->end_state;
 }
+SUNContext ForwardIntegrator::sun_context() const { return impl_->ctx.get(); }
 int ForwardIntegrator::size() const { return impl_->n; }
 int ForwardIntegrator::offset_v() const { return impl_->nq; }
 int ForwardIntegrator::offset_lambda() const { return 2 * impl_->nq; }

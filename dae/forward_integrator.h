@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <sundials/sundials_context.h>
 
 #include "dae/control_function.h"
 #include "dae/descriptor_model.h"
@@ -63,7 +64,8 @@ class ForwardIntegrator {
 
   // Integrates from the consistent state x0 (x0.t = t0) to tf, restarting at u's breakpoints.
   // The output grid must lie in [t0, tf]; at a breakpoint the right-limit values are reported.
-  // quadrature may be null.
+  // quadrature may be null. With record_for_adjoint, u and quadrature must stay alive until the
+  // backward pass is done: IDAS re-integrates the forward problem between checkpoints.
   IntegrationResult Solve(const ConsistentState& x0, double tf, const ControlFunction& u,
                           const std::vector<double>& output_times,
                           const QuadratureIntegrand* quadrature, Trajectory* out,
@@ -76,6 +78,9 @@ class ForwardIntegrator {
   double segment_begin(int k) const;
   double segment_end(int k) const;
   void* segment_memory(int k);  // the IDAS memory holding segment k's checkpoints
+  // The SUNDIALS context of those memories: vectors, matrices and solvers of a backward problem
+  // on them must be created with it.
+  SUNContext sun_context() const;
   // State at the ends of segment k as IDAS left it (left limit at the end, right at the begin).
   const ConsistentState& segment_begin_state(int k) const;
   const ConsistentState& segment_end_state(int k) const;

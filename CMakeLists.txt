@@ -29,11 +29,11 @@ set(DMOC_SUNDIALS_LIBS
     SUNDIALS::idas_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixsparse_shared
     SUNDIALS::sunlinsolklu_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
 
+enable_testing()
 foreach(dir dae ocp problems apps bench)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
 endforeach()
 
-enable_testing()
 add_subdirectory(tests)

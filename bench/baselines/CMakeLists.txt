@@ -13,3 +13,6 @@ target_link_libraries(dmoc_baseline_collocation PUBLIC PkgConfig::IPOPT)
 
 add_executable(collocation_baseline collocation_baseline.cc)
 target_link_libraries(collocation_baseline PRIVATE dmoc_baseline_collocation CLI11::CLI11)
+
+# The baseline's own derivative and physics check runs with the test suite (fast).
+add_test(NAME baseline_collocation_self_check COMMAND collocation_baseline --self-check)

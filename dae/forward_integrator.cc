@@ -467,7 +467,7 @@ IntegrationResult ForwardIntegrator::Solve(const ConsistentState& x0, double tf,
   m.horizon = tf - t0;
 
   const int nt = static_cast<int>(output_times.size());
-  out->t.assign(nt, 0.0);
+  out->t = output_times;
   out->u.setConstant(m.nu, nt, std::numeric_limits<double>::quiet_NaN());
   out->q.setConstant(m.nq, nt, std::numeric_limits<double>::quiet_NaN());
   out->v.setConstant(m.nq, nt, std::numeric_limits<double>::quiet_NaN());

@@ -120,7 +120,7 @@ int RunCheck(const RunOptions& options) {
              data.phi.size() ? data.phi.cwiseAbs().maxCoeff() : 0.0,
              phi_dot.size() ? phi_dot.cwiseAbs().maxCoeff() : 0.0);
   const auto guess = InitialGuessControl(p);
-  dae::ForwardIntegrator integrator(model, s.solver.integrator);
+  dae::ForwardIntegrator integrator(model, s.solver.options.integrator);
   const dae::ConsistentState x0 = WithFile(s.file, [&]() {
     return integrator.MakeConsistent(s.t0, p.problem.InitialPositions(),
                                      p.problem.InitialVelocities(), *guess, p.problem.held_q,

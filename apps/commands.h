@@ -25,7 +25,8 @@ int RunCheck(const RunOptions& options);
 int RunSimulate(const RunOptions& options);
 int RunSolve(const RunOptions& options);
 int RunReference(const RunOptions& options);
-int RunCompare(const std::string& dir_a, const std::string& dir_b);
+// With plot, overlays A (solid) and B (dashed) for the first columns, PNGs in DIR_A.
+int RunCompare(const std::string& dir_a, const std::string& dir_b, bool plot);
 
 struct BatchOptions {
   std::string manifest;

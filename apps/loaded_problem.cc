@@ -13,20 +13,26 @@
 namespace apps {
 namespace {
 
-// g = r / 2, the integrand of J, for the forward integrator's quadrature.
+// g = r / 2, the integrand of J, for the forward integrator's quadrature, divided by a scale:
+// IDAS tests the quadrature's error against the forward atol, absolutely, so an integral of
+// size 1e3 (PD-2b's reaction forces) would force steps so small that the integration fails.
+// The scale |g(t0)| (tf - t0) makes the test relative (as ocp::OcpObjective does).
 class RunningCostIntegrand : public dae::QuadratureIntegrand {
  public:
-  explicit RunningCostIntegrand(const ocp::CostFunctional& cost) : cost_(cost) {}
+  RunningCostIntegrand(const ocp::CostFunctional& cost, double scale)
+      : cost_(cost), scale_(scale) {}
   int size() const override { return 1; }
   void Eval(double, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
             const Eigen::VectorXd& lambda, const Eigen::VectorXd& u,
             Eigen::VectorXd* out) const override {
     out->resize(1);
-    (*out)[0] = cost_.Running(q, v, lambda, u);
+    (*out)[0] = cost_.Running(q, v, lambda, u) / scale_;
   }
+  double scale() const { return scale_; }
 
  private:
   const ocp::CostFunctional& cost_;
+  double scale_;
 };
 
 class TabulatedControl : public dae::ControlFunction {
@@ -128,14 +134,17 @@ std::unique_ptr<dae::ControlFunction> TabulatedControlFromCsv(const LoadedProble
 SimulationResult Simulate(const LoadedProblem& p, const dae::ControlFunction& u) {
   const auto start = std::chrono::steady_clock::now();
   SimulationResult r;
-  dae::ForwardIntegrator integrator(*p.model, p.spec.solver.integrator);
+  dae::ForwardIntegrator integrator(*p.model, p.spec.solver.options.integrator);
   r.initial = WithFile(p.spec.file, [&]() {
     return integrator.MakeConsistent(p.spec.t0, p.problem.InitialPositions(),
                                      p.problem.InitialVelocities(), u, p.problem.held_q,
                                      p.problem.held_v, p.spec.initial_state.max_correction);
   });
   const ocp::CostFunctional cost = p.problem.MakeCost();
-  const RunningCostIntegrand integrand(cost);
+  Eigen::VectorXd u0;
+  u.Eval(p.spec.t0, 0, &u0, nullptr);
+  const double g0 = cost.Running(r.initial.q, r.initial.v, r.initial.lambda, u0);
+  const RunningCostIntegrand integrand(cost, std::max(1.0, std::abs(g0) * (p.spec.tf - p.spec.t0)));
   const dae::IntegrationResult result = integrator.Solve(r.initial, p.spec.tf, u, OutputTimes(p),
                                                          &integrand, &r.trajectory);
   r.ok = result.status == dae::IntegrationStatus::kSuccess;
@@ -143,7 +152,7 @@ SimulationResult Simulate(const LoadedProblem& p, const dae::ControlFunction& u)
   if (r.ok) {
     const dae::Trajectory& tr = r.trajectory;
     const Eigen::Index last = static_cast<Eigen::Index>(tr.t.size()) - 1;
-    r.running_cost = tr.quadratures.empty() ? 0.0 : tr.quadratures[0];
+    r.running_cost = tr.quadratures.empty() ? 0.0 : integrand.scale() * tr.quadratures[0];
     r.terminal_cost = cost.Terminal(tr.q.col(last), tr.v.col(last));
     r.cost = r.running_cost + r.terminal_cost;
     r.max_constraint_violation = std::max(tr.phi_norm.size() ? tr.phi_norm.maxCoeff() : 0.0,

@@ -35,10 +35,31 @@ int main(int argc, char** argv) {
   simulate->add_option("--controls", run.controls,
                        "CSV with columns t and one per input (default: the file's initial guess)");
 
+  CLI::App* solve = app.add_subcommand("solve", "solve the optimal control problem");
+  add_run_options(solve, true);
+  solve->add_flag("--quiet", run.quiet, "no iteration log");
+
+  std::string dir_a, dir_b;
+  bool compare_plot = false;
+  CLI::App* compare = app.add_subcommand("compare", "differences between two output directories");
+  compare->add_option("DIR_A", dir_a, "first run's output directory")->required();
+  compare->add_option("DIR_B", dir_b, "second run's output directory")->required();
+  compare->add_flag("--plot", compare_plot, "overlay A and B, PNGs written into DIR_A");
+
+  apps::BatchOptions batch;
+  CLI::App* batch_cmd = app.add_subcommand("batch", "run many jobs in parallel, resumably");
+  batch_cmd->add_option("MANIFEST", batch.manifest, "job list (one per line, or YAML)")
+      ->required();
+  batch_cmd->add_option("--jobs,-j", batch.jobs, "threads (default 1)");
+  batch_cmd->add_option("--out", batch.out, "output directory")->required();
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (check->parsed()) return apps::RunCheck(run);
     if (simulate->parsed()) return apps::RunSimulate(run);
+    if (solve->parsed()) return apps::RunSolve(run);
+    if (compare->parsed()) return apps::RunCompare(dir_a, dir_b, compare_plot);
+    if (batch_cmd->parsed()) return apps::RunBatch(batch);
   } catch (const dae::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return apps::kExitInputError;

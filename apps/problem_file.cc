@@ -549,49 +549,52 @@ class Reader {
   }
 
   void ReadSolver(const SpecNode& node) {
-    SolverSpec& s = spec_.solver;
-    node.ExpectMap({"method", "max_iterations", "gradient_tolerance", "cost_tolerance",
+    ocp::SolverOptions& o = spec_.solver.options;
+    node.ExpectMap({"method", "max_iterations", "max_evaluations", "gradient_tolerance",
+                    "cost_tolerance", "time_limit", "lbfgs_memory", "sweep_relaxation",
                     "integrator"});
-    for (const auto& entry : node.Entries()) {
-      if (entry.first != "integrator") s.given.push_back(entry.first);
-    }
     if (node.Has("method")) {
       const SpecNode m = node.Get("method");
-      s.method = m.String();
-      const std::vector<std::string> methods = {"lbfgs", "sweep"};
-      bool known = false;
-      for (const std::string& k : methods) known = known || k == s.method;
-      if (!known) {
-        m.Fail("unknown method '" + s.method + "'" + DidYouMean(s.method, methods) +
+      if (!ocp::ParseMethod(m.String(), &o.method)) {
+        const std::vector<std::string> methods = {"lbfgs", "sweep", "newton-cg"};
+        m.Fail("unknown method '" + m.String() + "'" + DidYouMean(m.String(), methods) +
                "; known: " + QuotedList(methods));
       }
     }
-    if (node.Has("max_iterations")) s.max_iterations = node.Get("max_iterations").Integer(0);
+    if (node.Has("max_iterations")) o.max_iterations = node.Get("max_iterations").Integer(0);
+    if (node.Has("max_evaluations")) o.max_evaluations = node.Get("max_evaluations").Integer(1);
     if (node.Has("gradient_tolerance")) {
-      s.gradient_tolerance = node.Get("gradient_tolerance").Positive();
+      o.gradient_tolerance = node.Get("gradient_tolerance").NonNegative();
     }
-    if (node.Has("cost_tolerance")) s.cost_tolerance = node.Get("cost_tolerance").NonNegative();
+    if (node.Has("cost_tolerance")) o.cost_tolerance = node.Get("cost_tolerance").NonNegative();
+    if (node.Has("time_limit")) o.time_limit_seconds = node.Get("time_limit").Positive();
+    if (node.Has("lbfgs_memory")) o.lbfgs_memory = node.Get("lbfgs_memory").Integer(1);
+    if (node.Has("sweep_relaxation")) o.sweep_relaxation = node.Get("sweep_relaxation").Positive();
     if (node.Has("integrator")) {
       const SpecNode in = node.Get("integrator");
       in.ExpectMap({"formulation", "rtol", "atol", "max_steps", "initial_step", "max_order"});
-      dae::IntegratorOptions& o = s.integrator;
+      dae::IntegratorOptions& io = o.integrator;
       if (in.Has("formulation")) {
         const SpecNode f = in.Get("formulation");
-        if (!dae::ParseFormulation(f.String(), &o.formulation)) {
+        if (!dae::ParseFormulation(f.String(), &io.formulation)) {
           f.Fail("unknown formulation '" + f.String() + "'" +
                  DidYouMean(f.String(), {"ggl", "index3"}) + "; known: 'ggl', 'index3'");
         }
       }
-      if (in.Has("rtol")) o.rtol = in.Get("rtol").Positive();
-      if (in.Has("atol")) o.atol = in.Get("atol").Positive();
-      if (in.Has("max_steps")) o.max_steps = in.Get("max_steps").Integer(1);
-      if (in.Has("initial_step")) o.initial_step = in.Get("initial_step").NonNegative();
+      if (in.Has("rtol")) io.rtol = in.Get("rtol").Positive();
+      if (in.Has("atol")) io.atol = in.Get("atol").Positive();
+      if (in.Has("max_steps")) io.max_steps = in.Get("max_steps").Integer(1);
+      if (in.Has("initial_step")) io.initial_step = in.Get("initial_step").NonNegative();
       if (in.Has("max_order")) {
         const SpecNode mo = in.Get("max_order");
-        o.max_order = mo.Integer(1);
-        if (o.max_order > 5) mo.Fail("must be at most 5 (BDF), got " + std::to_string(o.max_order));
+        io.max_order = mo.Integer(1);
+        if (io.max_order > 5) mo.Fail("must be at most 5 (BDF), got " + std::to_string(io.max_order));
       }
+      std::string error;
+      if (!io.IsValid(&error)) in.Fail(error);
     }
+    std::string error;
+    if (!o.IsValid(&error)) node.Fail(error);
   }
 
   SpecNode root_;

@@ -15,6 +15,7 @@
 #include "dae/descriptor_model.h"
 #include "dae/integrator_options.h"
 #include "ocp/control_parameterization.h"
+#include "ocp/solver_options.h"
 
 namespace apps {
 
@@ -109,14 +110,10 @@ struct CostTermSpec {
   std::vector<double> targets;  // one per name (kControl, kReaction: 0)
 };
 
+// The optimiser's options (ocp/solver_options.h, defaults there) with what the file sets;
+// options.integrator holds the integrator settings of every forward and backward solve.
 struct SolverSpec {
-  std::string method = "lbfgs";
-  int max_iterations = 200;
-  double gradient_tolerance = 1e-8;  // on the relative stationarity norm
-  double cost_tolerance = 1e-12;     // on the relative change of J
-  dae::IntegratorOptions integrator;
-  // Which keys the file set (so that only those override the solver's own defaults).
-  std::vector<std::string> given;
+  ocp::SolverOptions options;
 };
 
 struct ProblemSpec {

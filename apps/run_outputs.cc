@@ -13,7 +13,7 @@ nlohmann::json Number(double x) { return std::isfinite(x) ? nlohmann::json(x) : 
 
 nlohmann::json MakeSummary(const LoadedProblem& p, const SimulationResult& sim,
                            const RunInfo& info) {
-  const dae::IntegratorOptions& io = p.spec.solver.integrator;
+  const dae::IntegratorOptions& io = p.spec.solver.options.integrator;
   const dae::IntegratorStats& st = sim.trajectory.stats;
   nlohmann::json j;
   j["problem"] = p.spec.name;

@@ -33,6 +33,6 @@ cost:
 solver:
   method: lbfgs
   max_iterations: 200
-  gradient_tolerance: 1e-8
+  gradient_tolerance: 1e-6
   integrator: {formulation: ggl, rtol: 1e-9, atol: 1e-11}
 reference: {model: pendulum}

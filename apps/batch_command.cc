@@ -1,0 +1,213 @@
+// dmoc batch MANIFEST --jobs N --out DIR: many solves on N threads, resumable.
+//
+// Layout of DIR:
+//   DIR/jobs/<id>/       outputs of job <id> (summary.json, trajectory.csv)
+//   DIR/jobs/<id>.json   the job's result row; written atomically as the job's last act, so it
+//                        exists exactly when the job is finished (ok or failed)
+//   DIR/results.csv      one row per finished job, rebuilt atomically from the rows after every
+//                        job and at the end
+// A re-run skips the jobs whose row exists and matches the manifest's job (same file, command
+// and overrides): a batch killed half-way resumes where it stopped, and no job is listed twice.
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "apps/batch_manifest.h"
+#include "apps/commands.h"
+#include "apps/loaded_problem.h"
+#include "apps/outputs.h"
+#include "apps/run_outputs.h"
+#include "apps/solve_core.h"
+#include "dae/input_error.h"
+
+namespace apps {
+namespace {
+
+std::string JobName(int id) { return fmt::format("{:04d}", id); }
+
+nlohmann::json JobKey(const BatchJob& job) {
+  return {{"file", job.file}, {"command", job.command}, {"overrides", job.overrides}};
+}
+
+// Runs one job; never throws (a failing job is a row with its message).
+nlohmann::json RunOneJob(const BatchJob& job, const std::string& job_dir) {
+  const auto start = std::chrono::steady_clock::now();
+  nlohmann::json row = JobKey(job);
+  row["job"] = job.id;
+  row["status"] = "failed";
+  row["J"] = nullptr;
+  row["iterations"] = nullptr;
+  row["converged"] = false;
+  row["error"] = "";
+  try {
+    const LoadedProblem p = LoadProblem(job.file, job.overrides);
+    SimulationResult sim;
+    RunInfo info;
+    std::string error;
+    if (job.command == "simulate") {
+      sim = Simulate(p, *InitialGuessControl(p));
+      info.command = "simulate";
+      info.converged = sim.ok;
+      info.stop_reason = "SIMULATION";
+      info.forward_solves = 1;
+      info.wall_seconds = sim.wall_seconds;
+      if (!sim.ok) error = "integration failed: " + sim.message;
+    } else {
+      SolveOutcome out = SolveLoaded(p, false);
+      sim = out.simulation;
+      info = out.info;
+      error = out.error;
+    }
+    if (error.empty()) {
+      WriteRunOutputs(job_dir, p, sim, info, false);
+      row["J"] = sim.cost;
+      row["iterations"] = info.iterations;
+      row["converged"] = info.converged;
+      row["status"] = info.converged ? "ok" : "not_converged";
+      if (!info.converged) row["error"] = info.stop_reason + ": " + info.message;
+    } else {
+      row["error"] = error;
+    }
+  } catch (const std::exception& e) {
+    row["error"] = e.what();
+  }
+  row["wall_seconds"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return row;
+}
+
+// RFC 4180 quoting where needed.
+std::string CsvCell(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string ResultsCsv(const std::map<int, nlohmann::json>& rows) {
+  std::string out = "job,file,command,overrides,status,J,iterations,wall_seconds,error\n";
+  for (const auto& [id, r] : rows) {
+    std::string overrides;
+    for (const auto& o : r["overrides"]) overrides += (overrides.empty() ? "" : " ") + o.get<std::string>();
+    const auto number = [](const nlohmann::json& v) {
+      return v.is_null() ? std::string() : fmt::format("{}", v.get<double>());
+    };
+    out += fmt::format("{},{},{},{},{},{},{},{:.3f},{}\n", id,
+                       CsvCell(r["file"].get<std::string>()),
+                       CsvCell(r["command"].get<std::string>()), CsvCell(overrides),
+                       r["status"].get<std::string>(), number(r["J"]),
+                       r["iterations"].is_null() ? "" : std::to_string(r["iterations"].get<int>()),
+                       r["wall_seconds"].get<double>(), CsvCell(r["error"].get<std::string>()));
+  }
+  return out;
+}
+
+// The row of a finished job, if there is one for this very job.
+bool ReadFinishedRow(const std::string& path, const BatchJob& job, nlohmann::json* row) {
+  if (::access(path.c_str(), R_OK) != 0) return false;
+  try {
+    *row = nlohmann::json::parse(ReadWholeFile(path));
+    for (const auto& [key, value] : JobKey(job).items()) {
+      if (!row->contains(key) || (*row)[key] != value) return false;
+    }
+    return row->contains("status") && row->contains("wall_seconds");
+  } catch (const std::exception&) {
+    return false;  // unreadable: run the job again
+  }
+}
+
+std::string Duration(double seconds) {
+  if (seconds < 60) return fmt::format("{:.1f} s", seconds);
+  if (seconds < 3600) return fmt::format("{}m{:02d}s", int(seconds) / 60, int(seconds) % 60);
+  return fmt::format("{}h{:02d}m", int(seconds) / 3600, (int(seconds) % 3600) / 60);
+}
+
+}  // namespace
+
+int RunBatch(const BatchOptions& options) {
+  const std::vector<BatchJob> jobs = ReadManifest(options.manifest);
+  if (options.jobs < 1) throw dae::InputError("--jobs", "must be at least 1");
+  if (options.out.empty()) throw dae::InputError("--out", "an output directory is required");
+  const std::string jobs_dir = options.out + "/jobs";
+  MakeDirectories(jobs_dir);
+
+  std::map<int, nlohmann::json> rows;
+  std::vector<const BatchJob*> todo;
+  for (const BatchJob& job : jobs) {
+    nlohmann::json row;
+    if (ReadFinishedRow(jobs_dir + "/" + JobName(job.id) + ".json", job, &row)) {
+      rows[job.id] = row;
+    } else {
+      todo.push_back(&job);
+    }
+  }
+  const size_t total = jobs.size(), skipped = rows.size();
+  int failed_before = 0;
+  for (const auto& entry : rows) failed_before += entry.second["status"] != "ok";
+  fmt::print("batch {}: {} jobs on {} threads{}\n", options.manifest, total, options.jobs,
+             skipped ? fmt::format(", {} already finished (skipped)", skipped) : "");
+  std::fflush(stdout);
+
+  std::mutex mutex;
+  std::atomic<size_t> next{0};
+  size_t done_now = 0;
+  int failed = failed_before;
+  const auto start = std::chrono::steady_clock::now();
+  const bool tty = ::isatty(STDERR_FILENO);
+  auto worker = [&]() {
+    for (;;) {
+      const size_t k = next++;
+      if (k >= todo.size()) return;
+      const BatchJob& job = *todo[k];
+      const std::string name = JobName(job.id);
+      const nlohmann::json row = RunOneJob(job, jobs_dir + "/" + name);
+      std::lock_guard<std::mutex> lock(mutex);
+      try {
+        WriteFileAtomically(jobs_dir + "/" + name + ".json", row.dump() + "\n");
+      } catch (const dae::InputError& e) {
+        fmt::print(stderr, "\nerror: {}\n", e.what());  // the job will run again next time
+      }
+      rows[job.id] = row;
+      ++done_now;
+      if (row["status"] != "ok") {
+        ++failed;
+        fmt::print(stderr, "{}job {} ({}) {}: {}\n", tty ? "\r\033[K" : "", job.id, job.file,
+                   row["status"].get<std::string>(), row["error"].get<std::string>());
+      }
+      try {
+        WriteFileAtomically(options.out + "/results.csv", ResultsCsv(rows));
+      } catch (const dae::InputError& e) {
+        fmt::print(stderr, "\nerror: {}\n", e.what());
+      }
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double left = elapsed / done_now * (todo.size() - done_now);
+      fmt::print(stderr, "{}batch: {}/{} done, {} failed, elapsed {}, about {} left{}",
+                 tty ? "\r\033[K" : "", skipped + done_now, total, failed, Duration(elapsed),
+                 Duration(left), tty ? "" : "\n");
+      std::fflush(stderr);
+    }
+  };
+  std::vector<std::thread> threads;
+  const int n = std::min<int>(options.jobs, std::max<size_t>(1, todo.size()));
+  for (int i = 0; i < n; ++i) threads.emplace_back(worker);
+  for (std::thread& t : threads) t.join();
+  if (tty && !todo.empty()) fmt::print(stderr, "\n");
+
+  WriteFileAtomically(options.out + "/results.csv", ResultsCsv(rows));
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  fmt::print("batch: {} jobs, {} ok, {} failed ({} run now in {}); results in {}/results.csv\n",
+             total, total - failed, failed, todo.size(), Duration(elapsed), options.out);
+  return failed == 0 ? kExitOk : kExitNumericalFailure;
+}
+
+}  // namespace apps

@@ -1,0 +1,42 @@
+// dmoc solve FILE: the optimal control, with the iteration log as it runs and a summary.
+#include <fmt/format.h>
+
+#include "apps/commands.h"
+#include "apps/solve_core.h"
+
+namespace apps {
+
+int RunSolve(const RunOptions& options) {
+  const LoadedProblem p = LoadProblem(options.file, options.overrides);
+  if (!options.quiet) {
+    fmt::print("{}: {} ({} coordinates, {} multipliers, {} inputs, {} control coefficients)\n",
+               p.spec.name, p.spec.description, p.model->nq(), p.model->nlambda(),
+               p.model->nu(), p.problem.InitialCoefficients().size());
+  }
+  const SolveOutcome out = SolveLoaded(p, !options.quiet);
+  if (!out.ok) {
+    fmt::print(stderr, "error: {}: {}\n", p.spec.file, out.error);
+    return kExitNumericalFailure;
+  }
+  const std::string dir = OutputDirectory(options.out, p);
+  const std::vector<std::string> files =
+      WriteRunOutputs(dir, p, out.simulation, out.info, options.plot);
+  const RunInfo& i = out.info;
+  fmt::print("{}: {} after {} iterations ({} forward, {} backward solves, {:.2f} s)\n",
+             p.spec.name, i.stop_reason, i.iterations, i.forward_solves, i.backward_solves,
+             i.wall_seconds);
+  fmt::print("  J = {:.10g} (running {:.6g}, terminal {:.6g}), |gradient| = {:.3g}, max "
+             "constraint violation {:.2g}\n",
+             out.simulation.cost, out.simulation.running_cost, out.simulation.terminal_cost,
+             i.gradient_norm, out.simulation.max_constraint_violation);
+  if (!i.message.empty()) fmt::print("  {}\n", i.message);
+  for (const std::string& f : files) fmt::print("  wrote {}\n", f);
+  if (!i.converged) {
+    fmt::print(stderr, "error: {}: the optimiser did not converge ({}): {}\n", p.spec.file,
+               i.stop_reason, i.message);
+    return kExitNumericalFailure;
+  }
+  return kExitOk;
+}
+
+}  // namespace apps

@@ -1,0 +1,27 @@
+// One optimal control solve of a loaded problem, shared by `dmoc solve` and the batch jobs:
+// ocp::OcpObjective (forward + adjoint solves) minimised by ocp::Minimize with the file's
+// solver options, then one forward simulation of the optimal control for the outputs.
+#pragma once
+
+#include <string>
+
+#include "apps/loaded_problem.h"
+#include "apps/run_outputs.h"
+
+namespace apps {
+
+// True when this build has the optimal control solver (ocp::OcpObjective).
+bool SolverAvailable();
+
+struct SolveOutcome {
+  bool ok = false;        // a usable solution (converged or not) was found and simulated
+  std::string error;      // when !ok: why (integration or optimiser failure)
+  SimulationResult simulation;
+  RunInfo info;
+};
+
+// With log, prints the iteration table to stdout as the solve runs. Throws dae::InputError
+// for invalid input only; numerical trouble is reported in the outcome.
+SolveOutcome SolveLoaded(const LoadedProblem& p, bool log);
+
+}  // namespace apps

@@ -206,6 +206,116 @@ TEST(ReferenceSolver, CatalogueMp3b) {
   EXPECT_LE(sol.residual, 1e-10);
 }
 
+// ---- optimality by perturbation: re-simulate u* + eps phi in minimal coordinates ----
+
+// The model with the running cost r/2 appended as a last state, so J(u) = h + z(tf) comes from
+// one SimulateMinimal call (no code of the reference solver involved).
+class CostAugmented : public MinimalModel {
+ public:
+  CostAugmented(const MinimalModel& m, const PontryaginCost& c) : m_(m), c_(c) {}
+  int nx() const override { return m_.nx() + 1; }
+  int nu() const override { return m_.nu(); }
+  int nq() const override { return m_.nq(); }
+  int nlambda() const override { return m_.nlambda(); }
+  void Rhs(double t, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+           Eigen::VectorXd* dx) const override {
+    const Eigen::VectorXd xm = x.head(m_.nx());
+    Eigen::VectorXd d;
+    m_.Rhs(t, xm, u, &d);
+    const Eigen::VectorXd lambda = m_.ReactionForces(t, xm, u);
+    dx->resize(nx());
+    dx->head(m_.nx()) = d;
+    (*dx)[m_.nx()] = 0.5 * (u.cwiseProduct(c_.control_weight).dot(u) +
+                            lambda.cwiseProduct(c_.lambda_weight).dot(lambda));
+  }
+  Eigen::VectorXd DescriptorPositions(const Eigen::VectorXd& x) const override {
+    return m_.DescriptorPositions(x.head(m_.nx()));
+  }
+  Eigen::VectorXd DescriptorVelocities(const Eigen::VectorXd& x) const override {
+    return m_.DescriptorVelocities(x.head(m_.nx()));
+  }
+  Eigen::VectorXd ReactionForces(double t, const Eigen::VectorXd& x,
+                                 const Eigen::VectorXd& u) const override {
+    return m_.ReactionForces(t, x.head(m_.nx()), u);
+  }
+  double Energy(const Eigen::VectorXd& x) const override { return m_.Energy(x.head(m_.nx())); }
+
+  double Terminal(const Eigen::VectorXd& x) const {
+    const Eigen::VectorXd dq = DescriptorPositions(x) - c_.q_target;
+    const Eigen::VectorXd dv = DescriptorVelocities(x) - c_.v_target;
+    return 0.5 * (dq.cwiseProduct(c_.q_weight).dot(dq) + dv.cwiseProduct(c_.v_weight).dot(dv));
+  }
+
+ private:
+  const MinimalModel& m_;
+  PontryaginCost c_;
+};
+
+// Six-point Lagrange interpolation of u on the uniform output grid (error ~ h^6 u^(6)).
+Eigen::VectorXd Interpolate(const ReferenceSolution& sol, double t) {
+  const int nt = static_cast<int>(sol.t.size());
+  const double h = sol.t[1] - sol.t[0];
+  int i0 = static_cast<int>(std::floor(t / h)) - 2;
+  i0 = std::max(0, std::min(nt - 6, i0));
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(sol.u.rows());
+  for (int i = i0; i < i0 + 6; ++i) {
+    double w = 1.0;
+    for (int j = i0; j < i0 + 6; ++j)
+      if (j != i) w *= (t - sol.t[j]) / (sol.t[i] - sol.t[j]);
+    u += w * sol.u.col(i);
+  }
+  return u;
+}
+
+void CheckPerturbations(const std::string& id) {
+  SCOPED_TRACE(id);
+  const ReferenceProblem problem = ReferenceProblem::Catalogue(id);
+  ReferenceOptions options;
+  for (int k = 0; k <= 2000; ++k) options.output_times.push_back(problem.tf * k / 2000.0);
+  const ReferenceSolution sol = SolveReference(problem, options);
+  ASSERT_EQ(sol.status, ReferenceStatus::kConverged) << sol.message;
+  const auto model = problem.MakeModel();
+  const CostAugmented aug(*model, problem.MakeCost(*model));
+  Eigen::VectorXd z0 = Eigen::VectorXd::Zero(aug.nx());
+  z0.head(model->nx()) = problem.x0;
+  const std::vector<double> times{0.0, problem.tf};
+  auto cost = [&](const Eigen::VectorXd& dir, double eps) {
+    const MinimalSolution s = SimulateMinimal(
+        aug,
+        [&](double t) -> Eigen::VectorXd {
+          return Interpolate(sol, t) + eps * std::sin(M_PI * t / problem.tf) * dir;
+        },
+        z0, times, 1e-12, 1e-13);
+    EXPECT_TRUE(s.ok);
+    const Eigen::VectorXd zf = s.x.col(1);
+    return aug.Terminal(zf) + zf[model->nx()];
+  };
+  const Eigen::VectorXd none = Eigen::VectorXd::Zero(model->nu());
+  const double j0 = cost(none, 0.0);
+  EXPECT_NEAR(j0, sol.J, 1e-9 * std::max(1.0, sol.J));  // re-simulated u* gives J*
+  const double eps = 1e-3;
+  const double u_scale = 1.0 + sol.u.lpNorm<Eigen::Infinity>();
+  for (int k = 0; k < model->nu(); ++k) {
+    Eigen::VectorXd dir = Eigen::VectorXd::Zero(model->nu());
+    dir[k] = 1.0;
+    const double jp = cost(dir, eps), jm = cost(dir, -eps);
+    const double jp2 = cost(dir, 2.0 * eps), jm2 = cost(dir, -2.0 * eps);
+    // Fourth-order central differences: J(eps) is a smooth function of the amplitude.
+    const double slope = (8.0 * (jp - jm) - (jp2 - jm2)) / (12.0 * eps);
+    const double curvature = (jp - 2.0 * j0 + jm) / (eps * eps);
+    EXPECT_GT(curvature, 0.0) << "input " << k;  // a minimum along the direction
+    // Stationary: the minimiser along the direction, slope / curvature, sits at u* to within
+    // 1e-6 of the control's size.
+    EXPECT_LT(std::abs(slope) / curvature, 1e-6 * u_scale) << "input " << k;
+    std::printf("%s input %d: J(u*) resimulated - J* = %.1e, dJ/deps = %.1e, d2J/deps2 = %.4g\n",
+                id.c_str(), k, j0 - sol.J, slope, curvature);
+  }
+}
+
+TEST(ReferenceSolver, OptimalAgainstPerturbations) {
+  for (const char* id : {"SM-1c", "PD-2b", "MP-3b"}) CheckPerturbations(id);
+}
+
 // ---- problems whose optimum is u = 0 ----
 
 TEST(ReferenceSolver, ZeroCostProblems) {

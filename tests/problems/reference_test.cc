@@ -3,6 +3,7 @@
 // independence of J from the solver's tolerances and shooting mesh.
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,21 @@ namespace {
 constexpr double kClosedFormTol = 1e-9;  // reference vs the LQ matrix-exponential solution
 constexpr double kRefinementTol = 1e-9;  // relative change of J, tolerances and mesh tightened
 constexpr double kDerivativeTol = 1e-6;  // analytic (dual) vs central differences, relative
+constexpr int kFineGrid = 2000;          // output intervals of the shared solutions
+
+// Each catalogue problem is solved once per test binary (default options, output on a fine
+// uniform grid that contains the nodes of twice the default shooting intervals).
+const ReferenceSolution& Solved(const std::string& id) {
+  static std::map<std::string, ReferenceSolution> cache;
+  auto it = cache.find(id);
+  if (it == cache.end()) {
+    const ReferenceProblem problem = ReferenceProblem::Catalogue(id);
+    ReferenceOptions options;
+    for (int k = 0; k <= kFineGrid; ++k) options.output_times.push_back(problem.tf * k / kFineGrid);
+    it = cache.emplace(id, SolveReference(problem, options)).first;
+  }
+  return it->second;
+}
 
 // ---- SM-1c: the closed-form linear-quadratic solution ----
 //
@@ -64,7 +80,7 @@ LqSolution SlidingMassesLq(double m1, double k1, double m2, double k2, const Eig
 
 TEST(ReferenceSolver, SlidingMassesMatchClosedFormLq) {
   const ReferenceProblem problem = ReferenceProblem::Catalogue("SM-1c");
-  const ReferenceSolution sol = SolveReference(problem);
+  const ReferenceSolution& sol = Solved("SM-1c");
   ASSERT_EQ(sol.status, ReferenceStatus::kConverged) << sol.message;
   const LqSolution lq = SlidingMassesLq(problem.sm.m1, problem.sm.k1, problem.sm.m2, problem.sm.k2,
                                         problem.x0, problem.tf);
@@ -174,7 +190,7 @@ TEST(PontryaginSystem, DerivativesMatchCentralDifferences) {
 // ---- catalogue values (PROBLEMS.md), to the digits given there ----
 
 TEST(ReferenceSolver, CatalogueSm1c) {
-  const ReferenceSolution sol = SolveReference(ReferenceProblem::Catalogue("SM-1c"));
+  const ReferenceSolution& sol = Solved("SM-1c");
   ASSERT_EQ(sol.status, ReferenceStatus::kConverged) << sol.message;
   EXPECT_NEAR(sol.J, 4.1308424976, 5e-11);
   EXPECT_NEAR(sol.u(0, 0), -1.98369, 5e-6);
@@ -182,7 +198,7 @@ TEST(ReferenceSolver, CatalogueSm1c) {
 }
 
 TEST(ReferenceSolver, CataloguePd2b) {
-  const ReferenceSolution sol = SolveReference(ReferenceProblem::Catalogue("PD-2b"));
+  const ReferenceSolution& sol = Solved("PD-2b");
   ASSERT_EQ(sol.status, ReferenceStatus::kConverged) << sol.message;
   const int last = static_cast<int>(sol.t.size()) - 1;
   EXPECT_NEAR(sol.J, 4909.7387614, 5e-8);
@@ -195,7 +211,7 @@ TEST(ReferenceSolver, CataloguePd2b) {
 }
 
 TEST(ReferenceSolver, CatalogueMp3b) {
-  const ReferenceSolution sol = SolveReference(ReferenceProblem::Catalogue("MP-3b"));
+  const ReferenceSolution& sol = Solved("MP-3b");
   ASSERT_EQ(sol.status, ReferenceStatus::kConverged) << sol.message;
   const int last = static_cast<int>(sol.t.size()) - 1;
   EXPECT_NEAR(sol.J, 92.147570313, 5e-9);
@@ -270,9 +286,7 @@ Eigen::VectorXd Interpolate(const ReferenceSolution& sol, double t) {
 void CheckPerturbations(const std::string& id) {
   SCOPED_TRACE(id);
   const ReferenceProblem problem = ReferenceProblem::Catalogue(id);
-  ReferenceOptions options;
-  for (int k = 0; k <= 2000; ++k) options.output_times.push_back(problem.tf * k / 2000.0);
-  const ReferenceSolution sol = SolveReference(problem, options);
+  const ReferenceSolution& sol = Solved(id);
   ASSERT_EQ(sol.status, ReferenceStatus::kConverged) << sol.message;
   const auto model = problem.MakeModel();
   const CostAugmented aug(*model, problem.MakeCost(*model));
@@ -322,7 +336,7 @@ TEST(ReferenceSolver, ZeroCostProblems) {
   for (const char* id : {"SM-1a", "SM-1b", "PD-2a", "MP-3a"}) {
     SCOPED_TRACE(id);
     const ReferenceProblem problem = ReferenceProblem::Catalogue(id);
-    const ReferenceSolution sol = SolveReference(problem);
+    const ReferenceSolution& sol = Solved(id);
     ASSERT_EQ(sol.status, ReferenceStatus::kConverged) << sol.message;
     EXPECT_LT(std::abs(sol.J), 1e-20);
     EXPECT_LT(sol.u.lpNorm<Eigen::Infinity>(), 1e-10);
@@ -342,7 +356,7 @@ TEST(ReferenceSolver, ZeroCostProblems) {
 void CheckRefinement(const std::string& id) {
   SCOPED_TRACE(id);
   const ReferenceProblem problem = ReferenceProblem::Catalogue(id);
-  const ReferenceSolution base = SolveReference(problem);
+  const ReferenceSolution& base = Solved(id);
   ASSERT_EQ(base.status, ReferenceStatus::kConverged) << base.message;
   // CVODES tolerances and the boundary residual 10x tighter, warm-started from the nodes.
   ReferenceOptions tight;
@@ -353,18 +367,28 @@ void CheckRefinement(const std::string& id) {
   const ReferenceSolution fine = SolveReference(problem, tight);
   ASSERT_EQ(fine.status, ReferenceStatus::kConverged) << fine.message;
   EXPECT_LT(std::abs(fine.J - base.J), kRefinementTol * std::max(1.0, std::abs(base.J)));
-  // Twice as many shooting intervals (a different boundary value problem discretisation).
+  // Twice as many shooting intervals (a different discretisation of the boundary value
+  // problem), warm-started from the base solution sampled at the new nodes.
   ReferenceOptions mesh;
-  mesh.shooting.intervals *= 2;
+  const int k2 = 2 * mesh.shooting.intervals;
+  mesh.shooting.intervals = k2;
+  mesh.initial_nodes.resize(2 * base.x.rows(), k2);
+  for (int k = 0; k < k2; ++k) {
+    const int col = k * kFineGrid / k2;
+    mesh.initial_nodes.col(k) << base.x.col(col), base.p.col(col);
+  }
   const ReferenceSolution remeshed = SolveReference(problem, mesh);
   ASSERT_EQ(remeshed.status, ReferenceStatus::kConverged) << remeshed.message;
   EXPECT_LT(std::abs(remeshed.J - base.J), kRefinementTol * std::max(1.0, std::abs(base.J)));
-  EXPECT_LT((remeshed.u - base.u).lpNorm<Eigen::Infinity>(),
+  Eigen::MatrixXd u_base(base.u.rows(), remeshed.t.size());
+  for (size_t k = 0; k < remeshed.t.size(); ++k)
+    u_base.col(k) = base.u.col(k * kFineGrid / (remeshed.t.size() - 1));
+  EXPECT_LT((remeshed.u - u_base).lpNorm<Eigen::Infinity>(),
             1e-7 * (1.0 + base.u.lpNorm<Eigen::Infinity>()));
   const double scale = std::max(1.0, std::abs(base.J));
   std::printf("%-6s J %.12g: tight %.1e, 2K %.1e (relative), max |du| 2K %.1e; %.3f s\n",
               id.c_str(), base.J, std::abs(fine.J - base.J) / scale,
-              std::abs(remeshed.J - base.J) / scale, (remeshed.u - base.u).lpNorm<Eigen::Infinity>(),
+              std::abs(remeshed.J - base.J) / scale, (remeshed.u - u_base).lpNorm<Eigen::Infinity>(),
               base.wall_seconds);
 }
 

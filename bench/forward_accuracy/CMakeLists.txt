@@ -1,0 +1,6 @@
+# Accuracy of the forward integration against the minimal-coordinate models, both formulations,
+# several tolerances: the table in the README ("Forward integration") comes from this program.
+if(TARGET dmoc_problems)
+  add_executable(forward_accuracy forward_accuracy.cc)
+  target_link_libraries(forward_accuracy PRIVATE dmoc_dae dmoc_problems)
+endif()

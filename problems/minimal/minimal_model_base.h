@@ -1,12 +1,12 @@
 // CRTP base that implements the MinimalModel interface on doubles from a model's templated
 // evaluation functions, which the reference solver also instantiates on dual numbers. A model
 // `D` supplies, for any scalar T (x = [coordinates c, rates c'], ndof = nx / 2):
-//   int ndof() const; int nu() const; int nq() const; int nlambda() const;
+//   int ndof() const; int nu_impl() const; int nq_impl() const; int nlambda_impl() const;
 //   void Accelerations(const T* x, const T* u, T* c_dd) const;           // c''
 //   void Positions(const T* x, T* q) const;                              // descriptor q
 //   void Velocities(const T* x, T* v) const;                             // descriptor q'
 //   void Reactions(const T* x, const T* u, T* lambda) const;             // descriptor lambda
-//   double Energy(const double* x) const;
+//   double EnergyImpl(const double* x) const;
 // All catalogue models are autonomous, so t is unused.
 #pragma once
 

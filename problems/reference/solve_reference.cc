@@ -169,6 +169,8 @@ ReferenceSolution SolveReference(const ReferenceProblem& problem, const Referenc
   sol.message = res.message;
   sol.residual = res.residual;
   sol.residual_abs = res.residual_abs;
+  // On failure report the last Newton iterate of the failed solve (with its cost), not a mix.
+  if (!ok) nodes = res.nodes;
   sol.nodes = nodes;
   sol.status = ok ? ReferenceStatus::kConverged : ReferenceStatus::kNotConverged;
   if (!ok && options.verbose) std::printf(" reference solve failed: %s\n", res.message.c_str());

@@ -408,5 +408,16 @@ TEST(ReferenceSolver, InvalidInputThrows) {
   EXPECT_THROW(SolveReference(ReferenceProblem::Catalogue("PD-2b"), o), dae::InputError);
 }
 
+TEST(ReferenceSolver, NonConvergenceIsAStatus) {
+  ReferenceOptions o;
+  o.continuation = {1.0};
+  o.max_continuation_refinements = 0;
+  o.shooting.max_iterations = 1;
+  const ReferenceSolution sol = SolveReference(ReferenceProblem::Catalogue("MP-3b"), o);
+  EXPECT_EQ(sol.status, ReferenceStatus::kNotConverged);
+  EXPECT_FALSE(sol.message.empty());
+  EXPECT_GT(sol.residual, o.shooting.residual_tol);
+}
+
 }  // namespace
 }  // namespace problems

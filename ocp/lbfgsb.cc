@@ -138,7 +138,7 @@ void MinimizeLbfgsb(const SolverOptions& options, Objective* objective, Eigen::V
     gradient_norm = monitor.StationarityNorm(x, g);
     record.gradient_norm = gradient_norm;
     monitor.Record(record);
-    if (monitor.ConvergedAfterStep(record.cost_change, f, gradient_norm)) break;
+    if (monitor.StopAfterStep(record)) break;
   }
   *c = x;
 }

@@ -115,6 +115,7 @@ void MinimizerMonitor::Record(IterationRecord record) {
   summary_->final_gradient_norm = record.gradient_norm;
   summary_->final_relative_gradient_norm = record.relative_gradient_norm;
   summary_->iterations.push_back(record);
+  if (record.iteration == 0) reference_gradient_norm_ = record.gradient_norm;
 
   if (options_.log_to_stdout) {
     if (record.iteration == 0) std::printf("%s\n", FormatIterationHeader().c_str());
@@ -161,20 +162,44 @@ bool MinimizerMonitor::StopBeforeIteration(double cost, double gradient_norm) {
   return false;
 }
 
-bool MinimizerMonitor::ConvergedAfterStep(double cost_change, double cost, double gradient_norm) {
-  const double relative = Relative(gradient_norm, cost);
+bool MinimizerMonitor::StopAfterStep(const IterationRecord& record) {
+  const double relative = Relative(record.gradient_norm, record.cost);
   if (relative <= options_.gradient_tolerance) {
     Finish(TerminationType::kConverged, "relative stationarity norm " + Sci(relative) +
                                             " <= gradient_tolerance " +
                                             Sci(options_.gradient_tolerance));
     return true;
   }
-  const double relative_change = std::abs(cost_change) / std::max(1.0, std::abs(cost));
-  if (relative_change <= options_.cost_tolerance) {
+  const double relative_change =
+      std::abs(record.cost_change) / std::max(1.0, std::abs(record.cost));
+  if (relative_change <= options_.cost_tolerance && record.step_norm > 0.0) {
     Finish(TerminationType::kConverged, "relative cost change " + Sci(relative_change) +
                                             " <= cost_tolerance " +
                                             Sci(options_.cost_tolerance) +
                                             " (relative stationarity norm " + Sci(relative) + ")");
+    return true;
+  }
+  if (record.step_norm == 0.0) {
+    Finish(TerminationType::kNoProgress,
+           "the accepted step did not change c; relative stationarity norm " + Sci(relative) +
+               " (J and its gradient are no more accurate than this)");
+    return true;
+  }
+  // At the noise floor of J the iterates wander: J rises and falls by its noise and the
+  // gradient norm has no trend. An exact J rises only through rounding, and while the method
+  // converges the gradient norm keeps halving, which resets the count.
+  if (record.gradient_norm < 0.5 * reference_gradient_norm_) {
+    reference_gradient_norm_ = record.gradient_norm;
+    rises_ = 0;
+  } else if (record.cost_change < 0.0) {
+    ++rises_;
+  }
+  if (rises_ >= kMaxRises) {
+    Finish(TerminationType::kNoProgress,
+           std::to_string(kMaxRises) + " steps raised J within its noise (" +
+               Sci(options_.line_search_cost_noise) +
+               " relative) since the stationarity norm last halved; relative stationarity norm " +
+               Sci(relative) + ": J and its gradient are no more accurate than this");
     return true;
   }
   return false;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <chrono>
+#include <limits>
 #include <string>
 
 #include <Eigen/Core>
@@ -46,8 +47,12 @@ class MinimizerMonitor {
   // Checks before iteration k + 1: converged at the current point (gradient), max_iterations,
   // max_evaluations, time limit. True (and the summary's termination set) when the solve ends.
   bool StopBeforeIteration(double cost, double gradient_norm);
-  // Checks after an accepted step: gradient and cost tolerances. True when converged.
-  bool ConvergedAfterStep(double cost_change, double cost, double gradient_norm);
+  // Checks after an accepted step (the record just appended): gradient and cost tolerances
+  // (kConverged), then progress (kNoProgress): a step that did not move c, or kMaxRises steps
+  // that raised J (accepted because the rise was within line_search_cost_noise, i.e. the
+  // values are noise) since the stationarity norm last halved. True when the solve ends.
+  bool StopAfterStep(const IterationRecord& record);
+  static constexpr int kMaxRises = 3;
 
   // Ends the solve: termination, message, final values, counters and times.
   void Finish(TerminationType type, const std::string& message);
@@ -66,6 +71,8 @@ class MinimizerMonitor {
   EvaluationCounters counters_at_start_;
   std::chrono::steady_clock::time_point start_;
   double last_record_seconds_ = 0.0;
+  double reference_gradient_norm_ = std::numeric_limits<double>::infinity();
+  int rises_ = 0;
   long evaluations_at_last_record_ = 0;
 };
 

@@ -14,7 +14,9 @@ namespace {
 // H v at c by the objective, or by differences of gradients along v.
 class HessianVectorProduct {
  public:
-  HessianVectorProduct(MinimizerMonitor* monitor) : monitor_(monitor) {}
+  explicit HessianVectorProduct(MinimizerMonitor* monitor) : monitor_(monitor) {}
+  // True while the objective's own product is in use (no differencing error).
+  bool exact() const { return use_objective_; }
 
   // g = dJ/dc at c (already known). False when no product could be formed.
   bool Apply(const Eigen::VectorXd& c, const Eigen::VectorXd& g, const Eigen::VectorXd& v,
@@ -92,9 +94,19 @@ void MinimizeNewtonCg(const SolverOptions& options, Objective* objective, Eigen:
     const Eigen::VectorXd steepest = z;  // -G^-1 g on F
     double rz = r.dot(z);
     const double residual0 = std::sqrt(std::max(0.0, rz));
-    const double eta = std::min(options.newton_cg_max_forcing,
-                                initial_gradient_norm > 0.0 ? gradient_norm / initial_gradient_norm
-                                                            : 1.0);
+    // CG stops at eta times the initial residual, and never below what convergence needs.
+    // Differenced products are accurate to ~ h (truncation) and ~ noise / h (the noise of
+    // the gradients): a residual reduction beyond that is noise.
+    double eta = std::min(options.newton_cg_max_forcing,
+                          initial_gradient_norm > 0.0 ? gradient_norm / initial_gradient_norm
+                                                      : 1.0);
+    if (!hessian.exact()) {
+      const double h = options.newton_cg_difference_step;
+      eta = std::max(eta, std::min(options.newton_cg_max_forcing,
+                                   std::max(10.0 * h, options.line_search_cost_noise / h)));
+    }
+    const double residual_floor =
+        0.5 * options.gradient_tolerance * std::max(1.0, std::abs(f));
     Eigen::VectorXd p = Eigen::VectorXd::Zero(x.size()), direction = z, Hd;
     int cg_iterations = 0;
     for (int j = 0; j < options.newton_cg_max_cg_iterations; ++j) {
@@ -110,7 +122,8 @@ void MinimizeNewtonCg(const SolverOptions& options, Objective* objective, Eigen:
       r -= a * Hd;
       z = precondition(r);
       const double rz_next = r.dot(z);
-      if (std::sqrt(std::max(0.0, rz_next)) <= eta * residual0) break;
+      const double residual = std::sqrt(std::max(0.0, rz_next));
+      if (residual <= eta * residual0 || residual <= residual_floor) break;
       direction = z + (rz_next / rz) * direction;
       rz = rz_next;
     }
@@ -158,7 +171,7 @@ void MinimizeNewtonCg(const SolverOptions& options, Objective* objective, Eigen:
     gradient_norm = monitor.StationarityNorm(x, g);
     record.gradient_norm = gradient_norm;
     monitor.Record(record);
-    if (monitor.ConvergedAfterStep(record.cost_change, f, gradient_norm)) break;
+    if (monitor.StopAfterStep(record)) break;
   }
   *c = x;
 }

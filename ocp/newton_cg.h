@@ -5,6 +5,8 @@
 // G + (compact part), the preconditioned operator is identity plus a compact operator and CG
 // needs few iterations, independent of the number of control intervals). CG stops when
 //     ||r||_{G^-1} <= eta ||g_F||_{G^-1},   eta = min(newton_cg_max_forcing, ||g|| / ||g_0||),
+// (with differenced products eta >= max(10 h, line_search_cost_noise / h), their accuracy;
+// and never below 0.5 gradient_tolerance max(1, |J|), where the step already converges),
 // at negative curvature (p so far, or the preconditioned steepest descent -G^-1 g on the first
 // CG iteration), or after newton_cg_max_cg_iterations. The step t along p starts at 1 and
 // satisfies the strong Wolfe conditions (box_line_search.h); bounds are handled as in

@@ -18,6 +18,8 @@ const char* TerminationTypeName(TerminationType type) {
       return "EVALUATION_FAILURE";
     case TerminationType::kTimeLimit:
       return "TIME_LIMIT";
+    case TerminationType::kNoProgress:
+      return "NO_PROGRESS";
   }
   return "UNKNOWN";
 }

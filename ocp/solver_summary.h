@@ -22,6 +22,10 @@ enum class TerminationType {
   kEvaluationFailure,
   // time_limit_seconds exceeded.
   kTimeLimit,
+  // Steps no longer change c, or change J only within its noise while the stationarity norm
+  // stays put: J and dJ/dc are not accurate enough for gradient_tolerance (tighten the
+  // integration tolerances, or accept the point: it is the best found).
+  kNoProgress,
 };
 
 const char* TerminationTypeName(TerminationType type);  // "CONVERGENCE", "NO_CONVERGENCE", ...

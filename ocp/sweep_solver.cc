@@ -69,7 +69,7 @@ void MinimizeSweep(const SolverOptions& options, Objective* objective, Eigen::Ve
       gradient_norm = monitor.StationarityNorm(x, g);
       record.gradient_norm = gradient_norm;
       monitor.Record(record);
-      stopped = monitor.ConvergedAfterStep(record.cost_change, f, gradient_norm);
+      stopped = monitor.StopAfterStep(record);
       break;
     }
   }

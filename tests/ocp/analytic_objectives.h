@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -283,6 +284,42 @@ class FailingObjective : public ocp::Objective {
   ocp::Objective* inner_;
   double limit_;
   Measure measure_;
+};
+
+// Wraps an objective and perturbs J by a relative `level` and each entry of dJ/dc by
+// level * gradient_scale of deterministic noise (a function of c, as the integration error of
+// a real evaluation is; it does not vanish at the optimum), so that line searches and
+// difference Hessians meet the inexactness of adjoint gradients.
+class NoisyObjective : public ocp::Objective {
+ public:
+  NoisyObjective(ocp::Objective* inner, double level, double gradient_scale)
+      : inner_(inner), level_(level), gradient_scale_(gradient_scale) {}
+  int num_parameters() const override { return inner_->num_parameters(); }
+  Eigen::VectorXd lower_bounds() const override { return inner_->lower_bounds(); }
+  Eigen::VectorXd upper_bounds() const override { return inner_->upper_bounds(); }
+  const ocp::EvaluationCounters& counters() const override { return inner_->counters(); }
+  Eigen::VectorXd ApplyInverseGram(const Eigen::VectorXd& v) const override {
+    return inner_->ApplyInverseGram(v);
+  }
+  bool Evaluate(const Eigen::VectorXd& c, double* cost, Eigen::VectorXd* gradient,
+                std::string* error) override {
+    if (!inner_->Evaluate(c, cost, gradient, error)) return false;
+    std::size_t seed = 0;
+    for (int i = 0; i < c.size(); ++i)
+      seed ^= std::hash<double>()(c[i]) + 0x9e3779b97f4a7c15ULL + (seed << 6) + (seed >> 2);
+    std::mt19937_64 random(seed);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    *cost *= 1.0 + level_ * unit(random);
+    if (gradient) {
+      const double scale = level_ * gradient_scale_;
+      for (int i = 0; i < gradient->size(); ++i) (*gradient)[i] += scale * unit(random);
+    }
+    return true;
+  }
+
+ private:
+  ocp::Objective* inner_;
+  double level_, gradient_scale_;
 };
 
 }  // namespace ocp_test

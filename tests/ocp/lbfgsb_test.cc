@@ -314,6 +314,50 @@ TEST(Lbfgsb, StartsFromTheProjectionOfAnInfeasiblePoint) {
   EXPECT_LT((c - star).lpNorm<Eigen::Infinity>(), kOptimumTolerance);
 }
 
+// Integration error makes J and dJ/dc inexact: relative noise 1e-9 (integration tolerances
+// ~1e-9) must not stop the default solve short of its relative stationarity 1e-6.
+TEST(Lbfgsb, ConvergesThroughIntegrationNoise) {
+  for (Method method : {Method::kLbfgs, Method::kNewtonCg}) {
+    LqObjective lq = MakeLq(ControlBasis::kPiecewiseConstant, 50);
+    const Eigen::VectorXd star = lq.UnconstrainedSolution();
+    Eigen::VectorXd g0;
+    double J0;
+    std::string error;
+    lq.Evaluate(Eigen::VectorXd::Zero(lq.num_parameters()), &J0, &g0, &error);
+    NoisyObjective noisy(&lq, 1e-9, g0.lpNorm<Eigen::Infinity>());
+    Eigen::VectorXd c = Eigen::VectorXd::Zero(lq.num_parameters());
+    SolverOptions options;
+    options.method = method;
+    SolverSummary summary;
+    ocp::Minimize(options, &noisy, &c, &summary);
+    Report("LQ PC N=50, relative noise 1e-9 (defaults)", summary);
+    EXPECT_EQ(summary.termination_type, TerminationType::kConverged) << summary.message;
+    EXPECT_LT((c - star).lpNorm<Eigen::Infinity>(), 1e-4 * star.lpNorm<Eigen::Infinity>());
+  }
+}
+
+// Asked for more than the noise allows, the solve ends as kNoProgress at the noise floor
+// instead of wandering there until max_iterations.
+TEST(Lbfgsb, StopsAtTheNoiseFloorWithNoProgress) {
+  LqObjective lq = MakeLq(ControlBasis::kPiecewiseConstant, 50);
+  const Eigen::VectorXd star = lq.UnconstrainedSolution();
+  Eigen::VectorXd g0;
+  double J0;
+  std::string error;
+  lq.Evaluate(Eigen::VectorXd::Zero(lq.num_parameters()), &J0, &g0, &error);
+  NoisyObjective noisy(&lq, 1e-9, g0.lpNorm<Eigen::Infinity>());
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(lq.num_parameters());
+  SolverOptions options;
+  options.gradient_tolerance = 1e-12;
+  SolverSummary summary;
+  ocp::Minimize(options, &noisy, &c, &summary);
+  Report("LQ PC N=50, noise 1e-9, asked for 1e-12", summary);
+  EXPECT_EQ(summary.termination_type, TerminationType::kNoProgress) << summary.message;
+  EXPECT_TRUE(summary.IsSolutionUsable());
+  EXPECT_LT((c - star).lpNorm<Eigen::Infinity>(), 1e-6 * star.lpNorm<Eigen::Infinity>());
+  EXPECT_LE(summary.num_evaluations, 40);
+}
+
 TEST(Lbfgsb, ThePendulumSwingConverges) {
   PendulumObjective pendulum(ControlBasis(ControlBasis::kPiecewiseConstant, 50, 3.0), 4, 100.0,
                              Eigen::Vector2d(0, 0), Eigen::Vector2d(M_PI, 0.0));

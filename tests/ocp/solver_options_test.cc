@@ -188,6 +188,7 @@ TEST(SolverSummary, TerminationNames) {
   EXPECT_STREQ(ocp::TerminationTypeName(ocp::TerminationType::kEvaluationFailure),
                "EVALUATION_FAILURE");
   EXPECT_STREQ(ocp::TerminationTypeName(ocp::TerminationType::kTimeLimit), "TIME_LIMIT");
+  EXPECT_STREQ(ocp::TerminationTypeName(ocp::TerminationType::kNoProgress), "NO_PROGRESS");
 }
 
 TEST(Minimize, ZeroIterationsOnlyEvaluates) {

@@ -108,16 +108,21 @@ TEST(Sweep, NeedsMoreSolvesThanLbfgs) {
 }
 
 TEST(Sweep, ProjectsOntoTheBounds) {
-  LqObjective lq = MakeLq(ControlBasis::kPiecewiseConstant, 60, 0.5);
-  const Eigen::VectorXd star = lq.PlaceBoundedSolution(1.5, -1.0, 1.0);
-  Eigen::VectorXd c = Eigen::VectorXd::Zero(lq.num_parameters());
-  SolverSummary summary;
-  ocp::Minimize(SweepOptions(1e-10), &lq, &c, &summary);
-  Report("LQ with active bounds, PC N=60, weight 0.5", summary);
-  EXPECT_EQ(summary.termination_type, TerminationType::kConverged) << summary.message;
-  EXPECT_LT((c - star).lpNorm<Eigen::Infinity>(), kOptimumTolerance);
-  EXPECT_LE(c.maxCoeff(), 1.0);
-  EXPECT_GE(c.minCoeff(), -1.0);
+  for (auto kind : {ControlBasis::kPiecewiseConstant, ControlBasis::kPiecewiseLinear}) {
+    LqObjective lq = MakeLq(kind, 60, 0.5, 3.0);
+    const Eigen::VectorXd star = lq.PlaceBoundedSolution(1.5, -1.0, 1.0);
+    Eigen::VectorXd c = Eigen::VectorXd::Zero(lq.num_parameters());
+    SolverSummary summary;
+    ocp::Minimize(SweepOptions(1e-10), &lq, &c, &summary);
+    Report(kind == ControlBasis::kPiecewiseConstant
+               ? "LQ with active bounds, graded PC N=60, weight 0.5"
+               : "LQ with active bounds, graded PL N=60, weight 0.5",
+           summary);
+    EXPECT_EQ(summary.termination_type, TerminationType::kConverged) << summary.message;
+    EXPECT_LT((c - star).lpNorm<Eigen::Infinity>(), kOptimumTolerance);
+    EXPECT_LE(c.maxCoeff(), 1.0);
+    EXPECT_GE(c.minCoeff(), -1.0);
+  }
 }
 
 TEST(Sweep, GivesUpAfterTheAllowedHalvings) {

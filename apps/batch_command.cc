@@ -4,8 +4,8 @@
 //   DIR/jobs/<id>/       outputs of job <id> (summary.json, trajectory.csv)
 //   DIR/jobs/<id>.json   the job's result row; written atomically as the job's last act, so it
 //                        exists exactly when the job is finished (ok or failed)
-//   DIR/results.csv      one row per finished job, rebuilt atomically from the rows after every
-//                        job and at the end
+//   DIR/results.csv      one row per finished job, rebuilt atomically from the rows while the
+//                        batch runs (at most once a second) and at the end
 // A re-run skips the jobs whose row exists and matches the manifest's job (same file, command
 // and overrides): a batch killed half-way resumes where it stopped, and no job is listed twice.
 #include <unistd.h>
@@ -115,8 +115,9 @@ bool ReadFinishedRow(const std::string& path, const BatchJob& job, nlohmann::jso
   if (::access(path.c_str(), R_OK) != 0) return false;
   try {
     *row = nlohmann::json::parse(ReadWholeFile(path));
-    for (const auto& [key, value] : JobKey(job).items()) {
-      if (!row->contains(key) || (*row)[key] != value) return false;
+    const nlohmann::json key = JobKey(job);
+    for (auto it = key.begin(); it != key.end(); ++it) {
+      if (!row->contains(it.key()) || (*row)[it.key()] != it.value()) return false;
     }
     return row->contains("status") && row->contains("wall_seconds");
   } catch (const std::exception&) {
@@ -162,6 +163,7 @@ int RunBatch(const BatchOptions& options) {
   int failed = failed_before;
   const auto start = std::chrono::steady_clock::now();
   const bool tty = ::isatty(STDERR_FILENO);
+  double last_results_write = 0.0;
   auto worker = [&]() {
     for (;;) {
       const size_t k = next++;
@@ -182,13 +184,18 @@ int RunBatch(const BatchOptions& options) {
         fmt::print(stderr, "{}job {} ({}) {}: {}\n", tty ? "\r\033[K" : "", job.id, job.file,
                    row["status"].get<std::string>(), row["error"].get<std::string>());
       }
-      try {
-        WriteFileAtomically(options.out + "/results.csv", ResultsCsv(rows));
-      } catch (const dae::InputError& e) {
-        fmt::print(stderr, "\nerror: {}\n", e.what());
-      }
       const double elapsed =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      // results.csv is rebuilt from all rows: at most once a second, so that a long batch does
+      // not spend its time rewriting it (the rows themselves are written after every job).
+      if (elapsed - last_results_write >= 1.0) {
+        last_results_write = elapsed;
+        try {
+          WriteFileAtomically(options.out + "/results.csv", ResultsCsv(rows));
+        } catch (const dae::InputError& e) {
+          fmt::print(stderr, "\nerror: {}\n", e.what());
+        }
+      }
       const double left = elapsed / done_now * (todo.size() - done_now);
       fmt::print(stderr, "{}batch: {}/{} done, {} failed, elapsed {}, about {} left{}",
                  tty ? "\r\033[K" : "", skipped + done_now, total, failed, Duration(elapsed),

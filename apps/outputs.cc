@@ -68,7 +68,7 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
     }
   }
   const int saved = errno;
-  ok = ok && ::fchmod(fd, 0644) == 0 && ::fsync(fd) == 0;
+  ok = ok && ::fchmod(fd, 0644) == 0;
   ok = (::close(fd) == 0) && ok;
   if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
     const int err = ok ? errno : saved;

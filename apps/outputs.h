@@ -1,6 +1,8 @@
 // The files dmoc writes: DIR/trajectory.csv, DIR/summary.json (and the batch results). Every file
 // is written to a temporary file in its target directory and renamed into place, so a reader
-// (or a re-run after a crash) sees either the old file, or the complete new one, never half.
+// (or a re-run after a crash or a kill) sees either the old file or the complete new one, never
+// half. There is no fsync: that would guard against a power loss too, at several times the cost
+// of a small batch job; after a power loss a re-run recomputes what was lost.
 #pragma once
 
 #include <string>
@@ -17,7 +19,7 @@ namespace apps {
 // Creates the directory (and parents). Throws dae::InputError(dir, ...) if that fails.
 void MakeDirectories(const std::string& dir);
 
-// Writes `content` to `path` atomically (temporary file in the same directory, fsync, rename).
+// Writes `content` to `path` atomically (temporary file in the same directory, rename).
 // Throws dae::InputError(path, ...) on failure, leaving no temporary file behind.
 void WriteFileAtomically(const std::string& path, const std::string& content);
 

@@ -1,0 +1,140 @@
+// dmoc batch through the binary: a parameter grid of >= 200 jobs killed with SIGKILL half-way
+// and re-run lists every job exactly once; a failing job is reported and the others go on.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <dirent.h>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "tests/apps/run_dmoc.h"
+
+namespace apps_test {
+namespace {
+
+// Finished jobs: the rows DIR/jobs/<id>.json.
+int CountRows(const std::string& jobs_dir) {
+  DIR* d = ::opendir(jobs_dir.c_str());
+  if (!d) return 0;
+  int n = 0;
+  while (dirent* e = ::readdir(d)) {
+    const std::string name = e->d_name;
+    n += name.size() > 5 && name[0] != '.' && name.substr(name.size() - 5) == ".json";
+  }
+  ::closedir(d);
+  return n;
+}
+
+// Job id -> status column of results.csv.
+std::multimap<int, std::string> ReadResults(const std::string& path, std::string* header) {
+  std::istringstream in(ReadFile(path));
+  std::string line;
+  std::getline(in, *header);
+  std::multimap<int, std::string> rows;
+  while (std::getline(in, line)) {
+    // job,file,command,overrides,status,... : the overrides hold no commas here.
+    std::vector<std::string> cells;
+    std::string cell;
+    std::istringstream s(line);
+    while (std::getline(s, cell, ',')) cells.push_back(cell);
+    if (cells.size() >= 5) rows.emplace(std::stoi(cells[0]), cells[4]);
+  }
+  return rows;
+}
+
+// 15 x 14 = 210 cheap forward simulations (sliding masses on a 4-interval grid).
+const char* const kGridManifest = R"(defaults:
+  command: simulate
+  set: {control.intervals: 4, solver.integrator.rtol: 1e-6, solver.integrator.atol: 1e-8}
+jobs:
+  - file: problems/sm-1c.yaml
+    grid:
+      parameters.m1: [0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7]
+      horizon.tf: [0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7, 1.8]
+)";
+constexpr int kGridJobs = 210;
+
+TEST(Batch, KilledHalfWayResumesWithEveryJobOnce) {
+  const std::string dir = MakeTempDir();
+  // The manifest's relative paths are relative to the manifest: link the problems in.
+  ASSERT_EQ(::symlink((std::string(DMOC_SOURCE_DIR) + "/problems").c_str(),
+                      (dir + "/problems").c_str()), 0);
+  WriteFile(dir + "/grid.yaml", kGridManifest);
+  const std::string out = dir + "/out";
+
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::freopen("/dev/null", "w", stdout);
+    ::freopen("/dev/null", "w", stderr);
+    ::execl(DMOC_BINARY, DMOC_BINARY, "batch", (dir + "/grid.yaml").c_str(), "--jobs", "2",
+            "--out", out.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Kill it once about half of the jobs are done.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  int status = 0;
+  bool exited = false;
+  while (CountRows(out + "/jobs") < kGridJobs / 2 && std::chrono::steady_clock::now() < deadline) {
+    if (::waitpid(pid, &status, WNOHANG) == pid) {
+      exited = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_FALSE(exited) << "the batch ended before it could be killed";
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  const int finished = CountRows(out + "/jobs");
+  EXPECT_GE(finished, kGridJobs / 2);
+  EXPECT_LT(finished, kGridJobs) << "the kill came too late to test a resume";
+
+  const RunResult again = RunDmoc("batch '" + dir + "/grid.yaml' --jobs 2 --out '" + out + "'");
+  EXPECT_EQ(again.exit_code, 0) << again.out << again.err;
+  // It skipped what was finished before the kill (and not fewer).
+  const size_t at = again.out.find("already finished (skipped)");
+  ASSERT_NE(at, std::string::npos) << again.out;
+  const size_t comma = again.out.rfind(", ", at);
+  EXPECT_GE(std::stoi(again.out.substr(comma + 2)), finished);
+
+  std::string header;
+  const std::multimap<int, std::string> rows = ReadResults(out + "/results.csv", &header);
+  EXPECT_EQ(header, "job,file,command,overrides,status,J,iterations,wall_seconds,error");
+  EXPECT_EQ(static_cast<int>(rows.size()), kGridJobs);
+  for (int id = 1; id <= kGridJobs; ++id) {
+    EXPECT_EQ(rows.count(id), 1u) << "job " << id;
+    const auto it = rows.find(id);
+    if (it != rows.end()) EXPECT_EQ(it->second, "ok") << "job " << id;
+  }
+}
+
+TEST(Batch, AFailingJobIsReportedAndTheOthersRun) {
+  const std::string dir = MakeTempDir();
+  const std::string problems = std::string(DMOC_SOURCE_DIR) + "/problems";
+  WriteFile(dir + "/jobs.txt",
+            "# one job per line\n" + problems + "/sm-1a.yaml --command simulate --set control.intervals=4\n" +
+                problems + "/sm-1a.yaml --command simulate --set bodies.mass1.mass=-1\n" +
+                problems + "/pd-2a.yaml --command simulate --set control.intervals=4\n");
+  const RunResult r = RunDmoc("batch '" + dir + "/jobs.txt' --jobs 2 --out '" + dir + "/out'");
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("bodies.mass1.mass: must be positive, got -1"), std::string::npos) << r.err;
+  const std::string csv = ReadFile(dir + "/out/results.csv");
+  std::string header;
+  const std::multimap<int, std::string> rows = ReadResults(dir + "/out/results.csv", &header);
+  ASSERT_EQ(rows.size(), 3u) << csv;
+  EXPECT_EQ(rows.find(1)->second, "ok");
+  EXPECT_EQ(rows.find(2)->second, "failed");
+  EXPECT_EQ(rows.find(3)->second, "ok");
+  EXPECT_NE(csv.find("must be positive, got -1"), std::string::npos) << csv;
+  EXPECT_FALSE(ReadFile(dir + "/out/jobs/0001/summary.json").empty());
+  EXPECT_TRUE(ReadFile(dir + "/out/jobs/0002/summary.json").empty());
+}
+
+}  // namespace
+}  // namespace apps_test

@@ -18,7 +18,7 @@ struct EvaluatedPoint {
 
 BoxStep BoxLineSearch(MinimizerMonitor* monitor, const Eigen::VectorXd& c, double cost,
                       const Eigen::VectorXd& gradient, const Eigen::VectorXd& d,
-                      double initial_step) {
+                      double initial_step, double curvature) {
   const SolverOptions& options = monitor->options();
   const BoxConstraints& box = monitor->box();
   const long left = options.max_evaluations - monitor->summary()->num_evaluations;
@@ -39,7 +39,7 @@ BoxStep BoxLineSearch(MinimizerMonitor* monitor, const Eigen::VectorXd& c, doubl
   if (initial_step <= max_step) {
     WolfeLineSearchOptions wolfe;
     wolfe.sufficient_decrease = options.line_search_sufficient_decrease;
-    wolfe.curvature = options.line_search_curvature;
+    wolfe.curvature = curvature;
     wolfe.max_evaluations = max_trials;
     wolfe.cost_noise = options.line_search_cost_noise;
     wolfe.max_step = max_step;

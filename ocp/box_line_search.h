@@ -25,8 +25,9 @@ struct BoxStep {
 };
 
 // g^T d < 0 required. At most min(line_search_max_evaluations, evaluations left) trials.
+// curvature: c2 of the Wolfe search (line_search_curvature unless the caller needs more).
 BoxStep BoxLineSearch(MinimizerMonitor* monitor, const Eigen::VectorXd& c, double cost,
                       const Eigen::VectorXd& gradient, const Eigen::VectorXd& d,
-                      double initial_step);
+                      double initial_step, double curvature);
 
 }  // namespace ocp

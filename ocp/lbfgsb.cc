@@ -16,6 +16,10 @@ namespace {
 constexpr double kMinCurvatureRatio = 1e-8;
 // A reduced pair is skipped when its cosine s^T y / (|s| |y|) is below this.
 constexpr double kMinReducedCosine = 1e-12;
+// Wolfe c2 of a steepest-descent step (empty memory): its length is a guess, and a nearly
+// exact line minimum makes the first pair, and with it gamma, right (measured: LQ test problem
+// 11 -> 6 evaluations, pendulum swing 45 -> 40).
+constexpr double kFirstStepCurvature = 0.1;
 
 class LbfgsMemory {
  public:
@@ -113,7 +117,10 @@ void MinimizeLbfgsb(const SolverOptions& options, Objective* objective, Eigen::V
       break;
     }
     const double initial_step = memory.empty() ? std::min(1.0, 1.0 / std::sqrt(-slope)) : 1.0;
-    BoxStep step = BoxLineSearch(&monitor, x, f, g, d, initial_step);
+    const double curvature = memory.empty()
+                                 ? std::min(options.line_search_curvature, kFirstStepCurvature)
+                                 : options.line_search_curvature;
+    BoxStep step = BoxLineSearch(&monitor, x, f, g, d, initial_step, curvature);
     if (!step.ok()) {
       if (!memory.empty()) {
         memory.Clear();

@@ -6,8 +6,10 @@
 // so H0 g is the L2 gradient of J: the quasi-Newton model starts from the right operator and
 // the iteration count does not grow with the number of control intervals. Until a pair exists
 // (and after a reset) the step is the L2 steepest descent -G^-1 g with first trial
-// t0 = min(1, 1 / ||G^-1 g||_G); afterwards t0 = 1. The step length satisfies the strong Wolfe
-// conditions (wolfe_line_search.h); a pair with s^T y <= 1e-8 |g^T s| is not stored.
+// t0 = min(1, 1 / ||G^-1 g||_G) and a tight curvature condition c2 = min(c2, 0.1) (a nearly
+// exact line minimum gives a first pair worth keeping); afterwards t0 = 1. The step length
+// satisfies the strong Wolfe conditions (wolfe_line_search.h); a pair with
+// s^T y <= 1e-8 |g^T s| is not stored.
 //
 // With bounds (two-metric projection, Bertsekas; L-BFGS-B's active set without its Cauchy
 // point): the epsilon-active set A (box_constraints.h) is held at its bounds and the two-loop

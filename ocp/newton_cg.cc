@@ -145,12 +145,12 @@ void MinimizeNewtonCg(const SolverOptions& options, Objective* objective, Eigen:
     // The Newton step has its natural length 1; a steepest-descent fallback gets the L-BFGS
     // first-step scaling.
     double initial_step = is_steepest ? std::min(1.0, 1.0 / std::sqrt(-g.dot(d))) : 1.0;
-    BoxStep step = BoxLineSearch(&monitor, x, f, g, d, initial_step);
+    BoxStep step = BoxLineSearch(&monitor, x, f, g, d, initial_step, options.line_search_curvature);
     if (!step.ok() && !is_steepest && monitor.EvaluationsLeft()) {
       d = steepest;
       box.CompleteDirection(x, g, mask, &d);
       initial_step = std::min(1.0, 1.0 / std::sqrt(std::max(1e-300, -g.dot(d))));
-      step = BoxLineSearch(&monitor, x, f, g, d, initial_step);
+      step = BoxLineSearch(&monitor, x, f, g, d, initial_step, options.line_search_curvature);
     }
     if (!step.ok()) {
       monitor.Finish(step.search.status == LineSearchStatus::kEvaluationFailure

@@ -127,7 +127,8 @@ TEST(Lbfgsb, ReachesTheLqOptimum) {
   EXPECT_LT((c - star).lpNorm<Eigen::Infinity>(), kOptimumTolerance * star.lpNorm<Eigen::Infinity>());
   EXPECT_EQ(summary.forward_solves, summary.num_evaluations);
   EXPECT_EQ(summary.backward_solves, summary.num_gradient_evaluations);
-  EXPECT_LE(summary.num_iterations, 12);
+  // G^-1 H = I + rank 2: a quasi-Newton method in the G metric needs a handful of steps.
+  EXPECT_LE(summary.num_evaluations, 8);
 }
 
 // The G^-1 initial Hessian makes the iteration count a property of the continuous problem:

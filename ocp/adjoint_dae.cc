@@ -5,8 +5,7 @@ namespace ocp {
 AdjointDae::AdjointDae(const dae::DescriptorModel& model, dae::Formulation formulation,
                        const CostFunctional& cost)
     : model_(model), formulation_(formulation), cost_(cost), nq_(model.nq()),
-      nl_(model.nlambda()), data_(model.CreateData()), aug_data_(model.CreateData()) {
-  minv_ = model.mass_diagonal().cwiseInverse();
+      nl_(model.nlambda()), data_(model.CreateData()), augmented_(model) {
   // Fill the blocks once so that every pattern exists before the assemblers are built.
   mu_zero_ = Eigen::VectorXd::Zero(nl_);
   SetForwardPoint(model.InitialPositions(), model.InitialVelocities(),
@@ -59,32 +58,12 @@ AdjointDae::AdjointDae(const dae::DescriptorModel& model, dae::Formulation formu
 int AdjointDae::BlockOffset(int b) const { return b == 0 ? 0 : b == 1 ? nq_ : 2 * nq_ + (b - 2) * nl_; }
 int AdjointDae::BlockSize(int b) const { return b < 2 ? nq_ : nl_; }
 
-void AdjointDae::Augmented(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-                           const Eigen::VectorXd& u, Eigen::VectorXd* lambda,
-                           Eigen::VectorXd* accel) {
-  model_.CalcDerivatives(q, v, Eigen::VectorXd::Zero(nl_), u, &aug_data_);
-  const dae::SparseMatrix& g = aug_data_.phi_q;
-  if (nl_ == 0) {
-    lambda->resize(0);
-  } else {
-    // [M -G^T; G 0][v'; lambda] = [f; -Gv_q v]  ->  G M^-1 G^T lambda = -Gv_q v - G M^-1 f.
-    const dae::SparseMatrix s = g * minv_.asDiagonal() * dae::SparseMatrix(g.transpose());
-    if (!aug_analyzed_) {
-      aug_ldlt_.analyzePattern(s);
-      aug_analyzed_ = true;
-    }
-    aug_ldlt_.factorize(s);
-    *lambda = aug_ldlt_.solve(-(aug_data_.phi_q_v_q * v) - g * minv_.cwiseProduct(aug_data_.f));
-  }
-  if (accel) *accel = minv_.cwiseProduct(aug_data_.f + g.transpose() * *lambda);
-}
-
 Eigen::VectorXd AdjointDae::ForwardLambda(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                           const Eigen::VectorXd& lambda,
                                           const Eigen::VectorXd& u) {
   if (!recompute_lambda) return lambda;
   Eigen::VectorXd out;
-  Augmented(q, v, u, &out, nullptr);
+  augmented_.Solve(q, v, u, &out, nullptr);
   return out;
 }
 

@@ -25,12 +25,12 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <Eigen/SparseCholesky>
 #include <sundials/sundials_matrix.h>
 
 #include "dae/descriptor_model.h"
 #include "dae/integrator_options.h"
 #include "dae/newton_matrix.h"
+#include "ocp/augmented_system.h"
 #include "ocp/cost_terms.h"
 
 namespace ocp {
@@ -56,10 +56,9 @@ class AdjointDae {
   // Evaluates the forward blocks and the cost gradient at the forward point y = [q, v, lambda
   // (, mu)] (a forward IDAS vector) with control u. Must precede Residual/FillJacobian.
   // With recompute_lambda, lambda is not taken from y but from the augmented system at (q, v, u)
-  // (ForwardLambda): IDAS's multipliers are left out of its error test and their interpolant is
-  // rough, while the adjoint (index 2 in a_mu for GGL, index 3 in a_lambda) effectively
-  // differentiates g_lambda(lambda(t)); the augmented lambda is as smooth and as accurate as
-  // the error-controlled q and v (measured: README, "Adjoint").
+  // (ForwardLambda, augmented_system.h): the adjoint (index 2 in a_mu for GGL, index 3 in
+  // a_lambda) effectively differentiates g_lambda(lambda(t)), and IDAS's interpolated lambda is
+  // too rough for that (4x more backward steps on PD-2b, README "Adjoint").
   void SetForwardPoint(const double* y, const Eigen::VectorXd& u);
   void SetForwardPoint(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                        const Eigen::VectorXd& lambda, const Eigen::VectorXd* mu,
@@ -69,9 +68,7 @@ class AdjointDae {
   // else `lambda` itself.
   Eigen::VectorXd ForwardLambda(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                 const Eigen::VectorXd& lambda, const Eigen::VectorXd& u);
-  // lambda and v' of the augmented system (Suh eq. 4.15) at (q, v, u), sparse Schur complement.
-  void Augmented(const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& u,
-                 Eigen::VectorXd* lambda, Eigen::VectorXd* accel);
+  AugmentedSystem& augmented() { return augmented_; }
   bool recompute_lambda = true;
 
   // out = FB(a_dot, a) at the current forward point (arrays of size()).
@@ -116,10 +113,8 @@ class AdjointDae {
   dae::Formulation formulation_;
   const CostFunctional& cost_;
   int nq_, nl_;
-  dae::ModelData data_, aug_data_;
-  Eigen::SimplicialLDLT<dae::SparseMatrix> aug_ldlt_;
-  bool aug_analyzed_ = false;
-  Eigen::VectorXd minv_;
+  dae::ModelData data_;
+  AugmentedSystem augmented_;
   dae::JacobianBlocks blocks_;
   Eigen::VectorXd mu_zero_;
   std::vector<Term> terms_;

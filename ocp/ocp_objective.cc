@@ -6,6 +6,7 @@
 #include <exception>
 
 #include "dae/input_error.h"
+#include "ocp/augmented_system.h"
 
 namespace ocp {
 
@@ -26,28 +27,40 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 // uses the forward atol as an absolute tolerance; restarted from 0 at every control node, an
 // integral of size 1e3 (PD-2b) then forces first steps so small that the higher-index
 // components no longer converge. Dividing by the size of the integral at the first evaluation
-// makes that tolerance relative.
+// makes that tolerance relative. A lambda-dependent cost is evaluated with the augmented-system
+// multipliers lambda(q, v, u) (augmented_system.h), the ones the adjoint uses: IDAS's lambda
+// after its first tiny steps is too rough for an error-controlled integral (index 3 fails to
+// start at rtol 1e-8..1e-10 without this, README "Adjoint").
 class OcpObjective::RunningIntegrand : public dae::QuadratureIntegrand {
  public:
-  explicit RunningIntegrand(const CostFunctional& cost) : cost_(cost) {}
+  RunningIntegrand(const CostFunctional& cost, const dae::DescriptorModel& model)
+      : cost_(cost), augmented_(model) {}
   int size() const override { return 1; }
   void Eval(double, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
             const Eigen::VectorXd& lambda, const Eigen::VectorXd& u,
             Eigen::VectorXd* out) const override {
     out->resize(1);
-    (*out)[0] = cost_.Running(q, v, lambda, u) / scale;
+    if (use_augmented && cost_.depends_on_lambda()) {
+      augmented_.Solve(q, v, u, &lambda_, nullptr);
+      (*out)[0] = cost_.Running(q, v, lambda_, u) / scale;
+    } else {
+      (*out)[0] = cost_.Running(q, v, lambda, u) / scale;
+    }
   }
   double scale = 0.0;  // 0: not yet set
+  bool use_augmented = true;
 
  private:
   const CostFunctional& cost_;
+  mutable AugmentedSystem augmented_;
+  mutable Eigen::VectorXd lambda_;
 };
 
 OcpObjective::OcpObjective(const Problem& problem, const dae::IntegratorOptions& integrator,
                            const AdjointOptions& adjoint)
     : problem_(Validated(problem)), param_(problem_.MakeParameterization()),
       cost_(problem_.MakeCost()) {
-  integrand_ = std::make_unique<RunningIntegrand>(cost_);
+  integrand_ = std::make_unique<RunningIntegrand>(cost_, *problem_.model);
   forward_ = std::make_unique<dae::ForwardIntegrator>(*problem_.model, integrator);
   adjoint_ = std::make_unique<AdjointSolver>(forward_.get(), cost_, param_, adjoint);
 }
@@ -93,7 +106,7 @@ bool OcpObjective::Simulate(const Eigen::VectorXd& c, const std::vector<double>&
     if (integrand_->scale == 0.0) {
       Eigen::VectorXd u0;
       control_->Eval(problem_.t0, 0, &u0, nullptr);
-      const double g0 = cost_.Running(x0.q, x0.v, x0.lambda, u0);
+      const double g0 = cost_.Running(x0.q, x0.v, x0.lambda, u0);  // consistent: same lambda
       integrand_->scale = std::max(1.0, std::abs(g0) * (problem_.tf - problem_.t0));
     }
     fr = forward_->Solve(x0, problem_.tf, *control_, times, integrand_.get(), traj,

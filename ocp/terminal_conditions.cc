@@ -27,26 +27,14 @@ struct SchurSolver {
 
 AdjointProjector::AdjointProjector(AdjointDae* dae) : dae_(dae) {}
 
-void AdjointProjector::Augmented(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-                                 const Eigen::VectorXd& u, Eigen::VectorXd* lambda,
-                                 Eigen::VectorXd* accel) {
-  dae_->Augmented(q, v, u, lambda, accel);
-}
-
 Eigen::VectorXd AdjointProjector::LambdaRate(const ForwardPoint& x) {
-  Eigen::VectorXd lam, acc, lp, lm;
-  Augmented(x.q, x.v, x.u, &lam, &acc);
-  const double s = time_step;
-  const Eigen::VectorXd ud = x.u_dot.size() ? x.u_dot : Eigen::VectorXd::Zero(x.u.size());
-  Augmented(x.q + s * x.v, x.v + s * acc, x.u + s * ud, &lp, nullptr);
-  Augmented(x.q - s * x.v, x.v - s * acc, x.u - s * ud, &lm, nullptr);
-  return (lp - lm) / (2.0 * s);
+  return dae_->augmented().LambdaRate(x.q, x.v, x.u, x.u_dot, time_step);
 }
 
 void AdjointProjector::Terminal(const ForwardPoint& x, const Eigen::VectorXd& h_q,
                                 const Eigen::VectorXd& h_v, AdjointProjection projection,
                                 ProjectedAdjoint* out) {
-  Project(x, -h_q, -h_v, projection == AdjointProjection::kConsistent, nullptr, out);
+  Project(x, -h_q, -h_v, projection, nullptr, out);
 }
 
 void AdjointProjector::Breakpoint(const ForwardPoint& x_left, const Eigen::VectorXd& a_plus,
@@ -55,11 +43,11 @@ void AdjointProjector::Breakpoint(const ForwardPoint& x_left, const Eigen::Vecto
   const Eigen::VectorXd b_q = a_plus.segment(0, nq);
   const Eigen::VectorXd b_v = dae_->model().mass_diagonal().cwiseProduct(a_plus.segment(nq, nq));
   const Eigen::VectorXd a_lambda = a_plus.segment(2 * nq, dae_->nlambda());
-  Project(x_left, b_q, b_v, projection == AdjointProjection::kConsistent, &a_lambda, out);
+  Project(x_left, b_q, b_v, projection, &a_lambda, out);
 }
 
 void AdjointProjector::Project(const ForwardPoint& x, const Eigen::VectorXd& b_q,
-                               const Eigen::VectorXd& b_v, bool project,
+                               const Eigen::VectorXd& b_v, AdjointProjection projection,
                                const Eigen::VectorXd* a_lambda_guess, ProjectedAdjoint* out) {
   AdjointDae& dae = *dae_;
   const int nq = dae.nq(), nl = dae.nlambda();
@@ -80,10 +68,18 @@ void AdjointProjector::Project(const ForwardPoint& x, const Eigen::VectorXd& b_q
   Eigen::VectorXd a_v, a_q;
   out->nu1 = Eigen::VectorXd::Zero(nl);
   out->nu2 = Eigen::VectorXd::Zero(nl);
-  if (project) {
-    out->nu1 = s_m.Solve(dae.g_lambda() - G * minv.cwiseProduct(b_v));
-    a_v = minv.cwiseProduct(b_v + G.transpose() * out->nu1);
-    const Eigen::VectorXd aq0 = b_q + Gv.transpose() * out->nu1;
+  if (projection != AdjointProjection::kNone) {
+    const bool euclid = projection == AdjointProjection::kEuclidean;
+    Eigen::VectorXd aq0;
+    if (euclid) {
+      a_v = minv.cwiseProduct(b_v);
+      a_v += G.transpose() * s_i.Solve(dae.g_lambda() - G * a_v);
+      aq0 = b_q;
+    } else {
+      out->nu1 = s_m.Solve(dae.g_lambda() - G * minv.cwiseProduct(b_v));
+      a_v = minv.cwiseProduct(b_v + G.transpose() * out->nu1);
+      aq0 = b_q + Gv.transpose() * out->nu1;
+    }
     if (dae.ggl()) {
       out->nu2 = s_i.Solve(-(G * aq0));
     } else {

@@ -42,10 +42,18 @@ struct ForwardPoint {
   Eigen::VectorXd q, v, lambda, u, u_dot;
 };
 
-// How the adjoint values at tf and at breakpoints are obtained. kNone exists to measure what the
-// projections buy: naive transversality at tf (M a_v = -h_v^T, a_q = -h_q^T, Suh eq. 3.30) and
-// a(t_b-) = a(t_b+) at breakpoints.
-enum class AdjointProjection { kConsistent, kNone };
+// How the adjoint values at tf and at breakpoints are obtained. Only kConsistent is right; the
+// others exist to measure what it buys:
+//  kNone:      naive transversality at tf (M a_v = -h_v^T, a_q = -h_q^T, Suh eq. 3.30) and
+//              a(t_b-) = a(t_b+) at breakpoints. Generally inconsistent with the adjoint
+//              constraints, which IDAS answers with an error-test failure (or, where no
+//              constraint is violated, e.g. GGL with piecewise-linear u, is harmless).
+//  kEuclidean: the same values moved onto the adjoint constraints by the smallest Euclidean
+//              change (a_v += G^T (G G^T)^-1 (g_lambda^T - G a_v), a_q by the velocity-level
+//              condition without the Phidot_q^T nu1 term): consistent, so IDAS integrates it,
+//              but along the wrong directions (M and the admissible variations ignored), so the
+//              gradient is wrong.
+enum class AdjointProjection { kConsistent, kEuclidean, kNone };
 
 struct ProjectedAdjoint {
   Eigen::VectorXd a;      // [a_q, a_v, a_lambda (, a_mu)]
@@ -68,16 +76,14 @@ class AdjointProjector {
   void Breakpoint(const ForwardPoint& x_left, const Eigen::VectorXd& a_plus,
                   AdjointProjection projection, ProjectedAdjoint* out);
 
-  // lambda and v' of the augmented system at (q, v, u).
-  void Augmented(const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& u,
-                 Eigen::VectorXd* lambda, Eigen::VectorXd* accel);
   // lambda' along the forward solution through x (central difference, step `time_step`).
   Eigen::VectorXd LambdaRate(const ForwardPoint& x);
   double time_step = 1e-5;
 
  private:
   void Project(const ForwardPoint& x, const Eigen::VectorXd& b_q, const Eigen::VectorXd& b_v,
-               bool project, const Eigen::VectorXd* a_lambda_guess, ProjectedAdjoint* out);
+               AdjointProjection projection, const Eigen::VectorXd* a_lambda_guess,
+               ProjectedAdjoint* out);
 
   AdjointDae* dae_;
 };

@@ -1,6 +1,7 @@
-// The adjoint gradient against central finite differences and the Taylor test, on PD-2b and
-// MP-3b (reaction forces in the running cost, terminal penalties on all coordinates and
-// velocities), at a smooth non-optimal control, piecewise constant and piecewise linear.
+// The adjoint gradient against central finite differences (Richardson-extrapolated) and the
+// Taylor test, on PD-2b and MP-3b (reaction forces in the running cost, terminal penalties on
+// all coordinates and velocities), at smooth non-optimal controls, piecewise constant and
+// piecewise linear, N = 10, rtol 1e-11. Then what the projections of DESIGN.md 2.2 buy.
 #include <cmath>
 #include <cstdio>
 
@@ -13,15 +14,21 @@
 namespace ocp {
 namespace {
 
-dae::IntegratorOptions Tight(dae::Formulation f) {
+constexpr double kGradientTolerance = 1e-6;  // max |g - g_fd| / max |g_fd|
+constexpr double kSlopeTolerance = 0.2;      // Taylor remainder slope 2 +- this
+constexpr double kWrong = 1e-3;              // "measurably wrong"
+
+dae::IntegratorOptions Tight(dae::Formulation f = dae::Formulation::kGGL) {
   dae::IntegratorOptions o;
   o.formulation = f;
-  o.rtol = 1e-10;
-  o.atol = 1e-12;
+  // J's integration noise (~1e-10 relative at rtol 1e-10) over the FD step must stay well below
+  // 1e-6 of the gradient: rtol 1e-11 leaves two orders of margin.
+  o.rtol = 1e-11;
+  o.atol = 1e-13;
   return o;
 }
 
-// A smooth non-optimal control: u_j(t) = a_j + b_j sin(3 t + j) on the grid.
+// A smooth non-optimal control: u_j(t) = a (1 + j) + b sin(3 t + j).
 Eigen::VectorXd SmoothControl(const OcpObjective& obj, double a, double b) {
   const auto& p = obj.parameterization();
   return p.Interpolate([&](double t) {
@@ -31,18 +38,117 @@ Eigen::VectorXd SmoothControl(const OcpObjective& obj, double a, double b) {
   });
 }
 
-TEST(Gradient, Pd2bPiecewiseLinearGgl) {
-  const Problem problem = MakeCatalogueProblem("PD-2b", ControlKind::kPiecewiseLinear, 10);
-  OcpObjective obj(problem, Tight(dae::Formulation::kGGL));
-  const Eigen::VectorXd c = SmoothControl(obj, 20.0, 10.0);
+struct Case {
+  const char* id;
+  ControlKind kind;
+  double a, b;       // the control
+  double fd_step;    // relative FD step: h ~ 0.05 .. 0.15 absolute
+  double direction;  // Taylor direction scale
+};
+
+GradientCheckReport Check(const Case& c, const AdjointOptions& adjoint = AdjointOptions(),
+                          bool taylor = true, std::vector<int> components = {}) {
+  const Problem problem = MakeCatalogueProblem(c.id, c.kind, 10);
+  OcpObjective obj(problem, Tight(), adjoint);
   GradientCheckOptions o;
-  o.direction_scale = 10.0;
-  o.taylor_steps = {1.0, 0.3, 0.1, 0.03, 0.01, 0.003, 0.001};
-  const GradientCheckReport r = CheckGradient(&obj, c, o);
-  std::printf("%s", r.log.c_str());
+  o.fd_step = c.fd_step;
+  o.direction_scale = c.direction;
+  o.components = components;
+  // Three decades and more of e; R(e) from ~1e2 down to ~1e-4, well above the noise of J.
+  if (taylor)
+    o.taylor_steps = {1.0, 0.3, 0.1, 0.03, 0.01, 0.003, 0.001};
+  else
+    o.taylor_steps.clear();
+  return CheckGradient(&obj, SmoothControl(obj, c.a, c.b), o);
+}
+
+class GradientCase : public ::testing::TestWithParam<Case> {};
+
+TEST_P(GradientCase, MatchesFiniteDifferencesAndTaylorSlopeIsTwo) {
+  const GradientCheckReport r = Check(GetParam());
+  std::printf("%s %s\n%s", GetParam().id, ControlKindName(GetParam().kind), r.log.c_str());
   ASSERT_TRUE(r.ok) << r.error;
-  EXPECT_LT(r.max_relative_error, 1e-6);
-  EXPECT_NEAR(r.taylor_slope, 2.0, 0.2);
+  EXPECT_LT(r.max_relative_error, kGradientTolerance);
+  EXPECT_NEAR(r.taylor_slope, 2.0, kSlopeTolerance);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Catalogue, GradientCase,
+    ::testing::Values(Case{"PD-2b", ControlKind::kPiecewiseLinear, 20.0, 10.0, 5e-3, 10.0},
+                      Case{"PD-2b", ControlKind::kPiecewiseConstant, 20.0, 10.0, 5e-3, 10.0},
+                      Case{"MP-3b", ControlKind::kPiecewiseLinear, 0.5, 2.0, 3e-2, 2.0},
+                      Case{"MP-3b", ControlKind::kPiecewiseConstant, 0.5, 2.0, 3e-2, 2.0}),
+    [](const ::testing::TestParamInfo<Case>& info) {
+      return std::string(info.param.id[0] == 'P' ? "PD2b" : "MP3b") +
+             (info.param.kind == ControlKind::kPiecewiseLinear ? "Linear" : "Constant");
+    });
+
+// Consistent values but projected along the wrong directions (Euclidean, no Phidot_q term):
+// measurably wrong at tf, as the prototypes show for naive transversality.
+TEST(Projections, EuclideanTerminalValuesGiveAWrongGradient) {
+  AdjointOptions a;
+  a.terminal = AdjointProjection::kEuclidean;
+  for (const Case& c : {Case{"PD-2b", ControlKind::kPiecewiseLinear, 20.0, 10.0, 5e-3, 10.0},
+                        Case{"MP-3b", ControlKind::kPiecewiseLinear, 0.5, 2.0, 3e-2, 2.0}}) {
+    const GradientCheckReport r = Check(c, a, false, {0, 5, 9});
+    ASSERT_TRUE(r.ok) << r.error;
+    std::printf("%s: Euclidean terminal projection, gradient error %.3e\n", c.id,
+                r.max_relative_error);
+    EXPECT_GT(r.max_relative_error, kWrong);
+  }
+}
+
+// Naive transversality is inconsistent with the adjoint constraints: IDAS cannot even start.
+TEST(Projections, NaiveTerminalValuesAreInconsistent) {
+  AdjointOptions a;
+  a.terminal = AdjointProjection::kNone;
+  const Problem problem = MakeCatalogueProblem("PD-2b", ControlKind::kPiecewiseLinear, 10);
+  OcpObjective obj(problem, Tight(), a);
+  double j = 0;
+  Eigen::VectorXd g;
+  std::string error;
+  EXPECT_FALSE(obj.Evaluate(SmoothControl(obj, 20.0, 10.0), &j, &g, &error));
+  std::printf("naive transversality: %s\n", error.c_str());
+  EXPECT_GT(obj.last_adjoint_result().max_projection_residual, 1.0);
+}
+
+// Piecewise-constant u: lambda jumps at every node, so the adjoint must be re-projected there.
+TEST(Projections, BreakpointReprojectionMattersForPiecewiseConstantControls) {
+  const Case c{"PD-2b", ControlKind::kPiecewiseConstant, 20.0, 10.0, 3e-3, 10.0};
+  AdjointOptions euclid;
+  euclid.breakpoints = AdjointProjection::kEuclidean;
+  const GradientCheckReport r = Check(c, euclid, false, {2, 5, 8});
+  ASSERT_TRUE(r.ok) << r.error;
+  std::printf("PWC, Euclidean breakpoint projection: gradient error %.3e\n", r.max_relative_error);
+  EXPECT_GT(r.max_relative_error, kWrong);
+
+  AdjointOptions none;
+  none.breakpoints = AdjointProjection::kNone;
+  const Problem problem = MakeCatalogueProblem(c.id, c.kind, 10);
+  OcpObjective obj(problem, Tight(), none);
+  double j = 0;
+  Eigen::VectorXd g;
+  std::string error;
+  EXPECT_FALSE(obj.Evaluate(SmoothControl(obj, c.a, c.b), &j, &g, &error));
+  std::printf("PWC, no breakpoint projection: %s\n", error.c_str());
+}
+
+// GGL with piecewise-linear u: lambda is continuous at the nodes, so the consistent jump is zero
+// and skipping the re-projection changes nothing (DESIGN.md 2.2: only r jumps, and for GGL's
+// adjoint the velocity-level condition G a_q = 0 does not involve lambda').
+TEST(Projections, NoJumpForGglWithPiecewiseLinearControls) {
+  const Case c{"PD-2b", ControlKind::kPiecewiseLinear, 20.0, 10.0, 3e-3, 10.0};
+  const Problem problem = MakeCatalogueProblem(c.id, c.kind, 10);
+  AdjointOptions none;
+  none.breakpoints = AdjointProjection::kNone;
+  OcpObjective with(problem, Tight()), without(problem, Tight(), none);
+  const Eigen::VectorXd u = SmoothControl(with, c.a, c.b);
+  double j1, j2;
+  Eigen::VectorXd g1, g2;
+  std::string e;
+  ASSERT_TRUE(with.Evaluate(u, &j1, &g1, &e)) << e;
+  ASSERT_TRUE(without.Evaluate(u, &j2, &g2, &e)) << e;
+  EXPECT_LT((g1 - g2).lpNorm<Eigen::Infinity>() / g1.lpNorm<Eigen::Infinity>(), 1e-7);
 }
 
 }  // namespace

@@ -39,6 +39,11 @@ int main(int argc, char** argv) {
   add_run_options(solve, true);
   solve->add_flag("--quiet", run.quiet, "no iteration log");
 
+  CLI::App* reference =
+      app.add_subcommand("reference", "minimal-coordinate reference solution of the problem");
+  add_run_options(reference, true);
+  reference->add_flag("--quiet", run.quiet, "no continuation log");
+
   std::string dir_a, dir_b;
   bool compare_plot = false;
   CLI::App* compare = app.add_subcommand("compare", "differences between two output directories");
@@ -58,6 +63,7 @@ int main(int argc, char** argv) {
     if (check->parsed()) return apps::RunCheck(run);
     if (simulate->parsed()) return apps::RunSimulate(run);
     if (solve->parsed()) return apps::RunSolve(run);
+    if (reference->parsed()) return apps::RunReference(run);
     if (compare->parsed()) return apps::RunCompare(dir_a, dir_b, compare_plot);
     if (batch_cmd->parsed()) return apps::RunBatch(batch);
   } catch (const dae::InputError& e) {

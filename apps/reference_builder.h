@@ -1,0 +1,21 @@
+// ProblemSpec -> problems::ReferenceProblem for `dmoc reference`: the file's `reference.model`
+// names the minimal-coordinate family (sliding_masses, pendulum, manipulator, chain), and the
+// family's data are read from the file itself (masses, lengths, stiffnesses, initial state,
+// tf, weights, targets), so `--set` reaches the reference too. The file must have the family's
+// shape (bodies, joints, uniform-rod inertias, which multipliers the cost counts, terminal
+// targets on the reference's q(theta_target)); anything the reference cannot represent is an
+// InputError naming the file and the entry.
+#pragma once
+
+#include "apps/loaded_problem.h"
+
+#if __has_include("problems/reference/reference_problem.h")
+#define DMOC_HAVE_REFERENCE 1
+#include "problems/reference/reference_problem.h"
+
+namespace apps {
+
+problems::ReferenceProblem BuildReferenceProblem(const LoadedProblem& p);
+
+}  // namespace apps
+#endif

@@ -1,0 +1,73 @@
+// dmoc reference FILE: the minimal-coordinate reference solution (problems/reference/) of a
+// problem whose file names a reference model, written like a solve's outputs so that
+// `dmoc compare` can put the two side by side.
+#include <fmt/format.h>
+
+#include "apps/commands.h"
+#include "apps/model_builder.h"
+#include "apps/reference_builder.h"
+#include "apps/run_outputs.h"
+#include "dae/input_error.h"
+
+#ifdef DMOC_HAVE_REFERENCE
+#include "problems/reference/solve_reference.h"
+#endif
+
+namespace apps {
+
+int RunReference(const RunOptions& options) {
+  const LoadedProblem p = LoadProblem(options.file, options.overrides);
+#ifdef DMOC_HAVE_REFERENCE
+  const problems::ReferenceProblem rp = BuildReferenceProblem(p);
+  problems::ReferenceOptions ro;
+  ro.output_times = OutputTimes(p);
+  ro.verbose = !options.quiet;
+  const problems::ReferenceSolution ref = WithFile(p.spec.file, [&]() {
+    return problems::SolveReference(rp, ro);
+  });
+  if (ref.status != problems::ReferenceStatus::kConverged) {
+    fmt::print(stderr, "error: {}: the reference solve did not converge: {}\n", p.spec.file,
+               ref.message);
+    return kExitNumericalFailure;
+  }
+  SimulationResult sim;
+  sim.ok = true;
+  sim.trajectory.t = ref.t;
+  sim.trajectory.u = ref.u;
+  sim.trajectory.q = ref.q;
+  sim.trajectory.v = ref.v;
+  sim.trajectory.lambda = ref.lambda;
+  sim.cost = ref.J;
+  sim.running_cost = ref.J_running;
+  sim.terminal_cost = ref.J_terminal;
+  // How well the reference's descriptor quantities satisfy the descriptor constraints.
+  dae::ModelData data = p.model->CreateData();
+  for (size_t k = 0; k < ref.t.size(); ++k) {
+    p.model->Calc(ref.q.col(k), ref.v.col(k), ref.u.col(k), &data);
+    if (data.phi.size()) {
+      sim.max_constraint_violation =
+          std::max(sim.max_constraint_violation, data.phi.cwiseAbs().maxCoeff());
+    }
+  }
+  sim.wall_seconds = ref.wall_seconds;
+  RunInfo info;
+  info.command = "reference";
+  info.converged = true;
+  info.stop_reason = "CONVERGENCE";
+  info.message = ref.BriefReport();
+  info.iterations = ref.newton_iterations;
+  info.wall_seconds = ref.wall_seconds;
+  const std::string dir = OutputDirectory(options.out, p, "-reference");
+  const std::vector<std::string> files = WriteRunOutputs(dir, p, sim, info, options.plot);
+  fmt::print("{}: reference J = {:.12g} (running {:.8g}, terminal {:.8g}), {} Newton "
+             "iterations, {:.2f} s\n  {}\n",
+             p.spec.name, ref.J, ref.J_running, ref.J_terminal, ref.newton_iterations,
+             ref.wall_seconds, ref.BriefReport());
+  for (const std::string& f : files) fmt::print("  wrote {}\n", f);
+  return kExitOk;
+#else
+  throw dae::InputError(p.spec.file, "this build has no reference solver (problems/reference)");
+#endif
+}
+
+}  // namespace apps

@@ -1,0 +1,142 @@
+// solve, simulate, reference, compare and check through the binary: the outputs' format, the
+// optimum against the minimal-coordinate reference, and the optimiser's failures.
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "apps/solve_core.h"
+#include "tests/apps/run_dmoc.h"
+
+namespace apps_test {
+namespace {
+
+nlohmann::json Summary(const std::string& dir) {
+  return nlohmann::json::parse(ReadFile(dir + "/summary.json"));
+}
+
+std::string FirstLine(const std::string& text) { return text.substr(0, text.find('\n')); }
+
+int CountRows(const std::string& csv) { return CountLines(csv) - 1; }
+
+// SM-1c is linear-quadratic: the descriptor optimum on 20 piecewise-linear intervals and the
+// reference (continuous control) agree to the discretisation error, and J of the reference is
+// the catalogue's J* = 4.1308424976.
+TEST(Commands, SolveAndReferenceAgreeOnTheSlidingMasses) {
+  if (!apps::SolverAvailable()) GTEST_SKIP() << "no optimal control solver in this build";
+  const std::string dir = MakeTempDir();
+  const RunResult solve = RunDmoc("solve problems/sm-1c.yaml --set control.intervals=20 --out '" +
+                                  dir + "/solve' --plot");
+  ASSERT_EQ(solve.exit_code, 0) << solve.out << solve.err;
+  // The iteration log: a header and a line per iteration (0 .. iterations).
+  EXPECT_NE(solve.out.find("iter"), std::string::npos);
+  const nlohmann::json s = Summary(dir + "/solve");
+  for (const char* key : {"problem", "J", "converged", "stop_reason", "iterations",
+                          "forward_solves", "backward_solves", "gradient_norm", "wall_seconds",
+                          "max_constraint_violation", "multiplier_convention"}) {
+    EXPECT_TRUE(s.contains(key)) << key;
+  }
+  EXPECT_EQ(s["problem"], "sm-1c");
+  EXPECT_TRUE(s["converged"].get<bool>());
+  EXPECT_GE(s["forward_solves"].get<int>(), s["backward_solves"].get<int>());
+  EXPECT_LT(s["max_constraint_violation"].get<double>(), 1e-8);
+  const std::string csv = ReadFile(dir + "/solve/trajectory.csv");
+  EXPECT_EQ(FirstLine(csv),
+            "t,u,mass1.x,mass1.y,mass1.theta,mass2.x,mass2.y,mass2.theta,mass1.vx,mass1.vy,"
+            "mass1.omega,mass2.vx,mass2.vy,mass2.omega,guide1.fn,guide1.m,guide2.fn,guide2.m,"
+            "tie.f");
+  EXPECT_EQ(CountRows(csv), 21);  // the control nodes
+  for (const char* png : {"controls.png", "coordinates.png", "velocities.png", "reactions.png"}) {
+    EXPECT_EQ(ReadFile(dir + "/solve/" + png).substr(1, 3), "PNG") << png;
+  }
+
+  const RunResult ref = RunDmoc("reference problems/sm-1c.yaml --set control.intervals=20 --quiet "
+                                "--out '" + dir + "/ref'");
+  ASSERT_EQ(ref.exit_code, 0) << ref.out << ref.err;
+  const double j_ref = Summary(dir + "/ref")["J"].get<double>();
+  EXPECT_NEAR(j_ref, 4.1308424976, 1e-9);
+  // A piecewise-linear control approaches J* from above, within its discretisation error.
+  const double j = s["J"].get<double>();
+  EXPECT_GT(j, j_ref - 1e-8);
+  EXPECT_LT(j - j_ref, 1e-3 * j_ref);
+
+  const RunResult cmp = RunDmoc("compare '" + dir + "/solve' '" + dir + "/ref'");
+  ASSERT_EQ(cmp.exit_code, 0) << cmp.err;
+  EXPECT_NE(cmp.out.find("time grid: the same"), std::string::npos) << cmp.out;
+  // Every column is listed with its largest difference; the trajectories are close.
+  std::istringstream lines(cmp.out);
+  std::string line;
+  int columns = 0;
+  while (std::getline(lines, line)) {
+    std::istringstream cells(line);
+    std::string name;
+    double diff = 0.0;
+    if (cells >> name >> diff && name.find('.') != std::string::npos) {
+      ++columns;
+      EXPECT_LT(diff, 0.05) << line;
+    }
+  }
+  EXPECT_EQ(columns, 17) << cmp.out;  // 12 coordinates/velocities and 5 multipliers (u has no dot)
+}
+
+TEST(Commands, SimulateWritesTheSameOutputsAndReadsAControlCsv) {
+  const std::string dir = MakeTempDir();
+  WriteFile(dir + "/u.csv", "t,u\n0,0\n1,5\n");
+  const RunResult r = RunDmoc("simulate problems/pd-2a.yaml --set control.intervals=10 --controls '" +
+                              dir + "/u.csv' --out '" + dir + "/sim'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json s = Summary(dir + "/sim");
+  EXPECT_EQ(s["command"], "simulate");
+  EXPECT_EQ(FirstLine(ReadFile(dir + "/sim/trajectory.csv")),
+            "t,u,rod.x,rod.y,rod.theta,rod.vx,rod.vy,rod.omega,pin.fx,pin.fy");
+  // PD-2a's J = 1/2 int u^2 dt with u = 5 t: 25/6.
+  EXPECT_NEAR(s["J"].get<double>(), 25.0 / 6.0, 1e-6);
+}
+
+TEST(Commands, SetReachesTheReference) {
+  const std::string dir = MakeTempDir();
+  const RunResult r = RunDmoc("reference problems/pd-2b.yaml --quiet --set bodies.rod.inertia=1 "
+                              "--out '" + dir + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("bodies.rod.inertia: must be that of a uniform rod"), std::string::npos)
+      << r.err;
+}
+
+TEST(Commands, CheckReportsTheModel) {
+  const RunResult r = RunDmoc("check problems/mp-3b.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* fragment : {"bodies (2)", "degrees of freedom: 6 coordinates - 4 independent "
+                               "constraints = 2", "rank 4 of 4 (full row rank)",
+                               "derivative check at t0", "(ok)", "check: ok"}) {
+    EXPECT_NE(r.out.find(fragment), std::string::npos) << fragment << "\n" << r.out;
+  }
+}
+
+TEST(Commands, OptimiserThatDoesNotConvergeSaysSoAndExitsNonZero) {
+  if (!apps::SolverAvailable()) GTEST_SKIP() << "no optimal control solver in this build";
+  const std::string dir = MakeTempDir();
+  const RunResult r = RunDmoc("solve problems/sm-1c.yaml --set control.intervals=10 "
+                              "--set solver.max_iterations=1 --quiet --out '" + dir + "'");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("problems/sm-1c.yaml: the optimiser did not converge (NO_CONVERGENCE)"),
+            std::string::npos) << r.err;
+  // The outputs of the last iterate are complete, and say it did not converge.
+  EXPECT_FALSE(Summary(dir)["converged"].get<bool>());
+}
+
+TEST(Commands, OptimiserWhoseEvaluationsFailLeavesNoOutputs) {
+  if (!apps::SolverAvailable()) GTEST_SKIP() << "no optimal control solver in this build";
+  const std::string dir = MakeTempDir();
+  const RunResult r = RunDmoc("solve problems/sm-1c.yaml --set solver.integrator.max_steps=3 "
+                              "--quiet --out '" + dir + "/out'");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("problems/sm-1c.yaml: the optimiser failed"), std::string::npos) << r.err;
+  EXPECT_TRUE(ReadFile(dir + "/out/summary.json").empty());
+}
+
+}  // namespace
+}  // namespace apps_test

@@ -46,6 +46,11 @@ const char* InputKindName(dae::InputKind k) {
   return "?";
 }
 
+// "1 joint", "2 joints".
+std::string Count(size_t n, const std::string& what) {
+  return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
+}
+
 std::string Join(const std::vector<std::string>& names) {
   std::string s;
   for (size_t i = 0; i < names.size(); ++i) s += (i ? " " : "") + names[i];
@@ -70,7 +75,8 @@ int RunCheck(const RunOptions& options) {
                b.velocity.x(), b.velocity.y(), b.angular_velocity);
   }
   fmt::print("coordinates ({}): {}\n", model.nq(), Join(model.coordinate_names()));
-  fmt::print("constraints ({} joints, {} equations):\n", s.joints.size(), model.nlambda());
+  fmt::print("constraints ({}, {}):\n", Count(s.joints.size(), "joint"),
+             Count(model.nlambda(), "equation"));
   for (int k = 0; k < model.num_constraints(); ++k) {
     const JointSpec& j = s.joints[k];
     std::string between = j.type == JointType::kLinear ? "" : j.body + " - " + j.other;
@@ -157,7 +163,7 @@ int RunCheck(const RunOptions& options) {
   fmt::print("control: {}, {} intervals on [{}, {}], {} coefficients\n",
              ocp::ControlKindName(par.kind()), par.intervals(), FormatNumber(s.t0),
              FormatNumber(s.tf), par.num_parameters());
-  fmt::print("cost: {} running and {} terminal terms\n", s.running_cost.size(),
+  fmt::print("cost terms: {} running, {} terminal\n", s.running_cost.size(),
              s.terminal_cost.size());
   if (!derivatives_ok) {
     fmt::print(stderr, "error: {}: the model's analytic derivatives disagree with differences "

@@ -9,9 +9,13 @@ namespace apps {
 int RunSolve(const RunOptions& options) {
   const LoadedProblem p = LoadProblem(options.file, options.overrides);
   if (!options.quiet) {
-    fmt::print("{}: {} ({} coordinates, {} multipliers, {} inputs, {} control coefficients)\n",
-               p.spec.name, p.spec.description, p.model->nq(), p.model->nlambda(),
-               p.model->nu(), p.problem.InitialCoefficients().size());
+    const auto count = [](long n, const char* what) {
+      return fmt::format("{} {}{}", n, what, n == 1 ? "" : "s");
+    };
+    fmt::print("{}: {} ({}, {}, {}, {})\n", p.spec.name, p.spec.description,
+               count(p.model->nq(), "coordinate"), count(p.model->nlambda(), "multiplier"),
+               count(p.model->nu(), "input"),
+               count(p.problem.InitialCoefficients().size(), "control coefficient"));
   }
   const SolveOutcome out = SolveLoaded(p, !options.quiet);
   if (!out.ok) {

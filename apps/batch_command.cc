@@ -8,6 +8,7 @@
 //                        batch runs (at most once a second) and at the end
 // A re-run skips the jobs whose row exists and matches the manifest's job (same file, command
 // and overrides): a batch killed half-way resumes where it stopped, and no job is listed twice.
+#include <dirent.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -125,6 +126,21 @@ bool ReadFinishedRow(const std::string& path, const BatchJob& job, nlohmann::jso
   }
 }
 
+// Temporary files a killed run left behind (".<name>.tmp.XXXXXX", outputs.h) in `dir`.
+void RemoveStaleTemporaries(const std::string& dir) {
+  DIR* d = ::opendir(dir.c_str());
+  if (!d) return;
+  std::vector<std::string> stale;
+  while (dirent* e = ::readdir(d)) {
+    const std::string name = e->d_name;
+    if (name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos) {
+      stale.push_back(dir + "/" + name);
+    }
+  }
+  ::closedir(d);
+  for (const std::string& f : stale) ::unlink(f.c_str());
+}
+
 std::string Duration(double seconds) {
   if (seconds < 60) return fmt::format("{:.1f} s", seconds);
   if (seconds < 3600) return fmt::format("{}m{:02d}s", int(seconds) / 60, int(seconds) % 60);
@@ -148,8 +164,11 @@ int RunBatch(const BatchOptions& options) {
       rows[job.id] = row;
     } else {
       todo.push_back(&job);
+      RemoveStaleTemporaries(jobs_dir + "/" + JobName(job.id));
     }
   }
+  RemoveStaleTemporaries(jobs_dir);
+  RemoveStaleTemporaries(options.out);
   const size_t total = jobs.size(), skipped = rows.size();
   int failed_before = 0;
   for (const auto& entry : rows) failed_before += entry.second["status"] != "ok";

@@ -103,6 +103,16 @@ TEST(Batch, KilledHalfWayResumesWithEveryJobOnce) {
   const size_t comma = again.out.rfind(", ", at);
   EXPECT_GE(std::stoi(again.out.substr(comma + 2)), finished);
 
+  // No temporary file of the killed run is left.
+  for (const std::string& d : {out, out + "/jobs"}) {
+    DIR* dir_handle = ::opendir(d.c_str());
+    ASSERT_NE(dir_handle, nullptr);
+    while (dirent* e = ::readdir(dir_handle)) {
+      EXPECT_EQ(std::string(e->d_name).find(".tmp."), std::string::npos) << e->d_name;
+    }
+    ::closedir(dir_handle);
+  }
+
   std::string header;
   const std::multimap<int, std::string> rows = ReadResults(out + "/results.csv", &header);
   EXPECT_EQ(header, "job,file,command,overrides,status,J,iterations,wall_seconds,error");
@@ -110,7 +120,9 @@ TEST(Batch, KilledHalfWayResumesWithEveryJobOnce) {
   for (int id = 1; id <= kGridJobs; ++id) {
     EXPECT_EQ(rows.count(id), 1u) << "job " << id;
     const auto it = rows.find(id);
-    if (it != rows.end()) EXPECT_EQ(it->second, "ok") << "job " << id;
+    if (it != rows.end()) {
+      EXPECT_EQ(it->second, "ok") << "job " << id;
+    }
   }
 }
 

@@ -2,7 +2,7 @@
 // starting from *c (projected onto the bounds), with the method of options.method:
 //   kLbfgs    projected L-BFGS in the G metric, strong Wolfe line search   (lbfgsb.h)
 //   kSweep    Suh's relaxed forward-backward sweep                        (sweep_solver.h)
-//   kNewtonCg truncated Newton, G^-1-preconditioned CG                    (newton_cg.h)
+//   kNewtonCg truncated Newton, trust region, G^-1-preconditioned CG      (newton_cg.h)
 // On return *c is the best accepted point and *summary says how the solve ended.
 // Invalid options, a c of the wrong size or inconsistent bounds throw dae::InputError;
 // everything that happens during the solve (non-convergence, failed evaluations, time limit)

@@ -17,7 +17,8 @@ enum class Method {
   kLbfgs,
   // Suh's forward-backward sweep: c <- P(c - omega G^-1 dJ/dc) (sweep_solver.h).
   kSweep,
-  // Truncated Newton: G^-1-preconditioned CG on Hessian-vector products (newton_cg.h).
+  // Truncated Newton, trust region: G^-1-preconditioned Steihaug CG on Hessian-vector
+  // products (newton_cg.h).
   kNewtonCg,
 };
 
@@ -51,16 +52,18 @@ struct SolverOptions {
   // Number of (s, y) pairs kept.
   int lbfgs_memory = 10;
 
-  // ---- Line search (L-BFGS and Newton-CG) ----------------------------------------------------
+  // ---- Line search (L-BFGS; Newton-CG at bounds and as fallback) --------------------------
   // Strong Wolfe conditions on phi(alpha) = J(c + alpha d):
   //   phi(alpha) <= phi(0) + c1 alpha phi'(0),  |phi'(alpha)| <= c2 |phi'(0)|,  0 < c1 < c2 < 1.
   double line_search_sufficient_decrease = 1e-4;  // c1
   double line_search_curvature = 0.9;             // c2
-  // Trials per line search (each one Evaluate with gradient).
+  // Trials per line search (each one Evaluate with gradient); also the trial steps of one
+  // Newton-CG trust-region iteration.
   int line_search_max_evaluations = 20;
   // Relative noise of J: trial values within line_search_cost_noise * |J| of each other are
   // compared by their directional derivatives instead (approximate Wolfe conditions,
-  // wolfe_line_search.h). Keep it above the relative accuracy of J (integration tolerances).
+  // wolfe_line_search.h), and Newton-CG accepts a step that does not raise J beyond it. Keep
+  // it above the relative accuracy of J (integration tolerances).
   double line_search_cost_noise = 1e-8;
 
   // ---- Sweep ----------------------------------------------------------------------------------

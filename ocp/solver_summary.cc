@@ -48,7 +48,7 @@ const char* MethodLabel(Method method) {
     case Method::kSweep:
       return "Forward-backward sweep";
     case Method::kNewtonCg:
-      return "Newton-CG (line search)";
+      return "Newton-CG (trust region)";
   }
   return "unknown";
 }

@@ -522,7 +522,10 @@ class Reader {
         }
       }
     } else if (node.Has("target") && node.Get("target").IsMap()) {
-      for (const auto& entry : node.Get("target").Entries()) term.names.push_back(entry.first);
+      for (const auto& [name, value] : node.Get("target").Entries()) {
+        CheckKnown(value, name, all, key == "coordinates" ? "coordinate" : "velocity");
+        term.names.push_back(name);
+      }
     } else {
       term.names = all;
     }

@@ -142,6 +142,13 @@ TEST_F(CliErrors, UnknownCoordinate) {
                "(did you mean 'rod.theta'?)"});
 }
 
+TEST_F(CliErrors, UnknownCoordinateAsATargetKey) {
+  WriteVariant("{type: position, coordinates: [rod.theta], target: -1.5, weight: 10}",
+               "{type: position, target: {rod.thta: -1.5}, weight: 10}");
+  ExpectError("bad.yaml", "", {"cost.terminal.0.target.rod.thta: unknown coordinate 'rod.thta' "
+                               "(did you mean 'rod.theta'?)"});
+}
+
 TEST_F(CliErrors, ReactionComponentTheJointLacks) {
   WriteVariant("- {type: control, inputs: [u], weight: 1}",
                "- {type: control, inputs: [u], weight: 1}\n"

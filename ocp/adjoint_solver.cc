@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <iostream>
 #include <exception>
 
 #include <idas/idas.h>
@@ -53,7 +54,7 @@ struct AdjointSolver::Impl {
   std::vector<std::unique_ptr<Segment>> segments;
   const dae::ControlFunction* control = nullptr;
   std::string callback_error;
-  Eigen::VectorXd u, g_u;
+  Eigen::VectorXd u;
 
   std::string Prepare(Segment* s, const ProjectedAdjoint& start, double t_end, double scale);
 
@@ -107,6 +108,15 @@ int AdjointSolver::Impl::Residual(double t, N_Vector yy, N_Vector, N_Vector yB, 
     m.control->Eval(t, s->control_segment, &m.u, nullptr);
     m.adjoint.SetForwardPoint(N_VGetArrayPointer(yy), m.u);
     m.adjoint.Residual(N_VGetArrayPointer(yB), N_VGetArrayPointer(ypB), N_VGetArrayPointer(rrB));
+    static int dbg = std::getenv("DMOC_TRACE") ? std::atoi(std::getenv("DMOC_TRACE")) : 0;
+    if (dbg > 0) {
+      --dbg;
+      void* bm = IDAGetAdjIDABmem(s->mem, s->which);
+      double hc = 0; int kc = 0; long ns = 0, nf = 0, nc = 0;
+      IDAGetCurrentStep(bm, &hc); IDAGetCurrentOrder(bm, &kc); IDAGetNumSteps(bm, &ns);
+      IDAGetNumErrTestFails(bm, &nf); IDAGetNumNonlinSolvConvFails(bm, &nc);
+      std::fprintf(stderr, "resB t=%.10f h=%.3e k=%d nst=%ld netf=%ld ncf=%ld\n", t, hc, kc, ns, nf, nc);
+    }
     return dae::AsEigen(rrB).allFinite() ? 0 : 1;
   } catch (const std::exception& e) {
     m.callback_error = std::string("adjoint residual at t = ") + Num(t) + ": " + e.what();
@@ -139,14 +149,11 @@ int AdjointSolver::Impl::QuadratureRhs(double t, N_Vector yy, N_Vector, N_Vector
   auto* s = static_cast<Segment*>(user_data);
   Impl& m = *s->owner;
   try {
-    const int nq = m.adjoint.nq(), nl = m.adjoint.nlambda(), nu = m.param.nu();
-    const double* y = N_VGetArrayPointer(yy);
-    const Eigen::Map<const Eigen::VectorXd> q(y, nq), v(y + nq, nq), lambda(y + 2 * nq, nl);
+    const int nq = m.adjoint.nq(), nu = m.param.nu();
     const Eigen::Map<const Eigen::VectorXd> a_v(N_VGetArrayPointer(yB) + nq, nq);
-    m.control->Eval(t, s->control_segment, &m.u, nullptr);
-    m.cost.RunningGradient(q, v, lambda, m.u, nullptr, nullptr, nullptr, &m.g_u);
-    // Stationarity integrand g_u - B^T a_v (F_u = -B in F2), times the active basis functions.
-    const Eigen::VectorXd r = m.g_u - m.adjoint.model().input_matrix().transpose() * a_v;
+    // The adjoint part -B^T a_v of the stationarity integrand g_u - B^T a_v (F_u = -B in F2),
+    // times the active basis functions; the g_u part is exact (ControlTermsGradient).
+    const Eigen::VectorXd r = -(m.adjoint.model().input_matrix().transpose() * a_v);
     double phi[2];
     m.param.BasisValues(t, s->control_segment, phi);
     auto out = dae::AsEigen(rhsQB);
@@ -261,7 +268,32 @@ const AdjointOptions& AdjointSolver::options() const { return impl_->options; }
 void AdjointSolver::set_options(const AdjointOptions& options) { impl_->options = options; }
 AdjointDae& AdjointSolver::dae() { return impl_->adjoint; }
 
-AdjointResult AdjointSolver::Solve(const dae::ControlFunction& u, Eigen::VectorXd* gradient,
+namespace {
+
+// integral g_u phi_k dt for the weighted-square control terms, g_u = W (u - u_target):
+// W ((G c)_k - u_target (G 1)_k) per input.
+Eigen::VectorXd ControlTermsGradient(const CostFunctional& cost,
+                                     const ControlParameterization& p, const Eigen::VectorXd& c) {
+  const int nu = p.nu(), nb = p.num_basis();
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(p.num_parameters());
+  const Eigen::VectorXd gc = p.ApplyGram(c);
+  const Eigen::VectorXd g1 = p.ApplyGram(Eigen::VectorXd::Ones(p.num_parameters()));
+  for (const RunningTerm& t : cost.running_terms()) {
+    if (t.variable != Variable::kControl) continue;
+    for (size_t i = 0; i < t.indices.size(); ++i) {
+      const int j = t.indices[i];
+      const double target = t.targets.size() ? t.targets[i] : 0.0;
+      for (int k = 0; k < nb; ++k)
+        out[p.index(k, j)] += t.weights[i] * (gc[p.index(k, j)] - target * g1[p.index(k, j)]);
+    }
+  }
+  (void)nu;
+  return out;
+}
+
+}  // namespace
+
+AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorXd* gradient,
                                    const std::vector<double>& output_times,
                                    AdjointTrajectory* trajectory) {
   Impl& m = *impl_;
@@ -271,7 +303,7 @@ AdjointResult AdjointSolver::Solve(const dae::ControlFunction& u, Eigen::VectorX
   dae::ForwardIntegrator& fwd = *m.forward;
   const int nseg = fwd.num_segments();
   const int nq = m.adjoint.nq(), nu = m.param.nu(), n = m.adjoint.size();
-  gradient->setZero(m.param.num_parameters());
+  *gradient = ControlTermsGradient(m.cost, m.param, u.coefficients());
   auto fail = [&](int k, const std::string& what) {
     result.ok = false;
     result.message = "adjoint integration failed in segment " + std::to_string(k + 1) + " of " +
@@ -411,8 +443,11 @@ AdjointResult AdjointSolver::Solve(const dae::ControlFunction& u, Eigen::VectorX
         IDAGetActualInitStep(bmem, &h0);
         IDAGetLastStep(bmem, &hl);
         IDAGetLastOrder(bmem, &qlast);
-        std::fprintf(stderr, "backward segment %d: steps %ld etf %ld ncf %ld h0 %.3g hlast %.3g q %d\n", k,
-                     st.steps, st.error_test_fails, st.nonlinear_conv_fails, h0, hl, qlast);
+        long ssf = 0, llf = 0;
+        IDAGetNumStepSolveFails(bmem, &ssf);
+        IDAGetLastLinFlag(bmem, &llf);
+        std::fprintf(stderr, "backward segment %d: steps %ld etf %ld ncf %ld ssf %ld lastlin %ld h0 %.3g hlast %.3g q %d\n", k,
+                     st.steps, st.error_test_fails, st.nonlinear_conv_fails, ssf, llf, h0, hl, qlast);
       }
     }
   }

@@ -12,9 +12,13 @@
 //   2. IDASolveB to the segment begin with the adjoint DAE of adjoint_dae.h (sparse KLU Newton
 //      matrix assembled from the forward blocks, transposed), algebraic parts out of the error
 //      test, tolerances like the forward's scaled by the adjoint's magnitude;
-//   3. the quadrature of the integrand of the coefficients active on the segment (1 basis
+//   3. the quadrature of -a_v^T B phi_k for the coefficients active on the segment (1 basis
 //      function per input for piecewise-constant controls, 2 for piecewise-linear); IDAS
 //      integrates fQB = -integrand from the segment end, so IDAGetQuadB returns +integral.
+// The part integral g_u phi_k dt is exact instead: the control terms are weighted squares,
+// g_u = W (u - u_target), so it is W (G c - u_target G 1) with the Gram matrix G. (Integrated
+// by IDAS, this polynomial with an absolute tolerance and a zero start at every node forced
+// 1e-6 steps at order 1 on SM-1a, where a = 0: 9e4 steps per segment.)
 // Numerical trouble is reported in AdjointResult, never thrown.
 #pragma once
 
@@ -41,9 +45,11 @@ struct AdjointOptions {
   // multiplied by max(1, |a(tf)|_inf) so that they are relative to the adjoint's size.
   double rtol = 0.0;
   double atol = 0.0;
-  // When true the backward quadratures take part in the error test (recommended: the gradient
-  // is then controlled, not just the adjoint).
-  bool quadrature_error_control = true;
+  // Whether the gradient quadratures take part in IDAS's error test. Off by default: they start
+  // from 0 at every node, where an absolute tolerance forces steps ~1e-6 at order 1 (SM-1b:
+  // 4.6e4 steps per segment); their integrand -B^T a_v phi_k is as smooth as the
+  // error-controlled a_v, so the steps chosen for the adjoint integrate it as accurately.
+  bool quadrature_error_control = false;
 };
 
 // The adjoint on an output grid (for solutions and plots), right limits at nodes.
@@ -72,10 +78,10 @@ class AdjointSolver {
   AdjointSolver(const AdjointSolver&) = delete;
   AdjointSolver& operator=(const AdjointSolver&) = delete;
 
-  // dJ/dc for the control u (= the parameterisation with coefficients c) of the last forward
+  // dJ/dc for the control u (the parameterisation with coefficients c) of the last forward
   // solve, which must have been recorded for the adjoint and whose control object must still be
   // alive. output_times (optional, increasing in [t0, tf]) fills *trajectory.
-  AdjointResult Solve(const dae::ControlFunction& u, Eigen::VectorXd* gradient,
+  AdjointResult Solve(const ParameterizedControl& u, Eigen::VectorXd* gradient,
                       const std::vector<double>& output_times = {},
                       AdjointTrajectory* trajectory = nullptr);
 

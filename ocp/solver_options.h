@@ -49,8 +49,10 @@ struct SolverOptions {
   double time_limit_seconds = std::numeric_limits<double>::infinity();
 
   // ---- L-BFGS ---------------------------------------------------------------------------------
-  // Number of (s, y) pairs kept.
-  int lbfgs_memory = 10;
+  // Number of (s, y) pairs kept. Each costs two vectors and two dot products per iteration,
+  // nothing next to a simulation; measured on MP-3b / CH-2 (PWL, 50 intervals), 30 pairs need
+  // 97 / 175 evaluations where 10 need 162 / > 249.
+  int lbfgs_memory = 30;
 
   // ---- Line search (L-BFGS; Newton-CG at bounds and as fallback) --------------------------
   // Strong Wolfe conditions on phi(alpha) = J(c + alpha d):

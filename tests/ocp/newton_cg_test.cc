@@ -1,4 +1,4 @@
-// Truncated Newton (ocp/newton_cg.h) on the analytic objectives, against L-BFGS on the same
+// Truncated Newton with a trust region (ocp/newton_cg.h) on the analytic objectives, against L-BFGS on the same
 // problems: the evaluation counts (each one forward + one backward solve) are the measure.
 #include "ocp/newton_cg.h"
 
@@ -124,6 +124,9 @@ TEST(NewtonCg, ReachesTheRosenbrockMinimum) {
   Report("Rosenbrock 2-d from (-1.2, 1)", summary);
   EXPECT_EQ(summary.termination_type, TerminationType::kConverged) << summary.message;
   EXPECT_LT((c - Eigen::Vector2d(1, 1)).norm(), kOptimumTolerance);
+  // The trust region follows negative curvature to its boundary (a line search along the
+  // truncated CG step needed 195 evaluations here).
+  EXPECT_LE(summary.num_evaluations, 120);
 }
 
 TEST(NewtonCg, FindsAnOptimumWithActiveBounds) {
@@ -138,6 +141,7 @@ TEST(NewtonCg, FindsAnOptimumWithActiveBounds) {
            summary);
     EXPECT_EQ(summary.termination_type, TerminationType::kConverged) << summary.message;
     EXPECT_LT((c - star).lpNorm<Eigen::Infinity>(), kOptimumTolerance);
+    EXPECT_LE(summary.num_evaluations, 60);
   }
 }
 

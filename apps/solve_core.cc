@@ -1,27 +1,15 @@
 #include "apps/solve_core.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
-#include <fmt/format.h>
-
-// The optimal control objective arrives in ocp/ after the optimisers; until it is there the
-// command line builds without `solve` (and says so) instead of not building.
-#if __has_include("ocp/ocp_objective.h")
-#define DMOC_HAVE_OCP_OBJECTIVE 1
-#include "ocp/minimize.h"
-#include "ocp/ocp_objective.h"
-#include "ocp/solver_summary.h"
-#endif
-
 #include "apps/model_builder.h"
-#include "dae/input_error.h"
+#include "ocp/solution.h"
+#include "ocp/solve.h"
+#include "ocp/solver_summary.h"
 
 namespace apps {
-
-#ifdef DMOC_HAVE_OCP_OBJECTIVE
-
-bool SolverAvailable() { return true; }
 
 SolveOutcome SolveLoaded(const LoadedProblem& p, bool log) {
   const auto start = std::chrono::steady_clock::now();
@@ -34,11 +22,12 @@ SolveOutcome SolveLoaded(const LoadedProblem& p, bool log) {
       std::fflush(stdout);
     };
   }
-  ocp::OcpObjective objective =
-      WithFile(p.spec.file, [&]() { return ocp::OcpObjective(p.problem, options.integrator); });
-  Eigen::VectorXd c = p.problem.InitialCoefficients();
   ocp::SolverSummary summary;
-  WithFile(p.spec.file, [&]() { ocp::Minimize(options, &objective, &c, &summary); });
+  ocp::Solution solution;
+  WithFile(p.spec.file, [&]() {
+    ocp::Solve(options, p.problem, OutputTimes(p), p.problem.InitialCoefficients(), &summary,
+               &solution);
+  });
 
   RunInfo& info = out.info;
   info.command = "solve";
@@ -46,39 +35,34 @@ SolveOutcome SolveLoaded(const LoadedProblem& p, bool log) {
   info.stop_reason = ocp::TerminationTypeName(summary.termination_type);
   info.message = summary.message;
   info.iterations = summary.num_iterations;
-  info.forward_solves = summary.forward_solves;
-  info.backward_solves = summary.backward_solves;
+  // The optimiser's solves and the final forward and backward solve of ocp::Solve.
+  info.forward_solves = summary.forward_solves + 1;
+  info.backward_solves = summary.backward_solves + 1;
   info.gradient_norm = summary.final_gradient_norm;
+  info.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!summary.IsSolutionUsable()) {
     out.error = "the optimiser failed (" + info.stop_reason + "): " + summary.message;
     return out;
   }
-  // The outputs come from one more forward solve of the optimal control on the output grid.
-  const ocp::ControlParameterization parameterization = p.problem.MakeParameterization();
-  const ocp::ParameterizedControl control(parameterization, c);
-  out.simulation = Simulate(p, control);
-  info.forward_solves += 1;
-  if (!out.simulation.ok) {
-    out.error = "integration of the optimal control failed: " + out.simulation.message;
+  if (!solution.ok) {
+    out.error = "the final solve of the optimal control failed: " + solution.message;
     return out;
   }
-  // A line-search or evaluation failure that still left a usable point is the optimiser's
-  // failure to converge, not a crash: report it but keep the outputs.
+  SimulationResult& sim = out.simulation;
+  sim.ok = true;
+  sim.trajectory = solution.trajectory;
+  sim.cost = solution.cost;
+  sim.running_cost = solution.running_cost;
+  sim.terminal_cost = solution.terminal_cost;
+  const dae::Trajectory& tr = solution.trajectory;
+  sim.max_constraint_violation = std::max(tr.phi_norm.size() ? tr.phi_norm.maxCoeff() : 0.0,
+                                          tr.phi_dot_norm.size() ? tr.phi_dot_norm.maxCoeff() : 0.0);
+  sim.wall_seconds = info.wall_seconds;
+  // A solve that stopped without converging but left a usable point has complete outputs; the
+  // caller reports the non-convergence.
   out.ok = true;
-  info.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
-
-#else
-
-bool SolverAvailable() { return false; }
-
-SolveOutcome SolveLoaded(const LoadedProblem& p, bool) {
-  throw dae::InputError(p.spec.file, "this build has no optimal control solver "
-                                     "(ocp/ocp_objective.h was missing when it was compiled)");
-}
-
-#endif
 
 }  // namespace apps

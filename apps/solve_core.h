@@ -1,6 +1,6 @@
 // One optimal control solve of a loaded problem, shared by `dmoc solve` and the batch jobs:
-// ocp::OcpObjective (forward + adjoint solves) minimised by ocp::Minimize with the file's
-// solver options, then one forward simulation of the optimal control for the outputs.
+// ocp::Solve with the file's solver options (OcpObjective -> Minimize -> a final forward and
+// backward solve), sampled on the control grid nodes for the outputs.
 #pragma once
 
 #include <string>
@@ -9,9 +9,6 @@
 #include "apps/run_outputs.h"
 
 namespace apps {
-
-// True when this build has the optimal control solver (ocp::OcpObjective).
-bool SolverAvailable();
 
 struct SolveOutcome {
   bool ok = false;        // a usable solution (converged or not) was found and simulated

@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "apps/solve_core.h"
 #include "tests/apps/run_dmoc.h"
 
 namespace apps_test {
@@ -25,7 +24,6 @@ int CountRows(const std::string& csv) { return CountLines(csv) - 1; }
 // reference (continuous control) agree to the discretisation error, and J of the reference is
 // the catalogue's J* = 4.1308424976.
 TEST(Commands, SolveAndReferenceAgreeOnTheSlidingMasses) {
-  if (!apps::SolverAvailable()) GTEST_SKIP() << "no optimal control solver in this build";
   const std::string dir = MakeTempDir();
   const RunResult solve = RunDmoc("solve problems/sm-1c.yaml --set control.intervals=20 --out '" +
                                   dir + "/solve' --plot");
@@ -115,7 +113,6 @@ TEST(Commands, CheckReportsTheModel) {
 }
 
 TEST(Commands, OptimiserThatDoesNotConvergeSaysSoAndExitsNonZero) {
-  if (!apps::SolverAvailable()) GTEST_SKIP() << "no optimal control solver in this build";
   const std::string dir = MakeTempDir();
   const RunResult r = RunDmoc("solve problems/sm-1c.yaml --set control.intervals=10 "
                               "--set solver.max_iterations=1 --quiet --out '" + dir + "'");
@@ -128,7 +125,6 @@ TEST(Commands, OptimiserThatDoesNotConvergeSaysSoAndExitsNonZero) {
 }
 
 TEST(Commands, OptimiserWhoseEvaluationsFailLeavesNoOutputs) {
-  if (!apps::SolverAvailable()) GTEST_SKIP() << "no optimal control solver in this build";
   const std::string dir = MakeTempDir();
   const RunResult r = RunDmoc("solve problems/sm-1c.yaml --set solver.integrator.max_steps=3 "
                               "--quiet --out '" + dir + "/out'");

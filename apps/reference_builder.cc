@@ -1,7 +1,5 @@
 #include "apps/reference_builder.h"
 
-#ifdef DMOC_HAVE_REFERENCE
-
 #include <cmath>
 
 #include <fmt/format.h>
@@ -241,5 +239,3 @@ problems::ReferenceProblem BuildReferenceProblem(const LoadedProblem& p) {
 }
 
 }  // namespace apps
-
-#endif

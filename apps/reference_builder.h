@@ -9,8 +9,6 @@
 
 #include "apps/loaded_problem.h"
 
-#if __has_include("problems/reference/reference_problem.h")
-#define DMOC_HAVE_REFERENCE 1
 #include "problems/reference/reference_problem.h"
 
 namespace apps {
@@ -18,4 +16,3 @@ namespace apps {
 problems::ReferenceProblem BuildReferenceProblem(const LoadedProblem& p);
 
 }  // namespace apps
-#endif

@@ -9,15 +9,12 @@
 #include "apps/run_outputs.h"
 #include "dae/input_error.h"
 
-#ifdef DMOC_HAVE_REFERENCE
 #include "problems/reference/solve_reference.h"
-#endif
 
 namespace apps {
 
 int RunReference(const RunOptions& options) {
   const LoadedProblem p = LoadProblem(options.file, options.overrides);
-#ifdef DMOC_HAVE_REFERENCE
   const problems::ReferenceProblem rp = BuildReferenceProblem(p);
   problems::ReferenceOptions ro;
   ro.output_times = OutputTimes(p);
@@ -65,9 +62,6 @@ int RunReference(const RunOptions& options) {
              ref.wall_seconds, ref.BriefReport());
   for (const std::string& f : files) fmt::print("  wrote {}\n", f);
   return kExitOk;
-#else
-  throw dae::InputError(p.spec.file, "this build has no reference solver (problems/reference)");
-#endif
 }
 
 }  // namespace apps

@@ -20,7 +20,7 @@ constexpr double kShapeTolerance = 1e-9;
 
 class Mapper {
  public:
-  explicit Mapper(const LoadedProblem& p) : p_(p), s_(p.spec) {}
+  explicit Mapper(const LoadedProblem& p) : s_(p.spec) {}
 
   [[noreturn]] void Fail(const std::string& path, const std::string& what) const {
     throw dae::InputError(s_.file + ": " + path,
@@ -225,7 +225,6 @@ class Mapper {
   }
 
  private:
-  const LoadedProblem& p_;
   const ProblemSpec& s_;
 };
 

@@ -580,7 +580,12 @@ IntegrationResult ForwardIntegrator::Solve(const ConsistentState& x0, double tf,
 
       if (nquad > 0) {
         double tq = 0.0;
-        if (IDAGetQuad(mem, &tq, s->yq.get()) < 0) return ida_fail(-1, "IDAGetQuad");
+        // At t_end explicitly: after IDASolveF returned at an output time just before the
+        // segment end, the call that reaches the stop time can leave IDAGetQuad's time at that
+        // output time (MP-3b, N = 25, rtol 1e-8: segment 0.6-0.64 summed to 0.635, J off by
+        // 0.4 %). [change by "adjoint"]
+        tq = s->t_end;
+        if (IDAGetQuadDky(mem, s->t_end, 0, s->yq.get()) < 0) return ida_fail(-1, "IDAGetQuadDky");
         auto yq = AsEigen(s->yq.get());
         for (int i = 0; i < nquad; ++i) out->quadratures[i] += yq[i];
       }

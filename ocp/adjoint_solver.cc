@@ -48,7 +48,6 @@ struct AdjointSolver::Impl {
   const CostFunctional& cost;
   const ControlParameterization& param;
   AdjointOptions options;
-  dae::SunContext ctx;
   AdjointDae adjoint;
   AdjointProjector projector;
   std::vector<std::unique_ptr<Segment>> segments;
@@ -183,7 +182,8 @@ std::string AdjointSolver::Impl::Prepare(Segment* s, const ProjectedAdjoint& sta
 
   if (s->mem != mem || s->which < 0) {
     // First use on this forward memory.
-    SUNContext c = ctx.get();
+    // The forward's context: the backward problem lives inside the forward IDAS memory.
+    SUNContext c = forward->sun_context();
     s->mem = mem;
     s->yB = dae::MakeNVector(n, c);
     s->ypB = dae::MakeNVector(n, c);

@@ -23,11 +23,13 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 
 }  // namespace
 
-// g = r / 2 as the forward quadrature, divided by a fixed scale. IDAS's quadrature error test
-// uses the forward atol as an absolute tolerance; restarted from 0 at every control node, an
-// integral of size 1e3 (PD-2b) then forces first steps so small that the higher-index
-// components no longer converge. Dividing by the size of the integral at the first evaluation
-// makes that tolerance relative. A lambda-dependent cost is evaluated with the augmented-system
+// g = r / 2 as the forward quadrature, divided by a scale S ~ J. IDAS's quadrature error test
+// uses the forward atol as an absolute tolerance and the integral restarts from 0 at every
+// control node, so the error of J is about N atol S: with S = 1 an integral of size 1e3
+// (PD-2b) forces first steps so small that the higher-index components no longer converge;
+// with S fixed at the initial guess, J loses accuracy as it falls (SM-1c, J0 = 91 -> J* = 4.1:
+// 1e-7 relative at rtol 1e-9 instead of 1e-8). S(c) is a smooth estimate of the running cost
+// (RunningCostScale). A lambda-dependent cost is evaluated with the augmented-system
 // multipliers lambda(q, v, u) (augmented_system.h), the ones the adjoint uses: IDAS's lambda
 // after its first tiny steps is too rough for an error-controlled integral (index 3 fails to
 // start at rtol 1e-8..1e-10 without this, README "Adjoint").
@@ -61,6 +63,7 @@ OcpObjective::OcpObjective(const Problem& problem, const dae::IntegratorOptions&
     : problem_(Validated(problem)), param_(problem_.MakeParameterization()),
       cost_(problem_.MakeCost()) {
   integrand_ = std::make_unique<RunningIntegrand>(cost_, *problem_.model);
+  scale_system_ = std::make_unique<AugmentedSystem>(*problem_.model);
   forward_ = std::make_unique<dae::ForwardIntegrator>(*problem_.model, integrator);
   adjoint_ = std::make_unique<AdjointSolver>(forward_.get(), cost_, param_, adjoint);
 }
@@ -79,6 +82,24 @@ Eigen::VectorXd OcpObjective::upper_bounds() const {
 
 Eigen::VectorXd OcpObjective::ApplyInverseGram(const Eigen::VectorXd& b) const {
   return param_.ApplyInverseGram(b);
+}
+
+// (tf - t0) times the mean over the control coefficients c_k of g at the initial state with
+// u = c_k: smooth in c, ~ the running cost, cheap (one augmented solve per coefficient). Floored
+// at 1e-8 of its first value (J -> 0 on SM-1a, b: the integral then needs no relative accuracy)
+// and at 1e-300.
+double OcpObjective::RunningCostScale(const dae::ConsistentState& x0, const Eigen::VectorXd& c) {
+  const int nu = param_.nu(), nb = param_.num_basis();
+  double sum = 0.0;
+  Eigen::VectorXd lambda = x0.lambda;
+  for (int k = 0; k < nb; ++k) {
+    const Eigen::VectorXd u = c.segment(k * nu, nu);
+    if (cost_.depends_on_lambda()) scale_system_->Solve(x0.q, x0.v, u, &lambda, nullptr);
+    sum += cost_.Running(x0.q, x0.v, lambda, u);
+  }
+  double s = (problem_.tf - problem_.t0) * sum / nb;
+  if (first_scale_ == 0.0) first_scale_ = s;
+  return std::max({s, 1e-8 * first_scale_, 1e-300});
 }
 
 bool OcpObjective::Evaluate(const Eigen::VectorXd& c, double* cost, Eigen::VectorXd* gradient,
@@ -103,12 +124,7 @@ bool OcpObjective::Simulate(const Eigen::VectorXd& c, const std::vector<double>&
     const dae::ConsistentState x0 = forward_->MakeConsistent(
         problem_.t0, problem_.InitialPositions(), problem_.InitialVelocities(), *control_,
         problem_.held_q, problem_.held_v);
-    if (integrand_->scale == 0.0) {
-      Eigen::VectorXd u0;
-      control_->Eval(problem_.t0, 0, &u0, nullptr);
-      const double g0 = cost_.Running(x0.q, x0.v, x0.lambda, u0);  // consistent: same lambda
-      integrand_->scale = std::max(1.0, std::abs(g0) * (problem_.tf - problem_.t0));
-    }
+    integrand_->scale = RunningCostScale(x0, c);
     fr = forward_->Solve(x0, problem_.tf, *control_, times, integrand_.get(), traj,
                          gradient != nullptr);
   } catch (const dae::InputError& e) {

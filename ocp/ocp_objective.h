@@ -17,6 +17,7 @@
 #include "dae/integrator_options.h"
 #include "dae/trajectory.h"
 #include "ocp/adjoint_solver.h"
+#include "ocp/augmented_system.h"
 #include "ocp/control_parameterization.h"
 #include "ocp/cost_terms.h"
 #include "ocp/objective.h"
@@ -63,11 +64,14 @@ class OcpObjective : public Objective {
 
  private:
   class RunningIntegrand;
+  double RunningCostScale(const dae::ConsistentState& x0, const Eigen::VectorXd& c);
 
   Problem problem_;
   ControlParameterization param_;
   CostFunctional cost_;
   std::unique_ptr<RunningIntegrand> integrand_;
+  std::unique_ptr<AugmentedSystem> scale_system_;
+  double first_scale_ = 0.0;
   std::unique_ptr<dae::ForwardIntegrator> forward_;
   std::unique_ptr<AdjointSolver> adjoint_;
   // The control of the last forward solve: IDAS re-integrates the forward problem between

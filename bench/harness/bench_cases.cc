@@ -1,0 +1,291 @@
+#include "bench/harness/bench_cases.h"
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "apps/loaded_problem.h"
+#include "apps/solve_core.h"
+#include "bench/harness/statistics.h"
+#include "dae/input_error.h"
+#include "ocp/ocp_objective.h"
+#include "problems/reference/reference_problem.h"
+#include "problems/reference/solve_reference.h"
+
+#ifdef DMOC_BENCH_HAVE_BASELINE
+#include "bench/baselines/collocation.h"
+#endif
+
+namespace bench {
+namespace {
+
+using Json = nlohmann::json;
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+double TimeOnce(const std::function<void()>& run) {
+  const auto start = std::chrono::steady_clock::now();
+  run();
+  return SecondsSince(start);
+}
+
+// Warm-up, then the timed repetitions; fewer when the warm-up says they would not fit the
+// budget (at least one). With no warm-up the first timed run decides. A warm-up longer than
+// the whole budget is itself the measurement (what a warm-up removes, page faults and cold
+// caches, is milliseconds against such a run): warmup_counted says so.
+struct Timings {
+  std::vector<double> seconds;
+  double median = 0.0;
+  bool warmup_counted = false;
+  Json ToJson() const {
+    return {{"median", median}, {"all", seconds}, {"warmup_counted", warmup_counted}};
+  }
+};
+
+Timings TimeRepeated(const CaseOptions& o, const std::function<void()>& run) {
+  double probe = 0.0;
+  for (int i = 0; i < o.warmup; ++i) probe = TimeOnce(run);
+  Timings t;
+  int repetitions = std::max(1, o.repetitions);
+  if (o.warmup == 0) {
+    probe = TimeOnce(run);
+    t.seconds.push_back(probe);
+  } else if (probe > o.budget_seconds) {
+    t.seconds.push_back(probe);
+    t.warmup_counted = true;
+  }
+  if (probe > 0.0 && probe * repetitions > o.budget_seconds) {
+    repetitions = std::max(1, static_cast<int>(o.budget_seconds / probe));
+  }
+  while (static_cast<int>(t.seconds.size()) < repetitions) t.seconds.push_back(TimeOnce(run));
+  t.median = Median(t.seconds);
+  return t;
+}
+
+Json Rows(const Eigen::MatrixXd& m) {
+  Json rows = Json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    std::vector<double> row(m.cols());
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row[j] = m(i, j);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// VmHWM of this process in MiB (the child's own view of its peak; the parent's ru_maxrss is
+// the number reported).
+double VmHwmMb() {
+  std::ifstream in("/proc/self/status");
+  std::string key;
+  while (in >> key) {
+    if (key == "VmHWM:") {
+      double kb = 0.0;
+      in >> kb;
+      return kb / 1024.0;
+    }
+    std::getline(in, key);
+  }
+  return std::nan("");
+}
+
+apps::LoadedProblem Load(const CaseOptions& o, bool with_method) {
+  std::vector<std::string> overrides;
+  if (o.intervals > 0) overrides.push_back("control.intervals=" + std::to_string(o.intervals));
+  if (with_method && !o.method.empty()) overrides.push_back("solver.method=" + o.method);
+  overrides.insert(overrides.end(), o.overrides.begin(), o.overrides.end());
+  return apps::LoadProblem(ProblemFile(o), overrides);
+}
+
+Json ProblemSize(const apps::LoadedProblem& p) {
+  const ocp::ControlParameterization param = p.problem.MakeParameterization();
+  return {{"nq", p.model->nq()},
+          {"nlambda", p.model->nlambda()},
+          {"nu", p.model->nu()},
+          {"intervals", param.intervals()},
+          {"control", ocp::ControlKindName(param.kind())},
+          {"num_parameters", param.num_parameters()},
+          {"rtol", p.spec.solver.options.integrator.rtol},
+          {"atol", p.spec.solver.options.integrator.atol},
+          {"formulation", dae::FormulationName(p.spec.solver.options.integrator.formulation)}};
+}
+
+// One forward solve (J only) and one gradient evaluation of the objective at c0, as the
+// optimiser calls them; with the split of the gradient's time into forward and backward.
+Json ObjectiveTimings(const CaseOptions& o, const apps::LoadedProblem& p) {
+  ocp::OcpObjective objective(p.problem, p.spec.solver.options.integrator);
+  const Eigen::VectorXd c0 = p.problem.InitialCoefficients();
+  double cost = 0.0;
+  Eigen::VectorXd gradient;
+  std::string error;
+  bool ok = true;
+  const Timings forward = TimeRepeated(o, [&]() {
+    ok = objective.Evaluate(c0, &cost, nullptr, &error) && ok;
+  });
+  const long steps_before = objective.forward_stats().steps;
+  const double fwd_before = objective.forward_seconds(), bwd_before = objective.backward_seconds();
+  const long evaluations_before = objective.counters().backward_solves;
+  const Timings grad = TimeRepeated(o, [&]() {
+    ok = objective.Evaluate(c0, &cost, &gradient, &error) && ok;
+  });
+  const double n = std::max(1L, objective.counters().backward_solves - evaluations_before);
+  Json j;
+  j["ok"] = ok;
+  if (!ok) j["error"] = error;
+  j["J0"] = cost;
+  j["forward_seconds"] = forward.ToJson();
+  j["gradient_seconds"] = grad.ToJson();
+  // Mean split inside the gradient evaluations (OcpObjective's own clocks).
+  j["gradient_forward_part_seconds"] = (objective.forward_seconds() - fwd_before) / n;
+  j["gradient_backward_part_seconds"] = (objective.backward_seconds() - bwd_before) / n;
+  j["forward_steps"] = (objective.forward_stats().steps - steps_before) / n;
+  return j;
+}
+
+Json RunSolve(const CaseOptions& o) {
+  const apps::LoadedProblem p = Load(o, true);
+  Json j;
+  j["size"] = ProblemSize(p);
+  apps::SolveOutcome outcome;
+  std::vector<double> costs;
+  const Timings solve = TimeRepeated(o, [&]() {
+    outcome = apps::SolveLoaded(p, false);
+    costs.push_back(outcome.ok ? outcome.simulation.cost : std::nan(""));
+  });
+  j["ok"] = outcome.ok;
+  if (!outcome.ok) j["error"] = outcome.error;
+  const apps::RunInfo& info = outcome.info;
+  j["method"] = o.method;
+  j["J"] = outcome.ok ? Json(outcome.simulation.cost) : Json(nullptr);
+  // Every run of the same solve must give the same J (deterministic); the spread says so.
+  double spread = 0.0;
+  for (double c : costs) spread = std::max(spread, std::abs(c - costs.front()));
+  j["J_spread_over_runs"] = spread;
+  j["converged"] = info.converged;
+  j["termination"] = info.stop_reason;
+  j["message"] = info.message;
+  j["iterations"] = info.iterations;
+  j["forward_solves"] = info.forward_solves;
+  j["backward_solves"] = info.backward_solves;
+  j["gradient_norm"] = info.gradient_norm;
+  j["solve_seconds"] = solve.ToJson();
+  if (outcome.ok) {
+    const dae::Trajectory& tr = outcome.simulation.trajectory;
+    j["t"] = tr.t;
+    j["u"] = Rows(tr.u);
+    j["max_constraint_violation"] = outcome.simulation.max_constraint_violation;
+  }
+  // ONE forward simulation, as `dmoc simulate` runs it on the file's initial guess.
+  const std::unique_ptr<dae::ControlFunction> guess = apps::InitialGuessControl(p);
+  apps::SimulationResult sim;
+  const Timings forward = TimeRepeated(o, [&]() { sim = apps::Simulate(p, *guess); });
+  j["simulation_ok"] = sim.ok;
+  j["simulation_seconds"] = forward.ToJson();
+  j["objective"] = ObjectiveTimings(o, p);
+  return j;
+}
+
+Json RunReference(const CaseOptions& o) {
+  const apps::LoadedProblem p = Load(o, false);
+  const problems::ReferenceProblem problem =
+      problems::ReferenceProblem::Catalogue(CatalogueId(o.problem));
+  problems::ReferenceOptions options;
+  options.output_times = apps::OutputTimes(p);
+  problems::ReferenceSolution solution;
+  const Timings t = TimeRepeated(o, [&]() { solution = problems::SolveReference(problem, options); });
+  Json j;
+  j["ok"] = solution.status == problems::ReferenceStatus::kConverged;
+  if (!j["ok"].get<bool>()) j["error"] = solution.message;
+  j["J"] = solution.J;
+  j["residual"] = solution.residual;
+  j["newton_iterations"] = solution.newton_iterations;
+  j["continuation_steps"] = solution.continuation_steps;
+  j["seconds"] = t.ToJson();
+  j["t"] = solution.t;
+  j["u"] = Rows(solution.u);
+  return j;
+}
+
+Json RunGradient(const CaseOptions& o) {
+  const apps::LoadedProblem p = Load(o, false);
+  Json j = ObjectiveTimings(o, p);
+  j["size"] = ProblemSize(p);
+  return j;
+}
+
+Json RunBaseline(const CaseOptions& o) {
+#ifdef DMOC_BENCH_HAVE_BASELINE
+  const int n = o.intervals > 0 ? o.intervals : 100;
+  const baselines::BaselineResult r =
+      baselines::SolveCollocation(o.problem, n, std::max(1, o.repetitions));
+  Json j;
+  j["ok"] = r.converged;
+  if (!r.converged) j["error"] = "IPOPT: " + r.status;
+  j["intervals"] = n;
+  j["J"] = r.J;
+  j["J_reference"] = r.J_reference;
+  // What the baseline's piecewise-constant control really costs (RK4 re-simulation).
+  j["J_simulated"] = baselines::SimulatedCost(o.problem, r.u, n);
+  j["ipopt_iterations"] = r.iterations;
+  j["status"] = r.status;
+  j["seconds"] = {{"median", r.seconds}, {"all", r.all_seconds}};
+  j["cpu_seconds"] = r.cpu_seconds;
+  return j;
+#else
+  return {{"ok", false}, {"error", "built without IPOPT (no collocation baseline)"}};
+#endif
+}
+
+}  // namespace
+
+bool BaselineAvailable() {
+#ifdef DMOC_BENCH_HAVE_BASELINE
+  return true;
+#else
+  return false;
+#endif
+}
+
+std::string ProblemFile(const CaseOptions& options) {
+  return options.source_dir + "/problems/" + options.problem + ".yaml";
+}
+
+std::string CatalogueId(const std::string& file_id) {
+  std::string id = file_id;
+  for (size_t i = 0; i < id.size() && id[i] != '-'; ++i) {
+    id[i] = static_cast<char>(std::toupper(static_cast<unsigned char>(id[i])));
+  }
+  return id;
+}
+
+nlohmann::json RunCase(const CaseOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  Json j;
+  if (o.kind == "solve") {
+    j = RunSolve(o);
+  } else if (o.kind == "reference") {
+    j = RunReference(o);
+  } else if (o.kind == "gradient") {
+    j = RunGradient(o);
+  } else if (o.kind == "baseline") {
+    j = RunBaseline(o);
+  } else {
+    throw dae::InputError("--case", "unknown kind '" + o.kind +
+                                        "' (solve, reference, gradient, baseline)");
+  }
+  j["kind"] = o.kind;
+  j["problem"] = o.problem;
+  j["case_seconds"] = SecondsSince(start);
+  j["vm_hwm_mb"] = VmHwmMb();
+  return j;
+}
+
+}  // namespace bench

@@ -1,0 +1,485 @@
+#include "bench/harness/bench_driver.h"
+
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "bench/harness/bench_cases.h"
+#include "bench/harness/child_process.h"
+#include "bench/harness/machine_info.h"
+#include "bench/harness/statistics.h"
+#include "ocp/catalogue_problems.h"
+
+namespace bench {
+namespace {
+
+using Json = nlohmann::json;
+namespace fs = std::filesystem;
+
+const double kNan = std::numeric_limits<double>::quiet_NaN();
+
+// The catalogue problems of the accuracy table. CH-2 and CH-4: the chains the reference solver
+// handles in seconds; larger chains are in the scaling section only.
+const std::vector<std::string> kAccuracyProblems = {"sm-1a", "sm-1b", "sm-1c", "pd-2a",
+                                                    "pd-2b", "mp-3a", "mp-3b", "ch-2", "ch-4"};
+const std::vector<std::string> kQuickAccuracyProblems = {"sm-1c", "pd-2b"};
+const std::vector<std::string> kMethods = {"lbfgs", "sweep", "newton-cg"};
+const std::vector<std::string> kQuickMethods = {"lbfgs"};
+const std::vector<int> kChainLinks = {2, 4, 8, 16, 32, 64};
+const std::vector<int> kQuickChainLinks = {2, 4, 8};
+constexpr int kScalingIntervals = 100;
+const char* const kFallbackFormulation = "solver.integrator.formulation=index3";
+// The baseline comparisons of the brief: PD-2b with N = 100, MP-3b with N = 200.
+const std::vector<std::pair<std::string, int>> kBaselines = {{"pd-2b", 100}, {"mp-3b", 200}};
+const std::vector<std::pair<std::string, int>> kQuickBaselines = {{"pd-2b", 100}};
+// Targets reported beside the numbers (never asserted).
+constexpr double kTargetChainMemoryMb = 300.0;
+constexpr double kTargetGradientSlope = 1.1;
+constexpr double kTargetBatchRatio = 0.65;
+// J of catalogue problems with J* = 0 is compared absolutely.
+constexpr double kZeroCost = 1e-12;
+
+class Runner {
+ public:
+  explicit Runner(const DriverOptions& o) : o_(o) {
+    char tmpl[] = "/tmp/dmoc_bench.XXXXXX";
+    const char* dir = mkdtemp(tmpl);
+    work_dir_ = dir != nullptr ? dir : "/tmp";
+  }
+  ~Runner() {
+    std::error_code ec;
+    if (work_dir_ != "/tmp") fs::remove_all(work_dir_, ec);
+  }
+  const std::string& work_dir() const { return work_dir_; }
+
+  CaseOptions Case(const std::string& kind, const std::string& problem,
+                   const std::string& method = "", int intervals = 0) const {
+    CaseOptions c;
+    c.kind = kind;
+    c.problem = problem;
+    c.method = method;
+    c.intervals = intervals;
+    c.repetitions = o_.quick ? 1 : o_.repetitions;
+    c.warmup = o_.quick ? 0 : 1;
+    c.budget_seconds = o_.budget_seconds;
+    c.source_dir = o_.source_dir;
+    return c;
+  }
+
+  // Runs the case in a child; its JSON plus "process" (peak memory, wall time of the child).
+  Json Run(const CaseOptions& c) {
+    ++count_;
+    std::string label = c.kind + " " + c.problem;
+    if (!c.method.empty()) label += " " + c.method;
+    if (c.intervals > 0) label += " N=" + std::to_string(c.intervals);
+    const std::string stem = work_dir_ + "/case" + std::to_string(count_);
+    const std::string result_file = stem + ".json", log_file = stem + ".log";
+    std::vector<std::string> argv = {o_.self_path,   "--case",        c.kind,
+                                     "--problem",    c.problem,       "--intervals",
+                                     std::to_string(c.intervals),     "--repetitions",
+                                     std::to_string(c.repetitions),   "--warmup",
+                                     std::to_string(c.warmup),        "--budget",
+                                     std::to_string(c.budget_seconds), "--source-dir",
+                                     c.source_dir,   "--result",      result_file};
+    if (!c.method.empty()) {
+      argv.push_back("--method");
+      argv.push_back(c.method);
+    }
+    for (const std::string& set : c.overrides) {
+      argv.push_back("--set");
+      argv.push_back(set);
+      label += " " + set.substr(set.rfind('.') + 1);
+    }
+    std::fprintf(stderr, "[%3d] %-34s ", count_, label.c_str());
+    const ChildResult child = RunChild(argv, log_file, o_.case_timeout_seconds);
+    Json j;
+    std::ifstream in(result_file);
+    if (child.ok() && in) {
+      try {
+        in >> j;
+      } catch (const std::exception& e) {
+        j = {{"ok", false}, {"error", std::string("unreadable result: ") + e.what()}};
+      }
+    } else {
+      std::string why = child.timed_out ? "timed out after " + std::to_string(o_.case_timeout_seconds) + " s"
+                        : !child.started ? child.error
+                        : child.exited   ? "exit code " + std::to_string(child.exit_code)
+                                         : "killed by signal " + std::to_string(child.signal);
+      j = {{"ok", false}, {"error", why + ": " + FileTail(log_file, 600)}};
+    }
+    j["process"] = {{"peak_rss_mb", child.max_rss_mb},
+                    {"wall_seconds", child.wall_seconds},
+                    {"user_seconds", child.user_seconds},
+                    {"system_seconds", child.system_seconds},
+                    {"timed_out", child.timed_out}};
+    const bool ok = j.value("ok", false);
+    std::fprintf(stderr, "%s %7.2f s, %6.1f MB\n", ok ? "ok    " : "FAILED", child.wall_seconds,
+                 child.max_rss_mb);
+    return j;
+  }
+
+  // A plain command (dmoc batch) in a child, stdout/stderr to a log.
+  ChildResult RunCommand(const std::vector<std::string>& argv, const std::string& name) {
+    const std::string log = work_dir_ + "/" + name + ".log";
+    return RunChild(argv, log, o_.case_timeout_seconds);
+  }
+
+ private:
+  const DriverOptions& o_;
+  std::string work_dir_;
+  int count_ = 0;
+};
+
+bool Selected(const DriverOptions& o, const std::string& id) {
+  return o.only.empty() || std::find(o.only.begin(), o.only.end(), id) != o.only.end();
+}
+
+double Number(const Json& j, const char* key) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_number() ? it->get<double>() : kNan;
+}
+
+double MedianOf(const Json& j, const char* key) {
+  const auto it = j.find(key);
+  if (it == j.end() || !it->is_object()) return kNan;
+  return Number(*it, "median");
+}
+
+double PeakMb(const Json& j) { return j.contains("process") ? Number(j["process"], "peak_rss_mb") : kNan; }
+
+// max |u - u_ref| over inputs and the common grid; NaN when the grids differ.
+double MaxControlError(const Json& solve, const Json& ref) {
+  if (!solve.contains("u") || !ref.contains("u") || !solve.contains("t") || !ref.contains("t"))
+    return kNan;
+  const auto t = solve["t"].get<std::vector<double>>();
+  const auto tr = ref["t"].get<std::vector<double>>();
+  const auto u = solve["u"].get<std::vector<std::vector<double>>>();
+  const auto ur = ref["u"].get<std::vector<std::vector<double>>>();
+  if (t.size() != tr.size() || u.size() != ur.size()) return kNan;
+  for (size_t k = 0; k < t.size(); ++k)
+    if (std::abs(t[k] - tr[k]) > 1e-12) return kNan;
+  double e = 0.0;
+  for (size_t i = 0; i < u.size(); ++i) {
+    if (u[i].size() != t.size() || ur[i].size() != t.size()) return kNan;
+    for (size_t k = 0; k < t.size(); ++k) e = std::max(e, std::abs(u[i][k] - ur[i][k]));
+  }
+  return e;
+}
+
+// |J - J_ref| / |J_ref|, or absolute where J_ref = 0; sets *kind.
+double CostError(double j, double j_ref, double j_catalogue, std::string* kind) {
+  const bool absolute = j_catalogue == 0.0 || std::abs(j_ref) < kZeroCost;
+  *kind = absolute ? "absolute" : "relative";
+  return absolute ? std::abs(j - j_ref) : std::abs(j - j_ref) / std::abs(j_ref);
+}
+
+// The solve row of the accuracy table, without the bulky trajectories.
+Json AccuracyRow(const std::string& id, const Json& solve, const Json& ref) {
+  Json row;
+  row["problem"] = CatalogueId(id);
+  row["method"] = solve.value("method", "");
+  row["ok"] = solve.value("ok", false);
+  if (!row["ok"].get<bool>()) row["error"] = solve.value("error", "");
+  const double j_catalogue = ocp::CatalogueReferenceCost(CatalogueId(id));
+  const double j_ref = ref.value("ok", false) ? Number(ref, "J") : kNan;  // {} : no reference
+  const double j = Number(solve, "J");
+  std::string kind;
+  row["J"] = j;
+  row["J_ref"] = j_ref;
+  row["J_catalogue"] = j_catalogue;
+  row["J_error"] = CostError(j, j_ref, j_catalogue, &kind);
+  row["J_error_kind"] = kind;
+  row["u_max_error"] = MaxControlError(solve, ref);
+  for (const char* key : {"converged", "termination", "message", "iterations", "forward_solves",
+                          "backward_solves", "gradient_norm", "J_spread_over_runs",
+                          "max_constraint_violation", "size"}) {
+    if (solve.contains(key)) row[key] = solve[key];
+  }
+  const double t_solve = MedianOf(solve, "solve_seconds");
+  const double t_sim = MedianOf(solve, "simulation_seconds");
+  row["solve_seconds"] = t_solve;
+  row["solve_seconds_all"] = solve.contains("solve_seconds") ? solve["solve_seconds"]["all"] : Json();
+  row["solve_warmup_counted"] =
+      solve.contains("solve_seconds") && solve["solve_seconds"].value("warmup_counted", false);
+  row["simulation_seconds"] = t_sim;
+  row["solve_over_simulation"] = t_solve / t_sim;
+  if (solve.contains("objective")) {
+    const Json& obj = solve["objective"];
+    row["forward_solve_seconds"] = MedianOf(obj, "forward_seconds");
+    row["gradient_seconds"] = MedianOf(obj, "gradient_seconds");
+  }
+  row["peak_rss_mb"] = PeakMb(solve);
+  row["reference_seconds"] = MedianOf(ref, "seconds");
+  row["reference_peak_rss_mb"] = PeakMb(ref);
+  row["solve_over_reference"] = t_solve / MedianOf(ref, "seconds");
+  return row;
+}
+
+Json AccuracySection(const DriverOptions& o, Runner* runner) {
+  Json rows = Json::array(), refs = Json::array();
+  const auto& ids = o.quick ? kQuickAccuracyProblems : kAccuracyProblems;
+  const auto& methods = o.quick ? kQuickMethods : kMethods;
+  for (const std::string& id : ids) {
+    if (!Selected(o, id)) continue;
+    const Json ref = runner->Run(runner->Case("reference", id));
+    Json ref_row = {{"problem", CatalogueId(id)},
+                    {"ok", ref.value("ok", false)},
+                    {"J", Number(ref, "J")},
+                    {"J_catalogue", ocp::CatalogueReferenceCost(CatalogueId(id))},
+                    {"seconds", MedianOf(ref, "seconds")},
+                    {"seconds_all", ref.contains("seconds") ? ref["seconds"]["all"] : Json()},
+                    {"newton_iterations", ref.value("newton_iterations", 0)},
+                    {"peak_rss_mb", PeakMb(ref)}};
+    if (ref.contains("error")) ref_row["error"] = ref["error"];
+    refs.push_back(ref_row);
+    for (const std::string& m : methods) {
+      rows.push_back(AccuracyRow(id, runner->Run(runner->Case("solve", id, m)), ref));
+    }
+  }
+  return {{"rows", rows}, {"references", refs}};
+}
+
+Json BaselineSection(const DriverOptions& o, Runner* runner, const Json& accuracy) {
+  Json rows = Json::array();
+  if (!BaselineAvailable()) {
+    return {{"available", false}, {"reason", "built without IPOPT (coinor-libipopt-dev)"},
+            {"rows", rows}};
+  }
+  for (const auto& [id, n] : o.quick ? kQuickBaselines : kBaselines) {
+    if (!Selected(o, id)) continue;
+    const Json base = runner->Run(runner->Case("baseline", id, "", n));
+    // dmoc with L-BFGS on the same number of intervals (the file's parameterisation): the row
+    // of the accuracy table when the file has N intervals, else one more solve.
+    Json dmoc;
+    for (const Json& r : accuracy.value("rows", Json::array())) {
+      if (r.value("problem", "") == CatalogueId(id) && r.value("method", "") == "lbfgs" &&
+          r.contains("size") && r["size"].value("intervals", 0) == n) {
+        dmoc = r;
+      }
+    }
+    if (dmoc.is_null()) {
+      dmoc = AccuracyRow(id, runner->Run(runner->Case("solve", id, "lbfgs", n)), Json::object());
+    }
+    const double j_star = ocp::CatalogueReferenceCost(CatalogueId(id));
+    Json row;
+    row["problem"] = CatalogueId(id);
+    row["intervals"] = n;
+    row["J_star"] = j_star;
+    row["baseline_ok"] = base.value("ok", false);
+    if (base.contains("error")) row["baseline_error"] = base["error"];
+    row["baseline_J"] = Number(base, "J");
+    row["baseline_J_error"] = std::abs(Number(base, "J") - j_star) / j_star;
+    row["baseline_J_simulated"] = Number(base, "J_simulated");
+    row["baseline_J_simulated_error"] = std::abs(Number(base, "J_simulated") - j_star) / j_star;
+    row["baseline_seconds"] = MedianOf(base, "seconds");
+    row["baseline_seconds_all"] = base.contains("seconds") ? base["seconds"]["all"] : Json();
+    row["baseline_cpu_seconds"] = Number(base, "cpu_seconds");
+    row["baseline_iterations"] = base.value("ipopt_iterations", 0);
+    row["baseline_peak_rss_mb"] = PeakMb(base);
+    row["dmoc_ok"] = dmoc.value("ok", false);
+    if (dmoc.contains("error")) row["dmoc_error"] = dmoc["error"];
+    row["dmoc_control"] = dmoc.contains("size") ? dmoc["size"].value("control", "") : "";
+    row["dmoc_J"] = Number(dmoc, "J");
+    row["dmoc_J_error"] = std::abs(Number(dmoc, "J") - j_star) / j_star;
+    row["dmoc_iterations"] = dmoc.value("iterations", 0);
+    row["dmoc_termination"] = dmoc.value("termination", "");
+    row["dmoc_seconds"] = Number(dmoc, "solve_seconds");
+    row["dmoc_seconds_all"] = dmoc.value("solve_seconds_all", Json());
+    row["dmoc_peak_rss_mb"] = Number(dmoc, "peak_rss_mb");
+    row["dmoc_over_baseline"] = Number(dmoc, "solve_seconds") / MedianOf(base, "seconds");
+    rows.push_back(row);
+  }
+  return {{"available", true}, {"rows", rows}};
+}
+
+Json ScalingSection(const DriverOptions& o, Runner* runner) {
+  Json points = Json::array();
+  std::vector<double> links, gradient, forward;
+  double ch64_mb = kNan;
+  std::string ch64_source = "not run";
+  for (int n : o.quick ? kQuickChainLinks : kChainLinks) {
+    const std::string id = "ch-" + std::to_string(n);
+    if (!Selected(o, id)) continue;
+    const Json g = runner->Run(runner->Case("gradient", id, "", kScalingIntervals));
+    Json p;
+    p["links"] = n;
+    p["ok"] = g.value("ok", false);
+    if (g.contains("error")) p["error"] = g["error"];
+    if (g.contains("size")) p["size"] = g["size"];
+    p["gradient_seconds"] = MedianOf(g, "gradient_seconds");
+    p["gradient_seconds_all"] = g.contains("gradient_seconds") ? g["gradient_seconds"]["all"] : Json();
+    p["forward_seconds"] = MedianOf(g, "forward_seconds");
+    p["gradient_forward_part_seconds"] = Number(g, "gradient_forward_part_seconds");
+    p["gradient_backward_part_seconds"] = Number(g, "gradient_backward_part_seconds");
+    p["forward_steps"] = Number(g, "forward_steps");
+    p["peak_rss_mb"] = PeakMb(g);
+    points.push_back(p);
+    if (p["ok"].get<bool>()) {
+      links.push_back(n);
+      gradient.push_back(p["gradient_seconds"].get<double>());
+      forward.push_back(p["forward_seconds"].get<double>());
+    }
+    // A failed point is measured once more in the index-3 formulation, shown beside it and kept
+    // out of the slope: the failure is the result, the second row says what the size costs.
+    if (!p["ok"].get<bool>()) {
+      CaseOptions c = runner->Case("gradient", id, "", kScalingIntervals);
+      c.overrides.push_back(kFallbackFormulation);
+      const Json f = runner->Run(c);
+      p["fallback"] = {{"override", kFallbackFormulation},
+                       {"ok", f.value("ok", false)},
+                       {"error", f.value("error", "")},
+                       {"gradient_seconds", MedianOf(f, "gradient_seconds")},
+                       {"forward_seconds", MedianOf(f, "forward_seconds")},
+                       {"gradient_forward_part_seconds", Number(f, "gradient_forward_part_seconds")},
+                       {"gradient_backward_part_seconds", Number(f, "gradient_backward_part_seconds")},
+                       {"forward_steps", Number(f, "forward_steps")},
+                       {"peak_rss_mb", PeakMb(f)}};
+      points.back() = p;
+    }
+    if (n == 64) {
+      const bool fallback_ok = p.contains("fallback") && p["fallback"].value("ok", false);
+      ch64_mb = p["ok"].get<bool>() ? PeakMb(g) : fallback_ok ? Number(p["fallback"], "peak_rss_mb") : kNan;
+      ch64_source = p["ok"].get<bool>() ? "the file's settings"
+                    : fallback_ok       ? kFallbackFormulation
+                                        : "failed";
+    }
+  }
+  return {{"intervals", kScalingIntervals},
+          {"points", points},
+          {"gradient_slope", LogLogSlope(links, gradient)},
+          {"forward_slope", LogLogSlope(links, forward)},
+          {"ch64_peak_rss_mb", ch64_mb},
+          {"ch64_peak_rss_from", ch64_source},
+          {"target_ch64_peak_rss_mb", kTargetChainMemoryMb},
+          {"target_gradient_slope", kTargetGradientSlope}};
+}
+
+// Reads J of every job row DIR/jobs/<id>.json (batch_command.cc's layout).
+std::map<int, double> BatchCosts(const std::string& dir, int* failed) {
+  std::map<int, double> costs;
+  *failed = 0;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir + "/jobs", ec)) {
+    if (entry.path().extension() != ".json") continue;
+    std::ifstream in(entry.path());
+    Json row;
+    try {
+      in >> row;
+    } catch (...) {
+      ++*failed;
+      continue;
+    }
+    const int id = row.value("job", 0);
+    if (row.value("status", "") != "ok" || !row["J"].is_number()) {
+      ++*failed;
+      continue;
+    }
+    costs[id] = row["J"].get<double>();
+  }
+  return costs;
+}
+
+Json BatchSection(const DriverOptions& o, Runner* runner) {
+  Json b;
+  b["target_ratio"] = kTargetBatchRatio;
+  if (o.dmoc_path.empty() || !fs::exists(o.dmoc_path)) {
+    b["available"] = false;
+    b["reason"] = "no dmoc executable at '" + o.dmoc_path + "'";
+    return b;
+  }
+  const ChildResult help = runner->RunCommand({o.dmoc_path, "batch", "--help"}, "batch-help");
+  if (!help.ok()) {
+    b["available"] = false;
+    b["reason"] = "this dmoc has no `batch` command";
+    return b;
+  }
+  b["available"] = true;
+  // The catalogue problems as shipped (their own solver settings), one job each.
+  // CH-4 is left out: one 20 s job would bound the --jobs 2 time by itself.
+  std::vector<std::string> ids = {"sm-1a", "sm-1b", "sm-1c", "pd-2a", "pd-2b", "mp-3a", "mp-3b",
+                                  "ch-2"};
+  const std::string manifest = runner->work_dir() + "/manifest.txt";
+  {
+    std::ofstream out(manifest);
+    out << "# dmoc_bench: catalogue jobs for the batch speed-up\n";
+    for (const std::string& id : ids) out << o.source_dir << "/problems/" << id << ".yaml\n";
+  }
+  b["jobs"] = ids;
+  Json runs = Json::array();
+  std::map<int, std::map<int, double>> costs;
+  for (int jobs : {1, 2}) {
+    const std::string out = runner->work_dir() + "/batch-" + std::to_string(jobs);
+    std::fprintf(stderr, "[batch] --jobs %d ... ", jobs);
+    const ChildResult r = runner->RunCommand(
+        {o.dmoc_path, "batch", manifest, "--jobs", std::to_string(jobs), "--out", out, "--quiet"},
+        "batch-" + std::to_string(jobs));
+    std::fprintf(stderr, "%s %.2f s\n", r.ok() ? "ok" : "FAILED", r.wall_seconds);
+    int failed = 0;
+    costs[jobs] = BatchCosts(out, &failed);
+    Json run = {{"jobs", jobs},
+                {"ok", r.ok()},
+                {"wall_seconds", r.wall_seconds},
+                {"cpu_seconds", r.user_seconds + r.system_seconds},
+                {"peak_rss_mb", r.max_rss_mb},
+                {"finished_jobs", costs[jobs].size()},
+                {"failed_jobs", failed}};
+    if (!r.ok()) run["error"] = FileTail(runner->work_dir() + "/batch-" + std::to_string(jobs) + ".log", 600);
+    runs.push_back(run);
+  }
+  b["runs"] = runs;
+  b["ratio"] = runs[1]["wall_seconds"].get<double>() / runs[0]["wall_seconds"].get<double>();
+  double max_diff = 0.0;
+  int compared = 0;
+  for (const auto& [id, j1] : costs[1]) {
+    const auto it = costs[2].find(id);
+    if (it == costs[2].end()) continue;
+    max_diff = std::max(max_diff, std::abs(it->second - j1) / std::max(1.0, std::abs(j1)));
+    ++compared;
+  }
+  b["jobs_compared"] = compared;
+  b["max_J_difference"] = compared > 0 ? max_diff : kNan;  // relative, floor 1
+  b["J_agrees"] = compared == static_cast<int>(ids.size()) && max_diff <= 1e-12;
+  return b;
+}
+
+}  // namespace
+
+nlohmann::json RunBenchmarks(const DriverOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  Json results;
+  results["schema"] = "dmoc-bench/1";
+  Json meta = MachineInfo(o.source_dir);
+  const auto load = LoadAverage();
+  meta["load_average_start"] = {load[0], load[1], load[2]};
+  meta["mode"] = o.quick ? "quick" : "full";
+  meta["repetitions"] = o.quick ? 1 : o.repetitions;
+  meta["warmup"] = o.quick ? 0 : 1;
+  meta["budget_seconds"] = o.budget_seconds;
+  meta["timer"] = "wall clock (steady_clock), median of the repetitions";
+  meta["memory"] = "peak resident set (ru_maxrss) of the child process running the case";
+  Runner runner(o);
+  Json accuracy = o.accuracy ? AccuracySection(o, &runner) : Json::object();
+  results["accuracy"] = accuracy.value("rows", Json::array());
+  results["references"] = accuracy.value("references", Json::array());
+  if (o.baselines) results["baselines"] = BaselineSection(o, &runner, accuracy);
+  if (o.scaling) results["scaling"] = ScalingSection(o, &runner);
+  if (o.batch) results["batch"] = BatchSection(o, &runner);
+  const auto load_end = LoadAverage();
+  meta["load_average_end"] = {load_end[0], load_end[1], load_end[2]};
+  meta["total_seconds"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  results["meta"] = meta;
+  return results;
+}
+
+}  // namespace bench

@@ -42,7 +42,11 @@ struct ForwardIntegrator::Impl {
     bool adjoint_initialized = false;
     double t_begin = 0.0, t_end = 0.0;
     double h0 = 0.0;  // initial step of the current run
+    // Control piece (ControlFunction::Eval's segment) of the sub-interval being integrated;
+    // first_piece on [t_begin, stops[0]), first_piece + j after stops[j - 1].
     int control_segment = 0;
+    int first_piece = 0;
+    std::vector<double> stops;  // continuous breakpoints crossed without a restart
     ConsistentState begin_state, end_state;
   };
 
@@ -149,6 +153,13 @@ int ForwardIntegrator::Impl::Jacobian(double t, double c_j, N_Vector yy, N_Vecto
       m.callback_error = error;
       return -1;
     }
+    // A fresh KLU factorization at every Newton-matrix update: klu_refactor reuses the pivot
+    // order of the last full factorization, which depends on the history of the solver object,
+    // so IDAS's re-integration from an adjoint checkpoint did not reproduce the recorded steps
+    // bit for bit, took more steps than the checkpoint interval holds and overran IDAS's data
+    // array (segfault in IDASolveB, MP-3b with > checkpoint_steps steps per segment).
+    // [change by "adjoint"]
+    SUNLinSol_KLUReInit(s->ls.get(), J, SM_NNZ_S(J), SUNKLU_REINIT_PARTIAL);
     return 0;
   } catch (const std::exception& e) {
     m.callback_error = std::string("Jacobian at t = ") + Num(t) + ": " + e.what();
@@ -452,13 +463,28 @@ IntegrationResult ForwardIntegrator::Solve(const ConsistentState& x0, double tf,
   }
   if (quadrature && quadrature->size() < 0) throw InputError("quadrature", "negative size");
 
-  // ---- segments ----
+  // ---- segments: restarts at the jumps of u (and, by default, at every breakpoint) ----
   const std::vector<double> all_bps = u.Breakpoints();
   std::vector<double> bounds = {t0};
-  for (double b : all_bps)
-    if (b > t0 + eps && b < tf - eps && b > bounds.back() + eps) bounds.push_back(b);
+  std::vector<std::vector<double>> stops(1);  // continuous breakpoints inside each segment
+  for (size_t i = 0; i < all_bps.size(); ++i) {
+    const double b = all_bps[i];
+    const double last = stops.back().empty() ? bounds.back() : stops.back().back();
+    if (!(b > t0 + eps && b < tf - eps && b > last + eps)) continue;
+    if (!m.options.restart_at_continuous_breakpoints && u.IsContinuousAt(static_cast<int>(i))) {
+      stops.back().push_back(b);
+    } else {
+      bounds.push_back(b);
+      stops.emplace_back();
+    }
+  }
   bounds.push_back(tf);
   const int nseg = static_cast<int>(bounds.size()) - 1;
+  // Control piece at t: the number of breakpoints <= t (the right piece at a breakpoint).
+  auto piece_at = [&](double t) {
+    return static_cast<int>(std::upper_bound(all_bps.begin(), all_bps.end(), t + eps) -
+                            all_bps.begin());
+  };
 
   m.control = &u;
   m.quadrature = quadrature && quadrature->size() > 0 ? quadrature : nullptr;
@@ -502,8 +528,9 @@ IntegrationResult ForwardIntegrator::Solve(const ConsistentState& x0, double tf,
       m.num_segments = k + 1;
       s->t_begin = bounds[k];
       s->t_end = bounds[k + 1];
-      s->control_segment = static_cast<int>(
-          std::upper_bound(all_bps.begin(), all_bps.end(), s->t_begin + eps) - all_bps.begin());
+      s->stops = stops[k];
+      s->first_piece = piece_at(s->t_begin);
+      s->control_segment = s->first_piece;
       if (k > 0) {
         // Right limit at the breakpoint: q, v continuous, a and lambda from the new segment's u.
         try {
@@ -546,32 +573,46 @@ IntegrationResult ForwardIntegrator::Solve(const ConsistentState& x0, double tf,
         return fail(k, tcur, what);
       };
 
-      // Outputs on this segment: [t_begin, t_end) with the right limit at t_begin, and t_end too
-      // on the last segment.
+      // Sub-intervals between the stops (one without merging). Outputs on each: [a, b) with the
+      // right limit at a, and b too on the very last one. IDAS stops exactly at b
+      // (IDASetStopTime), so no step straddles a breakpoint and every residual evaluation is on
+      // one smooth piece of u; across a stop it keeps its step size, order and history.
       bool stepped = false;
-      for (; next_out < nt; ++next_out) {
-        const double t = output_times[next_out];
-        if (!(last ? t <= s->t_end + eps : t < s->t_end - eps)) break;
-        if (t <= s->t_begin + eps && !stepped) {
-          m.Sample(*s, s->t_begin, state.q, state.v, state.lambda, next_out, out);
-          continue;
+      const int nsub = static_cast<int>(s->stops.size()) + 1;
+      for (int j = 0; j < nsub; ++j) {
+        const double a = j == 0 ? s->t_begin : s->stops[j - 1];
+        const double b = j + 1 == nsub ? s->t_end : s->stops[j];
+        const bool last_sub = last && j + 1 == nsub;
+        if (j > 0) {
+          s->control_segment = piece_at(a);
+          const int flag = IDASetStopTime(mem, b);
+          if (flag < 0) return ida_fail(flag, "IDASetStopTime");
         }
-        const double tout = std::min(std::max(t, s->t_begin), s->t_end);
-        if (tout > tret || !stepped) {
-          const int flag = advance(tout);
+        for (; next_out < nt; ++next_out) {
+          const double t = output_times[next_out];
+          if (!(last_sub ? t <= b + eps : t < b - eps)) break;
+          if (t <= s->t_begin + eps && !stepped) {
+            m.Sample(*s, s->t_begin, state.q, state.v, state.lambda, next_out, out);
+            continue;
+          }
+          const double tout = std::min(std::max(t, a), b);
+          if (tout > tret || !stepped) {
+            const int flag = advance(tout);
+            if (flag < 0) return ida_fail(flag, record_for_adjoint ? "IDASolveF" : "IDASolve");
+            stepped = true;
+          } else {
+            // Already integrated past tout (duplicate output time, or the stop at a): interpolate.
+            if (IDAGetDky(mem, tout, 0, s->y.get()) < 0) return ida_fail(-1, "IDAGetDky");
+          }
+          m.Unpack(s->y.get(), &q, &v, &lambda);
+          m.Sample(*s, t, q, v, lambda, next_out, out);
+        }
+        // Up to b (exactly, not overshooting the breakpoint).
+        if (!stepped || tret < b) {
+          const int flag = advance(b);
           if (flag < 0) return ida_fail(flag, record_for_adjoint ? "IDASolveF" : "IDASolve");
           stepped = true;
-        } else {
-          // Already integrated past tout (duplicate output time): interpolate.
-          if (IDAGetDky(mem, tout, 0, s->y.get()) < 0) return ida_fail(-1, "IDAGetDky");
         }
-        m.Unpack(s->y.get(), &q, &v, &lambda);
-        m.Sample(*s, t, q, v, lambda, next_out, out);
-      }
-      // Up to the segment end (IDASetStopTime: exactly, not overshooting the breakpoint).
-      if (!stepped || tret < s->t_end) {
-        const int flag = advance(s->t_end);
-        if (flag < 0) return ida_fail(flag, record_for_adjoint ? "IDASolveF" : "IDASolve");
       }
       s->end_state.t = s->t_end;
       m.Unpack(s->y.get(), &s->end_state.q, &s->end_state.v, &s->end_state.lambda);

@@ -40,6 +40,7 @@ struct ForwardIntegrator::Impl {
     IdaErrorLog log;
     int num_quadratures = -1;  // -1: no IDAQuadInit yet
     bool adjoint_initialized = false;
+    bool recording = false;  // the last Solve recorded this segment for the adjoint
     double t_begin = 0.0, t_end = 0.0;
     double h0 = 0.0;  // initial step of the current run
     // Control piece (ControlFunction::Eval's segment) of the sub-interval being integrated;
@@ -159,7 +160,8 @@ int ForwardIntegrator::Impl::Jacobian(double t, double c_j, N_Vector yy, N_Vecto
     // bit for bit, took more steps than the checkpoint interval holds and overran IDAS's data
     // array (segfault in IDASolveB, MP-3b with > checkpoint_steps steps per segment).
     // [change by "adjoint"]
-    SUNLinSol_KLUReInit(s->ls.get(), J, SM_NNZ_S(J), SUNKLU_REINIT_PARTIAL);
+    // Only when recording: it changes the rounding of index-3 multipliers (forward_arm_test).
+    if (s->recording) SUNLinSol_KLUReInit(s->ls.get(), J, SM_NNZ_S(J), SUNKLU_REINIT_PARTIAL);
     return 0;
   } catch (const std::exception& e) {
     m.callback_error = std::string("Jacobian at t = ") + Num(t) + ": " + e.what();
@@ -217,6 +219,7 @@ ForwardIntegrator::Impl::Segment* ForwardIntegrator::Impl::GetSegment(int k, std
 
 std::string ForwardIntegrator::Impl::InitSegment(Segment* s, const ConsistentState& x0,
                                                  bool record) {
+  s->recording = record;
   void* mem = s->mem.get();
   // y = [q, v, lambda, mu = 0], y' = [v, a, lambda', 0]. lambda' (which does not enter the
   // residual, only IDAS's predictor) and a' come from a difference of the augmented system.

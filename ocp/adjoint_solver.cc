@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <iostream>
 #include <exception>
 
 #include <idas/idas.h>
@@ -42,6 +40,7 @@ struct AdjointSolver::Impl {
     dae::SunMatrixPtr A;
     dae::SunLinearSolverPtr ls;
     dae::IdaErrorLog log;  // of the backward IDAS memory
+    double h0 = 0.0;       // initial step of the current backward solve
   };
 
   dae::ForwardIntegrator* forward;
@@ -56,6 +55,23 @@ struct AdjointSolver::Impl {
   Eigen::VectorXd u;
 
   std::string Prepare(Segment* s, const ProjectedAdjoint& start, double t_end, double scale);
+  // The forward point (blocks, augmented lambda, cost gradient) at t, evaluated once: IDAS calls
+  // the residual for every Newton iteration and the Jacobian at the same t with the same
+  // interpolated forward solution.
+  void SetForwardPoint(double t, int segment, N_Vector yy) {
+    const auto y = dae::AsEigen(yy);
+    if (cache_valid && t == cache_t && segment == cache_segment && y == cache_y) return;
+    control->Eval(t, segment, &u, nullptr);
+    adjoint.SetForwardPoint(N_VGetArrayPointer(yy), u);
+    cache_valid = true;
+    cache_t = t;
+    cache_segment = segment;
+    cache_y = y;
+  }
+  bool cache_valid = false;
+  double cache_t = 0.0;
+  int cache_segment = -1;
+  Eigen::VectorXd cache_y;
 
   static int Residual(double t, N_Vector yy, N_Vector yp, N_Vector yB, N_Vector ypB, N_Vector rrB,
                       void* user_data);
@@ -83,8 +99,12 @@ int AdjointSolver::Impl::ErrorWeights(N_Vector y, N_Vector ewt, void*) {
   auto w = dae::AsEigen(ewt);
   w = 1.0 / (m.rtol * yy.array().abs() + at.array());
   if (m.forward->options().scale_weights_by_step) {
-    double h = 0.0;
-    IDAGetCurrentStep(IDAGetAdjIDABmem(s->mem, s->which), &h);
+    // Before the first step IDAS's current step is stale (0, or the last solve's): use h0.
+    void* bmem = IDAGetAdjIDABmem(s->mem, s->which);
+    long steps = 0;
+    IDAGetNumSteps(bmem, &steps);
+    double h = s->h0;
+    if (steps > 0) IDAGetCurrentStep(bmem, &h);
     const double r = std::min(1.0, std::abs(h) / m.horizon);
     const int nq = m.adjoint.nq(), nl = m.adjoint.nlambda();
     if (m.adjoint.ggl()) {
@@ -104,18 +124,8 @@ int AdjointSolver::Impl::Residual(double t, N_Vector yy, N_Vector, N_Vector yB, 
   auto* s = static_cast<Segment*>(user_data);
   Impl& m = *s->owner;
   try {
-    m.control->Eval(t, s->control_segment, &m.u, nullptr);
-    m.adjoint.SetForwardPoint(N_VGetArrayPointer(yy), m.u);
+    m.SetForwardPoint(t, s->control_segment, yy);
     m.adjoint.Residual(N_VGetArrayPointer(yB), N_VGetArrayPointer(ypB), N_VGetArrayPointer(rrB));
-    static int dbg = std::getenv("DMOC_TRACE") ? std::atoi(std::getenv("DMOC_TRACE")) : 0;
-    if (dbg > 0) {
-      --dbg;
-      void* bm = IDAGetAdjIDABmem(s->mem, s->which);
-      double hc = 0; int kc = 0; long ns = 0, nf = 0, nc = 0;
-      IDAGetCurrentStep(bm, &hc); IDAGetCurrentOrder(bm, &kc); IDAGetNumSteps(bm, &ns);
-      IDAGetNumErrTestFails(bm, &nf); IDAGetNumNonlinSolvConvFails(bm, &nc);
-      std::fprintf(stderr, "resB t=%.10f h=%.3e k=%d nst=%ld netf=%ld ncf=%ld\n", t, hc, kc, ns, nf, nc);
-    }
     return dae::AsEigen(rrB).allFinite() ? 0 : 1;
   } catch (const std::exception& e) {
     m.callback_error = std::string("adjoint residual at t = ") + Num(t) + ": " + e.what();
@@ -129,8 +139,7 @@ int AdjointSolver::Impl::Jacobian(double t, double cj, N_Vector yy, N_Vector, N_
   auto* s = static_cast<Segment*>(user_data);
   Impl& m = *s->owner;
   try {
-    m.control->Eval(t, s->control_segment, &m.u, nullptr);
-    m.adjoint.SetForwardPoint(N_VGetArrayPointer(yy), m.u);
+    m.SetForwardPoint(t, s->control_segment, yy);
     std::string error;
     if (!m.adjoint.FillJacobian(cj, J, &error)) {
       m.callback_error = "adjoint Jacobian: " + error;
@@ -244,6 +253,7 @@ std::string AdjointSolver::Impl::Prepare(Segment* s, const ProjectedAdjoint& sta
   if (!(h0 > 0.0)) h0 = 1e-3 * length;
   h0 = std::clamp(h0, 1e-10 * length, 0.01 * length);
   IDASetInitStepB(mem, s->which, -h0);  // backward: towards smaller t
+  s->h0 = h0;
   IDASetMaxNumStepsB(mem, s->which, fo.max_steps);
   IDASetQuadErrConB(mem, s->which, options.quadrature_error_control ? SUNTRUE : SUNFALSE);
   if (!check(IDAQuadSStolerancesB(mem, s->which, rtol, atol), "IDAQuadSStolerancesB")) return err;
@@ -299,6 +309,7 @@ AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorX
   Impl& m = *impl_;
   AdjointResult result;
   m.control = &u;
+  m.cache_valid = false;
   m.callback_error.clear();
   dae::ForwardIntegrator& fwd = *m.forward;
   const int nseg = fwd.num_segments();
@@ -380,6 +391,7 @@ AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorX
         std::max({result.max_projection_residual, start.position_residual,
                   start.velocity_residual});
 
+    m.cache_valid = false;  // the projection moved the AdjointDae's forward point
     const std::string err = m.Prepare(s, start, te, scale);
     if (!err.empty()) return fail(k, err);
     void* mem = s->mem;
@@ -437,18 +449,6 @@ AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorX
       IDAGetNumErrTestFails(bmem, &st.error_test_fails);
       IDAGetNumNonlinSolvConvFails(bmem, &st.nonlinear_conv_fails);
       result.stats.Add(st);
-      if (std::getenv("DMOC_DEBUG_ADJOINT")) {
-        double h0 = 0, hl = 0;
-        int qlast = 0;
-        IDAGetActualInitStep(bmem, &h0);
-        IDAGetLastStep(bmem, &hl);
-        IDAGetLastOrder(bmem, &qlast);
-        long ssf = 0, llf = 0;
-        IDAGetNumStepSolveFails(bmem, &ssf);
-        IDAGetLastLinFlag(bmem, &llf);
-        std::fprintf(stderr, "backward segment %d: steps %ld etf %ld ncf %ld ssf %ld lastlin %ld h0 %.3g hlast %.3g q %d\n", k,
-                     st.steps, st.error_test_fails, st.nonlinear_conv_fails, ssf, llf, h0, hl, qlast);
-      }
     }
   }
   return result;

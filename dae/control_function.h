@@ -17,7 +17,14 @@ class ControlFunction {
   virtual int nu() const = 0;
   // Times strictly inside (t0, tf), increasing, where u or du/dt jumps.
   virtual std::vector<double> Breakpoints() const { return {}; }
-  // u (and du/dt when u_dot is non-null) at t on segment `segment`.
+  // Whether u itself is continuous at Breakpoints()[breakpoint_index] (only du/dt jumps, as at
+  // the nodes of a piecewise-linear control). The forward integrator may then integrate across
+  // it without a restart (IntegratorOptions::restart_at_continuous_breakpoints = false).
+  // Default false: a jump, always a restart.
+  virtual bool IsContinuousAt(int breakpoint_index) const { return false; }
+  // u (and du/dt when u_dot is non-null) at t on segment `segment`: the smooth piece between
+  // breakpoints segment - 1 and segment (piece 0 starts at t0), whatever the integrator's own
+  // segments are.
   virtual void Eval(double t, int segment, Eigen::VectorXd* u, Eigen::VectorXd* u_dot) const = 0;
 };
 

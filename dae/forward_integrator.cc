@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <exception>
 #include <limits>
@@ -408,6 +409,12 @@ int ForwardIntegrator::num_segments() const { return impl_->num_segments; }
 double ForwardIntegrator::segment_begin(int k) const { return impl_->segments.at(k)->t_begin; }
 double ForwardIntegrator::segment_end(int k) const { return impl_->segments.at(k)->t_end; }
 void* ForwardIntegrator::segment_memory(int k) { return impl_->segments.at(k)->mem.get(); }
+const std::vector<double>& ForwardIntegrator::segment_breakpoints(int k) const {
+  return impl_->segments.at(k)->stops;
+}
+int ForwardIntegrator::segment_first_control_piece(int k) const {
+  return impl_->segments.at(k)->first_piece;
+}
 const ConsistentState& ForwardIntegrator::segment_begin_state(int k) const {
   return impl_->segments.at(k)->begin_state;
 }
@@ -586,8 +593,8 @@ IntegrationResult ForwardIntegrator::Solve(const ConsistentState& x0, double tf,
         const double a = j == 0 ? s->t_begin : s->stops[j - 1];
         const double b = j + 1 == nsub ? s->t_end : s->stops[j];
         const bool last_sub = last && j + 1 == nsub;
-        if (j > 0) {
-          s->control_segment = piece_at(a);
+        if (j > 0) s->control_segment = piece_at(a);
+        if (nsub > 1) {
           const int flag = IDASetStopTime(mem, b);
           if (flag < 0) return ida_fail(flag, "IDASetStopTime");
         }
@@ -623,12 +630,10 @@ IntegrationResult ForwardIntegrator::Solve(const ConsistentState& x0, double tf,
       state = s->end_state;
 
       if (nquad > 0) {
-        double tq = 0.0;
         // At t_end explicitly: after IDASolveF returned at an output time just before the
         // segment end, the call that reaches the stop time can leave IDAGetQuad's time at that
         // output time (MP-3b, N = 25, rtol 1e-8: segment 0.6-0.64 summed to 0.635, J off by
         // 0.4 %). [change by "adjoint"]
-        tq = s->t_end;
         if (IDAGetQuadDky(mem, s->t_end, 0, s->yq.get()) < 0) return ida_fail(-1, "IDAGetQuadDky");
         auto yq = AsEigen(s->yq.get());
         for (int i = 0; i < nquad; ++i) out->quadratures[i] += yq[i];

@@ -1,9 +1,9 @@
 // Forward integration of the descriptor equations with SUNDIALS IDAS (variable-order,
 // variable-step BDF), sparse analytic Newton matrix, KLU. Consistent initial values are computed
 // by projecting (q0, v0) onto Phi = 0 and Phi_q v = 0 and solving the augmented system
-// (Suh eq. 4.15) for q''(t0), lambda(t0). The integration restarts at every control breakpoint
-// (one IDAS memory per segment); with record_for_adjoint each segment keeps its IDAS adjoint
-// checkpoints (IDAAdjInit) so that ocp:: can integrate the adjoint backward on it.
+// (Suh eq. 4.15) for q''(t0), lambda(t0). The integration restarts at control breakpoints (one
+// IDAS memory per segment, see num_segments()); with record_for_adjoint each segment keeps its
+// IDAS adjoint checkpoints (IDAAdjInit) so that ocp:: can integrate the adjoint backward on it.
 #pragma once
 
 #include <memory>
@@ -74,9 +74,21 @@ class ForwardIntegrator {
   // ---- access for the adjoint (valid after Solve with record_for_adjoint) ----
   const DescriptorModel& model() const;
   const IntegratorOptions& options() const;
+  // A segment is the span between two restarts of IDAS (one IDAS memory, re-projected state at
+  // its begin). With IntegratorOptions::restart_at_continuous_breakpoints (the default) every
+  // control breakpoint is a restart, so segment k is control interval k. Without it, a segment
+  // spans several control pieces: it restarts only where u jumps, and IDAS merely stopped at the
+  // breakpoints listed by segment_breakpoints(k) (no re-projection, a' and lambda' continuous
+  // there only as far as u is).
   int num_segments() const;
   double segment_begin(int k) const;
   double segment_end(int k) const;
+  // Continuous breakpoints strictly inside segment k, increasing (empty with restarts at every
+  // breakpoint).
+  const std::vector<double>& segment_breakpoints(int k) const;
+  // The control piece (ControlFunction::Eval's segment argument) on [segment_begin(k), first
+  // breakpoint); piece + j after segment_breakpoints(k)[j - 1].
+  int segment_first_control_piece(int k) const;
   void* segment_memory(int k);  // the IDAS memory holding segment k's checkpoints
   // The SUNDIALS context of those memories: vectors, matrices and solvers of a backward problem
   // on them must be created with it.

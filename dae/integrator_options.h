@@ -39,6 +39,13 @@ struct IntegratorOptions {
   VelocityErrorTest velocity_error_test = VelocityErrorTest::kAuto;
   // IDAAdjInit: steps between adjoint checkpoints (record_for_adjoint).
   int checkpoint_steps = 100;
+  // Restart (new IDAS segment, order 1, re-projection) at every control breakpoint. When false,
+  // breakpoints where the control says u is continuous (ControlFunction::IsContinuousAt) are
+  // crossed without a restart: IDAS stops exactly there (IDASetStopTime) and goes on with its
+  // step size, order and history; one integrator segment then spans several control pieces
+  // (ForwardIntegrator::segment_breakpoints). Jumps of u always restart. The default keeps one
+  // segment per control interval, which ocp::'s adjoint relies on.
+  bool restart_at_continuous_breakpoints = true;
 
   bool IsValid(std::string* error) const;
 };

@@ -1,5 +1,7 @@
 #include "bench/harness/bench_cases.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -32,10 +34,23 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-double TimeOnce(const std::function<void()>& run) {
+double ProcessCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+// Wall and process CPU time of one run. The CPU time is what the run cost this process alone;
+// the wall time grows with whatever else runs on the cores (the load average says how much).
+struct Sample {
+  double wall = 0.0, cpu = 0.0;
+};
+
+Sample TimeOnce(const std::function<void()>& run) {
+  const double cpu = ProcessCpuSeconds();
   const auto start = std::chrono::steady_clock::now();
   run();
-  return SecondsSince(start);
+  return {SecondsSince(start), ProcessCpuSeconds() - cpu};
 }
 
 // Warm-up, then the timed repetitions; fewer when the warm-up says they would not fit the
@@ -43,31 +58,38 @@ double TimeOnce(const std::function<void()>& run) {
 // the whole budget is itself the measurement (what a warm-up removes, page faults and cold
 // caches, is milliseconds against such a run): warmup_counted says so.
 struct Timings {
-  std::vector<double> seconds;
-  double median = 0.0;
+  std::vector<double> seconds, cpu_seconds;
+  double median = 0.0, cpu_median = 0.0;
   bool warmup_counted = false;
+  void Add(const Sample& s) {
+    seconds.push_back(s.wall);
+    cpu_seconds.push_back(s.cpu);
+  }
   Json ToJson() const {
-    return {{"median", median}, {"all", seconds}, {"warmup_counted", warmup_counted}};
+    return {{"median", median},          {"all", seconds},
+            {"cpu_median", cpu_median},  {"cpu_all", cpu_seconds},
+            {"warmup_counted", warmup_counted}};
   }
 };
 
 Timings TimeRepeated(const CaseOptions& o, const std::function<void()>& run) {
-  double probe = 0.0;
+  Sample probe;
   for (int i = 0; i < o.warmup; ++i) probe = TimeOnce(run);
   Timings t;
   int repetitions = std::max(1, o.repetitions);
   if (o.warmup == 0) {
     probe = TimeOnce(run);
-    t.seconds.push_back(probe);
-  } else if (probe > o.budget_seconds) {
-    t.seconds.push_back(probe);
+    t.Add(probe);
+  } else if (probe.wall > o.budget_seconds) {
+    t.Add(probe);
     t.warmup_counted = true;
   }
-  if (probe > 0.0 && probe * repetitions > o.budget_seconds) {
-    repetitions = std::max(1, static_cast<int>(o.budget_seconds / probe));
+  if (probe.wall > 0.0 && probe.wall * repetitions > o.budget_seconds) {
+    repetitions = std::max(1, static_cast<int>(o.budget_seconds / probe.wall));
   }
-  while (static_cast<int>(t.seconds.size()) < repetitions) t.seconds.push_back(TimeOnce(run));
+  while (static_cast<int>(t.seconds.size()) < repetitions) t.Add(TimeOnce(run));
   t.median = Median(t.seconds);
+  t.cpu_median = Median(t.cpu_seconds);
   return t;
 }
 
@@ -127,14 +149,30 @@ Json ObjectiveTimings(const CaseOptions& o, const apps::LoadedProblem& p) {
   Eigen::VectorXd gradient;
   std::string error;
   bool ok = true;
+  // Every evaluation at c0 must give the same J and gradient: the spreads say whether the
+  // objective's reused integrator memories carry state from one evaluation to the next.
+  double first_cost = std::nan(""), cost_spread = 0.0, gradient_spread = 0.0;
+  Eigen::VectorXd first_gradient;
+  auto record = [&](bool with_gradient) {
+    if (std::isnan(first_cost)) first_cost = cost;
+    cost_spread = std::max(cost_spread, std::abs(cost - first_cost));
+    if (!with_gradient) return;
+    if (first_gradient.size() == 0) first_gradient = gradient;
+    if (first_gradient.size() == gradient.size())
+      gradient_spread = std::max(gradient_spread, (gradient - first_gradient).lpNorm<Eigen::Infinity>());
+  };
   const Timings forward = TimeRepeated(o, [&]() {
-    ok = objective.Evaluate(c0, &cost, nullptr, &error) && ok;
+    const bool e = objective.Evaluate(c0, &cost, nullptr, &error);
+    if (e) record(false);
+    ok = e && ok;
   });
   const long steps_before = objective.forward_stats().steps;
   const double fwd_before = objective.forward_seconds(), bwd_before = objective.backward_seconds();
   const long evaluations_before = objective.counters().backward_solves;
   const Timings grad = TimeRepeated(o, [&]() {
-    ok = objective.Evaluate(c0, &cost, &gradient, &error) && ok;
+    const bool e = objective.Evaluate(c0, &cost, &gradient, &error);
+    if (e) record(true);
+    ok = e && ok;
   });
   const double n = std::max(1L, objective.counters().backward_solves - evaluations_before);
   Json j;
@@ -147,6 +185,9 @@ Json ObjectiveTimings(const CaseOptions& o, const apps::LoadedProblem& p) {
   j["gradient_forward_part_seconds"] = (objective.forward_seconds() - fwd_before) / n;
   j["gradient_backward_part_seconds"] = (objective.backward_seconds() - bwd_before) / n;
   j["forward_steps"] = (objective.forward_stats().steps - steps_before) / n;
+  j["J0_spread"] = cost_spread;
+  j["gradient_spread"] = gradient_spread;
+  j["gradient_norm_inf"] = first_gradient.size() ? first_gradient.lpNorm<Eigen::Infinity>() : std::nan("");
   return j;
 }
 

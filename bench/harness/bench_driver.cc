@@ -3,6 +3,8 @@
 #include <stdlib.h>
 #include <unistd.h>
 
+#include <cstring>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -38,7 +40,10 @@ const std::vector<std::string> kQuickMethods = {"lbfgs"};
 const std::vector<int> kChainLinks = {2, 4, 8, 16, 32, 64};
 const std::vector<int> kQuickChainLinks = {2, 4, 8};
 constexpr int kScalingIntervals = 100;
-const char* const kFallbackFormulation = "solver.integrator.formulation=index3";
+// Settings a failed scaling point is measured with again, in turn: the same formulation at a
+// 10x looser tolerance, then the index-3 formulation.
+const std::vector<const char*> kFallbacks = {"solver.integrator.rtol=1e-8",
+                                             "solver.integrator.formulation=index3"};
 // The baseline comparisons of the brief: PD-2b with N = 100, MP-3b with N = 200.
 const std::vector<std::pair<std::string, int>> kBaselines = {{"pd-2b", 100}, {"mp-3b", 200}};
 const std::vector<std::pair<std::string, int>> kQuickBaselines = {{"pd-2b", 100}};
@@ -114,9 +119,14 @@ class Runner {
       std::string why = child.timed_out ? "timed out after " + std::to_string(o_.case_timeout_seconds) + " s"
                         : !child.started ? child.error
                         : child.exited   ? "exit code " + std::to_string(child.exit_code)
-                                         : "killed by signal " + std::to_string(child.signal);
+                                         : "killed by signal " + std::to_string(child.signal) +
+                                             " (" + strsignal(child.signal) + ")";
       j = {{"ok", false}, {"error", why + ": " + FileTail(log_file, 600)}};
     }
+    if (!j.contains("kind")) j["kind"] = c.kind;
+    if (!j.contains("problem")) j["problem"] = c.problem;
+    if (!j.contains("method") && !c.method.empty()) j["method"] = c.method;
+    j["overrides"] = c.overrides;
     j["process"] = {{"peak_rss_mb", child.max_rss_mb},
                     {"wall_seconds", child.wall_seconds},
                     {"user_seconds", child.user_seconds},
@@ -209,6 +219,8 @@ Json AccuracyRow(const std::string& id, const Json& solve, const Json& ref) {
   const double t_sim = MedianOf(solve, "simulation_seconds");
   row["solve_seconds"] = t_solve;
   row["solve_seconds_all"] = solve.contains("solve_seconds") ? solve["solve_seconds"]["all"] : Json();
+  row["solve_cpu_seconds"] =
+      solve.contains("solve_seconds") ? Number(solve["solve_seconds"], "cpu_median") : kNan;
   row["solve_warmup_counted"] =
       solve.contains("solve_seconds") && solve["solve_seconds"].value("warmup_counted", false);
   row["simulation_seconds"] = t_sim;
@@ -302,61 +314,79 @@ Json BaselineSection(const DriverOptions& o, Runner* runner, const Json& accurac
   return {{"available", true}, {"rows", rows}};
 }
 
+// The numbers of one scaling measurement (a gradient case).
+Json ScalingPoint(const Json& g) {
+  Json p;
+  p["ok"] = g.value("ok", false);
+  if (g.contains("error")) p["error"] = g["error"];
+  if (g.contains("size")) p["size"] = g["size"];
+  p["overrides"] = g.value("overrides", Json::array());
+  p["gradient_seconds"] = MedianOf(g, "gradient_seconds");
+  p["gradient_cpu_seconds"] =
+      g.contains("gradient_seconds") ? Number(g["gradient_seconds"], "cpu_median") : kNan;
+  p["gradient_seconds_all"] = g.contains("gradient_seconds") ? g["gradient_seconds"]["all"] : Json();
+  p["forward_seconds"] = MedianOf(g, "forward_seconds");
+  p["forward_cpu_seconds"] =
+      g.contains("forward_seconds") ? Number(g["forward_seconds"], "cpu_median") : kNan;
+  p["gradient_forward_part_seconds"] = Number(g, "gradient_forward_part_seconds");
+  p["gradient_backward_part_seconds"] = Number(g, "gradient_backward_part_seconds");
+  p["forward_steps"] = Number(g, "forward_steps");
+  p["J0_spread"] = Number(g, "J0_spread");
+  p["gradient_spread"] = Number(g, "gradient_spread");
+  p["gradient_norm_inf"] = Number(g, "gradient_norm_inf");
+  p["peak_rss_mb"] = PeakMb(g);
+  return p;
+}
+
 Json ScalingSection(const DriverOptions& o, Runner* runner) {
   Json points = Json::array();
-  std::vector<double> links, gradient, forward;
+  std::vector<double> links, gradient, gradient_cpu, forward;
   double ch64_mb = kNan;
   std::string ch64_source = "not run";
   for (int n : o.quick ? kQuickChainLinks : kChainLinks) {
     const std::string id = "ch-" + std::to_string(n);
     if (!Selected(o, id)) continue;
-    const Json g = runner->Run(runner->Case("gradient", id, "", kScalingIntervals));
-    Json p;
+    Json p = ScalingPoint(runner->Run(runner->Case("gradient", id, "", kScalingIntervals)));
     p["links"] = n;
-    p["ok"] = g.value("ok", false);
-    if (g.contains("error")) p["error"] = g["error"];
-    if (g.contains("size")) p["size"] = g["size"];
-    p["gradient_seconds"] = MedianOf(g, "gradient_seconds");
-    p["gradient_seconds_all"] = g.contains("gradient_seconds") ? g["gradient_seconds"]["all"] : Json();
-    p["forward_seconds"] = MedianOf(g, "forward_seconds");
-    p["gradient_forward_part_seconds"] = Number(g, "gradient_forward_part_seconds");
-    p["gradient_backward_part_seconds"] = Number(g, "gradient_backward_part_seconds");
-    p["forward_steps"] = Number(g, "forward_steps");
-    p["peak_rss_mb"] = PeakMb(g);
+    // A failed point is measured again with the settings of kFallbacks, in turn until one
+    // works; shown beside it and kept out of the slope: the failure is the result, the second
+    // row says what the size costs.
+    if (!p["ok"].get<bool>()) {
+      for (const char* fallback : kFallbacks) {
+        CaseOptions c = runner->Case("gradient", id, "", kScalingIntervals);
+        c.overrides.push_back(fallback);
+        Json f = ScalingPoint(runner->Run(c));
+        f["links"] = n;
+        p["fallbacks"].push_back(f);
+        if (f["ok"].get<bool>()) break;
+      }
+    }
     points.push_back(p);
     if (p["ok"].get<bool>()) {
       links.push_back(n);
       gradient.push_back(p["gradient_seconds"].get<double>());
+      gradient_cpu.push_back(p["gradient_cpu_seconds"].get<double>());
       forward.push_back(p["forward_seconds"].get<double>());
     }
-    // A failed point is measured once more in the index-3 formulation, shown beside it and kept
-    // out of the slope: the failure is the result, the second row says what the size costs.
-    if (!p["ok"].get<bool>()) {
-      CaseOptions c = runner->Case("gradient", id, "", kScalingIntervals);
-      c.overrides.push_back(kFallbackFormulation);
-      const Json f = runner->Run(c);
-      p["fallback"] = {{"override", kFallbackFormulation},
-                       {"ok", f.value("ok", false)},
-                       {"error", f.value("error", "")},
-                       {"gradient_seconds", MedianOf(f, "gradient_seconds")},
-                       {"forward_seconds", MedianOf(f, "forward_seconds")},
-                       {"gradient_forward_part_seconds", Number(f, "gradient_forward_part_seconds")},
-                       {"gradient_backward_part_seconds", Number(f, "gradient_backward_part_seconds")},
-                       {"forward_steps", Number(f, "forward_steps")},
-                       {"peak_rss_mb", PeakMb(f)}};
-      points.back() = p;
-    }
     if (n == 64) {
-      const bool fallback_ok = p.contains("fallback") && p["fallback"].value("ok", false);
-      ch64_mb = p["ok"].get<bool>() ? PeakMb(g) : fallback_ok ? Number(p["fallback"], "peak_rss_mb") : kNan;
-      ch64_source = p["ok"].get<bool>() ? "the file's settings"
-                    : fallback_ok       ? kFallbackFormulation
-                                        : "failed";
+      if (p["ok"].get<bool>()) {
+        ch64_mb = p["peak_rss_mb"].get<double>();
+        ch64_source = "the file's settings";
+      } else {
+        ch64_source = "failed";
+        for (const Json& f : p.value("fallbacks", Json::array())) {
+          if (f["ok"].get<bool>()) {
+            ch64_mb = f["peak_rss_mb"].get<double>();
+            ch64_source = f["overrides"][0].get<std::string>();
+          }
+        }
+      }
     }
   }
   return {{"intervals", kScalingIntervals},
           {"points", points},
           {"gradient_slope", LogLogSlope(links, gradient)},
+          {"gradient_cpu_slope", LogLogSlope(links, gradient_cpu)},
           {"forward_slope", LogLogSlope(links, forward)},
           {"ch64_peak_rss_mb", ch64_mb},
           {"ch64_peak_rss_from", ch64_source},
@@ -365,9 +395,11 @@ Json ScalingSection(const DriverOptions& o, Runner* runner) {
 }
 
 // Reads J of every job row DIR/jobs/<id>.json (batch_command.cc's layout).
-std::map<int, double> BatchCosts(const std::string& dir, int* failed) {
+std::map<int, double> BatchCosts(const std::string& dir, int* failed,
+                                 std::vector<double>* job_seconds) {
   std::map<int, double> costs;
   *failed = 0;
+  job_seconds->clear();
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(dir + "/jobs", ec)) {
     if (entry.path().extension() != ".json") continue;
@@ -380,7 +412,10 @@ std::map<int, double> BatchCosts(const std::string& dir, int* failed) {
       continue;
     }
     const int id = row.value("job", 0);
-    if (row.value("status", "") != "ok" || !row["J"].is_number()) {
+    if (row.contains("wall_seconds") && row["wall_seconds"].is_number())
+      job_seconds->push_back(row["wall_seconds"].get<double>());
+    // "not_converged" rows carry a J too: the comparison is about the two runs agreeing.
+    if (!row.contains("J") || !row["J"].is_number()) {
       ++*failed;
       continue;
     }
@@ -419,14 +454,24 @@ Json BatchSection(const DriverOptions& o, Runner* runner) {
   std::map<int, std::map<int, double>> costs;
   for (int jobs : {1, 2}) {
     const std::string out = runner->work_dir() + "/batch-" + std::to_string(jobs);
+    const auto load = LoadAverage();
     std::fprintf(stderr, "[batch] --jobs %d ... ", jobs);
     const ChildResult r = runner->RunCommand(
-        {o.dmoc_path, "batch", manifest, "--jobs", std::to_string(jobs), "--out", out, "--quiet"},
+        {o.dmoc_path, "batch", manifest, "--jobs", std::to_string(jobs), "--out", out},
         "batch-" + std::to_string(jobs));
     std::fprintf(stderr, "%s %.2f s\n", r.ok() ? "ok" : "FAILED", r.wall_seconds);
     int failed = 0;
-    costs[jobs] = BatchCosts(out, &failed);
+    std::vector<double> job_seconds;
+    costs[jobs] = BatchCosts(out, &failed, &job_seconds);
+    double sum = 0.0, longest = 0.0;
+    for (double t : job_seconds) {
+      sum += t;
+      longest = std::max(longest, t);
+    }
     Json run = {{"jobs", jobs},
+                {"load_average_1min_before", load[0]},
+                {"sum_job_seconds", sum},
+                {"longest_job_seconds", longest},
                 {"ok", r.ok()},
                 {"wall_seconds", r.wall_seconds},
                 {"cpu_seconds", r.user_seconds + r.system_seconds},
@@ -438,6 +483,10 @@ Json BatchSection(const DriverOptions& o, Runner* runner) {
   }
   b["runs"] = runs;
   b["ratio"] = runs[1]["wall_seconds"].get<double>() / runs[0]["wall_seconds"].get<double>();
+  // The best two threads can do with these jobs: the longest job, or half of all of them.
+  const double sum1 = runs[0]["sum_job_seconds"].get<double>();
+  b["ideal_ratio"] =
+      sum1 > 0.0 ? std::max(runs[0]["longest_job_seconds"].get<double>(), 0.5 * sum1) / sum1 : kNan;
   double max_diff = 0.0;
   int compared = 0;
   for (const auto& [id, j1] : costs[1]) {

@@ -170,47 +170,54 @@ void Baselines(const Json& results, std::ostringstream& md) {
   md << "\n";
 }
 
+void ScalingRow(const Json& p, const Json& size, const std::string& label, std::ostringstream& md) {
+  const bool ok = p.value("ok", false);
+  md << "| " << label << " | " << Str(size, "nq") << " | " << Str(size, "num_parameters") << " | ";
+  if (!ok) {
+    md << "failed | | | | | " << Fmt("%.0f", Num(p, "peak_rss_mb")) << " |\n";
+    return;
+  }
+  md << Fmt("%.1f", 1e3 * Num(p, "gradient_seconds")) << " | "
+     << Fmt("%.1f", 1e3 * Num(p, "gradient_cpu_seconds")) << " | "
+     << Fmt("%.1f", 1e3 * Num(p, "forward_seconds")) << " | "
+     << Fmt("%.1f", 1e3 * Num(p, "gradient_forward_part_seconds")) << " + "
+     << Fmt("%.1f", 1e3 * Num(p, "gradient_backward_part_seconds")) << " | "
+     << Fmt("%.0f", Num(p, "forward_steps")) << " | " << Fmt("%.1e", Num(p, "gradient_spread"))
+     << " | " << Fmt("%.0f", Num(p, "peak_rss_mb")) << " |\n";
+}
+
 void Scaling(const Json& results, std::ostringstream& md) {
   if (!results.contains("scaling")) return;
   const Json& s = results["scaling"];
   md << "## 3. Scaling on the chain CH-N (" << Str(s, "intervals")
      << " control intervals, at the initial guess)\n\n";
-  md << "| N | nq | parameters | gradient [ms] | forward [ms] | fwd + bwd parts [ms] | "
-        "steps | peak [MB] |\n";
-  md << "|---|---|---|---|---|---|---|---|\n";
+  md << "gradient = one forward + one backward solve (wall, and CPU of the process); the parts "
+        "are the objective's own clocks; steps = forward IDAS steps; spread = max |g - g_first| "
+        "over the repeated evaluations at the same point (0 when evaluations are repeatable).\n\n";
+  md << "| N | nq | parameters | gradient [ms] | CPU [ms] | forward [ms] | fwd + bwd parts [ms] | "
+        "steps | spread | peak [MB] |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|\n";
   std::vector<std::string> notes;
   for (const Json& p : s["points"]) {
     const Json size = p.value("size", Json::object());
-    md << "| " << Str(p, "links") << " | " << Str(size, "nq") << " | " << Str(size, "num_parameters")
-       << " | " << Fmt("%.1f", 1e3 * Num(p, "gradient_seconds")) << " | "
-       << Fmt("%.1f", 1e3 * Num(p, "forward_seconds")) << " | "
-       << Fmt("%.1f", 1e3 * Num(p, "gradient_forward_part_seconds")) << " + "
-       << Fmt("%.1f", 1e3 * Num(p, "gradient_backward_part_seconds")) << " | "
-       << Fmt("%.0f", Num(p, "forward_steps")) << " | " << Fmt("%.0f", Num(p, "peak_rss_mb"))
-       << " |\n";
+    ScalingRow(p, size, Str(p, "links"), md);
     if (!p.value("ok", false))
-      notes.push_back("CH-" + Str(p, "links") + ": " + OneLine(Str(p, "error")));
-    if (p.contains("fallback")) {
-      const Json& f = p["fallback"];
-      md << "| " << Str(p, "links") << " (" << Str(f, "override") << ") | " << Str(size, "nq")
-         << " | " << Str(size, "num_parameters") << " | "
-         << Fmt("%.1f", 1e3 * Num(f, "gradient_seconds")) << " | "
-         << Fmt("%.1f", 1e3 * Num(f, "forward_seconds")) << " | "
-         << Fmt("%.1f", 1e3 * Num(f, "gradient_forward_part_seconds")) << " + "
-         << Fmt("%.1f", 1e3 * Num(f, "gradient_backward_part_seconds")) << " | "
-         << Fmt("%.0f", Num(f, "forward_steps")) << " | " << Fmt("%.0f", Num(f, "peak_rss_mb"))
-         << " |\n";
-      notes.push_back("CH-" + Str(p, "links") + " failed with the file's settings and was measured "
-                      "again with " + Str(f, "override") + " (not in the slope)" +
-                      (f.value("ok", false) ? "" : ", which failed too: " + OneLine(Str(f, "error"))));
+      notes.push_back("CH-" + Str(p, "links") + " failed: " + OneLine(Str(p, "error")));
+    for (const Json& f : p.value("fallbacks", Json::array())) {
+      const std::string set = f["overrides"].empty() ? "" : f["overrides"][0].get<std::string>();
+      ScalingRow(f, size, Str(p, "links") + " (" + set + ")", md);
+      notes.push_back("CH-" + Str(p, "links") + " measured again with " + set +
+                      " (not in the slope)" +
+                      (f.value("ok", false) ? "" : ": failed too: " + OneLine(Str(f, "error"))));
     }
   }
   md << "\n";
   for (const std::string& n : notes) md << "- " << n << "\n";
-  md << "- log-log slope of the gradient time against N (least squares): **"
-     << Fmt("%.2f", Num(s, "gradient_slope")) << "** (target <= "
-     << Fmt("%.1f", Num(s, "target_gradient_slope")) << "); of the forward solve: "
-     << Fmt("%.2f", Num(s, "forward_slope")) << "\n";
+  md << "- log-log slope of the gradient time against N (least squares over the points measured "
+        "with the file's settings): **"
+     << Fmt("%.2f", Num(s, "gradient_slope")) << "** wall, " << Fmt("%.2f", Num(s, "gradient_cpu_slope"))
+     << " CPU (target <= " << Fmt("%.1f", Num(s, "target_gradient_slope"))
+     << "); of the forward solve: " << Fmt("%.2f", Num(s, "forward_slope")) << "\n";
   md << "- peak memory of CH-64: **" << Fmt("%.0f", Num(s, "ch64_peak_rss_mb")) << " MB** (target < "
      << Fmt("%.0f", Num(s, "target_ch64_peak_rss_mb")) << " MB; measured with "
      << Str(s, "ch64_peak_rss_from") << ")\n\n";
@@ -228,14 +235,19 @@ void Batch(const Json& results, std::ostringstream& md) {
   std::string jobs;
   for (const auto& j : b["jobs"]) jobs += (jobs.empty() ? "" : ", ") + j.get<std::string>();
   md << jobs << " (one solve each, the files' own settings).\n\n";
-  md << "| --jobs | wall [s] | CPU [s] | finished | failed | peak [MB] |\n|---|---|---|---|---|---|\n";
+  md << "| --jobs | wall [s] | CPU [s] | jobs' own times: sum / longest [s] | finished | failed | "
+        "load before | peak [MB] |\n|---|---|---|---|---|---|---|---|\n";
   for (const Json& r : b["runs"]) {
     md << "| " << Str(r, "jobs") << " | " << Fmt("%.2f", Num(r, "wall_seconds")) << " | "
-       << Fmt("%.2f", Num(r, "cpu_seconds")) << " | " << Str(r, "finished_jobs") << " | "
-       << Str(r, "failed_jobs") << " | " << Fmt("%.0f", Num(r, "peak_rss_mb")) << " |\n";
+       << Fmt("%.2f", Num(r, "cpu_seconds")) << " | " << Fmt("%.2f", Num(r, "sum_job_seconds"))
+       << " / " << Fmt("%.2f", Num(r, "longest_job_seconds")) << " | " << Str(r, "finished_jobs")
+       << " | " << Str(r, "failed_jobs") << " | " << Fmt("%.2f", Num(r, "load_average_1min_before"))
+       << " | " << Fmt("%.0f", Num(r, "peak_rss_mb")) << " |\n";
   }
   md << "\n- wall time ratio --jobs 2 / --jobs 1: **" << Fmt("%.2f", Num(b, "ratio"))
-     << "** (target <= " << Fmt("%.2f", Num(b, "target_ratio")) << ")\n";
+     << "** (target <= " << Fmt("%.2f", Num(b, "target_ratio"))
+     << "; the best two threads can do with these jobs, max(longest, sum / 2) / sum: "
+     << Fmt("%.2f", Num(b, "ideal_ratio")) << ")\n";
   md << "- J of the " << Str(b, "jobs_compared") << " jobs finished in both runs: largest difference "
      << Fmt("%.1e", Num(b, "max_J_difference")) << " (relative, floor 1); "
      << (b.value("J_agrees", false) ? "agrees" : "DOES NOT AGREE") << "\n\n";

@@ -36,6 +36,11 @@ class Constraint {
   virtual std::vector<std::string> multiplier_suffixes() const = 0;
   // Evaluates phi, jac and hess at the local coordinates ql (size 3k). data is sized by Calc.
   virtual void Calc(const Eigen::VectorXd& ql, ConstraintData* data) const = 0;
+  // phi and jac only (hess is left as it was): what the forward residual needs on every call.
+  // The default evaluates everything; elements override it when the Hessians cost extra.
+  virtual void CalcFirstOrder(const Eigen::VectorXd& ql, ConstraintData* data) const {
+    Calc(ql, data);
+  }
 
  private:
   std::string name_;

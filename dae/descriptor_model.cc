@@ -48,11 +48,13 @@ SparseMatrix PatternFromTriplets(int rows, int cols,
   return a;
 }
 
-void Gather(const std::vector<int>& bodies, const Eigen::VectorXd& x, Eigen::VectorXd* local) {
-  for (size_t b = 0; b < bodies.size(); ++b) local->segment<3>(3 * b) = x.segment<3>(3 * bodies[b]);
+template <typename Vector>
+void Gather(const std::vector<int>& bodies, const Vector& x, Eigen::VectorXd* local) {
+  for (size_t b = 0; b < bodies.size(); ++b) local->segment<3>(3 * b) = x.template segment<3>(3 * bodies[b]);
 }
 
-void CheckSize(const char* what, const Eigen::VectorXd& x, int expected) {
+template <typename Vector>
+void CheckSize(const char* what, const Vector& x, int expected) {
   if (x.size() != expected) {
     throw InputError("DescriptorModel", std::string(what) + " has size " +
                                             std::to_string(x.size()) + ", expected " +
@@ -99,6 +101,9 @@ struct DescriptorModel::Impl {
   void BuildPatterns();
   void CheckData(const ModelData& data) const;
   void EvalConstraints(const Eigen::VectorXd& q, const Eigen::VectorXd* v, ModelData* data) const;
+  // f = gravity + B u + force elements (force elements' d_dq, d_dv too).
+  template <typename Vector>
+  void EvalForces(const Vector& q, const Vector& v, const Eigen::VectorXd& u, ModelData* data) const;
   void AddHessians(const Eigen::VectorXd& w, ModelData* data, SparseMatrix* out) const;
 };
 
@@ -586,6 +591,26 @@ void DescriptorModel::Impl::AddHessians(const Eigen::VectorXd& w, ModelData* d,
   }
 }
 
+template <typename Vector>
+void DescriptorModel::Impl::EvalForces(const Vector& q, const Vector& v, const Eigen::VectorXd& u,
+                                       ModelData* data) const {
+  Eigen::VectorXd& f = data->f;
+  f.setZero(nq());
+  for (size_t b = 0; b < bodies.size(); ++b) f.segment<2>(3 * b) = bodies[b].mass * gravity;
+  // f += B u, column by column (no temporary).
+  for (int j = 0; j < input_matrix.outerSize(); ++j)
+    for (SparseMatrix::InnerIterator it(input_matrix, j); it; ++it) f[it.row()] += it.value() * u[j];
+  for (size_t e = 0; e < forces.size(); ++e) {
+    const auto& bl = force_bodies[e];
+    Gather(bl, q, &data->force_q[e]);
+    Gather(bl, v, &data->force_v[e]);
+    forces[e]->Calc(data->force_q[e], data->force_v[e], &data->force_data[e]);
+    for (size_t b = 0; b < bl.size(); ++b) {
+      f.segment<3>(3 * bl[b]) += data->force_data[e].force.segment<3>(3 * b);
+    }
+  }
+}
+
 void DescriptorModel::Calc(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                            const Eigen::VectorXd& u, ModelData* data) const {
   const Impl& m = *impl_;
@@ -595,20 +620,45 @@ void DescriptorModel::Calc(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
   CheckSize("u", u, nu());
   m.CheckData(*data);
   m.EvalConstraints(q, nullptr, data);
+  m.EvalForces(q, v, u, data);
+}
 
-  Eigen::VectorXd& f = data->f;
-  f.setZero(m.nq());
-  for (size_t b = 0; b < m.bodies.size(); ++b) f.segment<2>(3 * b) = m.bodies[b].mass * m.gravity;
-  f += m.input_matrix * u;
-  for (size_t e = 0; e < m.forces.size(); ++e) {
-    const auto& bl = m.force_bodies[e];
-    Gather(bl, q, &data->force_q[e]);
-    Gather(bl, v, &data->force_v[e]);
-    m.forces[e]->Calc(data->force_q[e], data->force_v[e], &data->force_data[e]);
-    for (size_t b = 0; b < bl.size(); ++b) {
-      f.segment<3>(3 * bl[b]) += data->force_data[e].force.segment<3>(3 * b);
-    }
+void DescriptorModel::CalcResidualTerms(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                        const Eigen::Ref<const Eigen::VectorXd>& v,
+                                        const Eigen::VectorXd& u, ModelData* data) const {
+  const Impl& m = *impl_;
+  m.RequireFinalized("CalcResidualTerms()");
+  CheckSize("q", q, m.nq());
+  CheckSize("v", v, m.nq());
+  CheckSize("u", u, nu());
+  m.CheckData(*data);
+  double* jac_values = data->phi_q.valuePtr();
+  for (size_t k = 0; k < m.constraints.size(); ++k) {
+    Gather(m.constraint_bodies[k], q, &data->constraint_q[k]);
+    ConstraintData& cd = data->constraint_data[k];
+    m.constraints[k]->CalcFirstOrder(data->constraint_q[k], &cd);
+    const int rows = m.constraints[k]->size();
+    data->phi.segment(m.offsets[k], rows) = cd.phi;
+    const int* slot = m.jac_slots[k].data();
+    const double* jac = cd.jac.data();  // column-major, the slot order
+    for (int e = 0; e < rows * static_cast<int>(cd.jac.cols()); ++e) jac_values[slot[e]] = jac[e];
   }
+  m.EvalForces(q, v, u, data);
+}
+
+void DescriptorModel::CalcDerivatives(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                                      const Eigen::VectorXd& lambda, const Eigen::VectorXd& u,
+                                      const Eigen::VectorXd& mu, SparseMatrix* phiT_mu_q,
+                                      ModelData* data) const {
+  const Impl& m = *impl_;
+  CheckSize("mu", mu, m.nlambda);
+  CalcDerivatives(q, v, lambda, u, data);
+  if (phiT_mu_q->rows() != m.nq() || phiT_mu_q->cols() != m.nq() ||
+      phiT_mu_q->nonZeros() != m.phiT_lambda_q_pattern.nonZeros() || !phiT_mu_q->isCompressed()) {
+    *phiT_mu_q = m.phiT_lambda_q_pattern;
+  }
+  std::fill(phiT_mu_q->valuePtr(), phiT_mu_q->valuePtr() + phiT_mu_q->nonZeros(), 0.0);
+  m.AddHessians(mu, data, phiT_mu_q);
 }
 
 void DescriptorModel::CalcDerivatives(const Eigen::VectorXd& q, const Eigen::VectorXd& v,

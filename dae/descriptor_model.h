@@ -103,6 +103,17 @@ class DescriptorModel {
   void CalcDerivatives(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                        const Eigen::VectorXd& lambda, const Eigen::VectorXd& u,
                        ModelData* data) const;
+  // The forward residual's terms only: phi, f and the values of phi_q (no second derivatives;
+  // the other matrices of data are left as they were). No heap allocation per call. q and v may
+  // be views into a longer vector (IDAS's y).
+  void CalcResidualTerms(const Eigen::Ref<const Eigen::VectorXd>& q,
+                         const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd& u,
+                         ModelData* data) const;
+  // CalcDerivatives plus d/dq (Phi_q^T mu) into phiT_mu_q (pattern of phiT_lambda_q) from the
+  // same element evaluations (the forward GGL Newton matrix needs both).
+  void CalcDerivatives(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                       const Eigen::VectorXd& lambda, const Eigen::VectorXd& u,
+                       const Eigen::VectorXd& mu, SparseMatrix* phiT_mu_q, ModelData* data) const;
   // d/dq (Phi_q^T w) for an arbitrary w (GGL's mu, adjoint multipliers), pattern of phiT_lambda_q.
   void PhiTransposeTimesQ(const Eigen::VectorXd& q, const Eigen::VectorXd& w, ModelData* data,
                           SparseMatrix* out) const;

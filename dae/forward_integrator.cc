@@ -69,6 +69,7 @@ struct ForwardIntegrator::Impl {
   double horizon = 1.0;        // tf - t0 of the last Solve: the time scale of the weight scaling
   std::string callback_error;  // an exception or pattern violation inside a callback
   Eigen::VectorXd u, mu, quad_out;
+  Eigen::VectorXd jq, jv, jl, qq, qv, ql;  // Jacobian / quadrature workspaces
 
   Segment* GetSegment(int k, std::string* error);
   std::string InitSegment(Segment* s, const ConsistentState& x0, bool record);
@@ -144,12 +145,14 @@ int ForwardIntegrator::Impl::Jacobian(double t, double c_j, N_Vector yy, N_Vecto
   try {
     const double* y = N_VGetArrayPointer(yy);
     const int nq = m.nq, nl = m.nl;
-    const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(y, nq);
-    const Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(y + nq, nq);
-    const Eigen::VectorXd lambda = Eigen::Map<const Eigen::VectorXd>(y + 2 * nq, nl);
+    // Copies into the workspace vectors (same sizes every call: no allocation).
+    m.jq = Eigen::Map<const Eigen::VectorXd>(y, nq);
+    m.jv = Eigen::Map<const Eigen::VectorXd>(y + nq, nq);
+    m.jl = Eigen::Map<const Eigen::VectorXd>(y + 2 * nq, nl);
     if (m.ggl) m.mu = Eigen::Map<const Eigen::VectorXd>(y + 2 * nq + nl, nl);
     m.control->Eval(t, s->control_segment, &m.u, nullptr);
-    FillJacobianBlocks(m.model, q, v, lambda, m.u, m.ggl ? &m.mu : nullptr, &m.data, &m.blocks);
+    FillJacobianBlocks(m.model, m.jq, m.jv, m.jl, m.u, m.ggl ? &m.mu : nullptr, &m.data,
+                       &m.blocks);
     std::string error;
     if (!m.newton->Fill(c_j, J, &error)) {
       m.callback_error = error;
@@ -177,11 +180,11 @@ int ForwardIntegrator::Impl::QuadratureRhs(double t, N_Vector yy, N_Vector, N_Ve
   try {
     const double* y = N_VGetArrayPointer(yy);
     const int nq = m.nq, nl = m.nl;
-    const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(y, nq);
-    const Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(y + nq, nq);
-    const Eigen::VectorXd lambda = Eigen::Map<const Eigen::VectorXd>(y + 2 * nq, nl);
+    m.qq = Eigen::Map<const Eigen::VectorXd>(y, nq);
+    m.qv = Eigen::Map<const Eigen::VectorXd>(y + nq, nq);
+    m.ql = Eigen::Map<const Eigen::VectorXd>(y + 2 * nq, nl);
     m.control->Eval(t, s->control_segment, &m.u, nullptr);
-    m.quadrature->Eval(t, q, v, lambda, m.u, &m.quad_out);
+    m.quadrature->Eval(t, m.qq, m.qv, m.ql, m.u, &m.quad_out);
     if (m.quad_out.size() != N_VGetLength(rq)) {
       m.callback_error = "quadrature integrand returned " + std::to_string(m.quad_out.size()) +
                          " values, size() says " + std::to_string(N_VGetLength(rq));

@@ -35,11 +35,15 @@ LinearConstraint::LinearConstraint(std::string name, std::vector<LinearTerm> ter
 
 void LinearConstraint::Calc(const Eigen::VectorXd& ql, ConstraintData* data) const {
   const int n = static_cast<int>(ql.size());
+  CalcFirstOrder(ql, data);
+  data->hess.resize(1);
+  data->hess[0].setZero(n, n);
+}
+
+void LinearConstraint::CalcFirstOrder(const Eigen::VectorXd& ql, ConstraintData* data) const {
   data->phi.resize(1);
   data->phi[0] = row_.dot(ql) - constant_;
   data->jac = row_;
-  data->hess.resize(1);
-  data->hess[0].setZero(n, n);
 }
 
 }  // namespace dae

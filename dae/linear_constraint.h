@@ -28,6 +28,7 @@ class LinearConstraint : public Constraint {
   std::vector<int> bodies() const override { return bodies_; }
   std::vector<std::string> multiplier_suffixes() const override { return {"f"}; }
   void Calc(const Eigen::VectorXd& ql, ConstraintData* data) const override;
+  void CalcFirstOrder(const Eigen::VectorXd& ql, ConstraintData* data) const override;
 
  private:
   std::vector<int> bodies_;

@@ -12,7 +12,10 @@ void FillJacobianBlocks(const DescriptorModel& model, const Eigen::VectorXd& q,
                         const Eigen::VectorXd& v, const Eigen::VectorXd& lambda,
                         const Eigen::VectorXd& u, const Eigen::VectorXd* mu, ModelData* data,
                         JacobianBlocks* b) {
-  model.CalcDerivatives(q, v, lambda, u, data);
+  if (mu)
+    model.CalcDerivatives(q, v, lambda, u, *mu, &b->phiT_mu_q, data);
+  else
+    model.CalcDerivatives(q, v, lambda, u, data);
   if (b->mass.size() != model.nq()) b->mass = model.mass_diagonal();
   // Assign into the existing matrices: same pattern -> no reallocation in steady state.
   b->phi_q = data->phi_q;
@@ -20,10 +23,35 @@ void FillJacobianBlocks(const DescriptorModel& model, const Eigen::VectorXd& q,
   b->f_q = data->f_q;
   b->f_v = data->f_v;
   b->phi_q_v_q = data->phi_q_v_q;
-  // Eigen's sparse sum keeps the union of both structural patterns (zeros included), so the
-  // pattern of K does not depend on the values.
-  b->K = -(data->phiT_lambda_q + data->f_q);
-  if (mu) model.PhiTransposeTimesQ(q, *mu, data, &b->phiT_mu_q);
+  // K = -(Phi_q^T lambda)_q - f_q on the union of both structural patterns (zeros included), so
+  // the pattern of K does not depend on the values. The union is built once (Eigen's sparse sum);
+  // afterwards the values are refilled in place through the positions of both terms in K.
+  const SparseMatrix& h = data->phiT_lambda_q;
+  const SparseMatrix& fq = data->f_q;
+  const bool same = b->K.rows() == h.rows() && b->K.isCompressed() &&
+                    b->k_from_hessian.size() == static_cast<size_t>(h.nonZeros()) &&
+                    b->k_from_f_q.size() == static_cast<size_t>(fq.nonZeros());
+  if (!same) {
+    b->K = -(h + fq);
+    b->K.makeCompressed();
+    auto positions = [&](const SparseMatrix& a, std::vector<int>* pos) {
+      pos->clear();
+      for (int j = 0; j < a.outerSize(); ++j)
+        for (SparseMatrix::InnerIterator it(a, j); it; ++it) {
+          const int* begin = b->K.innerIndexPtr() + b->K.outerIndexPtr()[j];
+          const int* end = b->K.innerIndexPtr() + b->K.outerIndexPtr()[j + 1];
+          pos->push_back(static_cast<int>(std::lower_bound(begin, end, it.row()) -
+                                          b->K.innerIndexPtr()));
+        }
+    };
+    positions(h, &b->k_from_hessian);
+    positions(fq, &b->k_from_f_q);
+    return;
+  }
+  double* k = b->K.valuePtr();
+  std::fill(k, k + b->K.nonZeros(), 0.0);
+  for (int e = 0; e < h.nonZeros(); ++e) k[b->k_from_hessian[e]] -= h.valuePtr()[e];
+  for (int e = 0; e < fq.nonZeros(); ++e) k[b->k_from_f_q[e]] -= fq.valuePtr()[e];
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -229,15 +257,30 @@ void ForwardResidual(const DescriptorModel& model, bool ggl,
                      ModelData* data, Eigen::Ref<Eigen::VectorXd> r) {
   const int nq = model.nq(), nl = model.nlambda();
   const auto q = y.segment(0, nq), v = y.segment(nq, nq), lambda = y.segment(2 * nq, nl);
-  // Phi_q (for Phi_q^T lambda) comes only with CalcDerivatives.
-  model.CalcDerivatives(q, v, lambda, u, data);
-  r.segment(0, nq) = yp.segment(0, nq) - v;
-  r.segment(nq, nq) = model.mass_diagonal().cwiseProduct(yp.segment(nq, nq)) -
-                      data->phi_q.transpose() * lambda - data->f;
+  // Values and Phi_q only: no second derivatives, no allocation.
+  model.CalcResidualTerms(q, v, u, data);
+  const Eigen::VectorXd& mass = model.mass_diagonal();
+  const SparseMatrix& g = data->phi_q;  // compressed column-major, nl x nq
+  const int* outer = g.outerIndexPtr();
+  const int* inner = g.innerIndexPtr();
+  const double* val = g.valuePtr();
+  const double* mu = ggl ? y.data() + 2 * nq + nl : nullptr;
+  for (int j = 0; j < nq; ++j) {
+    // Column j of G: (G^T lambda)_j and (G^T mu)_j.
+    double gl = 0.0, gm = 0.0;
+    for (int e = outer[j]; e < outer[j + 1]; ++e) {
+      gl += val[e] * lambda[inner[e]];
+      if (ggl) gm += val[e] * mu[inner[e]];
+    }
+    r[j] = yp[j] - v[j] + gm;
+    r[nq + j] = mass[j] * yp[nq + j] - gl - data->f[j];
+  }
   r.segment(2 * nq, nl) = data->phi;
   if (ggl) {
-    r.segment(0, nq) += data->phi_q.transpose() * y.segment(2 * nq + nl, nl);
-    r.segment(2 * nq + nl, nl) = data->phi_q * v;
+    auto gv = r.segment(2 * nq + nl, nl);
+    gv.setZero();
+    for (int j = 0; j < nq; ++j)
+      for (int e = outer[j]; e < outer[j + 1]; ++e) gv[inner[e]] += val[e] * v[j];
   }
 }
 

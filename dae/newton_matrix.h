@@ -52,6 +52,9 @@ struct JacobianBlocks {
   SparseMatrix phi_q_v_q;      // (Phi_q v)_q
   SparseMatrix K;              // -(Phi_q^T lambda)_q - f_q
   SparseMatrix phiT_mu_q;      // (Phi_q^T mu)_q, only when FillJacobianBlocks got a mu
+  // Positions of the entries of phiT_lambda_q and f_q (storage order) in K: K is refilled in
+  // place once its pattern is built.
+  std::vector<int> k_from_hessian, k_from_f_q;
 };
 
 // Evaluates the model's derivatives at (q, v, lambda, u) into blocks (data is the model's

@@ -20,23 +20,44 @@ RevoluteJoint::RevoluteJoint(std::string name, int body_i, const Eigen::Vector2d
 }
 
 void RevoluteJoint::Calc(const Eigen::VectorXd& ql, ConstraintData* data) const {
+  Evaluate(ql, data, true);
+}
+
+void RevoluteJoint::CalcFirstOrder(const Eigen::VectorXd& ql, ConstraintData* data) const {
+  Evaluate(ql, data, false);
+}
+
+void RevoluteJoint::Evaluate(const Eigen::VectorXd& ql, ConstraintData* data,
+                             bool hessians) const {
   const int n = static_cast<int>(ql.size());
-  data->phi = point_i_.Position(ql) - point_j_.Position(ql);
+  // Same sizes on every call: no allocation after the first.
+  data->phi.resize(2);
+  data->phi.setZero();
   data->jac.setZero(2, n);
-  data->hess.resize(2);
-  for (auto& h : data->hess) h.setZero(n, n);
+  if (hessians) {
+    data->hess.resize(2);
+    for (auto& h : data->hess) h.setZero(n, n);
+  }
   // Body i enters with +, body j with -.
   const BodyPoint* points[2] = {&point_i_, &point_j_};
   const double signs[2] = {1.0, -1.0};
   for (int side = 0; side < 2; ++side) {
     const BodyPoint& p = *points[side];
-    if (p.grounded()) continue;
     const double sign = signs[side];
+    if (p.grounded()) {
+      data->phi.noalias() += sign * p.s;
+      continue;
+    }
     const int o = p.local;
-    data->jac.block<2, 2>(0, o) = sign * Eigen::Matrix2d::Identity();
-    data->jac.col(o + 2) = sign * p.ArmDerivative(ql);
-    const Eigen::Vector2d curvature = -sign * p.Arm(ql);
-    for (int r = 0; r < 2; ++r) data->hess[r](o + 2, o + 2) = curvature[r];
+    const double c = std::cos(ql[o + 2]), sn = std::sin(ql[o + 2]);
+    const Eigen::Vector2d arm(c * p.s.x() - sn * p.s.y(), sn * p.s.x() + c * p.s.y());  // A s
+    const Eigen::Vector2d darm(-arm.y(), arm.x());  // A' s: A s rotated by 90 degrees
+    data->phi.noalias() += sign * (ql.segment<2>(o) + arm);
+    data->jac(0, o) = sign;
+    data->jac(1, o + 1) = sign;
+    data->jac.col(o + 2) = sign * darm;
+    if (hessians)
+      for (int r = 0; r < 2; ++r) data->hess[r](o + 2, o + 2) = -sign * arm[r];
   }
 }
 

@@ -30,11 +30,14 @@ class RevoluteJoint : public Constraint {
   std::vector<int> bodies() const override { return bodies_; }
   std::vector<std::string> multiplier_suffixes() const override { return {"fx", "fy"}; }
   void Calc(const Eigen::VectorXd& ql, ConstraintData* data) const override;
+  void CalcFirstOrder(const Eigen::VectorXd& ql, ConstraintData* data) const override;
 
   const BodyPoint& point_i() const { return point_i_; }
   const BodyPoint& point_j() const { return point_j_; }
 
  private:
+  // phi, jac and, when hess is non-null, the curvature entries (one sin/cos per body).
+  void Evaluate(const Eigen::VectorXd& ql, ConstraintData* data, bool hessians) const;
   BodyPoint point_i_, point_j_;
   std::vector<int> bodies_;
 };

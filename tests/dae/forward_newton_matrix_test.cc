@@ -1,6 +1,6 @@
 // The Newton matrices assembled from the mirrored Jacobian blocks (dae/newton_matrix.h): the
 // forward matrix of both formulations against central differences of the residual for every
-// catalogue model, and the generic block assembler (transposes, diagonals, slots, pattern reuse,
+// catalogue model, the residual against its dense formula, and the generic block assembler (transposes, diagonals, slots, pattern reuse,
 // the backward arrangement of DESIGN.md 2.2 built from the same blocks).
 #include <gtest/gtest.h>
 
@@ -80,6 +80,39 @@ TEST_P(ForwardNewtonMatrixTest, MatchesFiniteDifferencesOfTheResidual) {
       if (std::abs(fd(i, j)) > 1e-9 * scale) {
         EXPECT_EQ(in_pattern(i, j), 1) << i << ", " << j;
       }
+}
+
+// The residual (first-order element evaluations, no Hessians, sparse loops) against the dense
+// formula of newton_matrix.h built from CalcDerivatives, at a random point.
+TEST_P(ForwardNewtonMatrixTest, ResidualMatchesTheDenseFormula) {
+  const ModelCase mc = std::get<0>(GetParam());
+  const bool ggl = std::get<1>(GetParam());
+  const DescriptorModel model = mc.make();
+  const int nq = model.nq(), nl = model.nlambda();
+  const int n = 2 * nq + (ggl ? 2 : 1) * nl;
+  std::srand(11);
+  const Eigen::VectorXd y = Eigen::VectorXd::Random(n), yp = Eigen::VectorXd::Random(n);
+  const Eigen::VectorXd u = Eigen::VectorXd::Random(model.nu());
+  const Eigen::VectorXd q = y.head(nq), v = y.segment(nq, nq), lambda = y.segment(2 * nq, nl);
+  ModelData full = model.CreateData(), fast = model.CreateData();
+  model.CalcDerivatives(q, v, lambda, u, &full);
+  model.CalcResidualTerms(q, v, u, &fast);
+  EXPECT_LT((full.phi - fast.phi).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LT((full.f - fast.f).cwiseAbs().maxCoeff(), 1e-13);
+  const Eigen::MatrixXd g(full.phi_q);
+  EXPECT_LT((g - Eigen::MatrixXd(fast.phi_q)).cwiseAbs().maxCoeff(), 1e-15);
+  Eigen::VectorXd expected(n);
+  expected.head(nq) = yp.head(nq) - v;
+  expected.segment(nq, nq) = model.mass_diagonal().cwiseProduct(yp.segment(nq, nq)) -
+                             g.transpose() * lambda - full.f;
+  expected.segment(2 * nq, nl) = full.phi;
+  if (ggl) {
+    expected.head(nq) += g.transpose() * y.segment(2 * nq + nl, nl);
+    expected.segment(2 * nq + nl, nl) = g * v;
+  }
+  Eigen::VectorXd r(n);
+  ForwardResidual(model, ggl, y, yp, u, &fast, r);
+  EXPECT_LT((r - expected).cwiseAbs().maxCoeff(), 1e-13) << mc.name;
 }
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, ForwardNewtonMatrixTest,

@@ -55,7 +55,7 @@ Sample TimeOnce(const std::function<void()>& run) {
 
 // Warm-up, then the timed repetitions; fewer when the warm-up says they would not fit the
 // budget (at least one). With no warm-up the first timed run decides. A warm-up longer than
-// the whole budget is itself the measurement (what a warm-up removes, page faults and cold
+// half the budget is itself a measurement (what a warm-up removes, page faults and cold
 // caches, is milliseconds against such a run): warmup_counted says so.
 struct Timings {
   std::vector<double> seconds, cpu_seconds;
@@ -80,7 +80,7 @@ Timings TimeRepeated(const CaseOptions& o, const std::function<void()>& run) {
   if (o.warmup == 0) {
     probe = TimeOnce(run);
     t.Add(probe);
-  } else if (probe.wall > o.budget_seconds) {
+  } else if (probe.wall > 0.5 * o.budget_seconds) {
     t.Add(probe);
     t.warmup_counted = true;
   }

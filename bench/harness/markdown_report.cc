@@ -77,8 +77,9 @@ void Header(const Json& meta, std::ostringstream& md) {
   md << "| load average (1/5/15 min) | start " << load("load_average_start") << ", end "
      << load("load_average_end") << " |\n";
   md << "| mode | " << Str(meta, "mode") << ": median of " << Str(meta, "repetitions")
-     << " timed runs after " << Str(meta, "warmup") << " warm-up (fewer where one run exceeds "
-     << Fmt("%.0f", Num(meta, "budget_seconds")) << " s / repetitions) |\n";
+     << " timed runs after " << Str(meta, "warmup") << " warm-up; fewer runs where they would "
+        "take more than " << Fmt("%.0f", Num(meta, "budget_seconds"))
+     << " s, and a warm-up over half of that counts as a run |\n";
   md << "| total run time | " << Fmt("%.0f", Num(meta, "total_seconds")) << " s |\n\n";
 }
 

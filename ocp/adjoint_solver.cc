@@ -22,6 +22,10 @@ std::string Num(double x) {
 }
 }  // namespace
 
+namespace {
+constexpr int kAttempts = 3;  // first-step strategies per backward segment
+}  // namespace
+
 struct AdjointSolver::Impl {
   Impl(dae::ForwardIntegrator* f, const CostFunctional& c, const ControlParameterization& p,
        const AdjointOptions& o)
@@ -54,7 +58,9 @@ struct AdjointSolver::Impl {
   std::string callback_error;
   Eigen::VectorXd u;
 
-  std::string Prepare(Segment* s, const ProjectedAdjoint& start, double t_end, double scale);
+  // attempt 0, 1, 2: the preferred first step, the other strategy, a thousand times smaller.
+  std::string Prepare(Segment* s, const ProjectedAdjoint& start, double t_end, double scale,
+                      int attempt);
   // The forward point (blocks, augmented lambda, cost gradient) at t, evaluated once: IDAS calls
   // the residual for every Newton iteration and the Jacobian at the same t with the same
   // interpolated forward solution.
@@ -176,7 +182,7 @@ int AdjointSolver::Impl::QuadratureRhs(double t, N_Vector yy, N_Vector, N_Vector
 // ---- set-up of one backward problem ----------------------------------------------------------
 
 std::string AdjointSolver::Impl::Prepare(Segment* s, const ProjectedAdjoint& start, double t_end,
-                                         double scale) {
+                                         double scale, int attempt) {
   void* mem = forward->segment_memory(s->k);
   const int n = adjoint.size(), nq = adjoint.nq();
   const int nquad = param.num_active() * param.nu();
@@ -244,16 +250,24 @@ std::string AdjointSolver::Impl::Prepare(Segment* s, const ProjectedAdjoint& sta
   if (!check(IDAWFtolerances(IDAGetAdjIDABmem(mem, s->which), &Impl::ErrorWeights),
              "IDAWFtolerances (backward)"))
     return err;
-  // The forward's step at the segment end: the time scale of the solution there, a far better
-  // first backward step than IDAS's estimate from |a'| alone.
+  // First step. GGL: the forward's step at the segment end, the time scale of the solution
+  // there (IDAS's own estimate from |a'| alone takes ~10 % more steps). Index 3: IDAS's
+  // estimate; the forward's step was too large for a backward start at order 1 in 3 of 6
+  // PD-2b runs (error-test failures down to hmin at the first node).
   double h_forward = 0.0;
   IDAGetLastStep(mem, &h_forward);
   const double length = t_end - forward->segment_begin(s->k);
-  double h0 = std::abs(h_forward);
-  if (!(h0 > 0.0)) h0 = 1e-3 * length;
-  h0 = std::clamp(h0, 1e-10 * length, 0.01 * length);
-  IDASetInitStepB(mem, s->which, -h0);  // backward: towards smaller t
-  s->h0 = h0;
+  double h_last = std::abs(h_forward);
+  if (!(h_last > 0.0)) h_last = 1e-3 * length;
+  h_last = std::clamp(h_last, 1e-10 * length, 0.01 * length);
+  const bool prefer_forward_step = adjoint.ggl();
+  double h0 = 0.0;
+  if (attempt == 0) h0 = prefer_forward_step ? h_last : 0.0;
+  if (attempt == 1) h0 = prefer_forward_step ? 0.0 : h_last;
+  if (attempt >= 2) h0 = 1e-3 * h_last;
+  IDASetInitStepB(mem, s->which, -h0);  // backward: towards smaller t; 0: IDAS's estimate
+  // The step-scaled weights need a step before the first one: a small one when IDAS chooses.
+  s->h0 = h0 > 0.0 ? h0 : 1e-8 * horizon;
   IDASetMaxNumStepsB(mem, s->which, fo.max_steps);
   IDASetQuadErrConB(mem, s->which, options.quadrature_error_control ? SUNTRUE : SUNFALSE);
   if (!check(IDAQuadSStolerancesB(mem, s->which, rtol, atol), "IDAQuadSStolerancesB")) return err;
@@ -392,37 +406,51 @@ AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorX
                   start.velocity_residual});
 
     m.cache_valid = false;  // the projection moved the AdjointDae's forward point
-    const std::string err = m.Prepare(s, start, te, scale);
-    if (!err.empty()) return fail(k, err);
-    void* mem = s->mem;
-    Impl::current = s;
-    s->log.Clear();
+    // Up to three attempts with different first steps (Prepare): IDAS's first backward step
+    // after a restart is the fragile one (index 3 especially).
+    const int first_out = next_out;
+    std::string what;
+    void* mem = nullptr;
+    for (int attempt = 0; attempt < kAttempts; ++attempt) {
+      next_out = first_out;
+      const std::string err = m.Prepare(s, start, te, scale, attempt);
+      if (!err.empty()) return fail(k, err);
+      mem = s->mem;
+      Impl::current = s;
+      s->log.Clear();
+      what.clear();
+      ++result.attempts;
 
-    // Outputs on this segment, latest first: (tb, te), plus te on the last segment and tb
-    // (the right limit) on every segment.
-    for (; trajectory && next_out >= 0; --next_out) {
-      const double t = output_times[next_out];
-      if (t < tb - eps) break;
-      if (k < nseg - 1 && t >= te - eps) break;  // belongs to the next segment (right limit)
-      if (t >= te - eps) {
-        record(next_out, start.a, te, s->control_segment);
-        continue;
+      // Outputs on this segment, latest first: (tb, te), plus te on the last segment and tb
+      // (the right limit) on every segment.
+      for (; trajectory && next_out >= 0; --next_out) {
+        const double t = output_times[next_out];
+        if (t < tb - eps) break;
+        if (k < nseg - 1 && t >= te - eps) break;  // belongs to the next segment (right limit)
+        if (t >= te - eps) {
+          record(next_out, start.a, te, s->control_segment);
+          continue;
+        }
+        if (t <= tb + eps) break;  // handled after the segment's solve
+        const int flag = IDASolveB(mem, t, IDA_NORMAL);
+        if (flag < 0) {
+          what = std::string("IDASolveB to an output time returned ") + dae::IdaFlagName(flag);
+          break;
+        }
+        double tret = 0.0;
+        if (IDAGetB(mem, s->which, &tret, s->yB.get(), s->ypB.get()) < 0)
+          return fail(k, "IDAGetB");
+        record(next_out, dae::AsEigen(s->yB.get()), t, s->control_segment);
       }
-      if (t <= tb + eps) break;  // handled after the segment's solve
-      if (IDASolveB(mem, t, IDA_NORMAL) < 0) return fail(k, "IDASolveB to output time");
-      double tret = 0.0;
-      if (IDAGetB(mem, s->which, &tret, s->yB.get(), s->ypB.get()) < 0)
-        return fail(k, "IDAGetB");
-      record(next_out, dae::AsEigen(s->yB.get()), t, s->control_segment);
-    }
-
-    const int flag = IDASolveB(mem, tb, IDA_NORMAL);
-    Impl::current = nullptr;
-    if (flag < 0) {
-      std::string what = std::string("IDASolveB returned ") + dae::IdaFlagName(flag);
+      if (what.empty()) {
+        const int flag = IDASolveB(mem, tb, IDA_NORMAL);
+        if (flag < 0) what = std::string("IDASolveB returned ") + dae::IdaFlagName(flag);
+      }
+      Impl::current = nullptr;
+      if (what.empty()) break;
       if (!s->log.last().empty()) what += ": " + s->log.last();
-      return fail(k, what);
     }
+    if (!what.empty()) return fail(k, what);
     double tret = 0.0;
     if (IDAGetB(mem, s->which, &tret, s->yB.get(), s->ypB.get()) < 0) return fail(k, "IDAGetB");
     if (IDAGetQuadB(mem, s->which, &tret, s->qB.get()) < 0) return fail(k, "IDAGetQuadB");

@@ -65,6 +65,8 @@ struct AdjointResult {
   dae::IntegratorStats stats;
   // Largest residual of the adjoint constraints after the terminal / breakpoint projections.
   double max_projection_residual = 0.0;
+  // Backward solves started (one per segment, more when a first step had to be retried).
+  int attempts = 0;
 };
 
 class AdjointSolver {

@@ -46,6 +46,56 @@ void AdjointProjector::Breakpoint(const ForwardPoint& x_left, const Eigen::Vecto
   Project(x_left, b_q, b_v, projection, &a_lambda, out);
 }
 
+Eigen::VectorXd AdjointProjector::VelocityLevelResidual(const ForwardPoint& x,
+                                                        const Eigen::VectorXd& a_q,
+                                                        const Eigen::VectorXd& a_v) {
+  AdjointDae& dae = *dae_;
+  const Eigen::VectorXd minv = dae.model().mass_diagonal().cwiseInverse();
+  Eigen::VectorXd wld = Eigen::VectorXd::Zero(dae.nlambda());
+  if (dae.cost().depends_on_lambda()) wld = dae.LambdaGradientRate(LambdaRate(x));
+  dae.SetForwardPoint(x.q, x.v, dae.ForwardLambda(x.q, x.v, x.lambda, x.u), nullptr, x.u);
+  const auto& b = dae.blocks();
+  return b.phi_q_v_q * a_v +
+         b.phi_q * minv.cwiseProduct(-a_q - b.f_v.transpose() * a_v + dae.g_v()) - wld;
+}
+
+// Index 3: a_lambda from the acceleration-level adjoint constraint d/dt psi = 0, psi the
+// velocity-level residual above. psi depends on a_q through -G M^-1 a_q and a_q' = K^T a_v +
+// G^T a_lambda + g_q^T, so d/dt psi = D0 - G M^-1 G^T a_lambda with D0 = d/dt psi at
+// a_lambda = 0: a central difference along first-order paths of the forward state and the
+// adjoint (their second-order terms cancel in the difference), O(s^2).
+Eigen::VectorXd AdjointProjector::IndexThreeMultiplierAdjoint(const ForwardPoint& x,
+                                                              const Eigen::VectorXd& a_q,
+                                                              const Eigen::VectorXd& a_v) {
+  AdjointDae& dae = *dae_;
+  const int nl = dae.nlambda();
+  if (nl == 0) return Eigen::VectorXd();
+  const Eigen::VectorXd minv = dae.model().mass_diagonal().cwiseInverse();
+  Eigen::VectorXd lambda, accel;
+  dae.augmented().Solve(x.q, x.v, x.u, &lambda, &accel);
+  dae.SetForwardPoint(x.q, x.v, dae.ForwardLambda(x.q, x.v, x.lambda, x.u), nullptr, x.u);
+  const auto& b = dae.blocks();
+  const Eigen::VectorXd a_q_dot = b.K.transpose() * a_v + dae.g_q();  // at a_lambda = 0
+  const Eigen::VectorXd a_v_dot = minv.cwiseProduct(-a_q - b.f_v.transpose() * a_v + dae.g_v());
+  const SparseMatrix g = b.phi_q;
+  const double s = acceleration_step;
+  const Eigen::VectorXd ud = x.u_dot.size() ? x.u_dot : Eigen::VectorXd::Zero(x.u.size());
+  Eigen::VectorXd psi[2];
+  for (int i = 0; i < 2; ++i) {
+    const double d = i == 0 ? s : -s;
+    ForwardPoint xs = x;
+    xs.t = x.t + d;
+    xs.q = x.q + d * x.v;
+    xs.v = x.v + d * accel;
+    xs.u = x.u + d * ud;
+    xs.lambda = lambda;  // unused with recompute_lambda
+    psi[i] = VelocityLevelResidual(xs, a_q + d * a_q_dot, a_v + d * a_v_dot);
+  }
+  const Eigen::VectorXd d0 = (psi[0] - psi[1]) / (2.0 * s);
+  const SchurSolver s_m(g, minv);
+  return s_m.Solve(d0);
+}
+
 void AdjointProjector::Project(const ForwardPoint& x, const Eigen::VectorXd& b_q,
                                const Eigen::VectorXd& b_v, AdjointProjection projection,
                                const Eigen::VectorXd* a_lambda_guess, ProjectedAdjoint* out) {
@@ -103,9 +153,12 @@ void AdjointProjector::Project(const ForwardPoint& x, const Eigen::VectorXd& b_q
     a_lambda = s_i.Solve(-(Gv * a_q) -
                          G * (b.K.transpose() * a_v + Gv.transpose() * a_mu + dae.g_q()));
     out->a.segment(2 * nq + nl, nl) = a_mu;
-  } else if (a_lambda_guess) {
-    a_lambda = *a_lambda_guess;
+  } else {
+    a_lambda = IndexThreeMultiplierAdjoint(x, a_q, a_v);
+    // IndexThreeMultiplierAdjoint moved the AdjointDae's point: back to x.
+    dae.SetForwardPoint(x.q, x.v, dae.ForwardLambda(x.q, x.v, x.lambda, x.u), nullptr, x.u);
   }
+  (void)a_lambda_guess;
   out->a.segment(2 * nq, nl) = a_lambda;
   const Eigen::VectorXd a_v_dot =
       minv.cwiseProduct(-a_q - fvT_av + G.transpose() * a_mu + dae.g_v());

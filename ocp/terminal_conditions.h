@@ -17,10 +17,9 @@
 // The algebraic parts and the derivatives follow from the differentiated adjoint constraints:
 //   kGGL:    G M^-1 G^T a_mu     = d/dt g_lambda^T - Gv_q a_v - G M^-1 (-a_q - f_v^T a_v + g_v^T)
 //            G G^T a_lambda      = -Gv_q a_q - G (K^T a_v + Gv_q^T a_mu + g_q^T)
-//   kIndex3: a_lambda is determined only at the acceleration level (second derivative of the
-//            adjoint constraint); it is estimated (least squares on the level-2 condition with
-//            the known terms, or the right-limit value at a breakpoint) and IDAS's first
-//            corrector iterations settle it (a_lambda is excluded from the error test).
+//   kIndex3: a_lambda is determined only at the acceleration level, d/dt of the velocity-level
+//            condition: G M^-1 G^T a_lambda = d/dt psi |_(a_lambda = 0), by a central
+//            difference (IndexThreeMultiplierAdjoint; first derivatives of the model only).
 // with a_q' and a_v' from FB_q = 0 and FB_v = 0 (adjoint_dae.h). d/dt g_lambda = W lambda' needs
 // lambda' of the forward solution: a central difference of the augmented-system lambda(q, v, u)
 // (Suh eq. 4.15) along (v, v', u') — first derivatives of the model only.
@@ -79,6 +78,14 @@ class AdjointProjector {
   // lambda' along the forward solution through x (central difference, step `time_step`).
   Eigen::VectorXd LambdaRate(const ForwardPoint& x);
   double time_step = 1e-5;
+  // Index 3: the velocity-level adjoint residual
+  //   psi = Gv_q a_v + G M^-1 (-a_q - f_v^T a_v + g_v^T) - d/dt g_lambda^T
+  // and a_lambda from d/dt psi = 0 (central difference with step acceleration_step).
+  Eigen::VectorXd VelocityLevelResidual(const ForwardPoint& x, const Eigen::VectorXd& a_q,
+                                        const Eigen::VectorXd& a_v);
+  Eigen::VectorXd IndexThreeMultiplierAdjoint(const ForwardPoint& x, const Eigen::VectorXd& a_q,
+                                              const Eigen::VectorXd& a_v);
+  double acceleration_step = 1e-4;
 
  private:
   void Project(const ForwardPoint& x, const Eigen::VectorXd& b_q, const Eigen::VectorXd& b_v,

@@ -83,6 +83,34 @@ INSTANTIATE_TEST_SUITE_P(
              (info.param.kind == ControlKind::kPiecewiseLinear ? "Linear" : "Constant");
     });
 
+// Index 3: the same adjoint machinery (a_lambda from the acceleration-level condition) against
+// the GGL finite differences; limited by the index-3 forward accuracy (J differs from GGL's by
+// ~1e-7 relative at rtol 1e-10).
+TEST(IndexThree, GradientAgreesWithTheGglFiniteDifferences) {
+  for (const Case& c : {Case{"PD-2b", ControlKind::kPiecewiseLinear, 20.0, 10.0, 5e-3, 10.0},
+                        Case{"PD-2b", ControlKind::kPiecewiseConstant, 20.0, 10.0, 5e-3, 10.0},
+                        Case{"MP-3b", ControlKind::kPiecewiseLinear, 0.5, 2.0, 3e-2, 2.0}}) {
+    const GradientCheckReport ggl = Check(c, AdjointOptions(), false);
+    ASSERT_TRUE(ggl.ok) << ggl.error;
+    const Problem problem = MakeCatalogueProblem(c.id, c.kind, 10);
+    dae::IntegratorOptions o = Tight(dae::Formulation::kIndex3);
+    o.rtol = 1e-10;
+    o.atol = 1e-12;
+    OcpObjective obj(problem, o);
+    double j = 0;
+    Eigen::VectorXd g;
+    std::string error;
+    ASSERT_TRUE(obj.Evaluate(SmoothControl(obj, c.a, c.b), &j, &g, &error)) << error;
+    const double e = (g - ggl.fd_gradient).lpNorm<Eigen::Infinity>() /
+                     ggl.fd_gradient.lpNorm<Eigen::Infinity>();
+    std::printf("%s %s index 3 (rtol 1e-10): gradient error %.2e, J - J_ggl = %.2e relative, "
+                "forward/backward steps %ld/%ld\n",
+                c.id, ControlKindName(c.kind), e, (j - ggl.cost) / ggl.cost,
+                obj.forward_stats().steps, obj.backward_stats().steps);
+    EXPECT_LT(e, 5e-6);
+  }
+}
+
 // Consistent values but projected along the wrong directions (Euclidean, no Phidot_q term):
 // measurably wrong at tf, as the prototypes show for naive transversality.
 TEST(Projections, EuclideanTerminalValuesGiveAWrongGradient) {

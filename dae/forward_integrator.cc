@@ -19,6 +19,12 @@
 namespace dae {
 namespace {
 
+// IntegratorOptions::mu_weights_from_positions: mu's weight 1 / (c rtol |q|_inf + atol_mu).
+// Measured on the catalogue: c = 1 or 0.1 cost steps and lambda accuracy (MP-3a, PWL: 1.2e-6
+// relative instead of < 1e-6), c = 0.001 still fails CH-64 (swing control, merged segments);
+// 0.01 passes CH-2..64 and the accuracy tests.
+constexpr double kMuPositionScale = 0.01;
+
 std::string Num(double x) {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%.6g", x);
@@ -98,6 +104,11 @@ struct ForwardIntegrator::Impl {
     const auto yy = AsEigen(y), at = AsEigen(s->atol.get());
     auto w = AsEigen(ewt);
     w = 1.0 / (m.options.rtol * yy.array().abs() + at.array());
+    if (m.options.mu_weights_from_positions && m.ggl && m.nl > 0) {
+      // See IntegratorOptions::mu_weights_from_positions.
+      const double sq = kMuPositionScale * m.options.rtol * yy.segment(0, m.nq).lpNorm<Eigen::Infinity>();
+      w.segment(2 * m.nq + m.nl, m.nl) = 1.0 / (sq + at.segment(2 * m.nq + m.nl, m.nl).array());
+    }
     if (m.options.scale_weights_by_step) {
       // Before the first step IDAS's current step is stale (0, or the last call's): use h0.
       long steps = 0;

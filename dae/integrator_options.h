@@ -27,6 +27,14 @@ struct IntegratorOptions {
   // but enter the Newton convergence test through w.
   double velocity_atol_factor = 1.0;
   double multiplier_atol_factor = 1.0;
+  // GGL's mu is zero on the exact solution and moves q by h G^T mu per step, so its Newton
+  // convergence weight takes the positions' scale: w = 1 / (0.01 rtol |q|_inf + atol_mu)
+  // instead of 1 / atol_mu. With 1 / atol_mu = 1e11 (rtol |q| ~ 3e-8 for the 32 m chain) the
+  // round-off of the Newton update (cond ~ N^2 / h^2) could not pass the test: CH-64 failed with
+  // IDA_CONV_FAIL at t = 0.03, h -> 1e-10. mu is not in the local error test; this only
+  // decides when Newton has converged. (Doing the same for lambda, relative to |lambda|_inf, is
+  // not needed and loses accuracy on small multipliers: the sliding masses' tie force.)
+  bool mu_weights_from_positions = true;
   // Scale the weights of the higher-index components by the step: w_i *= (h / (tf - t0))^k,
   // k = 1 for the index-2 components (GGL: lambda, mu; index 3: v), k = 2 for index-3 lambda.
   // The classical scaling for BDF on higher-index DAEs (Hairer, Lubich, Roche 1989): the Newton

@@ -36,7 +36,18 @@ struct AdjointSolver::Impl {
   struct Segment {
     Impl* owner = nullptr;
     int k = 0;
-    int control_segment = 0;
+    // Control pieces on this segment: first_piece .. first_piece + breakpoints.size(); the
+    // quadratures cover the basis functions first_basis .. first_basis + nquad / nu - 1.
+    int first_piece = 0;
+    std::vector<double> breakpoints;  // continuous breakpoints inside (no restart there)
+    int first_basis = 0;
+    int nquad = 0;
+    int PieceAt(double t) const {
+      return first_piece +
+             static_cast<int>(std::upper_bound(breakpoints.begin(), breakpoints.end(), t) -
+                              breakpoints.begin());
+    }
+    int last_piece() const { return first_piece + static_cast<int>(breakpoints.size()); }
     void* mem = nullptr;  // the forward memory the backward problem was created on
     int which = -1;
     bool quad_initialized = false;
@@ -45,6 +56,7 @@ struct AdjointSolver::Impl {
     dae::SunLinearSolverPtr ls;
     dae::IdaErrorLog log;  // of the backward IDAS memory
     double h0 = 0.0;       // initial step of the current backward solve
+    int quad_size = -1;    // size of the backward quadrature IDAS holds
   };
 
   dae::ForwardIntegrator* forward;
@@ -130,7 +142,7 @@ int AdjointSolver::Impl::Residual(double t, N_Vector yy, N_Vector, N_Vector yB, 
   auto* s = static_cast<Segment*>(user_data);
   Impl& m = *s->owner;
   try {
-    m.SetForwardPoint(t, s->control_segment, yy);
+    m.SetForwardPoint(t, s->PieceAt(t), yy);
     m.adjoint.Residual(N_VGetArrayPointer(yB), N_VGetArrayPointer(ypB), N_VGetArrayPointer(rrB));
     return dae::AsEigen(rrB).allFinite() ? 0 : 1;
   } catch (const std::exception& e) {
@@ -145,7 +157,7 @@ int AdjointSolver::Impl::Jacobian(double t, double cj, N_Vector yy, N_Vector, N_
   auto* s = static_cast<Segment*>(user_data);
   Impl& m = *s->owner;
   try {
-    m.SetForwardPoint(t, s->control_segment, yy);
+    m.SetForwardPoint(t, s->PieceAt(t), yy);
     std::string error;
     if (!m.adjoint.FillJacobian(cj, J, &error)) {
       m.callback_error = "adjoint Jacobian: " + error;
@@ -169,9 +181,12 @@ int AdjointSolver::Impl::QuadratureRhs(double t, N_Vector yy, N_Vector, N_Vector
     // times the active basis functions; the g_u part is exact (ControlTermsGradient).
     const Eigen::VectorXd r = -(m.adjoint.model().input_matrix().transpose() * a_v);
     double phi[2];
-    m.param.BasisValues(t, s->control_segment, phi);
+    const int piece = s->PieceAt(t);
+    m.param.BasisValues(t, piece, phi);
     auto out = dae::AsEigen(rhsQB);
-    for (int i = 0; i < m.param.num_active(); ++i) out.segment(i * nu, nu) = -phi[i] * r;
+    out.setZero();
+    const int local = m.param.first_basis(piece) - s->first_basis;
+    for (int i = 0; i < m.param.num_active(); ++i) out.segment((local + i) * nu, nu) = -phi[i] * r;
     return out.allFinite() ? 0 : 1;
   } catch (const std::exception& e) {
     m.callback_error = std::string("gradient quadrature at t = ") + Num(t) + ": " + e.what();
@@ -185,7 +200,7 @@ std::string AdjointSolver::Impl::Prepare(Segment* s, const ProjectedAdjoint& sta
                                          double scale, int attempt) {
   void* mem = forward->segment_memory(s->k);
   const int n = adjoint.size(), nq = adjoint.nq();
-  const int nquad = param.num_active() * param.nu();
+  const int nquad = s->nquad;
   const dae::IntegratorOptions& fo = forward->options();
   const double rtol = options.rtol > 0.0 ? options.rtol : fo.rtol;
   const double atol = (options.atol > 0.0 ? options.atol : fo.atol) * scale;
@@ -233,11 +248,22 @@ std::string AdjointSolver::Impl::Prepare(Segment* s, const ProjectedAdjoint& sta
     dae::AsEigen(s->qB.get()).setZero();
     if (!check(IDAQuadInitB(mem, s->which, &Impl::QuadratureRhs, s->qB.get()), "IDAQuadInitB"))
       return err;
+    s->quad_size = nquad;
   } else {
     dae::AsEigen(s->yB.get()) = start.a;
     dae::AsEigen(s->ypB.get()) = start.a_dot;
     if (!check(IDAReInitB(mem, s->which, t_end, s->yB.get(), s->ypB.get()), "IDAReInitB"))
       return err;
+    if (s->quad_size != nquad) {
+      // The segment spans a different number of control pieces than last time: a quadrature of
+      // the new size (IDAQuadInitB again after freeing the old one).
+      IDAQuadFree(IDAGetAdjIDABmem(mem, s->which));
+      s->qB = dae::MakeNVector(nquad, forward->sun_context());
+      dae::AsEigen(s->qB.get()).setZero();
+      if (!check(IDAQuadInitB(mem, s->which, &Impl::QuadratureRhs, s->qB.get()), "IDAQuadInitB"))
+        return err;
+      s->quad_size = nquad;
+    }
     dae::AsEigen(s->qB.get()).setZero();
     if (!check(IDAQuadReInitB(mem, s->which, s->qB.get()), "IDAQuadReInitB")) return err;
   }
@@ -338,15 +364,38 @@ AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorX
   };
   if (nseg < 1) return fail(0, "no recorded forward solution");
 
-  const std::vector<double> bps = u.Breakpoints();
   const double t0 = fwd.segment_begin(0), tf = fwd.segment_end(nseg - 1);
   const double eps = 1e-12 * std::max({1.0, std::abs(t0), std::abs(tf)});
-  if (m.param.intervals() != nseg ||
-      std::abs(m.param.t0() - t0) > eps || std::abs(m.param.tf() - tf) > eps)
-    return fail(0, "the forward solution has " + std::to_string(nseg) +
-                       " segments on [" + Num(t0) + ", " + Num(tf) + "], the parameterisation " +
-                       std::to_string(m.param.intervals()) + " intervals on [" +
-                       Num(m.param.t0()) + ", " + Num(m.param.tf()) + "]");
+  int pieces = 0;
+  for (int k = 0; k < nseg; ++k) {
+    if (fwd.segment_breakpoints(k).empty()) {
+      ++pieces;
+      continue;
+    }
+    pieces += 1 + static_cast<int>(fwd.segment_breakpoints(k).size());
+    if (!m.adjoint.ggl())
+      return fail(k, "index 3 needs a restart at every control node "
+                     "(IntegratorOptions::restart_at_continuous_breakpoints): its adjoint jumps "
+                     "there (a_q, with lambda')");
+    // IDAS re-integrates the forward problem from a checkpoint with the last stop time only,
+    // not the stops at the nodes inside the segment: a different step sequence, wrong data or
+    // an overrun of its data array (measured: IDA_ERR_FAIL at t = 0.98 on PD-2b). Safe only
+    // when the segment needs no re-integration.
+    long steps = 0;
+    IDAGetNumSteps(fwd.segment_memory(k), &steps);
+    if (steps >= fwd.options().checkpoint_steps)
+      return fail(k, "the forward segment crosses control nodes without restart and took " +
+                         std::to_string(steps) + " steps, more than checkpoint_steps = " +
+                         std::to_string(fwd.options().checkpoint_steps) +
+                         ": IDAS's re-integration between checkpoints would ignore the stops "
+                         "at the nodes; raise checkpoint_steps or restart at every node");
+  }
+  if (m.param.intervals() != pieces || std::abs(m.param.t0() - t0) > eps ||
+      std::abs(m.param.tf() - tf) > eps)
+    return fail(0, "the forward solution has " + std::to_string(pieces) +
+                       " control pieces on [" + Num(t0) + ", " + Num(tf) +
+                       "], the parameterisation " + std::to_string(m.param.intervals()) +
+                       " intervals on [" + Num(m.param.t0()) + ", " + Num(m.param.tf()) + "]");
 
   const int nt = static_cast<int>(output_times.size());
   if (trajectory) {
@@ -379,15 +428,17 @@ AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorX
   for (int k = nseg - 1; k >= 0; --k) {
     Impl::Segment* s = m.segments[k].get();
     const double tb = fwd.segment_begin(k), te = fwd.segment_end(k);
-    s->control_segment =
-        static_cast<int>(std::upper_bound(bps.begin(), bps.end(), tb + eps) - bps.begin());
+    s->first_piece = fwd.segment_first_control_piece(k);
+    s->breakpoints = fwd.segment_breakpoints(k);
+    s->first_basis = m.param.first_basis(s->first_piece);
+    s->nquad = (m.param.first_basis(s->last_piece()) + m.param.num_active() - s->first_basis) * nu;
     const dae::ConsistentState& xe = fwd.segment_end_state(k);
     ForwardPoint x;
     x.t = te;
     x.q = xe.q;
     x.v = xe.v;
     x.lambda = xe.lambda;
-    u.Eval(te, s->control_segment, &x.u, &x.u_dot);
+    u.Eval(te, s->last_piece(), &x.u, &x.u_dot);
     try {
       if (k == nseg - 1) {
         Eigen::VectorXd h_q, h_v;
@@ -428,7 +479,7 @@ AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorX
         if (t < tb - eps) break;
         if (k < nseg - 1 && t >= te - eps) break;  // belongs to the next segment (right limit)
         if (t >= te - eps) {
-          record(next_out, start.a, te, s->control_segment);
+          record(next_out, start.a, te, s->last_piece());
           continue;
         }
         if (t <= tb + eps) break;  // handled after the segment's solve
@@ -440,7 +491,7 @@ AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorX
         double tret = 0.0;
         if (IDAGetB(mem, s->which, &tret, s->yB.get(), s->ypB.get()) < 0)
           return fail(k, "IDAGetB");
-        record(next_out, dae::AsEigen(s->yB.get()), t, s->control_segment);
+        record(next_out, dae::AsEigen(s->yB.get()), t, s->PieceAt(t));
       }
       if (what.empty()) {
         const int flag = IDASolveB(mem, tb, IDA_NORMAL);
@@ -456,14 +507,12 @@ AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorX
     if (IDAGetQuadB(mem, s->which, &tret, s->qB.get()) < 0) return fail(k, "IDAGetQuadB");
     a_plus = dae::AsEigen(s->yB.get());
     const auto qb = dae::AsEigen(s->qB.get());
-    const int first = m.param.first_basis(s->control_segment);
-    for (int i = 0; i < m.param.num_active(); ++i)
-      gradient->segment(m.param.index(first + i, 0), nu) += qb.segment(i * nu, nu);
+    gradient->segment(m.param.index(s->first_basis, 0), s->nquad) += qb;
 
     for (; trajectory && next_out >= 0; --next_out) {
       const double t = output_times[next_out];
       if (t < tb - eps) break;
-      record(next_out, a_plus, tb, s->control_segment);
+      record(next_out, a_plus, tb, s->first_piece);
     }
 
     void* bmem = IDAGetAdjIDABmem(mem, s->which);

@@ -101,6 +101,8 @@ class ParameterizedControl : public dae::ControlFunction {
       : p_(p), c_(std::move(c)) {}
   int nu() const override { return p_.nu(); }
   std::vector<double> Breakpoints() const override { return p_.Breakpoints(); }
+  // Piecewise linear: u is continuous at every node (only du/dt jumps).
+  bool IsContinuousAt(int) const override { return p_.kind() == ControlKind::kPiecewiseLinear; }
   void Eval(double t, int segment, Eigen::VectorXd* u, Eigen::VectorXd* u_dot) const override {
     p_.Eval(c_, t, segment, u, u_dot);
   }

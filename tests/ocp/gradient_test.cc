@@ -111,6 +111,34 @@ TEST(IndexThree, GradientAgreesWithTheGglFiniteDifferences) {
   }
 }
 
+// Piecewise-linear u without restarts at the nodes (the forward integrator crosses them with
+// IDAS's history; one backward problem for the whole horizon, no jump needed for GGL).
+TEST(NoRestarts, GradientMatchesFiniteDifferences) {
+  const Problem problem = MakeCatalogueProblem("PD-2b", ControlKind::kPiecewiseLinear, 10);
+  dae::IntegratorOptions o = Tight();
+  o.restart_at_continuous_breakpoints = false;
+  o.checkpoint_steps = 5000;  // IDAS's re-integration would ignore the stops at the nodes
+  OcpObjective obj(problem, o);
+  GradientCheckOptions g;
+  g.fd_step = 5e-3;
+  g.taylor_steps.clear();
+  const GradientCheckReport r = CheckGradient(&obj, SmoothControl(obj, 20.0, 10.0), g);
+  ASSERT_TRUE(r.ok) << r.error;
+  std::printf("PD-2b PWL without restarts: gradient error %.2e, %d forward segment(s)\n",
+              r.max_relative_error, obj.integrator().num_segments());
+  EXPECT_EQ(obj.integrator().num_segments(), 1);
+  EXPECT_LT(r.max_relative_error, kGradientTolerance);
+
+  // With the default checkpoint interval the adjoint refuses (a status, not a crash).
+  o.checkpoint_steps = 100;
+  OcpObjective refused(problem, o);
+  double j = 0;
+  Eigen::VectorXd grad;
+  std::string error;
+  EXPECT_FALSE(refused.Evaluate(SmoothControl(refused, 20.0, 10.0), &j, &grad, &error));
+  EXPECT_NE(error.find("checkpoint_steps"), std::string::npos) << error;
+}
+
 // Consistent values but projected along the wrong directions (Euclidean, no Phidot_q term):
 // measurably wrong at tf, as the prototypes show for naive transversality.
 TEST(Projections, EuclideanTerminalValuesGiveAWrongGradient) {

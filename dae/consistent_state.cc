@@ -1,6 +1,7 @@
 #include "dae/consistent_state.h"
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -40,15 +41,53 @@ Eigen::MatrixXd Columns(const Eigen::MatrixXd& a, const std::vector<int>& cols) 
   return out;
 }
 
+// Pivots of the sparse LDL^T of S below this fraction of the largest (or not positive): the
+// rows may be dependent; the dense rank-revealing path decides and names the joint.
+constexpr double kPivotRatio = 1e-14;
+
+// S x = b with S = G_F diag(minv_f) G_F^T by a sparse LDL^T (S is banded for chains: linear in
+// the number of bodies). False when S looks singular.
+bool SparseSchurSolve(const SparseMatrix& gf, const Eigen::VectorXd& minv_f,
+                      const Eigen::VectorXd& b, Eigen::VectorXd* x) {
+  const SparseMatrix s = gf * minv_f.asDiagonal() * SparseMatrix(gf.transpose());
+  Eigen::SimplicialLDLT<SparseMatrix> ldlt(s);
+  if (ldlt.info() != Eigen::Success) return false;
+  const Eigen::VectorXd d = ldlt.vectorD();
+  if (d.size() > 0 && !(d.minCoeff() > kPivotRatio * d.cwiseAbs().maxCoeff())) return false;
+  *x = ldlt.solve(b);
+  return ldlt.info() == Eigen::Success && x->allFinite();
+}
+
+// Columns `cols` of a sparse matrix.
+SparseMatrix SparseColumns(const SparseMatrix& a, const std::vector<int>& cols) {
+  SparseMatrix out(a.rows(), static_cast<int>(cols.size()));
+  int nnz = 0;
+  for (int c : cols) nnz += a.outerIndexPtr()[c + 1] - a.outerIndexPtr()[c];
+  out.reserve(nnz);
+  for (size_t j = 0; j < cols.size(); ++j) {
+    out.startVec(static_cast<int>(j));
+    for (SparseMatrix::InnerIterator it(a, cols[j]); it; ++it)
+      out.insertBack(static_cast<int>(it.row()), static_cast<int>(j)) = it.value();
+  }
+  out.finalize();
+  return out;
+}
+
 // Solves the M-weighted minimum-norm problem  min 1/2 d^T M_F d  s.t.  G_F d = b  for the free
 // coordinates F: d = M_F^-1 G_F^T nu, S nu = b with S = G_F M_F^-1 G_F^T. Throws InputError if
-// G_F has dependent rows, naming the joint of the first dependent row.
-Eigen::VectorXd MinNormCorrection(const DescriptorModel& model, const Eigen::MatrixXd& g,
+// G_F has dependent rows, naming the joint of the first dependent row. Sparse (no dense work
+// that grows with the model) unless S looks singular.
+Eigen::VectorXd MinNormCorrection(const DescriptorModel& model, const SparseMatrix& g_sparse,
                                   const Eigen::VectorXd& minv, const std::vector<int>& free,
                                   const Eigen::VectorXd& b, const char* context) {
-  const Eigen::MatrixXd gf = Columns(g, free);
   Eigen::VectorXd minv_f(free.size());
   for (size_t j = 0; j < free.size(); ++j) minv_f[j] = minv[free[j]];
+  {
+    const SparseMatrix gf = SparseColumns(g_sparse, free);
+    Eigen::VectorXd nu;
+    if (SparseSchurSolve(gf, minv_f, b, &nu)) return minv_f.asDiagonal() * (gf.transpose() * nu);
+  }
+  const Eigen::MatrixXd gf = Columns(Eigen::MatrixXd(g_sparse), free);
   // Rank check on G_F^T M_F^-1/2 (columns = constraint rows): column-pivoted QR names the rows
   // that depend on the others.
   const Eigen::MatrixXd scaled = (minv_f.cwiseSqrt().asDiagonal() * gf.transpose());
@@ -91,9 +130,15 @@ void SolveAugmentedSystem(const DescriptorModel& model, const Eigen::VectorXd& q
     *a = minv.cwiseProduct(data->f);
     return;
   }
-  const Eigen::MatrixXd g(data->phi_q);
   // S lambda = -(Phi_q v)_q v - G M^-1 f,  a = M^-1 (f + G^T lambda).
-  const Eigen::VectorXd rhs = -(data->phi_q_v_q * v) - g * minv.cwiseProduct(data->f);
+  const Eigen::VectorXd rhs =
+      -(data->phi_q_v_q * v) - data->phi_q * minv.cwiseProduct(data->f);
+  if (SparseSchurSolve(data->phi_q, minv, rhs, lambda)) {
+    *a = minv.cwiseProduct(data->f + data->phi_q.transpose() * *lambda);
+    return;
+  }
+  // S looks singular: the dense rank-revealing path names the joint (or solves, if it is not).
+  const Eigen::MatrixXd g(data->phi_q);
   // Same rank check as for the projections (the model checked full rank only at its q0).
   const Eigen::MatrixXd scaled = minv.cwiseSqrt().asDiagonal() * g.transpose();
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(scaled);
@@ -148,12 +193,14 @@ ConsistentState ProjectToConsistentState(const DescriptorModel& model, double t,
     Eigen::VectorXd feasible;  // last iterate with |Phi| <= tol
     if (res <= tol) feasible = x.q;
     for (; it < options.max_iterations; ++it) {
-      const Eigen::MatrixXd g(data.phi_q);
-      Eigen::VectorXd e(free_q.size());
-      for (size_t j = 0; j < free_q.size(); ++j) e[j] = x.q[free_q[j]] - q0[free_q[j]];
-      const Eigen::VectorXd b = Columns(g, free_q) * e - data.phi;
+      Eigen::VectorXd e_full = Eigen::VectorXd::Zero(nq), e(free_q.size());
+      for (size_t j = 0; j < free_q.size(); ++j) {
+        e[j] = x.q[free_q[j]] - q0[free_q[j]];
+        e_full[free_q[j]] = e[j];
+      }
+      const Eigen::VectorXd b = data.phi_q * e_full - data.phi;  // G_F e - Phi
       const Eigen::VectorXd step =
-          MinNormCorrection(model, g, minv, free_q, b, "with the held coordinates") - e;
+          MinNormCorrection(model, data.phi_q, minv, free_q, b, "with the held coordinates") - e;
       if (res <= tol && step.lpNorm<Eigen::Infinity>() <= step_tol) break;
       double alpha = 1.0;
       Eigen::VectorXd trial = x.q;
@@ -202,9 +249,8 @@ ConsistentState ProjectToConsistentState(const DescriptorModel& model, double t,
   x.v = v0;
   if (nl > 0) {
     model.CalcDerivatives(x.q, v0, zero_l, u, &data);
-    const Eigen::MatrixXd g(data.phi_q);
-    const Eigen::VectorXd d =
-        MinNormCorrection(model, g, minv, free_v, -(g * v0), "with the held velocities");
+    const Eigen::VectorXd d = MinNormCorrection(model, data.phi_q, minv, free_v,
+                                                -(data.phi_q * v0), "with the held velocities");
     for (size_t j = 0; j < free_v.size(); ++j) x.v[free_v[j]] += d[j];
     int i = 0;
     const double change = (x.v - v0).cwiseAbs().maxCoeff(&i);

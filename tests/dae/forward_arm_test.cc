@@ -90,10 +90,14 @@ TEST_P(ArmTest, UnforcedArmConservesEnergy) {
   EXPECT_LT(worst, 1e-7 * std::abs(e0));
 }
 
+// Index 3 at atol 1e-13: at 1e-14 the velocity error test (scaled by h/T) sits at the round-off
+// floor of the 1/h^3-conditioned Newton solve, and a round-off change of the initial state
+// (sparse instead of dense augmented solve) was enough to make it fail at t = 0.017 (error
+// test failing at every h, down to h = 1e-12).
 INSTANTIATE_TEST_SUITE_P(
     Formulations, ArmTest,
     ::testing::Values(Case{"ggl", Formulation::kGGL, 1e-10, 1e-12, kLambdaRelTol},
-                      Case{"index3", Formulation::kIndex3, 1e-12, 1e-14, kIndex3LambdaRelTol}),
+                      Case{"index3", Formulation::kIndex3, 1e-12, 1e-13, kIndex3LambdaRelTol}),
     [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
 
 // Piecewise-constant torques on five segments (uneven, output grid not aligned with them).

@@ -25,8 +25,10 @@ int RunCheck(const RunOptions& options);
 int RunSimulate(const RunOptions& options);
 int RunSolve(const RunOptions& options);
 int RunReference(const RunOptions& options);
-// With plot, overlays A (solid) and B (dashed) for the first columns, PNGs in DIR_A.
-int RunCompare(const std::string& dir_a, const std::string& dir_b, bool plot);
+// With plot, overlays A (solid) and B (dashed), PNGs in DIR_A: the named columns, or the first
+// dozen when plot_columns is empty.
+int RunCompare(const std::string& dir_a, const std::string& dir_b, bool plot,
+               const std::vector<std::string>& plot_columns = {});
 
 struct BatchOptions {
   std::string manifest;

@@ -39,7 +39,8 @@ double Interpolate(const CsvTable& b, int tcol, int c, double t) {
 
 }  // namespace
 
-int RunCompare(const std::string& dir_a, const std::string& dir_b, bool plot) {
+int RunCompare(const std::string& dir_a, const std::string& dir_b, bool plot,
+               const std::vector<std::string>& plot_columns) {
   const nlohmann::json sa = ReadSummary(dir_a), sb = ReadSummary(dir_b);
   const CsvTable a = ReadCsv(dir_a + "/trajectory.csv"), b = ReadCsv(dir_b + "/trajectory.csv");
   const int ta = a.Column("t"), tb = b.Column("t");
@@ -99,10 +100,20 @@ int RunCompare(const std::string& dir_a, const std::string& dir_b, bool plot) {
   if (plot) {
     // One figure per shared column group would be many files for a chain: one figure per
     // shared column, A solid and B dashed, for the first dozen columns.
+    for (const std::string& name : plot_columns) {
+      if (a.Column(name) < 0 || b.Column(name) < 0) {
+        fmt::print(stderr, "error: compare --columns: no column '{}' in both {} and {}\n", name,
+                   dir_a, dir_b);
+        return kExitInputError;
+      }
+    }
     int written = 0;
-    for (size_t c = 0; c < a.columns.size() && written < 12; ++c) {
+    for (size_t c = 0; c < a.columns.size() && (written < 12 || !plot_columns.empty()); ++c) {
       const int cb = b.Column(a.columns[c]);
       if (static_cast<int>(c) == ta || cb < 0) continue;
+      if (!plot_columns.empty() && std::find(plot_columns.begin(), plot_columns.end(),
+                                             a.columns[c]) == plot_columns.end())
+        continue;
       Figure f;
       f.title = a.columns[c] + ": A solid, B dashed";
       f.x_label = "t";

@@ -50,6 +50,9 @@ int main(int argc, char** argv) {
   compare->add_option("DIR_A", dir_a, "first run's output directory")->required();
   compare->add_option("DIR_B", dir_b, "second run's output directory")->required();
   compare->add_flag("--plot", compare_plot, "overlay A and B, PNGs written into DIR_A");
+  std::vector<std::string> compare_columns;
+  compare->add_option("--columns", compare_columns, "with --plot: the columns to plot (default: the first dozen)")
+      ->delimiter(',');
 
   apps::BatchOptions batch;
   CLI::App* batch_cmd = app.add_subcommand("batch", "run many jobs in parallel, resumably");
@@ -64,7 +67,7 @@ int main(int argc, char** argv) {
     if (simulate->parsed()) return apps::RunSimulate(run);
     if (solve->parsed()) return apps::RunSolve(run);
     if (reference->parsed()) return apps::RunReference(run);
-    if (compare->parsed()) return apps::RunCompare(dir_a, dir_b, compare_plot);
+    if (compare->parsed()) return apps::RunCompare(dir_a, dir_b, compare_plot, compare_columns);
     if (batch_cmd->parsed()) return apps::RunBatch(batch);
   } catch (const dae::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -77,6 +77,18 @@ TEST(Commands, SolveAndReferenceAgreeOnTheSlidingMasses) {
     }
   }
   EXPECT_EQ(columns, 17) << cmp.out;  // 12 coordinates/velocities and 5 multipliers (u has no dot)
+
+  // --columns picks the overlays; an unknown column is an input error naming it.
+  const RunResult plot = RunDmoc("compare '" + dir + "/solve' '" + dir +
+                                 "/ref' --plot --columns u,tie.f");
+  ASSERT_EQ(plot.exit_code, 0) << plot.err;
+  EXPECT_EQ(ReadFile(dir + "/solve/compare_tie.f.png").substr(1, 3), "PNG");
+  EXPECT_EQ(ReadFile(dir + "/solve/compare_u.png").substr(1, 3), "PNG");
+  EXPECT_EQ(ReadFile(dir + "/solve/compare_mass1.x.png"), "");
+  const RunResult bad = RunDmoc("compare '" + dir + "/solve' '" + dir +
+                                "/ref' --plot --columns u,nope");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("'nope'"), std::string::npos) << bad.err;
 }
 
 TEST(Commands, SimulateWritesTheSameOutputsAndReadsAControlCsv) {

@@ -4,8 +4,10 @@
 //     dJ/dc_k = integral (g_u - a_v^T B) phi_k dt
 //
 // after a forward dae::ForwardIntegrator::Solve(..., record_for_adjoint = true). The forward
-// integration restarts at every control node, one IDAS memory per interval; here, for each
-// segment k = last..0, one backward problem lives on segment_memory(k) (IDACreateB once, then
+// integration restarts at every control node by default, one IDAS memory per interval (with
+// IntegratorOptions::restart_at_continuous_breakpoints = false a segment spans several pieces
+// of a piecewise-linear control; GGL only, whose adjoint does not jump there). For each segment
+// k = last..0 one backward problem lives on segment_memory(k) (IDACreateB once, then
 // IDAReInitB / IDAQuadReInitB on later evaluations):
 //   1. its final value at the segment end: at tf the consistent terminal conditions, at an
 //      interior node the re-projection of the right-limit value a(t_b+) (terminal_conditions.h);
@@ -19,7 +21,9 @@
 // g_u = W (u - u_target), so it is W (G c - u_target G 1) with the Gram matrix G. (Integrated
 // by IDAS, this polynomial with an absolute tolerance and a zero start at every node forced
 // 1e-6 steps at order 1 on SM-1a, where a = 0: 9e4 steps per segment.)
-// Numerical trouble is reported in AdjointResult, never thrown.
+// The first backward step after a restart is the fragile one: a failed segment is retried with
+// other first steps (AdjointResult::attempts). Numerical trouble is reported in AdjointResult,
+// never thrown.
 #pragma once
 
 #include <memory>

@@ -34,7 +34,7 @@ Eigen::VectorXd AdjointProjector::LambdaRate(const ForwardPoint& x) {
 void AdjointProjector::Terminal(const ForwardPoint& x, const Eigen::VectorXd& h_q,
                                 const Eigen::VectorXd& h_v, AdjointProjection projection,
                                 ProjectedAdjoint* out) {
-  Project(x, -h_q, -h_v, projection, nullptr, out);
+  Project(x, -h_q, -h_v, projection, out);
 }
 
 void AdjointProjector::Breakpoint(const ForwardPoint& x_left, const Eigen::VectorXd& a_plus,
@@ -42,8 +42,7 @@ void AdjointProjector::Breakpoint(const ForwardPoint& x_left, const Eigen::Vecto
   const int nq = dae_->nq();
   const Eigen::VectorXd b_q = a_plus.segment(0, nq);
   const Eigen::VectorXd b_v = dae_->model().mass_diagonal().cwiseProduct(a_plus.segment(nq, nq));
-  const Eigen::VectorXd a_lambda = a_plus.segment(2 * nq, dae_->nlambda());
-  Project(x_left, b_q, b_v, projection, &a_lambda, out);
+  Project(x_left, b_q, b_v, projection, out);
 }
 
 Eigen::VectorXd AdjointProjector::VelocityLevelResidual(const ForwardPoint& x,
@@ -98,7 +97,7 @@ Eigen::VectorXd AdjointProjector::IndexThreeMultiplierAdjoint(const ForwardPoint
 
 void AdjointProjector::Project(const ForwardPoint& x, const Eigen::VectorXd& b_q,
                                const Eigen::VectorXd& b_v, AdjointProjection projection,
-                               const Eigen::VectorXd* a_lambda_guess, ProjectedAdjoint* out) {
+                               ProjectedAdjoint* out) {
   AdjointDae& dae = *dae_;
   const int nq = dae.nq(), nl = dae.nlambda();
   const Eigen::VectorXd minv = dae.model().mass_diagonal().cwiseInverse();
@@ -158,7 +157,6 @@ void AdjointProjector::Project(const ForwardPoint& x, const Eigen::VectorXd& b_q
     // IndexThreeMultiplierAdjoint moved the AdjointDae's point: back to x.
     dae.SetForwardPoint(x.q, x.v, dae.ForwardLambda(x.q, x.v, x.lambda, x.u), nullptr, x.u);
   }
-  (void)a_lambda_guess;
   out->a.segment(2 * nq, nl) = a_lambda;
   const Eigen::VectorXd a_v_dot =
       minv.cwiseProduct(-a_q - fvT_av + G.transpose() * a_mu + dae.g_v());

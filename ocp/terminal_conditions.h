@@ -89,8 +89,7 @@ class AdjointProjector {
 
  private:
   void Project(const ForwardPoint& x, const Eigen::VectorXd& b_q, const Eigen::VectorXd& b_v,
-               AdjointProjection projection, const Eigen::VectorXd* a_lambda_guess,
-               ProjectedAdjoint* out);
+               AdjointProjection projection, ProjectedAdjoint* out);
 
   AdjointDae* dae_;
 };

@@ -172,6 +172,13 @@ void BlockSparseAssembler::BuildPattern() {
     t.dest.clear();
     if (t.kind == Kind::kSparse) {
       ForEachEntry(t, [&](int r, int c, double, int) { t.dest.push_back(Find(r0 + r, c0 + c)); });
+      t.source_outer.clear();
+      t.source_inner.clear();
+      if (t.matrix->isCompressed()) {
+        const SparseMatrix& m = *t.matrix;
+        t.source_outer.assign(m.outerIndexPtr(), m.outerIndexPtr() + m.outerSize() + 1);
+        t.source_inner.assign(m.innerIndexPtr(), m.innerIndexPtr() + m.nonZeros());
+      }
     } else {
       for (int i = 0; i < row_size_[t.block_row]; ++i) t.dest.push_back(Find(r0 + i, c0 + i));
     }
@@ -195,6 +202,18 @@ bool BlockSparseAssembler::Fill(const double* slot_values, double* values,
     if (t.kind != Kind::kSparse) {
       for (size_t i = 0; i < t.dest.size(); ++i)
         values[t.dest[i]] += s * (t.kind == Kind::kDiagonal ? (*t.diagonal)[i] : 1.0);
+      continue;
+    }
+    const SparseMatrix& src = *t.matrix;
+    if (src.isCompressed() && !t.source_outer.empty() &&
+        static_cast<size_t>(src.nonZeros()) == t.source_inner.size() &&
+        static_cast<size_t>(src.outerSize() + 1) == t.source_outer.size() &&
+        std::equal(t.source_outer.begin(), t.source_outer.end(), src.outerIndexPtr()) &&
+        std::equal(t.source_inner.begin(), t.source_inner.end(), src.innerIndexPtr())) {
+      // Unchanged structure: straight scatter of the value array.
+      const double* v = src.valuePtr();
+      const int* dest = t.dest.data();
+      for (size_t e = 0; e < t.source_inner.size(); ++e) values[dest[e]] += s * v[e];
       continue;
     }
     const int r0 = row_offset_[t.block_row], c0 = col_offset_[t.block_col];

@@ -120,6 +120,9 @@ class BlockSparseAssembler {
     // source's storage order), and the source's (col, row) pairs it was built from.
     std::vector<int> dest;
     std::vector<int> source_entries;
+    // The source's compressed structure at BuildPattern: when it is unchanged (the usual case)
+    // Fill scatters the value array directly through dest.
+    std::vector<int> source_outer, source_inner;
   };
   void AddTerm(Term t);
   // Destination index of global (row, col), or -1 if not in the pattern.

@@ -4,6 +4,9 @@ if(TARGET dmoc_problems)
   add_executable(forward_accuracy forward_accuracy.cc)
   target_link_libraries(forward_accuracy PRIVATE dmoc_dae dmoc_problems)
 endif()
-# Cost of one forward simulation (time, steps, evaluations) on the catalogue models.
-add_executable(forward_cost forward_cost.cc)
-target_link_libraries(forward_cost PRIVATE dmoc_dae)
+# Cost of one forward simulation (time, steps, evaluations) on the catalogue models, with the
+# running cost integrated as ocp:: does it.
+if(TARGET dmoc_ocp)
+  add_executable(forward_cost forward_cost.cc)
+  target_link_libraries(forward_cost PRIVATE dmoc_ocp dmoc_dae)
+endif()

@@ -19,8 +19,8 @@
 #include <vector>
 
 #include "dae/catalogue_models.h"
-#include "dae/consistent_state.h"
 #include "dae/forward_integrator.h"
+#include "ocp/augmented_system.h"
 
 namespace {
 
@@ -53,12 +53,13 @@ class PiecewiseLinear : public dae::ControlFunction {
   Eigen::MatrixXd c_;
 };
 
-// g = (|u|^2 + w |lambda|^2) / 2 divided by a scale S ~ J, with lambda from the augmented system
-// at (q, v, u) (as ocp::OcpObjective integrates it) or IDAS's lambda (--quadrature idas).
+// g = (|u|^2 + w |lambda|^2) / 2 divided by a scale S ~ J, with lambda from ocp::'s sparse
+// augmented system at (q, v, u) (as ocp::OcpObjective integrates it) or IDAS's lambda
+// (--quadrature idas).
 class RunningCost : public dae::QuadratureIntegrand {
  public:
   RunningCost(const dae::DescriptorModel& model, double lambda_weight, bool augmented)
-      : model_(model), data_(model.CreateData()), w_(lambda_weight), augmented_(augmented) {}
+      : augmented_system_(model), w_(lambda_weight), augmented_(augmented) {}
   int size() const override { return 1; }
   void Eval(double, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
             const Eigen::VectorXd& lambda, const Eigen::VectorXd& u,
@@ -66,7 +67,7 @@ class RunningCost : public dae::QuadratureIntegrand {
     out->resize(1);
     const Eigen::VectorXd* l = &lambda;
     if (augmented_) {
-      dae::SolveAugmentedSystem(model_, q, v, u, &data_, &a_, &lambda_);
+      augmented_system_.Solve(q, v, u, &lambda_, nullptr);
       l = &lambda_;
     }
     (*out)[0] = 0.5 * (u.squaredNorm() + w_ * l->squaredNorm()) / scale;
@@ -74,9 +75,8 @@ class RunningCost : public dae::QuadratureIntegrand {
   double scale = 1.0;
 
  private:
-  const dae::DescriptorModel& model_;
-  mutable dae::ModelData data_;
-  mutable Eigen::VectorXd a_, lambda_;
+  mutable ocp::AugmentedSystem augmented_system_;
+  mutable Eigen::VectorXd lambda_;
   double w_;
   bool augmented_;
 };

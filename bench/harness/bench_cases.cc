@@ -123,6 +123,9 @@ apps::LoadedProblem Load(const CaseOptions& o, bool with_method) {
   std::vector<std::string> overrides;
   if (o.intervals > 0) overrides.push_back("control.intervals=" + std::to_string(o.intervals));
   if (with_method && !o.method.empty()) overrides.push_back("solver.method=" + o.method);
+  if (with_method && o.time_limit_seconds > 0.0) {
+    overrides.push_back("solver.time_limit=" + std::to_string(o.time_limit_seconds));
+  }
   overrides.insert(overrides.end(), o.overrides.begin(), o.overrides.end());
   return apps::LoadProblem(ProblemFile(o), overrides);
 }

@@ -35,6 +35,9 @@ struct CaseOptions {
   double budget_seconds = 20.0;  // timed repetitions of one quantity are cut to fit this
   std::string source_dir;  // the repository (problems/ is read from there)
   std::vector<std::string> overrides;  // further --set PATH=VALUE, after intervals and method
+  // solve: the optimiser's wall-clock limit (solver.time_limit; termination TIME_LIMIT); 0: the
+  // file's. Keeps a method that crawls (the sweep on CH-4) from taking the whole run.
+  double time_limit_seconds = 0.0;
 };
 
 // The problem file of a case.

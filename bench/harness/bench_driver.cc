@@ -30,10 +30,11 @@ namespace fs = std::filesystem;
 
 const double kNan = std::numeric_limits<double>::quiet_NaN();
 
-// The catalogue problems of the accuracy table. CH-2 and CH-4: the chains the reference solver
-// handles in seconds; larger chains are in the scaling section only.
+// The catalogue problems of the accuracy table. Of the chains only CH-2: CH-4 costs three
+// minutes of the ten (L-BFGS 20 s, Newton-CG 40 s, the sweep past its time limit) and says
+// nothing CH-2 does not; larger chains are in the scaling section only.
 const std::vector<std::string> kAccuracyProblems = {"sm-1a", "sm-1b", "sm-1c", "pd-2a",
-                                                    "pd-2b", "mp-3a", "mp-3b", "ch-2", "ch-4"};
+                                                    "pd-2b", "mp-3a", "mp-3b", "ch-2"};
 const std::vector<std::string> kQuickAccuracyProblems = {"sm-1c", "pd-2b"};
 const std::vector<std::string> kMethods = {"lbfgs", "sweep", "newton-cg"};
 const std::vector<std::string> kQuickMethods = {"lbfgs"};
@@ -78,6 +79,7 @@ class Runner {
     c.warmup = o_.quick ? 0 : 1;
     c.budget_seconds = o_.budget_seconds;
     c.source_dir = o_.source_dir;
+    if (kind == "solve") c.time_limit_seconds = o_.solve_time_limit_seconds;
     return c;
   }
 
@@ -95,7 +97,8 @@ class Runner {
                                      std::to_string(c.repetitions),   "--warmup",
                                      std::to_string(c.warmup),        "--budget",
                                      std::to_string(c.budget_seconds), "--source-dir",
-                                     c.source_dir,   "--result",      result_file};
+                                     c.source_dir,   "--result",      result_file,
+                                     "--time-limit", std::to_string(c.time_limit_seconds)};
     if (!c.method.empty()) {
       argv.push_back("--method");
       argv.push_back(c.method);
@@ -514,6 +517,7 @@ nlohmann::json RunBenchmarks(const DriverOptions& o) {
   meta["repetitions"] = o.quick ? 1 : o.repetitions;
   meta["warmup"] = o.quick ? 0 : 1;
   meta["budget_seconds"] = o.budget_seconds;
+  meta["solve_time_limit_seconds"] = o.solve_time_limit_seconds;
   meta["timer"] = "wall clock (steady_clock), median of the repetitions";
   meta["memory"] = "peak resident set (ru_maxrss) of the child process running the case";
   Runner runner(o);

@@ -31,7 +31,11 @@ struct DriverOptions {
   std::string self_path;     // this executable, re-run with --case
   int repetitions = 5;       // timed repetitions per quantity (median reported)
   double budget_seconds = 20.0;         // per timed quantity of one case (repetitions cut)
-  double case_timeout_seconds = 600.0;  // a child taking longer is killed (row says so)
+  // A child taking longer is killed (its row says so). The optimiser checks its time limit
+  // only between iterations, and one sweep iteration can take minutes (halvings of omega on
+  // controls the integrator crawls through).
+  double case_timeout_seconds = 120.0;
+  double solve_time_limit_seconds = 60.0;  // the optimiser's time limit in every solve case
   // Sections to run.
   bool accuracy = true, baselines = true, scaling = true, batch = true;
   // Only problems whose file id is in this list (empty: all of the section's).

@@ -59,6 +59,8 @@ int main(int argc, char** argv) {
   app.add_option("--budget", driver.budget_seconds,
                  "seconds per timed quantity of a case; repetitions are cut to fit");
   app.add_option("--timeout", driver.case_timeout_seconds, "seconds before a case is killed");
+  app.add_option("--solve-time-limit", driver.solve_time_limit_seconds,
+                 "the optimiser's time limit in every solve case [s]");
   app.add_option("--only", driver.only, "only these problem ids (e.g. pd-2b ch-8)");
   app.add_option("--skip", skip, "sections to leave out: accuracy baselines scaling batch");
   app.add_option("--render", render, "only re-render the Markdown of an existing results JSON");
@@ -70,6 +72,7 @@ int main(int argc, char** argv) {
   app.add_option("--method", one.method, "case: lbfgs sweep newton-cg");
   app.add_option("--intervals", one.intervals, "case: control intervals (0: the file's)");
   app.add_option("--warmup", one.warmup, "case: untimed runs first");
+  app.add_option("--time-limit", one.time_limit_seconds, "case: the optimiser's time limit [s]");
   app.add_option("--result", result_path, "case: where to write its JSON");
   app.add_option("--set", one.overrides, "case: a further override PATH=VALUE of the problem file")
       ->take_all()

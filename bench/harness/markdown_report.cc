@@ -79,7 +79,8 @@ void Header(const Json& meta, std::ostringstream& md) {
   md << "| mode | " << Str(meta, "mode") << ": median of " << Str(meta, "repetitions")
      << " timed runs after " << Str(meta, "warmup") << " warm-up; fewer runs where they would "
         "take more than " << Fmt("%.0f", Num(meta, "budget_seconds"))
-     << " s, and a warm-up over half of that counts as a run |\n";
+     << " s, and a warm-up over half of that counts as a run; every solve stops after "
+     << Fmt("%.0f", Num(meta, "solve_time_limit_seconds")) << " s (end = time) |\n";
   md << "| total run time | " << Fmt("%.0f", Num(meta, "total_seconds")) << " s |\n\n";
 }
 

@@ -86,8 +86,7 @@ Eigen::VectorXd OcpObjective::ApplyInverseGram(const Eigen::VectorXd& b) const {
 
 // (tf - t0) times the mean over the control coefficients c_k of g at the initial state with
 // u = c_k: smooth in c, ~ the running cost, cheap (one augmented solve per coefficient). Floored
-// at 1e-8 of its first value (J -> 0 on SM-1a, b: the integral then needs no relative accuracy)
-// and at 1e-300.
+// at 1e-8 of its first value (J -> 0 on SM-1a, b: the integral then needs no relative accuracy).
 double OcpObjective::RunningCostScale(const dae::ConsistentState& x0, const Eigen::VectorXd& c) {
   const int nu = param_.nu(), nb = param_.num_basis();
   double sum = 0.0;
@@ -98,8 +97,11 @@ double OcpObjective::RunningCostScale(const dae::ConsistentState& x0, const Eige
     sum += cost_.Running(x0.q, x0.v, lambda, u);
   }
   double s = (problem_.tf - problem_.t0) * sum / nb;
+  // g = 0 at the initial state says nothing about g later (tracking terms, u = 0): then the
+  // first scale, or 1.
+  if (!(s > 0.0) || !std::isfinite(s)) s = first_scale_ > 0.0 ? first_scale_ : 1.0;
   if (first_scale_ == 0.0) first_scale_ = s;
-  return std::max({s, 1e-8 * first_scale_, 1e-300});
+  return std::max(s, 1e-8 * first_scale_);
 }
 
 bool OcpObjective::Evaluate(const Eigen::VectorXd& c, double* cost, Eigen::VectorXd* gradient,

@@ -111,6 +111,28 @@ TEST(IndexThree, GradientAgreesWithTheGglFiniteDifferences) {
   }
 }
 
+// Tracking terms on coordinates and velocities (the remaining running-cost kinds), zero at the
+// initial state (the running-cost scale must not divide by that zero), no terminal cost.
+TEST(Tracking, GradientOfCoordinateAndVelocityTrackingMatchesDifferences) {
+  Problem problem = MakeCatalogueProblem("PD-2a", ControlKind::kPiecewiseLinear, 5);
+  problem.running_cost.clear();
+  problem.running_cost.push_back(CoordinateTracking(*problem.model, {"rod.theta", "rod.x"},
+                                                    Eigen::Vector2d(10.0, 5.0),
+                                                    Eigen::Vector2d(-0.5236, std::cos(-0.5236))));
+  problem.running_cost.push_back(VelocityTracking(*problem.model, {"rod.omega"},
+                                                  Eigen::VectorXd::Constant(1, 2.0),
+                                                  Eigen::VectorXd::Constant(1, 1.0)));
+  OcpObjective obj(problem, Tight());
+  GradientCheckOptions g;
+  g.fd_step = 3e-2;  // the gradient is ~0.05 for J ~ 12: a larger step keeps J's noise out
+  g.taylor_steps.clear();
+  const GradientCheckReport r = CheckGradient(&obj, Eigen::VectorXd::Zero(6), g);
+  ASSERT_TRUE(r.ok) << r.error;
+  std::printf("tracking terms: J = %.6e, gradient error %.2e\n", r.cost, r.max_relative_error);
+  EXPECT_GT(r.cost, 0.0);
+  EXPECT_LT(r.max_relative_error, kGradientTolerance);
+}
+
 // Piecewise-linear u without restarts at the nodes (the forward integrator crosses them with
 // IDAS's history; one backward problem for the whole horizon, no jump needed for GGL).
 TEST(NoRestarts, GradientMatchesFiniteDifferences) {

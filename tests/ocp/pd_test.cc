@@ -79,5 +79,32 @@ TEST(Pendulum, PiecewiseConstantMeetsOnlyTheLooserCostTolerance) {
   EXPECT_GT(r.cost_error, kFastCostTolerance);
 }
 
+// A box bound on the torque (u <= 30, below the unbounded u(0) = 49.6): the solution stays in
+// the box, touches it, costs more than J*, and the L2 gradient has the KKT sign where it is
+// active (dJ/dc_k <= 0 at the upper bound: lowering c_k would only increase J).
+TEST(Pendulum, BoundedTorqueIsAKktPoint) {
+  Problem problem = MakeCatalogueProblem("PD-2b", ControlKind::kPiecewiseLinear, 20);
+  problem.control.upper = Eigen::VectorXd::Constant(1, 30.0);
+  SolverOptions options;
+  options.integrator.rtol = 1e-9;
+  options.integrator.atol = 1e-11;
+  SolverSummary summary;
+  Solution solution;
+  Solve(options, problem, &summary, &solution);
+  ASSERT_TRUE(solution.ok) << solution.message;
+  std::printf("PD-2b, u <= 30: %s\n", summary.BriefReport().c_str());
+  EXPECT_TRUE(summary.bounded);
+  EXPECT_LE(solution.coefficients.maxCoeff(), 30.0);
+  EXPECT_NEAR(solution.coefficients.maxCoeff(), 30.0, 1e-12);
+  EXPECT_GT(solution.cost, CatalogueReferenceCost("PD-2b"));
+  for (int k = 0; k < solution.coefficients.size(); ++k) {
+    if (solution.coefficients[k] >= 30.0 - 1e-12) {
+      EXPECT_LE(solution.gradient[k], 1e-6 * std::abs(solution.cost)) << "k = " << k;
+    } else {
+      EXPECT_LT(std::abs(solution.gradient[k]), 1e-3) << "k = " << k;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ocp

@@ -53,6 +53,12 @@ struct IntegratorOptions {
   // step size, order and history; one integrator segment then spans several control pieces
   // (ForwardIntegrator::segment_breakpoints). Jumps of u always restart. The default keeps one
   // segment per control interval, which ocp::'s adjoint relies on.
+  // Measured (bench/forward_accuracy/forward_cost, PWL on 100 intervals, rtol 1e-9): a smooth
+  // control (u = 0) takes 5-6x fewer steps without restarts (PD-2b 3385 -> 540); where the
+  // slope jumps (the solution's v'' jumps, BDF windows across a node lose their order) only
+  // 1.0-1.6x fewer, and J is less accurate (PD-2b 5e-8 relative instead of 2e-9). At rtol 1e-12
+  // the kinks force steps ~1e-7 where the GGL Newton iteration no longer converges: MP-3b and
+  // CH-8 fail without restarts, not with them.
   bool restart_at_continuous_breakpoints = true;
 
   bool IsValid(std::string* error) const;

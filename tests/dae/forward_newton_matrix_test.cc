@@ -6,9 +6,36 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstddef>
+#include <string>
+#include <vector>
 
 #include "dae/catalogue_models.h"
 #include "dae/newton_matrix.h"
+
+// Heap allocations of this test binary (glibc: malloc interposed, so Eigen's allocations and
+// operator new are both counted), to check that the per-call paths of the residual and the
+// Jacobian allocate nothing.
+namespace {
+std::size_t g_allocations = 0;
+}  // namespace
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* malloc(std::size_t size) {
+  ++g_allocations;
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  ++g_allocations;
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) {
+  ++g_allocations;
+  return __libc_realloc(p, size);
+}
+}
 
 namespace dae {
 namespace {
@@ -113,6 +140,39 @@ TEST_P(ForwardNewtonMatrixTest, ResidualMatchesTheDenseFormula) {
   Eigen::VectorXd r(n);
   ForwardResidual(model, ggl, y, yp, u, &fast, r);
   EXPECT_LT((r - expected).cwiseAbs().maxCoeff(), 1e-13) << mc.name;
+}
+
+// After the first call (which sizes the element workspaces and builds K's pattern) neither the
+// residual nor the Jacobian blocks nor the Newton-matrix fill allocate.
+TEST_P(ForwardNewtonMatrixTest, ResidualAndJacobianDoNotAllocate) {
+  const ModelCase mc = std::get<0>(GetParam());
+  const bool ggl = std::get<1>(GetParam());
+  const DescriptorModel model = mc.make();
+  const int nq = model.nq(), nl = model.nlambda();
+  const int n = 2 * nq + (ggl ? 2 : 1) * nl;
+  std::srand(3);
+  const Eigen::VectorXd y = Eigen::VectorXd::Random(n), yp = Eigen::VectorXd::Random(n);
+  const Eigen::VectorXd u = Eigen::VectorXd::Random(model.nu());
+  const Eigen::VectorXd q = y.head(nq), v = y.segment(nq, nq), lambda = y.segment(2 * nq, nl);
+  const Eigen::VectorXd mu = ggl ? Eigen::VectorXd(y.segment(2 * nq + nl, nl))
+                                 : Eigen::VectorXd::Zero(nl);
+  ModelData data = model.CreateData();
+  JacobianBlocks blocks;
+  Eigen::VectorXd r(n);
+  ForwardResidual(model, ggl, y, yp, u, &data, r);
+  FillJacobianBlocks(model, q, v, lambda, u, ggl ? &mu : nullptr, &data, &blocks);
+  const ForwardNewtonMatrix newton(&blocks, nq, nl, ggl);
+  std::vector<double> values(newton.nnz());
+  std::string error;
+  FillJacobianBlocks(model, q, v, lambda, u, ggl ? &mu : nullptr, &data, &blocks);
+  const std::size_t before = g_allocations;
+  for (int k = 0; k < 3; ++k) {
+    ForwardResidual(model, ggl, y, yp, u, &data, r);
+    FillJacobianBlocks(model, q, v, lambda, u, ggl ? &mu : nullptr, &data, &blocks);
+    const double c = 10.0;
+    ASSERT_TRUE(newton.assembler().Fill(&c, values.data(), &error)) << error;
+  }
+  EXPECT_EQ(g_allocations - before, 0u) << mc.name;
 }
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, ForwardNewtonMatrixTest,

@@ -11,6 +11,8 @@
 #include "apps/spec_node.h"
 #include "dae/derivative_checker.h"
 #include "ocp/control_parameterization.h"
+#include "ocp/gradient_check.h"
+#include "ocp/ocp_objective.h"
 
 namespace apps {
 namespace {
@@ -18,6 +20,9 @@ namespace {
 // Above this the derivative checker's worst relative entry means a wrong Jacobian: its own
 // error is far below (O(h^4) truncation with h = 1e-3, derivative_checker.h).
 constexpr double kDerivativeTolerance = 1e-6;
+// At the files' tolerances (rtol ~1e-9) the adjoint gradient is good to ~1e-7 (README).
+constexpr double kGradientTolerance = 1e-5;
+constexpr double kTaylorSlopeTolerance = 0.3;
 
 const char* JointTypeName(JointType t) {
   switch (t) {
@@ -169,6 +174,32 @@ int RunCheck(const RunOptions& options) {
     fmt::print(stderr, "error: {}: the model's analytic derivatives disagree with differences "
                        "(max relative error {:.2g})\n", s.file, check.max_error);
     return kExitNumericalFailure;
+  }
+  if (options.gradient) {
+    // The adjoint gradient at the initial guess against central differences of J (a spread of
+    // at most 8 coefficients, to keep it quick) and the Taylor remainder along a smooth direction.
+    ocp::OcpObjective objective(p.problem, s.solver.options.integrator);
+    ocp::GradientCheckOptions gc;
+    const int n = objective.num_parameters();
+    for (int k = 0; k < std::min(n, 8); ++k) gc.components.push_back(k * (n - 1) / std::max(1, std::min(n, 8) - 1));
+    const ocp::GradientCheckReport report =
+        ocp::CheckGradient(&objective, p.problem.InitialCoefficients(), gc);
+    if (!report.ok) {
+      fmt::print(stderr, "error: {}: gradient check: {}\n", s.file, report.error);
+      return kExitNumericalFailure;
+    }
+    fmt::print("{}", report.log);
+    const bool gradient_ok = report.max_relative_error <= kGradientTolerance &&
+                             std::abs(report.taylor_slope - 2.0) <= kTaylorSlopeTolerance;
+    fmt::print("gradient check at the initial guess: max relative error {:.2g}, Taylor slope "
+               "{:.3f} ({})\n", report.max_relative_error, report.taylor_slope,
+               gradient_ok ? "ok" : "FAILED");
+    if (!gradient_ok) {
+      fmt::print(stderr, "error: {}: the adjoint gradient disagrees with finite differences "
+                         "(max relative error {:.2g}, Taylor slope {:.3f})\n",
+                 s.file, report.max_relative_error, report.taylor_slope);
+      return kExitNumericalFailure;
+    }
   }
   fmt::print("check: ok\n");
   return kExitOk;

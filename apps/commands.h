@@ -19,6 +19,7 @@ struct RunOptions {
   bool plot = false;
   bool quiet = false;                  // no iteration log
   std::string controls;                // simulate: a control CSV instead of the initial guess
+  bool gradient = false;               // check: also the adjoint gradient vs finite differences
 };
 
 int RunCheck(const RunOptions& options);

@@ -30,6 +30,9 @@ int main(int argc, char** argv) {
   };
   CLI::App* check = app.add_subcommand("check", "validate a problem file and its model");
   add_run_options(check, false);
+  check->add_flag("--gradient", run.gradient,
+                  "also check the adjoint gradient at the initial guess (central differences and "
+                  "Taylor test)");
   CLI::App* simulate = app.add_subcommand("simulate", "forward simulation only");
   add_run_options(simulate, true);
   simulate->add_option("--controls", run.controls,

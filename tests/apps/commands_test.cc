@@ -124,6 +124,23 @@ TEST(Commands, CheckReportsTheModel) {
   }
 }
 
+// check --gradient: the adjoint gradient of the file's problem against central differences and
+// the Taylor test, from the command line; a wrong gradient would exit 1.
+TEST(Commands, CheckGradientAgreesWithFiniteDifferences) {
+  const RunResult r = RunDmoc("check problems/pd-2b.yaml --gradient --set control.intervals=10");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const size_t at = r.out.find("gradient check at the initial guess: max relative error ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  std::istringstream rest(r.out.substr(at + 56));
+  double error = 1.0;
+  rest >> error;
+  EXPECT_LT(error, 1e-5) << r.out;
+  std::string word;
+  double slope = 0.0;
+  rest >> word >> word >> word >> slope;  // ", Taylor slope 2.xxx"
+  EXPECT_NEAR(slope, 2.0, 0.3) << r.out;
+}
+
 TEST(Commands, OptimiserThatDoesNotConvergeSaysSoAndExitsNonZero) {
   const std::string dir = MakeTempDir();
   const RunResult r = RunDmoc("solve problems/sm-1c.yaml --set control.intervals=10 "

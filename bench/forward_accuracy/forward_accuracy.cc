@@ -99,7 +99,7 @@ int main() {
   std::printf("| formulation | rtol | case | max theta error | max lambda error / max|lambda| "
               "| max |Phi| | max |Phi_q v| | steps |\n|---|---|---|---|---|---|---|---|\n");
   for (auto formulation : {dae::Formulation::kGGL, dae::Formulation::kIndex3}) {
-    for (double rtol : {1e-6, 1e-8, 1e-10, 1e-12}) {
+    for (double rtol : {1e-6, 1e-8, 1e-9, 1e-10, 1e-12}) {  // 1e-9: the default
       for (auto& c : cases) {
         dae::IntegratorOptions options;
         options.formulation = formulation;

@@ -119,7 +119,9 @@ class Runner {
         j = {{"ok", false}, {"error", std::string("unreadable result: ") + e.what()}};
       }
     } else {
-      std::string why = child.timed_out ? "timed out after " + std::to_string(o_.case_timeout_seconds) + " s"
+      char limit[32];
+      std::snprintf(limit, sizeof limit, "%.0f", o_.case_timeout_seconds);
+      std::string why = child.timed_out ? std::string("timed out after ") + limit + " s"
                         : !child.started ? child.error
                         : child.exited   ? "exit code " + std::to_string(child.exit_code)
                                          : "killed by signal " + std::to_string(child.signal) +
@@ -462,7 +464,11 @@ Json BatchSection(const DriverOptions& o, Runner* runner) {
     const ChildResult r = runner->RunCommand(
         {o.dmoc_path, "batch", manifest, "--jobs", std::to_string(jobs), "--out", out},
         "batch-" + std::to_string(jobs));
-    std::fprintf(stderr, "%s %.2f s\n", r.ok() ? "ok" : "FAILED", r.wall_seconds);
+    // dmoc batch exits 1 when some job did not converge; the run still counts when it ended
+    // by itself and every job has its row.
+    const bool finished = r.started && r.exited && !r.timed_out;
+    std::fprintf(stderr, "%s (exit %d) %.2f s\n", finished ? "done" : "FAILED", r.exit_code,
+                 r.wall_seconds);
     int failed = 0;
     std::vector<double> job_seconds;
     costs[jobs] = BatchCosts(out, &failed, &job_seconds);
@@ -471,17 +477,21 @@ Json BatchSection(const DriverOptions& o, Runner* runner) {
       sum += t;
       longest = std::max(longest, t);
     }
+    const double cpu = r.user_seconds + r.system_seconds;
     Json run = {{"jobs", jobs},
+                {"exit_code", r.exit_code},
+                {"cores_used", r.wall_seconds > 0.0 ? cpu / r.wall_seconds : kNan},
                 {"load_average_1min_before", load[0]},
                 {"sum_job_seconds", sum},
                 {"longest_job_seconds", longest},
-                {"ok", r.ok()},
+                {"ok", finished && static_cast<int>(costs[jobs].size()) + failed ==
+                                       static_cast<int>(ids.size())},
                 {"wall_seconds", r.wall_seconds},
-                {"cpu_seconds", r.user_seconds + r.system_seconds},
+                {"cpu_seconds", cpu},
                 {"peak_rss_mb", r.max_rss_mb},
                 {"finished_jobs", costs[jobs].size()},
                 {"failed_jobs", failed}};
-    if (!r.ok()) run["error"] = FileTail(runner->work_dir() + "/batch-" + std::to_string(jobs) + ".log", 600);
+    if (!run["ok"].get<bool>()) run["error"] = FileTail(runner->work_dir() + "/batch-" + std::to_string(jobs) + ".log", 600);
     runs.push_back(run);
   }
   b["runs"] = runs;

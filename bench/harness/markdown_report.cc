@@ -50,6 +50,7 @@ std::string Termination(const std::string& t) {
   if (t == "LINE_SEARCH_FAILURE") return "LS fail";
   if (t == "EVALUATION_FAILURE") return "eval fail";
   if (t == "TIME_LIMIT") return "time";
+  if (t == "NO_PROGRESS") return "no progr.";
   return t;
 }
 
@@ -237,11 +238,15 @@ void Batch(const Json& results, std::ostringstream& md) {
   std::string jobs;
   for (const auto& j : b["jobs"]) jobs += (jobs.empty() ? "" : ", ") + j.get<std::string>();
   md << jobs << " (one solve each, the files' own settings).\n\n";
-  md << "| --jobs | wall [s] | CPU [s] | jobs' own times: sum / longest [s] | finished | failed | "
-        "load before | peak [MB] |\n|---|---|---|---|---|---|---|---|\n";
+  md << "cores used = CPU time / wall time of the batch process: below the number of threads "
+        "when other processes hold the cores.\n\n";
+  md << "| --jobs | wall [s] | CPU [s] | cores used | jobs' own times: sum / longest [s] | "
+        "with J | without J | load before | peak [MB] |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
   for (const Json& r : b["runs"]) {
     md << "| " << Str(r, "jobs") << " | " << Fmt("%.2f", Num(r, "wall_seconds")) << " | "
-       << Fmt("%.2f", Num(r, "cpu_seconds")) << " | " << Fmt("%.2f", Num(r, "sum_job_seconds"))
+       << Fmt("%.2f", Num(r, "cpu_seconds")) << " | " << Fmt("%.2f", Num(r, "cores_used")) << " | "
+       << Fmt("%.2f", Num(r, "sum_job_seconds"))
        << " / " << Fmt("%.2f", Num(r, "longest_job_seconds")) << " | " << Str(r, "finished_jobs")
        << " | " << Str(r, "failed_jobs") << " | " << Fmt("%.2f", Num(r, "load_average_1min_before"))
        << " | " << Fmt("%.0f", Num(r, "peak_rss_mb")) << " |\n";
@@ -250,7 +255,7 @@ void Batch(const Json& results, std::ostringstream& md) {
      << "** (target <= " << Fmt("%.2f", Num(b, "target_ratio"))
      << "; the best two threads can do with these jobs, max(longest, sum / 2) / sum: "
      << Fmt("%.2f", Num(b, "ideal_ratio")) << ")\n";
-  md << "- J of the " << Str(b, "jobs_compared") << " jobs finished in both runs: largest difference "
+  md << "- J of the " << Str(b, "jobs_compared") << " jobs with a J in both runs: largest difference "
      << Fmt("%.1e", Num(b, "max_J_difference")) << " (relative, floor 1); "
      << (b.value("J_agrees", false) ? "agrees" : "DOES NOT AGREE") << "\n\n";
   for (const Json& r : b["runs"])

@@ -50,7 +50,8 @@ SparseMatrix PatternFromTriplets(int rows, int cols,
 
 template <typename Vector>
 void Gather(const std::vector<int>& bodies, const Vector& x, Eigen::VectorXd* local) {
-  for (size_t b = 0; b < bodies.size(); ++b) local->segment<3>(3 * b) = x.template segment<3>(3 * bodies[b]);
+  for (size_t b = 0; b < bodies.size(); ++b)
+    local->segment<3>(3 * b) = x.template segment<3>(3 * bodies[b]);
 }
 
 template <typename Vector>
@@ -599,7 +600,8 @@ void DescriptorModel::Impl::EvalForces(const Vector& q, const Vector& v, const E
   for (size_t b = 0; b < bodies.size(); ++b) f.segment<2>(3 * b) = bodies[b].mass * gravity;
   // f += B u, column by column (no temporary).
   for (int j = 0; j < input_matrix.outerSize(); ++j)
-    for (SparseMatrix::InnerIterator it(input_matrix, j); it; ++it) f[it.row()] += it.value() * u[j];
+    for (SparseMatrix::InnerIterator it(input_matrix, j); it; ++it)
+      f[it.row()] += it.value() * u[j];
   for (size_t e = 0; e < forces.size(); ++e) {
     const auto& bl = force_bodies[e];
     Gather(bl, q, &data->force_q[e]);

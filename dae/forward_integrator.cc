@@ -75,6 +75,7 @@ struct ForwardIntegrator::Impl {
   double horizon = 1.0;        // tf - t0 of the last Solve: the time scale of the weight scaling
   std::string callback_error;  // an exception or pattern violation inside a callback
   Eigen::VectorXd u, mu, quad_out;
+  std::vector<double> quad_start;  // the integrals up to the begin of the segment being set up
   Eigen::VectorXd jq, jv, jl, qq, qv, ql;  // Jacobian / quadrature workspaces
 
   Segment* GetSegment(int k, std::string* error);
@@ -106,7 +107,8 @@ struct ForwardIntegrator::Impl {
     w = 1.0 / (m.options.rtol * yy.array().abs() + at.array());
     if (m.options.mu_weights_from_positions && m.ggl && m.nl > 0) {
       // See IntegratorOptions::mu_weights_from_positions.
-      const double sq = kMuPositionScale * m.options.rtol * yy.segment(0, m.nq).lpNorm<Eigen::Infinity>();
+      const double sq =
+          kMuPositionScale * m.options.rtol * yy.segment(0, m.nq).lpNorm<Eigen::Infinity>();
       w.segment(2 * m.nq + m.nl, m.nl) = 1.0 / (sq + at.segment(2 * m.nq + m.nl, m.nl).array());
     }
     if (m.options.scale_weights_by_step) {
@@ -294,16 +296,25 @@ std::string ForwardIntegrator::Impl::InitSegment(Segment* s, const ConsistentSta
 
   const int nquad = quadrature ? quadrature->size() : 0;
   if (nquad > 0) {
-    if (s->num_quadratures != nquad) {
+    // IntegratorOptions::quadrature_across_segments: each segment continues the integral from
+    // its value at the segment's begin (quad_start) instead of from 0.
+    const bool create = s->num_quadratures != nquad;
+    if (create) {
       if (s->num_quadratures > 0) IDAQuadFree(mem);
       s->yq = MakeNVector(nquad, ctx.get());
+    }
+    auto yq = AsEigen(s->yq.get());
+    for (int i = 0; i < nquad; ++i)
+      yq[i] = options.quadrature_across_segments && i < static_cast<int>(quad_start.size())
+                  ? quad_start[i]
+                  : 0.0;
+    if (create) {
       if (!(err = IdaCheck(IDAQuadInit(mem, &Impl::QuadratureRhs, s->yq.get()), "IDAQuadInit",
                            &s->log))
                .empty())
         return err;
       s->num_quadratures = nquad;
     } else {
-      N_VConst(0.0, s->yq.get());
       if (!(err = IdaCheck(IDAQuadReInit(mem, s->yq.get()), "IDAQuadReInit", &s->log)).empty())
         return err;
     }
@@ -569,6 +580,7 @@ IntegrationResult ForwardIntegrator::Solve(const ConsistentState& x0, double tf,
       }
       s->begin_state = state;
       s->log.Clear();
+      m.quad_start = out->quadratures;
       if (!(error = m.InitSegment(s, state, record_for_adjoint)).empty())
         return fail(k, s->t_begin, error);
       void* mem = s->mem.get();
@@ -650,7 +662,9 @@ IntegrationResult ForwardIntegrator::Solve(const ConsistentState& x0, double tf,
         // 0.4 %). [change by "adjoint"]
         if (IDAGetQuadDky(mem, s->t_end, 0, s->yq.get()) < 0) return ida_fail(-1, "IDAGetQuadDky");
         auto yq = AsEigen(s->yq.get());
-        for (int i = 0; i < nquad; ++i) out->quadratures[i] += yq[i];
+        const bool total = m.options.quadrature_across_segments;  // yq is the running total
+        for (int i = 0; i < nquad; ++i)
+          out->quadratures[i] = yq[i] + (total ? 0.0 : m.quad_start[i]);
       }
       IntegratorStats st;
       IDAGetNumSteps(mem, &st.steps);

@@ -60,6 +60,13 @@ struct IntegratorOptions {
   // the kinks force steps ~1e-7 where the GGL Newton iteration no longer converges: MP-3b and
   // CH-8 fail without restarts, not with them.
   bool restart_at_continuous_breakpoints = true;
+  // The quadrature (QuadratureIntegrand) of each segment starts from the integral so far
+  // instead of from 0, so IDAS's test rtol |Q| + atol applies to the whole integral rather than
+  // to one segment's part of it (100x tighter on 100 restarts). Measured, PD-2b, 100 restarts,
+  // running cost with ocp::'s scaling, rtol 1e-9: 3377 -> 2525 steps (2379 without a
+  // quadrature), MP-3b 3649 -> 3048; J relative error 2e-9 -> 4e-8. Off by default: ocp::'s
+  // scaling of the running cost and its gradient tests were tuned with per-segment integrals.
+  bool quadrature_across_segments = false;
 
   bool IsValid(std::string* error) const;
 };

@@ -7,6 +7,7 @@
 //                [--rtol X] [--atol X] [--merge] [--record] [--quadrature augmented|idas|none]
 //                [--max-order K] [--no-step-scaling] [--multiplier-atol-factor X]
 //                [--velocity-atol-factor X] [--formulation ggl|index3]
+//                [--quadrature-across-segments]
 // NAME: pd-2b, mp-3b, ch-N (default: all of pd-2b mp-3b ch-2 .. ch-64). --merge integrates
 // across the continuous breakpoints of the control (restart_at_continuous_breakpoints = false).
 // Under callgrind use --repeat 1.
@@ -151,11 +152,12 @@ int main(int argc, char** argv) {
     else if (a == "--merge") options.restart_at_continuous_breakpoints = false;
     else if (a == "--restart") options.restart_at_continuous_breakpoints = true;
     else if (a == "--record") record = true;
+    else if (a == "--quadrature-across-segments") options.quadrature_across_segments = true;
     else if (a == "--quadrature") quadrature = next();
     else if (a == "--max-order") options.max_order = std::atoi(next().c_str());
     else if (a == "--no-step-scaling") options.scale_weights_by_step = false;
-    else if (a == "--multiplier-atol-factor") options.multiplier_atol_factor = std::atof(next().c_str());
-    else if (a == "--velocity-atol-factor") options.velocity_atol_factor = std::atof(next().c_str());
+    else if (a == "--multiplier-atol-factor") options.multiplier_atol_factor = std::stod(next());
+    else if (a == "--velocity-atol-factor") options.velocity_atol_factor = std::stod(next());
     else if (a == "--formulation") dae::ParseFormulation(next(), &options.formulation);
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());

@@ -1,5 +1,6 @@
 // The chain CH-N (PROBLEMS.md) at the problem files' tolerances (GGL, rtol 1e-9, atol 1e-11),
-// released from rest, stopping at the nodes of a 100-interval control grid, against the minimal-coordinate model (problems::MinimalChain, CVODE):
+// released from rest, stopping at the nodes of a 100-interval control grid, against the
+// minimal-coordinate model (problems::MinimalChain, CVODE):
 // CH-64 used to fail with IDA_CONV_FAIL near t = 0.03 (GGL's mu converged against 1 / atol_mu,
 // beyond the round-off of the Newton update; IntegratorOptions::mu_weights_from_positions).
 #include <cmath>

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "dae/catalogue_models.h"
+#include "dae/consistent_state.h"
 #include "dae/forward_integrator.h"
 #include "problems/minimal/minimal_two_link_arm.h"
 #include "tests/dae/forward_test_util.h"
@@ -43,8 +44,9 @@ class PiecewiseLinear : public ControlFunction {
   // Value at node k as seen from piece `piece` (the jump shifts the pieces from jump_node_ on).
   Eigen::Vector2d Value(int k, int piece) const {
     const double t = Node(k);
-    Eigen::Vector2d v = smooth_ ? Eigen::Vector2d(1.0 + t, -0.5 * t)
-                                : Eigen::Vector2d(2.0 * std::sin(2 * M_PI * t), std::cos(3 * M_PI * t));
+    Eigen::Vector2d v = smooth_
+                            ? Eigen::Vector2d(1.0 + t, -0.5 * t)
+                            : Eigen::Vector2d(2.0 * std::sin(2 * M_PI * t), std::cos(3 * M_PI * t));
     if (jump_node_ > 0 && piece >= jump_node_) v[0] += jump_;
     return v;
   }
@@ -72,10 +74,12 @@ struct RunResult {
   std::vector<int> first_piece;
 };
 
-RunResult Simulate(const PiecewiseLinear& u, bool restart, bool record = false) {
+RunResult Simulate(const PiecewiseLinear& u, bool restart, bool record = false,
+                   bool quadrature_across_segments = false) {
   const DescriptorModel model = MakeTwoLinkArm(1, 0.5, 1, 0.5, -M_PI / 3, -M_PI / 6);
   IntegratorOptions o;  // the defaults: GGL, rtol 1e-9, atol 1e-11
   o.restart_at_continuous_breakpoints = restart;
+  o.quadrature_across_segments = quadrature_across_segments;
   ForwardIntegrator integrator(model, o);
   const ConsistentState x0 = integrator.MakeConsistent(0.0, model.InitialPositions(),
                                                        model.InitialVelocities(), u);
@@ -184,6 +188,77 @@ TEST(MergedSegments, NoKinksNoCostFromTheBreakpoints) {
   // Measured (20 intervals): 1009 steps with restarts, 693 merged, 744 without breakpoints.
   EXPECT_LT(merged.tr.stats.steps, 0.8 * restarted.tr.stats.steps);
   EXPECT_LT(merged.tr.stats.steps, 1.1 * tr.stats.steps);
+}
+
+// The integral of |u|^2 with the quadrature continued across the restarts: the same value
+// (to the tolerance, now relative to the whole integral), no more steps.
+TEST(MergedSegments, QuadratureAcrossSegments) {
+  const PiecewiseLinear u(kIntervals, 0, 0.0);
+  double exact = 0.0;
+  const double h = kTf / kIntervals;
+  for (int k = 0; k < kIntervals; ++k) {
+    const Eigen::Vector2d a = u.Value(k, k), b = u.Value(k + 1, k);
+    exact += h / 3.0 * (a.squaredNorm() + a.dot(b) + b.squaredNorm());
+  }
+  const RunResult per_segment = Simulate(u, true);
+  const RunResult total = Simulate(u, true, false, /*quadrature_across_segments=*/true);
+  EXPECT_EQ(total.segments, kIntervals);
+  EXPECT_NEAR(per_segment.tr.quadratures[0], exact, 1e-8 * exact);
+  EXPECT_NEAR(total.tr.quadratures[0], exact, 1e-7 * exact);
+}
+
+// Where the quadrature's error test decides the steps (PD-2b's reaction-force cost, scaled to
+// ~1 as ocp:: does, 100 restarts), continuing it across the segments saves steps.
+class ReactionCost : public QuadratureIntegrand {
+ public:
+  explicit ReactionCost(const DescriptorModel& model) : model_(model), data_(model.CreateData()) {}
+  int size() const override { return 1; }
+  void Eval(double, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd&,
+            const Eigen::VectorXd& u, Eigen::VectorXd* out) const override {
+    SolveAugmentedSystem(model_, q, v, u, &data_, &a_, &lambda_);
+    out->setConstant(1, 0.5 * (u.squaredNorm() + lambda_.squaredNorm()) / 8000.0);
+  }
+
+ private:
+  const DescriptorModel& model_;
+  mutable ModelData data_;
+  mutable Eigen::VectorXd a_, lambda_;
+};
+
+TEST(MergedSegments, QuadratureAcrossSegmentsSavesSteps) {
+  const DescriptorModel model = MakePendulum(10, 1, -0.5236, 1);
+  class Swing : public ControlFunction {
+   public:
+    int nu() const override { return 1; }
+    std::vector<double> Breakpoints() const override {
+      std::vector<double> b;
+      for (int k = 1; k < 100; ++k) b.push_back(0.01 * k);
+      return b;
+    }
+    void Eval(double t, int k, Eigen::VectorXd* u, Eigen::VectorXd* u_dot) const override {
+      const double a = 20 * std::sin(2 * M_PI * 0.01 * k);
+      const double b = 20 * std::sin(2 * M_PI * 0.01 * (k + 1));
+      u->setConstant(1, a + (b - a) * (t - 0.01 * k) / 0.01);
+      if (u_dot) u_dot->setConstant(1, (b - a) / 0.01);
+    }
+  } u;
+  ReactionCost cost(model);
+  double j[2];
+  long steps[2];
+  for (int across = 0; across < 2; ++across) {
+    IntegratorOptions o;
+    o.quadrature_across_segments = across == 1;
+    ForwardIntegrator integrator(model, o);
+    const ConsistentState x0 = integrator.MakeConsistent(
+        0.0, model.InitialPositions(), model.InitialVelocities(), u, {2}, {2});
+    Trajectory tr;
+    ASSERT_EQ(integrator.Solve(x0, 1.0, u, {}, &cost, &tr).status, IntegrationStatus::kSuccess);
+    j[across] = tr.quadratures[0];
+    steps[across] = tr.stats.steps;
+  }
+  // Measured: 3090 -> 2501 steps, J 1.03253043 and 1.032530398 (3e-8 relative).
+  EXPECT_LT(steps[1], 0.85 * steps[0]);
+  EXPECT_NEAR(j[1], j[0], 1e-7 * j[0]);
 }
 
 TEST(MergedSegments, AJumpStillRestarts) {

@@ -1,6 +1,7 @@
 // The Newton matrices assembled from the mirrored Jacobian blocks (dae/newton_matrix.h): the
 // forward matrix of both formulations against central differences of the residual for every
-// catalogue model, the residual against its dense formula, and the generic block assembler (transposes, diagonals, slots, pattern reuse,
+// catalogue model, the residual against its dense formula, no allocation per call, and the
+// generic block assembler (transposes, diagonals, slots, pattern reuse,
 // the backward arrangement of DESIGN.md 2.2 built from the same blocks).
 #include <gtest/gtest.h>
 

@@ -11,6 +11,7 @@
 #include <exception>
 #include <limits>
 
+#include "dae/augmented_solver.h"
 #include "dae/consistent_state.h"
 #include "dae/idas_util.h"
 #include "dae/input_error.h"
@@ -66,6 +67,7 @@ struct ForwardIntegrator::Impl {
   ModelData data;
   JacobianBlocks blocks;
   std::unique_ptr<ForwardNewtonMatrix> newton;
+  std::unique_ptr<AugmentedSolver> augmented;  // restarts and rate estimates
   // Valid during Solve and, with record_for_adjoint, for the backward pass after it (IDAS
   // re-integrates the forward problem between checkpoints).
   const ControlFunction* control = nullptr;
@@ -351,7 +353,7 @@ void ForwardIntegrator::Impl::EstimateRates(const Segment& s, const ConsistentSt
     Eigen::VectorXd ud, a1, l1;
     control->Eval(x.t + d, s.control_segment, &ud, nullptr);
     const Eigen::VectorXd q1 = x.q + d * x.v + 0.5 * d * d * x.a, v1 = x.v + d * x.a;
-    SolveAugmentedSystem(model, q1, v1, ud, &data, &a1, &l1);
+    if (!augmented->Solve(q1, v1, ud, &l1, &a1)) return;  // singular: leave zeros
     *a_dot = (a1 - x.a) / d;
     *lambda_dot = (l1 - x.lambda) / d;
   } catch (const std::exception&) {
@@ -424,6 +426,7 @@ ForwardIntegrator::ForwardIntegrator(const DescriptorModel& model, const Integra
                      Eigen::VectorXd::Zero(m.nl), Eigen::VectorXd::Zero(m.nu),
                      m.ggl ? &m.mu : nullptr, &m.data, &m.blocks);
   m.newton = std::make_unique<ForwardNewtonMatrix>(&m.blocks, m.nq, m.nl, m.ggl);
+  m.augmented = std::make_unique<AugmentedSolver>(model);
 }
 
 ForwardIntegrator::~ForwardIntegrator() = default;
@@ -567,13 +570,22 @@ IntegrationResult ForwardIntegrator::Solve(const ConsistentState& x0, double tf,
       s->first_piece = piece_at(s->t_begin);
       s->control_segment = s->first_piece;
       if (k > 0) {
+        s->begin_state = state;  // the left limit, kept for the fallback below
         // Right limit at the breakpoint: q, v continuous, a and lambda from the new segment's u.
         try {
           Eigen::VectorXd uk;
           u.Eval(s->t_begin, s->control_segment, &uk, nullptr);
           ConsistencyOptions co;
           co.max_correction = std::numeric_limits<double>::infinity();
-          state = ProjectToConsistentState(m.model, s->t_begin, state.q, state.v, uk, {}, {}, co);
+          // q, v are consistent up to the integration error: a few Gauss-Newton steps on the
+          // prepared augmented system; the full projection (with its diagnostics) if they fail.
+          state.t = s->t_begin;
+          const double tol =
+              co.position_tolerance * std::max(1.0, state.q.lpNorm<Eigen::Infinity>());
+          if (!m.augmented->Project(tol, co.max_iterations, uk, &state.q, &state.v, &state.lambda,
+                                    &state.a))
+            state = ProjectToConsistentState(m.model, s->t_begin, s->begin_state.q,
+                                             s->begin_state.v, uk, {}, {}, co);
         } catch (const std::exception& e) {
           return fail(k, s->t_begin, std::string("restart at the breakpoint: ") + e.what());
         }

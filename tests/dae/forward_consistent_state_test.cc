@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "dae/augmented_solver.h"
 #include "dae/catalogue_models.h"
 #include "dae/consistent_state.h"
 #include "dae/forward_integrator.h"
@@ -75,6 +76,44 @@ TEST(ConsistentState, NewControlChangesOnlyAccelerationAndMultipliers) {
   EXPECT_LT((a.v - b.v).lpNorm<Eigen::Infinity>(), 1e-15);
   EXPECT_GT((a.a - b.a).norm(), 0.1);
   EXPECT_GT((a.lambda - b.lambda).norm(), 0.1);
+}
+
+// The prepared augmented solver (dae/augmented_solver.h, used at restarts and for rates) gives
+// the same multipliers and accelerations as the from-scratch solve, and its projection of a
+// slightly perturbed state lands on the manifold with the same velocities as the full one.
+TEST(AugmentedSolver, MatchesTheFromScratchSolveAndProjection) {
+  for (const DescriptorModel& model :
+       {MakePendulum(10.0, 1.0, -0.5236, 1.0), MakeTwoLinkArm(1, 0.5, 1, 0.5, -1.0, -0.5),
+        MakeSlidingMasses(10.0, 20.0, 5.0, 10.0, 1.0, 2.0), MakeChain(16)}) {
+    const int nq = model.nq();
+    const Eigen::VectorXd u = Eigen::VectorXd::LinSpaced(model.nu(), 0.5, 1.5);
+    Eigen::VectorXd q = model.InitialPositions(), v = model.InitialVelocities();
+    for (int i = 0; i < nq; ++i) {
+      q[i] += 1e-7 * std::sin(1.0 + 3.0 * i);
+      v[i] += 0.3 * std::cos(2.0 + 5.0 * i);
+    }
+    AugmentedSolver solver(model);
+    ModelData data = model.CreateData();
+    Eigen::VectorXd a_ref, l_ref, a, l;
+    SolveAugmentedSystem(model, q, v, u, &data, &a_ref, &l_ref);
+    ASSERT_TRUE(solver.Solve(q, v, u, &l, &a));
+    const double lscale = std::max(1.0, l_ref.lpNorm<Eigen::Infinity>());
+    EXPECT_LT((l - l_ref).lpNorm<Eigen::Infinity>(), 1e-12 * lscale);
+    EXPECT_LT((a - a_ref).lpNorm<Eigen::Infinity>(), 1e-12 * std::max(1.0, a_ref.norm()));
+
+    ConsistencyOptions co;
+    co.max_correction = 10.0;
+    const ConsistentState ref = ProjectToConsistentState(model, 0.0, q, v, u, {}, {}, co);
+    Eigen::VectorXd pq = q, pv = v;
+    ASSERT_TRUE(solver.Project(1e-13, 20, u, &pq, &pv, &l, &a));
+    model.CalcDerivatives(pq, pv, l, u, &data);
+    EXPECT_LT(data.phi.lpNorm<Eigen::Infinity>(), 1e-13);
+    EXPECT_LT((data.phi_q * pv).lpNorm<Eigen::Infinity>(), 1e-12);
+    // Gauss-Newton from a point 1e-7 off: the same point to second order.
+    EXPECT_LT((pq - ref.q).lpNorm<Eigen::Infinity>(), 1e-12);
+    EXPECT_LT((pv - ref.v).lpNorm<Eigen::Infinity>(), 1e-10);
+    EXPECT_LT((l - ref.lambda).lpNorm<Eigen::Infinity>(), 1e-9 * lscale);
+  }
 }
 
 }  // namespace

@@ -4,7 +4,8 @@
 // Prints wall time per solve (best of several), steps, residual and Jacobian evaluations.
 //
 //   forward_cost [--case NAME] [--control zero|swing] [--intervals N] [--repeat R]
-//                [--rtol X] [--atol X] [--merge] [--record] [--quadrature augmented|idas|none]
+//                [--rtol X] [--atol X] [--merge] [--record]
+//                [--quadrature augmented|dae-augmented|idas|none]
 //                [--max-order K] [--no-step-scaling] [--multiplier-atol-factor X]
 //                [--velocity-atol-factor X] [--formulation ggl|index3]
 //                [--quadrature-across-segments]
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include "dae/catalogue_models.h"
+#include "dae/augmented_solver.h"
 #include "dae/forward_integrator.h"
 #include "ocp/augmented_system.h"
 
@@ -59,16 +61,20 @@ class PiecewiseLinear : public dae::ControlFunction {
 // (--quadrature idas).
 class RunningCost : public dae::QuadratureIntegrand {
  public:
-  RunningCost(const dae::DescriptorModel& model, double lambda_weight, bool augmented)
-      : augmented_system_(model), w_(lambda_weight), augmented_(augmented) {}
+  // kind: "augmented" (ocp::AugmentedSystem), "dae-augmented" (dae::AugmentedSolver), "idas".
+  RunningCost(const dae::DescriptorModel& model, double lambda_weight, const std::string& kind)
+      : augmented_system_(model), solver_(model), w_(lambda_weight), kind_(kind) {}
   int size() const override { return 1; }
   void Eval(double, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
             const Eigen::VectorXd& lambda, const Eigen::VectorXd& u,
             Eigen::VectorXd* out) const override {
     out->resize(1);
     const Eigen::VectorXd* l = &lambda;
-    if (augmented_) {
+    if (kind_ == "augmented") {
       augmented_system_.Solve(q, v, u, &lambda_, nullptr);
+      l = &lambda_;
+    } else if (kind_ == "dae-augmented") {
+      solver_.Solve(q, v, u, &lambda_, nullptr);
       l = &lambda_;
     }
     (*out)[0] = 0.5 * (u.squaredNorm() + w_ * l->squaredNorm()) / scale;
@@ -77,9 +83,10 @@ class RunningCost : public dae::QuadratureIntegrand {
 
  private:
   mutable ocp::AugmentedSystem augmented_system_;
+  mutable dae::AugmentedSolver solver_;
   mutable Eigen::VectorXd lambda_;
   double w_;
-  bool augmented_;
+  std::string kind_;
 };
 
 struct Case {
@@ -172,7 +179,7 @@ int main(int argc, char** argv) {
   for (const std::string& name : names) {
     Case c = MakeCase(name);
     PiecewiseLinear u(0.0, 1.0, NodeValues(control, c.model.nu(), intervals));
-    RunningCost cost(c.model, c.lambda_weight, quadrature == "augmented");
+    RunningCost cost(c.model, c.lambda_weight, quadrature);
     std::vector<double> ts;
     for (int k = 0; k <= intervals; ++k) ts.push_back(static_cast<double>(k) / intervals);
     Eigen::VectorXd u0;

@@ -51,11 +51,20 @@ struct ForwardIntegrator::Impl {
     bool recording = false;  // the last Solve recorded this segment for the adjoint
     double t_begin = 0.0, t_end = 0.0;
     double h0 = 0.0;  // initial step of the current run
-    // Control piece (ControlFunction::Eval's segment) of the sub-interval being integrated;
-    // first_piece on [t_begin, stops[0]), first_piece + j after stops[j - 1].
+    // Control piece (ControlFunction::Eval's segment) at t_begin; on a segment with stops,
+    // first_piece on [t_begin, stops[0]), first_piece + j after stops[j - 1] (PieceAt).
     int control_segment = 0;
     int first_piece = 0;
     std::vector<double> stops;  // continuous breakpoints crossed without a restart
+    // The control piece at t for the callbacks: with continuous breakpoints inside the segment,
+    // from t itself (the right piece at a breakpoint; u is continuous there). Steps may
+    // straddle those breakpoints, and IDAS re-integrates the forward problem between adjoint
+    // checkpoints long after the forward pass.
+    int PieceAt(double t) const {
+      if (stops.empty()) return control_segment;
+      return first_piece +
+             static_cast<int>(std::upper_bound(stops.begin(), stops.end(), t) - stops.begin());
+    }
     ConsistentState begin_state, end_state;
   };
 
@@ -79,6 +88,7 @@ struct ForwardIntegrator::Impl {
   Eigen::VectorXd u, mu, quad_out;
   std::vector<double> quad_start;  // the integrals up to the begin of the segment being set up
   Eigen::VectorXd jq, jv, jl, qq, qv, ql;  // Jacobian / quadrature workspaces
+  Eigen::VectorXd sample_lambda;
 
   Segment* GetSegment(int k, std::string* error);
   std::string InitSegment(Segment* s, const ConsistentState& x0, bool record);
@@ -139,7 +149,7 @@ int ForwardIntegrator::Impl::Residual(double t, N_Vector yy, N_Vector yp, N_Vect
   auto* s = static_cast<Impl::Segment*>(user_data);
   Impl& m = *s->owner;
   try {
-    m.control->Eval(t, s->control_segment, &m.u, nullptr);
+    m.control->Eval(t, s->PieceAt(t), &m.u, nullptr);
     ForwardResidual(m.model, m.ggl, AsEigen(yy), AsEigen(yp), m.u, &m.data, AsEigen(rr));
     // Non-finite values come from the model or the control, not from a too-large step (a
     // recoverable return would let IDAS creep towards the bad time with ever smaller steps).
@@ -165,7 +175,7 @@ int ForwardIntegrator::Impl::Jacobian(double t, double c_j, N_Vector yy, N_Vecto
     m.jv = Eigen::Map<const Eigen::VectorXd>(y + nq, nq);
     m.jl = Eigen::Map<const Eigen::VectorXd>(y + 2 * nq, nl);
     if (m.ggl) m.mu = Eigen::Map<const Eigen::VectorXd>(y + 2 * nq + nl, nl);
-    m.control->Eval(t, s->control_segment, &m.u, nullptr);
+    m.control->Eval(t, s->PieceAt(t), &m.u, nullptr);
     FillJacobianBlocks(m.model, m.jq, m.jv, m.jl, m.u, m.ggl ? &m.mu : nullptr, &m.data,
                        &m.blocks);
     std::string error;
@@ -198,7 +208,7 @@ int ForwardIntegrator::Impl::QuadratureRhs(double t, N_Vector yy, N_Vector, N_Ve
     m.qq = Eigen::Map<const Eigen::VectorXd>(y, nq);
     m.qv = Eigen::Map<const Eigen::VectorXd>(y + nq, nq);
     m.ql = Eigen::Map<const Eigen::VectorXd>(y + 2 * nq, nl);
-    m.control->Eval(t, s->control_segment, &m.u, nullptr);
+    m.control->Eval(t, s->PieceAt(t), &m.u, nullptr);
     m.quadrature->Eval(t, m.qq, m.qv, m.ql, m.u, &m.quad_out);
     if (m.quad_out.size() != N_VGetLength(rq)) {
       m.callback_error = "quadrature integrand returned " + std::to_string(m.quad_out.size()) +
@@ -396,12 +406,17 @@ void ForwardIntegrator::Impl::Unpack(N_Vector yv, Eigen::VectorXd* q, Eigen::Vec
 void ForwardIntegrator::Impl::Sample(const Segment& s, double t, const Eigen::VectorXd& q,
                                      const Eigen::VectorXd& v, const Eigen::VectorXd& lambda,
                                      int col, Trajectory* out) {
-  control->Eval(t, s.control_segment, &u, nullptr);
+  control->Eval(t, s.PieceAt(t), &u, nullptr);
   out->t[col] = t;
   out->u.col(col) = u;
   out->q.col(col) = q;
   out->v.col(col) = v;
   out->lambda.col(col) = lambda;
+  // Across continuous breakpoints IDAS's lambda comes from a polynomial spanning the kink of
+  // lambda' (MP-3a, PWL: 3.5e-6 of max |lambda| instead of < 1e-6): report the multipliers of
+  // the augmented system at (q, v, u) there, as accurate as q and v.
+  if (!s.stops.empty() && nl > 0 && augmented->Solve(q, v, u, &sample_lambda, nullptr))
+    out->lambda.col(col) = sample_lambda;
   model.CalcDerivatives(q, v, lambda, u, &data);
   out->phi_norm[col] = nl ? data.phi.lpNorm<Eigen::Infinity>() : 0.0;
   out->phi_dot_norm[col] = nl ? (data.phi_q * v).lpNorm<Eigen::Infinity>() : 0.0;
@@ -621,46 +636,36 @@ IntegrationResult ForwardIntegrator::Solve(const ConsistentState& x0, double tf,
         return fail(k, tcur, what);
       };
 
-      // Sub-intervals between the stops (one without merging). Outputs on each: [a, b) with the
-      // right limit at a, and b too on the very last one. IDAS stops exactly at b
-      // (IDASetStopTime), so no step straddles a breakpoint and every residual evaluation is on
-      // one smooth piece of u; across a stop it keeps its step size, order and history.
+      // Outputs on this segment: [t_begin, t_end) with the right limit at t_begin, and t_end too
+      // on the last segment. Continuous breakpoints inside the segment are crossed without
+      // stopping there: IDAS's re-integration between adjoint checkpoints must reproduce the
+      // forward steps, and it knows no stops but the segment end (with stops at the nodes it
+      // took other steps and overran its per-checkpoint storage). The callbacks take the piece
+      // of u from t (Segment::PieceAt).
       bool stepped = false;
-      const int nsub = static_cast<int>(s->stops.size()) + 1;
-      for (int j = 0; j < nsub; ++j) {
-        const double a = j == 0 ? s->t_begin : s->stops[j - 1];
-        const double b = j + 1 == nsub ? s->t_end : s->stops[j];
-        const bool last_sub = last && j + 1 == nsub;
-        if (j > 0) s->control_segment = piece_at(a);
-        if (nsub > 1) {
-          const int flag = IDASetStopTime(mem, b);
-          if (flag < 0) return ida_fail(flag, "IDASetStopTime");
+      for (; next_out < nt; ++next_out) {
+        const double t = output_times[next_out];
+        if (!(last ? t <= s->t_end + eps : t < s->t_end - eps)) break;
+        if (t <= s->t_begin + eps && !stepped) {
+          m.Sample(*s, s->t_begin, state.q, state.v, state.lambda, next_out, out);
+          continue;
         }
-        for (; next_out < nt; ++next_out) {
-          const double t = output_times[next_out];
-          if (!(last_sub ? t <= b + eps : t < b - eps)) break;
-          if (t <= s->t_begin + eps && !stepped) {
-            m.Sample(*s, s->t_begin, state.q, state.v, state.lambda, next_out, out);
-            continue;
-          }
-          const double tout = std::min(std::max(t, a), b);
-          if (tout > tret || !stepped) {
-            const int flag = advance(tout);
-            if (flag < 0) return ida_fail(flag, record_for_adjoint ? "IDASolveF" : "IDASolve");
-            stepped = true;
-          } else {
-            // Already integrated past tout (duplicate output time, or the stop at a): interpolate.
-            if (IDAGetDky(mem, tout, 0, s->y.get()) < 0) return ida_fail(-1, "IDAGetDky");
-          }
-          m.Unpack(s->y.get(), &q, &v, &lambda);
-          m.Sample(*s, t, q, v, lambda, next_out, out);
-        }
-        // Up to b (exactly, not overshooting the breakpoint).
-        if (!stepped || tret < b) {
-          const int flag = advance(b);
+        const double tout = std::min(std::max(t, s->t_begin), s->t_end);
+        if (tout > tret || !stepped) {
+          const int flag = advance(tout);
           if (flag < 0) return ida_fail(flag, record_for_adjoint ? "IDASolveF" : "IDASolve");
           stepped = true;
+        } else {
+          // Already integrated past tout (duplicate output time): interpolate.
+          if (IDAGetDky(mem, tout, 0, s->y.get()) < 0) return ida_fail(-1, "IDAGetDky");
         }
+        m.Unpack(s->y.get(), &q, &v, &lambda);
+        m.Sample(*s, t, q, v, lambda, next_out, out);
+      }
+      // Up to the segment end (IDASetStopTime: exactly, not overshooting the breakpoint).
+      if (!stepped || tret < s->t_end) {
+        const int flag = advance(s->t_end);
+        if (flag < 0) return ida_fail(flag, record_for_adjoint ? "IDASolveF" : "IDASolve");
       }
       s->end_state.t = s->t_end;
       m.Unpack(s->y.get(), &s->end_state.q, &s->end_state.v, &s->end_state.lambda);

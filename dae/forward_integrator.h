@@ -77,14 +77,17 @@ class ForwardIntegrator {
   // A segment is the span between two restarts of IDAS (one IDAS memory, re-projected state at
   // its begin). With IntegratorOptions::restart_at_continuous_breakpoints (the default) every
   // control breakpoint is a restart, so segment k is control interval k. Without it, a segment
-  // spans several control pieces: it restarts only where u jumps, and IDAS merely stopped at the
-  // breakpoints listed by segment_breakpoints(k) (no re-projection, a' and lambda' continuous
-  // there only as far as u is).
+  // spans several control pieces: it restarts only where u jumps, and IDAS integrates straight
+  // across the breakpoints listed by segment_breakpoints(k) (no stop, no re-projection; steps
+  // may straddle them; a' and lambda' are continuous there only as far as u is). A backward
+  // problem on such a segment sees the same: IDAS re-integrates the forward problem between
+  // checkpoints with u evaluated on the piece containing each time; it has to handle the kinks
+  // of its own integrands (the basis functions of the gradient) itself.
   int num_segments() const;
   double segment_begin(int k) const;
   double segment_end(int k) const;
   // Continuous breakpoints strictly inside segment k, increasing (empty with restarts at every
-  // breakpoint).
+  // breakpoint). The pieces of u between them are segment_first_control_piece(k) + j.
   const std::vector<double>& segment_breakpoints(int k) const;
   // The control piece (ControlFunction::Eval's segment argument) on [segment_begin(k), first
   // breakpoint); piece + j after segment_breakpoints(k)[j - 1].

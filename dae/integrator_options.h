@@ -49,16 +49,21 @@ struct IntegratorOptions {
   int checkpoint_steps = 100;
   // Restart (new IDAS segment, order 1, re-projection) at every control breakpoint. When false,
   // breakpoints where the control says u is continuous (ControlFunction::IsContinuousAt) are
-  // crossed without a restart: IDAS stops exactly there (IDASetStopTime) and goes on with its
-  // step size, order and history; one integrator segment then spans several control pieces
-  // (ForwardIntegrator::segment_breakpoints). Jumps of u always restart. The default keeps one
-  // segment per control interval, which ocp::'s adjoint relies on.
+  // crossed without a restart and without stopping: IDAS keeps its step size, order and history,
+  // steps may straddle the breakpoint, and the callbacks evaluate u on the piece containing
+  // their time. (No stop there: IDAS's re-integration between adjoint checkpoints must
+  // reproduce the forward steps and knows no stops but the segment end.) One integrator segment
+  // then spans several control pieces (ForwardIntegrator::segment_breakpoints), and the
+  // reported multipliers on it come from the augmented system at (q, v, u) (IDAS's lambda,
+  // interpolated across a kink of lambda', was off by 3.5e-6 of max |lambda| on MP-3a). Jumps
+  // of u always restart. The default keeps one segment per control interval, which ocp::'s
+  // adjoint relies on.
   // Measured (bench/forward_accuracy/forward_cost, PWL on 100 intervals, rtol 1e-9): a smooth
-  // control (u = 0) takes 5-6x fewer steps without restarts (PD-2b 3385 -> 540); where the
-  // slope jumps (the solution's v'' jumps, BDF windows across a node lose their order) only
-  // 1.0-1.6x fewer, and J is less accurate (PD-2b 5e-8 relative instead of 2e-9). At rtol 1e-12
-  // the kinks force steps ~1e-7 where the GGL Newton iteration no longer converges: MP-3b and
-  // CH-8 fail without restarts, not with them.
+  // control (u = 0) takes 4.5-7x fewer steps without restarts (PD-2b 3385 -> 487, MP-3b
+  // 3344 -> 724); where the slope jumps at every node (the solution's v'' jumps there) only
+  // 1.1-1.8x fewer (PD-2b 3377 -> 1904), J to 1e-8 relative either way. At rtol 1e-12 the kinks
+  // force steps ~1e-7 where the GGL Newton iteration no longer converges: MP-3b and CH-8 fail
+  // without restarts, not with them.
   bool restart_at_continuous_breakpoints = true;
   // The quadrature (QuadratureIntegrand) of each segment starts from the integral so far
   // instead of from 0, so IDAS's test rtol |Q| + atol applies to the whole integral rather than

@@ -1,8 +1,9 @@
 // The chain CH-N (PROBLEMS.md) at the problem files' tolerances (GGL, rtol 1e-9, atol 1e-11),
-// released from rest, stopping at the nodes of a 100-interval control grid, against the
+// released from rest, crossing the nodes of a 100-interval control grid, against the
 // minimal-coordinate model (problems::MinimalChain, CVODE):
-// CH-64 used to fail with IDA_CONV_FAIL near t = 0.03 (GGL's mu converged against 1 / atol_mu,
-// beyond the round-off of the Newton update; IntegratorOptions::mu_weights_from_positions).
+// CH-64 used to fail with IDA_CONV_FAIL (dmoc simulate: t = 0.26; with 100 restarts: t = 0.04):
+// GGL's mu converged against 1 / atol_mu, beyond the round-off of the Newton update after the
+// small steps of a restart (IntegratorOptions::mu_weights_from_positions).
 #include <cmath>
 #include <vector>
 
@@ -16,8 +17,7 @@
 namespace dae {
 namespace {
 
-// u = 0 as a piecewise-linear control on 100 intervals (nodes every 0.01, continuous), the
-// integration stopping at every node without restarts.
+// u = 0 as a piecewise-linear control on 100 intervals (nodes every 0.01, continuous).
 class ZeroOnNodes : public ControlFunction {
  public:
   explicit ZeroOnNodes(int nu) : nu_(nu) {}
@@ -37,10 +37,11 @@ class ZeroOnNodes : public ControlFunction {
   int nu_;
 };
 
-IntegrationResult RunChain(int n, IntegratorOptions options, Trajectory* tr) {
+IntegrationResult RunChain(int n, IntegratorOptions options, Trajectory* tr,
+                           bool restart = false) {
   const DescriptorModel model = MakeChain(n);
   ZeroOnNodes zero(n);
-  options.restart_at_continuous_breakpoints = false;
+  options.restart_at_continuous_breakpoints = restart;
   ForwardIntegrator integrator(model, options);
   const ConsistentState x0 = integrator.MakeConsistent(0.0, model.InitialPositions(),
                                                        model.InitialVelocities(), zero);
@@ -73,11 +74,18 @@ TEST_P(ChainTest, FreeFallMatchesMinimalModel) {
 
 INSTANTIATE_TEST_SUITE_P(Links, ChainTest, ::testing::Values(2, 8, 32, 64));
 
+TEST(ChainTest, SixtyFourLinksWithRestartsAtEveryNode) {
+  Trajectory tr;
+  const IntegrationResult r = RunChain(64, IntegratorOptions(), &tr, /*restart=*/true);
+  EXPECT_EQ(r.status, IntegrationStatus::kSuccess) << r.message;
+}
+
 TEST(ChainTest, PerComponentMuWeightsFailOnSixtyFourLinks) {
   IntegratorOptions o;
   o.mu_weights_from_positions = false;
   Trajectory tr;
-  const IntegrationResult r = RunChain(64, o, &tr);
+  // With a restart at every node (the small steps after each restart), as dmoc simulate ran it.
+  const IntegrationResult r = RunChain(64, o, &tr, /*restart=*/true);
   EXPECT_EQ(r.status, IntegrationStatus::kFailure);
   EXPECT_NE(r.message.find("IDA_CONV_FAIL"), std::string::npos) << r.message;
 }

@@ -7,10 +7,14 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <idas/idas.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
 
 #include "dae/catalogue_models.h"
 #include "dae/consistent_state.h"
 #include "dae/forward_integrator.h"
+#include "dae/idas_util.h"
 #include "problems/minimal/minimal_two_link_arm.h"
 #include "tests/dae/forward_test_util.h"
 
@@ -158,8 +162,8 @@ TEST(MergedSegments, OneSegmentAcrossContinuousNodesAsAccurateAndCheaper) {
   EXPECT_NEAR(restarted.tr.quadratures[0], exact, 1e-8 * exact);
   EXPECT_NEAR(merged.tr.quadratures[0], exact, 1e-8 * exact);
   // Each kink still costs steps (the solution's v'' jumps: BDF windows across it lose their
-  // order), about as many as a restart: measured 1297 merged / 1339 with restarts, and
-  // 1404 / 1327 after small changes of the Newton weights.
+  // order), about as many as a restart: measured 1372 merged / 1408 with restarts (and
+  // 1404 / 1327 after round-off-level changes: the step counts are that sensitive).
   EXPECT_LT(merged.tr.stats.steps, 1.25 * restarted.tr.stats.steps);
 }
 
@@ -185,7 +189,7 @@ TEST(MergedSegments, NoKinksNoCostFromTheBreakpoints) {
                        kTf, smooth, testing::Grid(0, kTf, 2 * kIntervals), nullptr, &tr)
                 .status,
             IntegrationStatus::kSuccess);
-  // Measured (20 intervals): 1009 steps with restarts, 693 merged, 744 without breakpoints.
+  // Measured (20 intervals): 1118 steps with restarts, 783 merged, 764 without breakpoints.
   EXPECT_LT(merged.tr.stats.steps, 0.8 * restarted.tr.stats.steps);
   EXPECT_LT(merged.tr.stats.steps, 1.1 * tr.stats.steps);
 }
@@ -277,8 +281,8 @@ TEST(MergedSegments, AJumpStillRestarts) {
   EXPECT_DOUBLE_EQ(r.tr.u(0, 2 * jump_node), u.Value(jump_node, jump_node)[0]);
 }
 
-// IDASolveF (checkpointing) takes a slightly different step sequence across the stops than
-// IDASolve (measured: 1e-9 apart), both within the tolerances.
+// IDASolveF (checkpointing) takes a slightly different step sequence than IDASolve across the
+// interior output times (measured: 1e-9 apart), both within the tolerances.
 TEST(MergedSegments, RecordingForTheAdjointIsAsAccurate) {
   const PiecewiseLinear u(kIntervals, 0, 0.0);
   const RunResult recorded = Simulate(u, false, /*record=*/true);
@@ -286,6 +290,58 @@ TEST(MergedSegments, RecordingForTheAdjointIsAsAccurate) {
   const testing::Comparison c = CompareWithMinimal(u, recorded.tr);
   EXPECT_LT(c.max_theta_error, 1e-7);
   EXPECT_LT(c.relative_lambda_error(), 1e-6);
+}
+
+// A backward IDAS problem on the merged segment (y_B' = 1, only to make IDAS re-integrate the
+// forward problem between its checkpoints, without the forward pass's stops): every residual
+// evaluation must still use the control piece that contains its time.
+class CheckedPiecewiseLinear : public PiecewiseLinear {
+ public:
+  using PiecewiseLinear::PiecewiseLinear;
+  void Eval(double t, int segment, Eigen::VectorXd* u, Eigen::VectorXd* u_dot) const override {
+    const double tol = 1e-9;
+    if (t < Node(segment) - tol || t > Node(segment + 1) + tol) ++wrong_piece;
+    PiecewiseLinear::Eval(t, segment, u, u_dot);
+  }
+  mutable int wrong_piece = 0;
+};
+
+int BackwardResidual(double, N_Vector, N_Vector, N_Vector, N_Vector yp_b, N_Vector r_b, void*) {
+  N_VGetArrayPointer(r_b)[0] = N_VGetArrayPointer(yp_b)[0] - 1.0;
+  return 0;
+}
+
+TEST(MergedSegments, ReintegrationForTheAdjointUsesThePieceOfEachTime) {
+  const CheckedPiecewiseLinear u(kIntervals, 0, 0.0);
+  const DescriptorModel model = MakeTwoLinkArm(1, 0.5, 1, 0.5, -M_PI / 3, -M_PI / 6);
+  IntegratorOptions o;
+  o.restart_at_continuous_breakpoints = false;
+  o.checkpoint_steps = 50;
+  ForwardIntegrator integrator(model, o);
+  const ConsistentState x0 = integrator.MakeConsistent(0.0, model.InitialPositions(),
+                                                       model.InitialVelocities(), u);
+  Trajectory tr;
+  ASSERT_EQ(integrator.Solve(x0, kTf, u, {}, nullptr, &tr, /*record=*/true).status,
+            IntegrationStatus::kSuccess);
+  ASSERT_EQ(integrator.num_segments(), 1);
+  EXPECT_EQ(u.wrong_piece, 0);
+
+  void* mem = integrator.segment_memory(0);
+  SUNContext ctx = integrator.sun_context();
+  int which = -1;
+  ASSERT_GE(IDACreateB(mem, &which), 0);
+  NVectorPtr y_b = MakeNVector(1, ctx), yp_b = MakeNVector(1, ctx);
+  N_VConst(1.0, yp_b.get());
+  ASSERT_GE(IDAInitB(mem, which, &BackwardResidual, kTf, y_b.get(), yp_b.get()), 0);
+  ASSERT_GE(IDASStolerancesB(mem, which, 1e-8, 1e-10), 0);
+  SunMatrixPtr a(SUNDenseMatrix(1, 1, ctx));
+  SunLinearSolverPtr ls(SUNLinSol_Dense(y_b.get(), a.get(), ctx));
+  ASSERT_GE(IDASetLinearSolverB(mem, which, ls.get(), a.get()), 0);
+  ASSERT_GE(IDASolveB(mem, 0.0, IDA_NORMAL), 0);
+  double t = 0.0;
+  ASSERT_GE(IDAGetB(mem, which, &t, y_b.get(), yp_b.get()), 0);
+  EXPECT_NEAR(N_VGetArrayPointer(y_b.get())[0], -kTf, 1e-8);  // y_B(0) = 0 - (tf - 0)
+  EXPECT_EQ(u.wrong_piece, 0);
 }
 
 }  // namespace

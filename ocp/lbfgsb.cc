@@ -87,15 +87,8 @@ void MinimizeLbfgsb(const SolverOptions& options, Objective* objective, Eigen::V
   Eigen::VectorXd x = *c, g;
   double f = 0.0;
   std::string error;
-  if (!monitor.Evaluate(x, &f, &g, &error)) {
-    monitor.Finish(TerminationType::kEvaluationFailure, "initial point: " + error);
-    return;
-  }
-  double gradient_norm = monitor.StationarityNorm(x, g);
-  IterationRecord initial;
-  initial.cost = f;
-  initial.gradient_norm = gradient_norm;
-  monitor.Record(initial);
+  double gradient_norm = 0.0;
+  if (!monitor.EvaluateInitialPoint(x, &f, &g, &gradient_norm)) return;
 
   LbfgsMemory memory(options.lbfgs_memory);
   while (!monitor.StopBeforeIteration(f, gradient_norm)) {

@@ -214,4 +214,19 @@ void MinimizerMonitor::Finish(TerminationType type, const std::string& message) 
   summary_->total_time_seconds = Seconds();
 }
 
+bool MinimizerMonitor::EvaluateInitialPoint(const Eigen::VectorXd& c, double* cost,
+                                            Eigen::VectorXd* gradient, double* gradient_norm) {
+  std::string error;
+  if (!Evaluate(c, cost, gradient, &error)) {
+    Finish(TerminationType::kEvaluationFailure, "initial point: " + error);
+    return false;
+  }
+  *gradient_norm = StationarityNorm(c, *gradient);
+  IterationRecord initial;
+  initial.cost = *cost;
+  initial.gradient_norm = *gradient_norm;
+  Record(initial);
+  return true;
+}
+
 }  // namespace ocp

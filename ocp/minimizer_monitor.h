@@ -38,6 +38,10 @@ class MinimizerMonitor {
 
   // sqrt(g_F^T G^-1 g_F), g_F = g without the binding set (box_constraints.h).
   double StationarityNorm(const Eigen::VectorXd& c, const Eigen::VectorXd& g) const;
+  // The start every method shares: evaluates J and dJ/dc at c, records iteration 0 and returns
+  // true; on failure finishes with kEvaluationFailure ("initial point: ...") and returns false.
+  bool EvaluateInitialPoint(const Eigen::VectorXd& c, double* cost, Eigen::VectorXd* gradient,
+                            double* gradient_norm);
   static double Relative(double norm, double cost);
 
   // Appends the record after filling iteration, counters and times; prints it and calls the

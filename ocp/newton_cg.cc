@@ -131,16 +131,9 @@ void MinimizeNewtonCg(const SolverOptions& options, Objective* objective, Eigen:
   Eigen::VectorXd x = *c, g;
   double f = 0.0;
   std::string error;
-  if (!monitor.Evaluate(x, &f, &g, &error)) {
-    monitor.Finish(TerminationType::kEvaluationFailure, "initial point: " + error);
-    return;
-  }
-  double gradient_norm = monitor.StationarityNorm(x, g);
+  double gradient_norm = 0.0;
+  if (!monitor.EvaluateInitialPoint(x, &f, &g, &gradient_norm)) return;
   const double initial_gradient_norm = gradient_norm;
-  IterationRecord initial;
-  initial.cost = f;
-  initial.gradient_norm = gradient_norm;
-  monitor.Record(initial);
 
   HessianVectorProduct hessian(&monitor);
   SteihaugPath path;

@@ -13,15 +13,8 @@ void MinimizeSweep(const SolverOptions& options, Objective* objective, Eigen::Ve
   Eigen::VectorXd x = *c, g;
   double f = 0.0;
   std::string error;
-  if (!monitor.Evaluate(x, &f, &g, &error)) {
-    monitor.Finish(TerminationType::kEvaluationFailure, "initial point: " + error);
-    return;
-  }
-  double gradient_norm = monitor.StationarityNorm(x, g);
-  IterationRecord initial;
-  initial.cost = f;
-  initial.gradient_norm = gradient_norm;
-  monitor.Record(initial);
+  double gradient_norm = 0.0;
+  if (!monitor.EvaluateInitialPoint(x, &f, &g, &gradient_norm)) return;
 
   double omega = options.sweep_relaxation;
   bool stopped = false;

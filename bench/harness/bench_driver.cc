@@ -30,11 +30,11 @@ namespace fs = std::filesystem;
 
 const double kNan = std::numeric_limits<double>::quiet_NaN();
 
-// The catalogue problems of the accuracy table. Of the chains only CH-2: CH-4 costs three
-// minutes of the ten (L-BFGS 20 s, Newton-CG 40 s, the sweep past its time limit) and says
-// nothing CH-2 does not; larger chains are in the scaling section only.
+// The catalogue problems of the accuracy table: every problem with a reference (the reference
+// covers chains up to CH-4). CH-4 costs about three minutes (L-BFGS 20 s, Newton-CG 40 s, the
+// sweep past its time limit); larger chains are in the scaling section only.
 const std::vector<std::string> kAccuracyProblems = {"sm-1a", "sm-1b", "sm-1c", "pd-2a",
-                                                    "pd-2b", "mp-3a", "mp-3b", "ch-2"};
+                                                    "pd-2b", "mp-3a", "mp-3b", "ch-2", "ch-4"};
 const std::vector<std::string> kQuickAccuracyProblems = {"sm-1c", "pd-2b"};
 const std::vector<std::string> kMethods = {"lbfgs", "sweep", "newton-cg"};
 const std::vector<std::string> kQuickMethods = {"lbfgs"};

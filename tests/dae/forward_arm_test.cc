@@ -49,11 +49,7 @@ TEST_P(ArmTest, FreeSwingMatchesMinimalModel) {
   const problems::MinimalTwoLinkArm mm(kM1, kL1, kM2, kL2);
   const auto cmp = testing::RunSmooth(model, mm, X0(), Zero, Zero,
                                       Options(c.formulation, c.rtol, c.atol), Grid(0, kTf, 100));
-  EXPECT_LT(cmp.max_theta_error, kThetaTol);
-  EXPECT_LT(cmp.max_position_error, kThetaTol);
-  EXPECT_LT(cmp.relative_lambda_error(), c.lambda_tol);
-  EXPECT_LT(cmp.max_phi, kPhiTol);
-  EXPECT_LT(cmp.max_phi_dot, kPhiDotTol);
+  ExpectMatchesMinimalModel(cmp, c.lambda_tol);
 }
 
 TEST_P(ArmTest, DrivenArmMatchesMinimalModel) {

@@ -46,11 +46,7 @@ TEST_P(PendulumTest, FreeSwingMatchesMinimalModel) {
   const problems::MinimalPendulum mm(kM, kL);
   const auto cmp = testing::RunSmooth(model, mm, X0(), Zero, Zero,
                                       Options(c.formulation, c.rtol, c.atol), Grid(0, kTf, 100));
-  EXPECT_LT(cmp.max_theta_error, kThetaTol);
-  EXPECT_LT(cmp.max_position_error, kThetaTol);
-  EXPECT_LT(cmp.relative_lambda_error(), c.lambda_tol);
-  EXPECT_LT(cmp.max_phi, kPhiTol);
-  EXPECT_LT(cmp.max_phi_dot, kPhiDotTol);
+  ExpectMatchesMinimalModel(cmp, c.lambda_tol);
 }
 
 TEST_P(PendulumTest, SinusoidalTorqueMatchesMinimalModel) {

@@ -91,6 +91,19 @@ inline Comparison Compare(const problems::MinimalModel& mm, const Trajectory& tr
 
 // Integrates the descriptor model from its own initial state and the minimal model from x0
 // with the smooth control u, both sampled on `times`.
+// The acceptance check shared by the pendulum and arm tests (task: theta and positions 1e-7
+// absolute, lambda lambda_tol relative to max |lambda|, |Phi| < 1e-10, |Phi_q v| < 1e-8).
+constexpr double kAcceptanceThetaTol = 1e-7;
+constexpr double kAcceptancePhiTol = 1e-10;
+constexpr double kAcceptancePhiDotTol = 1e-8;
+inline void ExpectMatchesMinimalModel(const Comparison& cmp, double lambda_tol) {
+  EXPECT_LT(cmp.max_theta_error, kAcceptanceThetaTol);
+  EXPECT_LT(cmp.max_position_error, kAcceptanceThetaTol);
+  EXPECT_LT(cmp.relative_lambda_error(), lambda_tol);
+  EXPECT_LT(cmp.max_phi, kAcceptancePhiTol);
+  EXPECT_LT(cmp.max_phi_dot, kAcceptancePhiDotTol);
+}
+
 inline Comparison RunSmooth(const DescriptorModel& model, const problems::MinimalModel& mm,
                             const Eigen::VectorXd& x0, const Signal& u, const Signal& u_dot,
                             const IntegratorOptions& options, const std::vector<double>& times,

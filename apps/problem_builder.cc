@@ -63,6 +63,7 @@ ocp::Problem BuildProblem(const ProblemSpec& spec,
   p.t0 = spec.t0;
   p.tf = spec.tf;
   HeldIndices(spec, &p.held_q, &p.held_v);
+  p.max_initial_correction = spec.initial_state.max_correction;
   p.control.kind = spec.control.kind;
   p.control.intervals = spec.control.intervals;
   p.control.initial_coefficients = spec.control.initial_coefficients;

@@ -5,6 +5,8 @@
 #include <cstdio>
 
 #include "apps/model_builder.h"
+#include "dae/forward_integrator.h"
+#include "ocp/control_parameterization.h"
 #include "ocp/solution.h"
 #include "ocp/solve.h"
 #include "ocp/solver_summary.h"
@@ -22,6 +24,16 @@ SolveOutcome SolveLoaded(const LoadedProblem& p, bool log) {
       std::fflush(stdout);
     };
   }
+  // An initial state the constraints cannot absorb within initial_state.max_correction is the
+  // file's fault (exit 2, like simulate), not an optimiser failure: check it before iterating.
+  WithFile(p.spec.file, [&]() {
+    const ocp::ParameterizedControl guess(p.problem.MakeParameterization(),
+                                          p.problem.InitialCoefficients());
+    dae::ForwardIntegrator(*p.model, options.integrator)
+        .MakeConsistent(p.spec.t0, p.problem.InitialPositions(), p.problem.InitialVelocities(),
+                        guess, p.problem.held_q, p.problem.held_v,
+                        p.problem.max_initial_correction);
+  });
   ocp::SolverSummary summary;
   ocp::Solution solution;
   WithFile(p.spec.file, [&]() {

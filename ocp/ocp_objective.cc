@@ -125,7 +125,7 @@ bool OcpObjective::Simulate(const Eigen::VectorXd& c, const std::vector<double>&
   try {
     const dae::ConsistentState x0 = forward_->MakeConsistent(
         problem_.t0, problem_.InitialPositions(), problem_.InitialVelocities(), *control_,
-        problem_.held_q, problem_.held_v);
+        problem_.held_q, problem_.held_v, problem_.max_initial_correction);
     integrand_->scale = RunningCostScale(x0, c);
     fr = forward_->Solve(x0, problem_.tf, *control_, times, integrand_.get(), traj,
                          gradient != nullptr);

@@ -43,6 +43,8 @@ void Problem::Validate() const {
   for (int i : held_v)
     if (i < 0 || i >= nq)
       throw dae::InputError(where, "held velocity index " + std::to_string(i) + " out of range");
+  if (!(max_initial_correction > 0.0))
+    throw dae::InputError(where, "max_initial_correction must be positive, got " + std::to_string(max_initial_correction));
 
   const std::string cw = "control";
   if (control.intervals < 1)

@@ -38,6 +38,9 @@ struct Problem {
   Eigen::VectorXd v0;
   std::vector<int> held_q;
   std::vector<int> held_v;
+  // Largest change MakeConsistent may make to any coordinate or velocity that is not held;
+  // beyond it the initial state is reported as inconsistent (an input error), not silently moved.
+  double max_initial_correction = 1e-2;
 
   ControlSettings control;
 

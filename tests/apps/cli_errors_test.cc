@@ -198,6 +198,21 @@ TEST_F(CliErrors, InitialStateTooFarFromTheConstraints) {
   ExpectError("pend.yaml", "--set bodies.rod.position=[0.5,0.5]", {"initial state"});
 }
 
+TEST_F(CliErrors, SolveHonoursTheInitialStateMaxCorrection) {
+  // The rod's centre 0.05 off the pin circle: beyond the default max_correction (0.01) solve
+  // refuses the state like simulate does; with max_correction 0.1 it moves it and solves.
+  const std::string off = "--set 'bodies.rod.position=[0.5*cos(-1)+0.05,0.5*sin(-1)]'";
+  const RunResult refused = RunDmoc("solve pend.yaml --out out " + off, dir_);
+  EXPECT_EQ(refused.exit_code, 2) << refused.err;
+  EXPECT_NE(refused.err.find("initial state"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("more than 0.01"), std::string::npos) << refused.err;
+  EXPECT_TRUE(DirectoryEmptyOrMissing(dir_ + "/out")) << "outputs left behind";
+  const RunResult allowed =
+      RunDmoc("solve pend.yaml --out out2 " + off + " --set initial_state.max_correction=0.1", dir_);
+  EXPECT_EQ(allowed.exit_code, 0) << allowed.err;
+  EXPECT_FALSE(ReadFile(dir_ + "/out2/summary.json").empty());
+}
+
 TEST_F(CliErrors, IntegratorFailureIsANumericalError) {
   ExpectError("pend.yaml", "--set solver.integrator.max_steps=2",
               {"integration failed"}, 1);

@@ -48,6 +48,11 @@ class TabulatedControl : public dae::ControlFunction {
   }
   int nu() const override { return static_cast<int>(u_.rows()); }
   std::vector<double> Breakpoints() const override { return breakpoints_; }
+  // Linear interpolation (and constant continuation before the first row): u is continuous at
+  // every sample time, only du/dt jumps.
+  bool IsContinuousAt(int breakpoint_index) const override {
+    return breakpoint_index >= 0 && breakpoint_index < static_cast<int>(breakpoints_.size());
+  }
   void Eval(double t, int segment, Eigen::VectorXd* u, Eigen::VectorXd* u_dot) const override {
     // The interval of the table that holds the segment, so that a breakpoint gets the one-sided
     // value of its segment.
@@ -95,6 +100,7 @@ std::unique_ptr<dae::ControlFunction> InitialGuessControl(const LoadedProblem& p
         : parameterization(std::move(par)), control(parameterization, std::move(c)) {}
     int nu() const override { return control.nu(); }
     std::vector<double> Breakpoints() const override { return control.Breakpoints(); }
+    bool IsContinuousAt(int i) const override { return control.IsContinuousAt(i); }
     void Eval(double t, int s, Eigen::VectorXd* u, Eigen::VectorXd* u_dot) const override {
       control.Eval(t, s, u, u_dot);
     }

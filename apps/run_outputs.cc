@@ -30,6 +30,7 @@ nlohmann::json MakeSummary(const LoadedProblem& p, const SimulationResult& sim,
   j["forward_solves"] = info.forward_solves;
   j["backward_solves"] = info.backward_solves;
   j["gradient_norm"] = Number(info.gradient_norm);
+  j["relative_gradient_norm"] = Number(info.relative_gradient_norm);
   j["wall_seconds"] = info.wall_seconds;
   j["max_constraint_violation"] = Number(sim.max_constraint_violation);
   j["control"] = {{"parameterization", ocp::ControlKindName(p.spec.control.kind)},
@@ -42,6 +43,15 @@ nlohmann::json MakeSummary(const LoadedProblem& p, const SimulationResult& sim,
                      {"steps", st.steps},
                      {"residual_evals", st.residual_evals},
                      {"jacobian_evals", st.jacobian_evals}};
+  if (info.command == "solve") {
+    const ocp::SolverOptions& so = p.spec.solver.options;
+    j["solver"] = {{"method", ocp::MethodName(so.method)},
+                   {"max_iterations", so.max_iterations},
+                   {"max_evaluations", so.max_evaluations},
+                   {"gradient_tolerance", so.gradient_tolerance},
+                   {"cost_tolerance", so.cost_tolerance},
+                   {"time_limit", Number(so.time_limit_seconds)}};  // null: none
+  }
   j["multiplier_convention"] = kMultiplierConvention;
   j["columns"] = TrajectoryColumns(*p.model);
   return j;

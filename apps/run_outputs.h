@@ -21,10 +21,13 @@ struct RunInfo {
   long forward_solves = 0;
   long backward_solves = 0;
   double gradient_norm = std::nan("");  // NaN: not computed (written as null)
+  // ||G^-1 g||_G / max(1, |J|), what gradient_tolerance is compared with (solve only).
+  double relative_gradient_norm = std::nan("");
   double wall_seconds = 0.0;
 };
 
-// The summary as JSON (also what batch reads back).
+// The summary as JSON (also what batch reads back). A solve also records the optimiser's
+// settings ("solver": method and stopping options of the file after --set).
 nlohmann::json MakeSummary(const LoadedProblem& p, const SimulationResult& sim,
                            const RunInfo& info);
 

@@ -51,6 +51,7 @@ SolveOutcome SolveLoaded(const LoadedProblem& p, bool log) {
   info.forward_solves = summary.forward_solves + 1;
   info.backward_solves = summary.backward_solves + 1;
   info.gradient_norm = summary.final_gradient_norm;
+  info.relative_gradient_norm = summary.final_relative_gradient_norm;
   info.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!summary.IsSolutionUsable()) {

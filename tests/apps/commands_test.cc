@@ -38,6 +38,13 @@ TEST(Commands, SolveAndReferenceAgreeOnTheSlidingMasses) {
   }
   EXPECT_EQ(s["problem"], "sm-1c");
   EXPECT_TRUE(s["converged"].get<bool>());
+  // The optimiser's settings as the file gives them, and the norm its test compared.
+  EXPECT_EQ(s["solver"]["method"], "lbfgs");
+  EXPECT_EQ(s["solver"]["max_iterations"].get<int>(), 200);
+  EXPECT_EQ(s["solver"]["gradient_tolerance"].get<double>(), 1e-6);
+  EXPECT_TRUE(s["solver"]["time_limit"].is_null());
+  EXPECT_LE(s["relative_gradient_norm"].get<double>(), 1e-6);
+  EXPECT_GT(s["relative_gradient_norm"].get<double>(), 0.0);
   EXPECT_GE(s["forward_solves"].get<int>(), s["backward_solves"].get<int>());
   EXPECT_LT(s["max_constraint_violation"].get<double>(), 1e-8);
   const std::string csv = ReadFile(dir + "/solve/trajectory.csv");

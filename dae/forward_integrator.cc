@@ -32,6 +32,25 @@ std::string Num(double x) {
   return buf;
 }
 
+// The KLU setup while recording for the adjoint: a fresh numeric factorization (klu_factor,
+// partial pivoting) at every Newton-matrix update, on the symbolic analysis of the first one
+// (the pattern never changes). The factors are then a function of the matrix alone, as IDAS's
+// re-integration between adjoint checkpoints needs (klu_refactor reuses the pivots of the last
+// klu_factor: a history the re-integration does not share, so it took other steps and overran
+// its per-checkpoint storage: segfault in IDASolveB). SUNLinSol_KLUReInit before every setup
+// did the same but re-ran the symbolic analysis (COLAMD) each time: 14 % of a PD-2b gradient.
+int (*g_klu_setup)(SUNLinearSolver, SUNMatrix) = nullptr;  // SUNDIALS' own, for the first factorization
+
+int FreshKluSetup(SUNLinearSolver ls, SUNMatrix a) {
+  auto* c = static_cast<SUNLinearSolverContent_KLU>(ls->content);
+  if (c->first_factorize || !c->symbolic) return g_klu_setup(ls, a);
+  if (c->numeric) sun_klu_free_numeric(&c->numeric, &c->common);
+  c->numeric = sun_klu_factor(SM_INDEXPTRS_S(a), SM_INDEXVALS_S(a), SM_DATA_S(a), c->symbolic,
+                              &c->common);
+  c->last_flag = c->numeric ? SUNLS_SUCCESS : SUNLS_PACKAGE_FAIL_UNREC;
+  return c->last_flag;
+}
+
 }  // namespace
 
 struct ForwardIntegrator::Impl {
@@ -189,8 +208,8 @@ int ForwardIntegrator::Impl::Jacobian(double t, double c_j, N_Vector yy, N_Vecto
     // bit for bit, took more steps than the checkpoint interval holds and overran IDAS's data
     // array (segfault in IDASolveB, MP-3b with > checkpoint_steps steps per segment).
     // [change by "adjoint"]
-    // Only when recording: it changes the rounding of index-3 multipliers (forward_arm_test).
-    if (s->recording) SUNLinSol_KLUReInit(s->ls.get(), J, SM_NNZ_S(J), SUNKLU_REINIT_PARTIAL);
+    // Only when recording (FreshKluSetup, installed by InitSegment): it changes the rounding of
+    // index-3 multipliers (forward_arm_test).
     return 0;
   } catch (const std::exception& e) {
     m.callback_error = std::string("Jacobian at t = ") + Num(t) + ": " + e.what();
@@ -297,11 +316,14 @@ std::string ForwardIntegrator::Impl::InitSegment(Segment* s, const ConsistentSta
              .empty())
       return err;
     IDASetJacFn(mem, &Impl::Jacobian);
+    if (!g_klu_setup) g_klu_setup = s->ls->ops->setup;
   } else {
     if (!(err = IdaCheck(IDAReInit(mem, x0.t, s->y.get(), s->yp.get()), "IDAReInit", &s->log))
              .empty())
       return err;
   }
+  // The KLU object's ops are its own: the fresh-factorization setup only while recording.
+  s->ls->ops->setup = record ? &FreshKluSetup : g_klu_setup;
   s->h0 = options.initial_step > 0.0 ? options.initial_step : InitialStep(*s, x0, a_dot);
   IDASetInitStep(mem, s->h0);
   IDASetStopTime(mem, s->t_end);

@@ -17,6 +17,9 @@ SunContext::~SunContext() {
 NVectorPtr MakeNVector(int n, SUNContext ctx) {
   NVectorPtr v(N_VNew_Serial(n, ctx));
   if (!v) throw std::runtime_error("N_VNew_Serial failed");
+  // IDAS's multi-vector operations (N_VLinearCombination etc.) as single loops instead of
+  // chains of N_VLinearSum calls; IDAS clones its own vectors from these, so they inherit it.
+  N_VEnableFusedOps_Serial(v.get(), SUNTRUE);
   N_VConst(0.0, v.get());
   return v;
 }

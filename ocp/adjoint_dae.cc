@@ -68,23 +68,20 @@ Eigen::VectorXd AdjointDae::ForwardLambda(const Eigen::VectorXd& q, const Eigen:
 }
 
 void AdjointDae::SetForwardPoint(const double* y, const Eigen::VectorXd& u) {
-  Eigen::Map<const Eigen::VectorXd> q(y, nq_), v(y + nq_, nq_), lambda(y + 2 * nq_, nl_);
+  // Copies into workspaces of fixed size: no allocation at the backward residual points.
+  yq_ = Eigen::Map<const Eigen::VectorXd>(y, nq_);
+  yv_ = Eigen::Map<const Eigen::VectorXd>(y + nq_, nq_);
+  yl_ = Eigen::Map<const Eigen::VectorXd>(y + 2 * nq_, nl_);
   if (recompute_lambda) {
-    const Eigen::VectorXd qq = q, vv = v;
-    const Eigen::VectorXd lam = ForwardLambda(qq, vv, lambda, u);
-    if (ggl()) {
-      const Eigen::VectorXd mu = Eigen::Map<const Eigen::VectorXd>(y + 2 * nq_ + nl_, nl_);
-      SetForwardPoint(qq, vv, lam, &mu, u);
-    } else {
-      SetForwardPoint(qq, vv, lam, nullptr, u);
-    }
-    return;
+    ylam_ = yl_;
+    augmented_.Solve(yq_, yv_, u, &ylam_, nullptr);
   }
+  const Eigen::VectorXd& lambda = recompute_lambda ? ylam_ : yl_;
   if (ggl()) {
-    const Eigen::VectorXd mu = Eigen::Map<const Eigen::VectorXd>(y + 2 * nq_ + nl_, nl_);
-    SetForwardPoint(q, v, lambda, &mu, u);
+    ymu_ = Eigen::Map<const Eigen::VectorXd>(y + 2 * nq_ + nl_, nl_);
+    SetForwardPoint(yq_, yv_, lambda, &ymu_, u);
   } else {
-    SetForwardPoint(q, v, lambda, nullptr, u);
+    SetForwardPoint(yq_, yv_, lambda, nullptr, u);
   }
 }
 

@@ -120,6 +120,7 @@ class AdjointDae {
   std::vector<Term> terms_;
   dae::BlockSparseAssembler forward_, backward_;
   Eigen::VectorXd g_q_, g_v_, g_lambda_, g_u_;
+  Eigen::VectorXd yq_, yv_, yl_, ylam_, ymu_;  // SetForwardPoint(y) workspaces
 };
 
 }  // namespace ocp

@@ -68,7 +68,7 @@ struct AdjointSolver::Impl {
   std::vector<std::unique_ptr<Segment>> segments;
   const dae::ControlFunction* control = nullptr;
   std::string callback_error;
-  Eigen::VectorXd u;
+  Eigen::VectorXd u, quad_r;
 
   // attempt 0, 1, 2: the preferred first step, the other strategy, a thousand times smaller.
   std::string Prepare(Segment* s, const ProjectedAdjoint& start, double t_end, double scale,
@@ -179,7 +179,8 @@ int AdjointSolver::Impl::QuadratureRhs(double t, N_Vector yy, N_Vector, N_Vector
     const Eigen::Map<const Eigen::VectorXd> a_v(N_VGetArrayPointer(yB) + nq, nq);
     // The adjoint part -B^T a_v of the stationarity integrand g_u - B^T a_v (F_u = -B in F2),
     // times the active basis functions; the g_u part is exact (ControlTermsGradient).
-    const Eigen::VectorXd r = -(m.adjoint.model().input_matrix().transpose() * a_v);
+    Eigen::VectorXd& r = m.quad_r;  // workspace: no allocation per call
+    r.noalias() = -(m.adjoint.model().input_matrix().transpose() * a_v);
     double phi[2];
     const int piece = s->PieceAt(t);
     m.param.BasisValues(t, piece, phi);

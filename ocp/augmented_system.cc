@@ -3,11 +3,18 @@
 namespace ocp {
 
 AugmentedSystem::AugmentedSystem(const dae::DescriptorModel& model)
-    : model_(model), data_(model.CreateData()), minv_(model.mass_diagonal().cwiseInverse()) {}
+    : model_(model), fast_(model), data_(model.CreateData()), minv_(model.mass_diagonal().cwiseInverse()) {}
 
 void AugmentedSystem::Solve(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                             const Eigen::VectorXd& u, Eigen::VectorXd* lambda,
                             Eigen::VectorXd* accel) {
+  if (fast_.Solve(q, v, u, lambda, accel)) return;
+  SolveGeneral(q, v, u, lambda, accel);
+}
+
+void AugmentedSystem::SolveGeneral(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                                   const Eigen::VectorXd& u, Eigen::VectorXd* lambda,
+                                   Eigen::VectorXd* accel) {
   const int nl = model_.nlambda();
   model_.CalcDerivatives(q, v, Eigen::VectorXd::Zero(nl), u, &data_);
   const dae::SparseMatrix& g = data_.phi_q;

@@ -4,7 +4,11 @@
 //     [ M      -Phi_q^T ] [ v'     ]   [ f               ]
 //     [ Phi_q   0       ] [ lambda ] = [ -(Phi_q v)_q v  ]
 //
-// through the Schur complement S = Phi_q M^-1 Phi_q^T (sparse LDLT, pattern analysed once).
+// through the Schur complement S = Phi_q M^-1 Phi_q^T: dae::AugmentedSolver (S refilled in place
+// from a product list, LDL^T analysed once, no allocation per call), with the general sparse
+// product as a fallback when that solver reports S singular (the old path: it returns whatever
+// the factorization gives, as before). Called at every quadrature and adjoint residual point,
+// so its cost matters (was 24 % of a PD-2b gradient with S rebuilt by a sparse product).
 // ocp:: evaluates every lambda-dependent quantity (running cost, adjoint residual, terminal
 // conditions) with these multipliers instead of IDAS's: IDAS keeps lambda out of its error test
 // and its first tiny steps after a restart see a Newton matrix conditioned like 1/h^2 (GGL) or
@@ -15,6 +19,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCholesky>
 
+#include "dae/augmented_solver.h"
 #include "dae/descriptor_model.h"
 
 namespace ocp {
@@ -33,7 +38,11 @@ class AugmentedSystem {
                              double step = 1e-5);
 
  private:
+  void SolveGeneral(const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& u,
+                    Eigen::VectorXd* lambda, Eigen::VectorXd* accel);
+
   const dae::DescriptorModel& model_;
+  dae::AugmentedSolver fast_;
   dae::ModelData data_;
   Eigen::VectorXd minv_;
   Eigen::SimplicialLDLT<dae::SparseMatrix> ldlt_;

@@ -10,3 +10,8 @@ if(TARGET dmoc_ocp)
   add_executable(forward_cost forward_cost.cc)
   target_link_libraries(forward_cost PRIVATE dmoc_ocp dmoc_dae)
 endif()
+# Cost of one objective evaluation with gradient (forward + adjoint) on PD-2b and MP-3b.
+if(TARGET dmoc_ocp)
+  add_executable(gradient_cost gradient_cost.cc)
+  target_link_libraries(gradient_cost PRIVATE dmoc_ocp dmoc_dae)
+endif()

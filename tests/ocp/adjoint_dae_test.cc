@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "dae/consistent_state.h"
 #include "dae/newton_matrix.h"
 #include "ocp/adjoint_dae.h"
 #include "ocp/catalogue_problems.h"
@@ -232,6 +233,29 @@ TEST(AugmentedSystem, LambdaRateMatchesTheForwardSolution) {
   EXPECT_LT((rate - fd).lpNorm<Eigen::Infinity>(), 1e-5 * fd.lpNorm<Eigen::Infinity>());
   // And the augmented lambda is IDAS's (GGL, rtol 1e-10).
   EXPECT_LT((l0 - x.lambda).lpNorm<Eigen::Infinity>(), 1e-6 * l0.lpNorm<Eigen::Infinity>());
+}
+
+// The fast path of AugmentedSystem (dae::AugmentedSolver, S refilled in place) gives the
+// multipliers and accelerations of the dense reference (dae::SolveAugmentedSystem) at points of
+// a forward solution, and so do the AdjointDae's forward-point multipliers.
+TEST(AugmentedSystem, MatchesTheReferenceAugmentedSolve) {
+  for (const char* id : {"PD-2b", "MP-3b", "CH-8"}) {
+    Fixture fx(id, Formulation::kGGL);
+    const auto& model = *fx.problem.model;
+    AugmentedSystem aug(model);
+    dae::ModelData data = model.CreateData();
+    for (int k : {0, 4, 9}) {
+      const ForwardPoint x = fx.End(k);
+      Eigen::VectorXd lambda, accel, l_ref, a_ref;
+      aug.Solve(x.q, x.v, x.u, &lambda, &accel);
+      dae::SolveAugmentedSystem(model, x.q, x.v, x.u, &data, &a_ref, &l_ref);
+      EXPECT_LT((lambda - l_ref).lpNorm<Eigen::Infinity>(), 1e-12 * l_ref.lpNorm<Eigen::Infinity>())
+          << id << " segment " << k;
+      EXPECT_LT((accel - a_ref).lpNorm<Eigen::Infinity>(),
+                1e-12 * std::max(1.0, a_ref.lpNorm<Eigen::Infinity>()))
+          << id << " segment " << k;
+    }
+  }
 }
 
 }  // namespace

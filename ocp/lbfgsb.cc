@@ -5,6 +5,7 @@
 #include <deque>
 #include <string>
 
+#include "dae/input_error.h"
 #include "ocp/box_line_search.h"
 #include "ocp/minimizer_monitor.h"
 
@@ -26,6 +27,22 @@ class LbfgsMemory {
   explicit LbfgsMemory(int capacity) : capacity_(capacity) {}
   bool empty() const { return pairs_.empty(); }
   void Clear() { pairs_.clear(); }
+
+  // The newest `capacity` pairs of *pairs (sizes checked by the caller), and back.
+  void Load(const LbfgsPairs& pairs) {
+    for (size_t i = 0; i < pairs.s.size(); ++i) {
+      if (static_cast<int>(pairs_.size()) == capacity_) pairs_.pop_front();
+      pairs_.push_back({pairs.s[i], pairs.y[i]});
+    }
+  }
+  void Save(LbfgsPairs* pairs) const {
+    pairs->s.clear();
+    pairs->y.clear();
+    for (const Pair& p : pairs_) {
+      pairs->s.push_back(p.s);
+      pairs->y.push_back(p.y);
+    }
+  }
 
   // Stores (s, y) when it has positive curvature; returns whether it did.
   bool Update(const Eigen::VectorXd& s, const Eigen::VectorXd& y, const Eigen::VectorXd& g) {
@@ -54,13 +71,14 @@ class LbfgsMemory {
       alpha[i] = rho[i] * s[i].dot(q);
       q -= alpha[i] * y[i];
     }
-    double gamma = 1.0;
+    // gamma: the largest s^T y / y^T G^-1 y of the memory (see lbfgsb.h).
+    double gamma = 0.0;
     for (int i = m - 1; i >= 0; --i) {
       if (rho[i] == 0.0) continue;
       const double yHy = y[i].dot(objective.ApplyInverseGram(y[i]).cwiseProduct(mask));
-      if (yHy > 0.0) gamma = 1.0 / (rho[i] * yHy);
-      break;
+      if (yHy > 0.0) gamma = std::max(gamma, 1.0 / (rho[i] * yHy));
     }
+    if (!(gamma > 0.0)) gamma = 1.0;
     Eigen::VectorXd r = gamma * objective.ApplyInverseGram(q).cwiseProduct(mask);
     for (int i = 0; i < m; ++i) {
       if (rho[i] == 0.0) continue;
@@ -82,7 +100,33 @@ class LbfgsMemory {
 
 void MinimizeLbfgsb(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
                     SolverSummary* summary) {
+  MinimizeLbfgsb(options, objective, c, summary, nullptr);
+}
+
+void MinimizeLbfgsb(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
+                    SolverSummary* summary, LbfgsPairs* pairs) {
   MinimizerMonitor monitor(options, objective, c, summary);
+  LbfgsMemory memory(options.lbfgs_memory);
+  if (pairs) {
+    if (pairs->s.size() != pairs->y.size())
+      throw dae::InputError("LbfgsPairs", std::to_string(pairs->s.size()) + " s but " +
+                                              std::to_string(pairs->y.size()) + " y vectors");
+    for (size_t i = 0; i < pairs->s.size(); ++i) {
+      if (pairs->s[i].size() != c->size() || pairs->y[i].size() != c->size())
+        throw dae::InputError("LbfgsPairs", "pair " + std::to_string(i) + " has " +
+                                                std::to_string(pairs->s[i].size()) + " / " +
+                                                std::to_string(pairs->y[i].size()) +
+                                                " entries, c " + std::to_string(c->size()));
+    }
+    memory.Load(*pairs);
+  }
+  struct SaveOnExit {
+    const LbfgsMemory& memory;
+    LbfgsPairs* pairs;
+    ~SaveOnExit() {
+      if (pairs) memory.Save(pairs);
+    }
+  } save_on_exit{memory, pairs};
   const BoxConstraints& box = monitor.box();
   Eigen::VectorXd x = *c, g;
   double f = 0.0;
@@ -90,7 +134,6 @@ void MinimizeLbfgsb(const SolverOptions& options, Objective* objective, Eigen::V
   double gradient_norm = 0.0;
   if (!monitor.EvaluateInitialPoint(x, &f, &g, &gradient_norm)) return;
 
-  LbfgsMemory memory(options.lbfgs_memory);
   while (!monitor.StopBeforeIteration(f, gradient_norm)) {
     const Eigen::VectorXd mask = box.EpsilonFreeMask(x, g, objective->ApplyInverseGram(g));
     Eigen::VectorXd d = memory.Direction(g, mask, *objective);

@@ -2,9 +2,13 @@
 //
 // Unconstrained, the direction is d = -H g from the two-loop recursion over the last m pairs
 // s = c_{k+1} - c_k, y = g_{k+1} - g_k, with the initial inverse Hessian
-//     H0 = gamma G^-1,   gamma = s^T y / (y^T G^-1 y)   (newest pair),
+//     H0 = gamma G^-1,   gamma = max over the stored pairs of s^T y / (y^T G^-1 y),
 // so H0 g is the L2 gradient of J: the quasi-Newton model starts from the right operator and
-// the iteration count does not grow with the number of control intervals. Until a pair exists
+// the iteration count does not grow with the number of control intervals. The largest gamma
+// rather than the newest pair's: an optimal control Hessian is G times a bulk plus a compact
+// part (here the terminal penalties), each pair's gamma is an inverse Rayleigh quotient, and H0
+// should be the inverse of the bulk, the smallest curvature seen, while the pairs carry the
+// large eigenvalues (measured: MP-3b 120 -> 96 evaluations, PD-2b 11 -> 10). Until a pair exists
 // (and after a reset) the step is the L2 steepest descent -G^-1 g with first trial
 // t0 = min(1, 1 / ||G^-1 g||_G) and a tight curvature condition c2 = min(c2, 0.1) (a nearly
 // exact line minimum gives a first pair worth keeping); afterwards t0 = 1. The step length
@@ -24,6 +28,8 @@
 // failed to evaluate). Called by ocp::Minimize; usable directly with the same contract.
 #pragma once
 
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "ocp/objective.h"
@@ -34,5 +40,16 @@ namespace ocp {
 
 void MinimizeLbfgsb(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
                     SolverSummary* summary);
+
+// The memory of a solve, oldest pair first (s = c_{k+1} - c_k, y = g_{k+1} - g_k).
+struct LbfgsPairs {
+  std::vector<Eigen::VectorXd> s, y;
+};
+// As above, starting from the memory *pairs (its newest lbfgs_memory pairs; empty: none) and
+// leaving the final memory there: a solve continued on a nearby objective (ocp::Solve's accuracy
+// continuation) keeps its curvature model. Pairs whose sizes do not match c throw
+// dae::InputError. pairs may be null.
+void MinimizeLbfgsb(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
+                    SolverSummary* summary, LbfgsPairs* pairs);
 
 }  // namespace ocp

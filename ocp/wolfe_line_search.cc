@@ -27,9 +27,14 @@ struct Trial {
 
 // Fraction of the bracket kept clear at each end, so that every zoom trial shrinks it.
 constexpr double kZoomSafeguard = 0.1;
-// Extrapolation to [t + 1.1 (t - t_prev), t + 4 (t - t_prev)] (More-Thuente).
+// Extrapolation to [t + 1.1 (t - t_prev), t + 4 (t - t_prev)] (More-Thuente) ...
 constexpr double kMinExtrapolation = 1.1;
 constexpr double kMaxExtrapolation = 4.0;
+// ... or up to t + 100 (t - t_prev) when phi' grew from t_prev to t (phi convex there), so the
+// cubic is a model worth following: a first step whose length is a guess (L-BFGS's steepest
+// descent, 1 / ||G^-1 g||_G) then reaches the line minimum in one extrapolation instead of one
+// per factor 4 (measured: PD-2b's first step 4 -> 3 trials, 0.0064 -> 0.23 in one jump).
+constexpr double kMaxModelExtrapolation = 100.0;
 // A bracket this narrow relative to the step cannot be resolved in double precision.
 constexpr double kRelativeBracketWidth = 1e-12;
 
@@ -95,7 +100,9 @@ LineSearchResult WolfeLineSearch(const LineSearchFunction& phi, double value0, d
       return accept(current, LineSearchStatus::kSufficientDecrease);
     }
     const double width = step - previous.step;
-    const double low = step + kMinExtrapolation * width, high = step + kMaxExtrapolation * width;
+    const double factor =
+        current.derivative > previous.derivative ? kMaxModelExtrapolation : kMaxExtrapolation;
+    const double low = step + kMinExtrapolation * width, high = step + factor * width;
     double next = CubicMinimizer(previous.step, previous.value, previous.derivative, step,
                                  current.value, current.derivative);
     next = std::isnan(next) ? high : std::min(high, std::max(low, next));

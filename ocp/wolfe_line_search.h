@@ -3,7 +3,8 @@
 //   curvature            |phi'(t)| <= c2 |phi'(0)|
 // Bracketing with safeguarded cubic extrapolation, then zoom with safeguarded cubic
 // interpolation (Nocedal & Wright, Algorithms 3.5 and 3.6; extrapolation bounds as in
-// More-Thuente). A failed evaluation at t counts as "too far": t becomes the upper end of the
+// More-Thuente, widened to 100 times the last width while phi' grows, i.e. where phi is convex
+// and the cubic a fair model). A failed evaluation at t counts as "too far": t becomes the upper end of the
 // bracket and the search bisects toward the last good point, so the step shrinks.
 //
 // Near a minimiser the decrease of J, O(|g|^2), drowns in the rounding (or integration) error

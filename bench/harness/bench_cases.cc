@@ -14,10 +14,14 @@
 #include <Eigen/Core>
 
 #include "apps/loaded_problem.h"
+#include "apps/outputs.h"
 #include "apps/solve_core.h"
 #include "bench/harness/statistics.h"
 #include "dae/input_error.h"
+#include "ocp/catalogue_problems.h"
 #include "ocp/ocp_objective.h"
+#include "ocp/solve.h"
+#include "ocp/solver_summary.h"
 #include "problems/reference/reference_problem.h"
 #include "problems/reference/solve_reference.h"
 
@@ -265,6 +269,85 @@ Json RunGradient(const CaseOptions& o) {
   return j;
 }
 
+// The coefficients of a control written on the grid nodes (trajectory.csv): piecewise linear,
+// the node values; piecewise constant, the value at each interval's left node (the right
+// limit, which the CSV holds). The CSV prints the shortest exact decimal, so they are exact.
+Eigen::VectorXd CoefficientsFromCsv(const std::string& csv, const std::vector<std::string>& inputs,
+                                    const ocp::ControlParameterization& par) {
+  const apps::CsvTable table = apps::ReadCsv(csv);
+  const std::vector<double>& nodes = par.nodes();
+  const int tcol = table.Column("t");
+  const int bases = par.num_parameters() / par.nu();
+  if (tcol < 0 || static_cast<int>(table.rows.size()) != static_cast<int>(nodes.size())) {
+    throw dae::InputError(csv, "expected a column t and one row per grid node (" +
+                                   std::to_string(nodes.size()) + ")");
+  }
+  Eigen::VectorXd c(par.num_parameters());
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    const int col = table.Column(inputs[i]);
+    if (col < 0) throw dae::InputError(csv, "no column '" + inputs[i] + "'");
+    for (int k = 0; k < bases; ++k) {
+      if (std::abs(table.rows[k][tcol] - nodes[k]) > 1e-12) {
+        throw dae::InputError(csv, "row " + std::to_string(k + 1) + " is not at node t = " +
+                                       std::to_string(nodes[k]));
+      }
+      c[par.index(k, static_cast<int>(i))] = table.rows[k][col];
+    }
+  }
+  return c;
+}
+
+Json RunCore(const CaseOptions& o) {
+  const apps::LoadedProblem p = Load(o, false);
+  const ocp::ControlParameterization file_par = p.problem.MakeParameterization();
+  const ocp::Problem core =
+      ocp::MakeCatalogueProblem(CatalogueId(o.problem), file_par.kind(), file_par.intervals());
+  const ocp::SolverOptions& options = p.spec.solver.options;
+  Json j;
+  j["size"] = ProblemSize(p);
+  bool ok = true;
+  if (!o.controls.empty()) {
+    const Eigen::VectorXd c =
+        CoefficientsFromCsv(o.controls, p.spec.InputNames(), core.MakeParameterization());
+    // The core's J at the point, and the file's problem through the same objective class: the
+    // first against summary.json says file == code, the second that the objective and the
+    // final solve of ocp::Solve agree.
+    for (const auto& [key, problem] :
+         {std::pair<const char*, const ocp::Problem*>{"J_core_at_controls", &core},
+          {"J_file_at_controls", &p.problem}}) {
+      ocp::OcpObjective objective(*problem, options.integrator);
+      double cost = 0.0;
+      std::string error;
+      const bool e = objective.Evaluate(c, &cost, nullptr, &error);
+      j[key] = e ? Json(cost) : Json(nullptr);
+      if (!e) j[std::string(key) + "_error"] = error;
+      ok = ok && e;
+    }
+  }
+  if (o.core_solve) {
+    const auto start = std::chrono::steady_clock::now();
+    ocp::SolverSummary summary;
+    ocp::Solution solution;
+    ocp::Solve(options, core, apps::OutputTimes(p), p.problem.InitialCoefficients(), &summary,
+               &solution);
+    Json s;
+    s["seconds"] = SecondsSince(start);
+    s["termination"] = ocp::TerminationTypeName(summary.termination_type);
+    s["message"] = summary.message;
+    s["iterations"] = summary.num_iterations;
+    s["forward_solves"] = summary.forward_solves + 1;
+    s["backward_solves"] = summary.backward_solves + 1;
+    s["relative_gradient_norm"] = summary.final_relative_gradient_norm;
+    s["ok"] = summary.IsSolutionUsable() && solution.ok;
+    s["J"] = s["ok"].get<bool>() ? Json(solution.cost) : Json(nullptr);
+    if (!solution.ok) s["error"] = solution.message;
+    j["solve"] = s;
+    ok = ok && s["ok"].get<bool>();
+  }
+  j["ok"] = ok;
+  return j;
+}
+
 Json RunBaseline(const CaseOptions& o) {
 #ifdef DMOC_BENCH_HAVE_BASELINE
   const int n = o.intervals > 0 ? o.intervals : 100;
@@ -319,11 +402,13 @@ nlohmann::json RunCase(const CaseOptions& o) {
     j = RunReference(o);
   } else if (o.kind == "gradient") {
     j = RunGradient(o);
+  } else if (o.kind == "core") {
+    j = RunCore(o);
   } else if (o.kind == "baseline") {
     j = RunBaseline(o);
   } else {
     throw dae::InputError("--case", "unknown kind '" + o.kind +
-                                        "' (solve, reference, gradient, baseline)");
+                                        "' (solve, reference, gradient, core, baseline)");
   }
   j["kind"] = o.kind;
   j["problem"] = o.problem;

@@ -14,6 +14,10 @@
 //              Pontryagin, multiple shooting), its J and u on the same control grid.
 //   gradient   one gradient evaluation (forward + backward) and one forward solve of
 //              ocp::OcpObjective at the initial guess (the scaling curve on CH-N).
+//   core       the problem built in code (ocp::MakeCatalogueProblem) with the file's control
+//              grid and solver options, no problem file: J of its objective at the control of
+//              a CSV (`controls`, a trajectory.csv of `dmoc solve`), and with core_solve its own
+//              ocp::Solve from the file's initial guess (catalogue_solves.h).
 //   baseline   baselines::SolveCollocation (Hermite-Simpson + IPOPT, minimal coordinates) with
 //              `intervals` piecewise-constant intervals (only when built with IPOPT).
 #pragma once
@@ -26,7 +30,7 @@
 namespace bench {
 
 struct CaseOptions {
-  std::string kind;        // "solve" | "reference" | "gradient" | "baseline"
+  std::string kind;        // "solve" | "reference" | "gradient" | "core" | "baseline"
   std::string problem;     // file id: "pd-2b", "ch-16"
   std::string method;      // solve: "lbfgs" | "sweep" | "newton-cg"
   int intervals = 0;       // control intervals; 0: the file's
@@ -38,6 +42,10 @@ struct CaseOptions {
   // solve: the optimiser's wall-clock limit (solver.time_limit; termination TIME_LIMIT); 0: the
   // file's. Keeps a method that crawls (the sweep on CH-4) from taking the whole run.
   double time_limit_seconds = 0.0;
+  // core: the CSV whose control columns at the grid nodes are the coefficients to evaluate,
+  // and whether to run the core's own solve as well.
+  std::string controls;
+  bool core_solve = false;
 };
 
 // The problem file of a case.

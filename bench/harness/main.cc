@@ -1,6 +1,8 @@
-// dmoc_bench: the benchmark harness (bench/README.md). Two modes:
+// dmoc_bench: the benchmark harness (bench/README.md). Three modes:
 //   dmoc_bench [--quick] [--json F] [--markdown F] ...   runs every case, each in a child
 //                                                       process, and writes the results
+//   dmoc_bench --catalogue [--only IDS] [--batch MODE]   every shipped file through dmoc solve
+//                                                       and dmoc batch (catalogue_solves.h)
 //   dmoc_bench --case KIND --problem ID ... --result F   one case (what the children run)
 // Benchmarks compare, they never pass or fail: the exit code is 0 whenever results were
 // written, whatever they say.
@@ -15,6 +17,7 @@
 
 #include "bench/harness/bench_cases.h"
 #include "bench/harness/bench_driver.h"
+#include "bench/harness/catalogue_solves.h"
 #include "bench/harness/child_process.h"
 #include "bench/harness/markdown_report.h"
 
@@ -64,6 +67,19 @@ int main(int argc, char** argv) {
   app.add_option("--only", driver.only, "only these problem ids (e.g. pd-2b ch-8)");
   app.add_option("--skip", skip, "sections to leave out: accuracy baselines scaling batch");
   app.add_option("--render", render, "only re-render the Markdown of an existing results JSON");
+  // --catalogue: every shipped file through `dmoc solve` and `dmoc batch` (catalogue_solves.h).
+  bool catalogue = false;
+  bench::CatalogueOptions cat;
+  std::string batch_mode = "both";
+  app.add_flag("--catalogue", catalogue,
+               "every problems/*.yaml through dmoc solve, the core, and dmoc batch (--jobs 1, 2): "
+               "bench/results/catalogue-solves.{json,md}");
+  app.add_option("--core-solve-limit", cat.core_solve_limit_seconds,
+                 "catalogue: the core's own solve only where dmoc solve took at most this [s]");
+  app.add_option("--batch", batch_mode, "catalogue: all | rest | both | none")
+      ->check(CLI::IsMember({"all", "rest", "both", "none"}));
+  app.add_option("--batch-exclude", cat.batch_exclude,
+                 "catalogue: file ids left out of the 'rest' batch (default ch-32 ch-64)");
 
   bench::CaseOptions one;
   std::string result_path;
@@ -73,6 +89,8 @@ int main(int argc, char** argv) {
   app.add_option("--intervals", one.intervals, "case: control intervals (0: the file's)");
   app.add_option("--warmup", one.warmup, "case: untimed runs first");
   app.add_option("--time-limit", one.time_limit_seconds, "case: the optimiser's time limit [s]");
+  app.add_option("--controls", one.controls, "case core: CSV whose control is evaluated");
+  app.add_flag("--core-solve", one.core_solve, "case core: also the core's own solve");
   app.add_option("--result", result_path, "case: where to write its JSON");
   app.add_option("--set", one.overrides, "case: a further override PATH=VALUE of the problem file")
       ->take_all()
@@ -90,6 +108,31 @@ int main(int argc, char** argv) {
         return 0;
       }
       return WriteAtomically(result_path, j.dump()) ? 0 : 1;
+    }
+    if (catalogue) {
+      cat.source_dir = driver.source_dir;
+      cat.dmoc_path = driver.dmoc_path;
+      cat.self_path = bench::SelfExecutable();
+      cat.only = driver.only;
+      // The catalogue's solves run to the files' own limits unless --solve-time-limit is given.
+      if (app.count("--solve-time-limit")) cat.solve_time_limit_seconds = driver.solve_time_limit_seconds;
+      if (app.count("--timeout")) cat.timeout_seconds = driver.case_timeout_seconds;
+      cat.batch_all = batch_mode == "all" || batch_mode == "both";
+      cat.batch_rest = batch_mode == "rest" || batch_mode == "both";
+      if (!app.count("--json")) json_path = "bench/results/catalogue-solves.json";
+      if (!app.count("--markdown")) markdown_path = "bench/results/catalogue-solves.md";
+      if (!render.empty()) {
+        std::ifstream in(render);
+        nlohmann::json results;
+        in >> results;
+        return WriteAtomically(markdown_path, bench::CatalogueMarkdown(results)) ? 0 : 1;
+      }
+      const nlohmann::json results = bench::RunCatalogueSolves(cat);
+      const bool ok = WriteAtomically(json_path, results.dump(1) + "\n") &&
+                      WriteAtomically(markdown_path, bench::CatalogueMarkdown(results));
+      std::fprintf(stderr, "dmoc_bench: %s %s and %s\n", ok ? "wrote" : "could not write",
+                   json_path.c_str(), markdown_path.c_str());
+      return ok ? 0 : 1;
     }
     if (!render.empty()) {
       std::ifstream in(render);

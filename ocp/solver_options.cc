@@ -72,6 +72,8 @@ bool SolverOptions::IsValid(std::string* error) const {
     return Reject(error, "sweep_relaxation", sweep_relaxation, "must be finite and > 0");
   if (!(sweep_max_halvings >= 0))
     return Reject(error, "sweep_max_halvings", sweep_max_halvings, "must be >= 0");
+  if (!(sweep_anderson_memory >= 0 && sweep_anderson_memory <= 100))
+    return Reject(error, "sweep_anderson_memory", sweep_anderson_memory, "must be in [0, 100]");
   if (!(newton_cg_max_cg_iterations >= 1))
     return Reject(error, "newton_cg_max_cg_iterations", newton_cg_max_cg_iterations,
                   "must be >= 1");
@@ -80,6 +82,11 @@ bool SolverOptions::IsValid(std::string* error) const {
   if (!(newton_cg_difference_step > 0.0 && newton_cg_difference_step <= 0.1))
     return Reject(error, "newton_cg_difference_step", newton_cg_difference_step,
                   "must be in (0, 0.1]");
+  if (!(continuation_rtol > 0.0 && continuation_rtol < 1.0))
+    return Reject(error, "continuation_rtol", continuation_rtol, "must be in (0, 1)");
+  if (!(continuation_gradient_tolerance >= 0.0))
+    return Reject(error, "continuation_gradient_tolerance", continuation_gradient_tolerance,
+                  "must be >= 0");
   std::string integrator_error;
   if (!integrator.IsValid(&integrator_error)) {
     if (error) *error = "SolverOptions.integrator: " + integrator_error;

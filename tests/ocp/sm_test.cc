@@ -88,7 +88,9 @@ TEST_P(ZeroOptimum, ControlAndTieForceVanish) {
   const double max_tie = solution.trajectory.lambda.row(kTie).lpNorm<Eigen::Infinity>();
   std::printf("  max|u| = %.3e, max|lambda_tie| = %.3e, J = %.3e\n", max_u, max_tie, solution.cost);
   EXPECT_LT(max_u, kZeroTolerance);
-  if (std::string(id) == "SM-1b") EXPECT_LT(max_tie, kZeroTolerance);
+  if (std::string(id) == "SM-1b") {
+    EXPECT_LT(max_tie, kZeroTolerance);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Sm1ab, ZeroOptimum,
@@ -101,10 +103,11 @@ TEST_P(LinearQuadratic, Sm1cMatchesTheExactOptimumOverTheWholeHorizon) {
   const Method method = GetParam();
   const Problem problem = MakeCatalogueProblem("SM-1c", ControlKind::kPiecewiseLinear, 100);
   const ExactLq lq(0.5, 1.0, 0.5, 10.0, 1.0, 0.0, 1.0);
-  SolverOptions options = Options(method);
-  // omega = 1 overshoots on SM-1c (the L2 Hessian of J in u is ~2, so |1 - omega H| ~ 1 and the
-  // sweep barely contracts: J 91 -> 73 in 15 iterations); omega = 0.5 converges in 16.
-  options.sweep_relaxation = 0.5;
+  // The defaults, sweep_relaxation = 1 included: omega = 1 overshoots on SM-1c (the L2 Hessian
+  // of J in u is ~2, so |1 - omega H| ~ 1 and the plain sweep barely contracts: J 91 -> 73 in
+  // 15 iterations, 2.8e-3 off after 200); the adaptive omega (~0.5 from the curvature along
+  // the first sweep) and Anderson acceleration converge in 6.
+  const SolverOptions options = Options(method);
   SolverSummary summary;
   Solution solution;
   Solve(options, problem, &summary, &solution);

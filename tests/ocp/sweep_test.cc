@@ -3,6 +3,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
+
+#include <Eigen/Eigenvalues>
 
 #include <gtest/gtest.h>
 
@@ -36,6 +39,61 @@ SolverOptions SweepOptions(double gradient_tolerance) {
   return options;
 }
 
+// The original sweep: fixed omega, only halved, no acceleration.
+SolverOptions PlainSweepOptions(double gradient_tolerance) {
+  SolverOptions options = SweepOptions(gradient_tolerance);
+  options.sweep_anderson_memory = 0;
+  options.sweep_adaptive_relaxation = false;
+  return options;
+}
+
+// J = 1/2 c^T H c - b^T c on a uniform piecewise-linear basis with H = G + alpha K, K the
+// stiffness matrix (integral phi_k' phi_l' dt): the L2 Hessian G^-1 H has eigenvalues from
+// about 1 to 1 + 12 alpha / h^2 (J penalises u'^2), a condition number of ~ 1 + 12 alpha / h^2
+// for the sweep to contract through.
+class SmoothingQuadratic : public CountingObjective {
+ public:
+  SmoothingQuadratic(int intervals, double alpha)
+      : CountingObjective(intervals + 1),
+        basis_(ControlBasis::kPiecewiseLinear, intervals, 1.0) {
+    const int n = intervals + 1;
+    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n, n);
+    for (int k = 0; k < intervals; ++k) {
+      const double h = basis_.nodes[k + 1] - basis_.nodes[k];
+      K(k, k) += 1.0 / h;
+      K(k + 1, k + 1) += 1.0 / h;
+      K(k, k + 1) -= 1.0 / h;
+      K(k + 1, k) -= 1.0 / h;
+    }
+    hessian_ = basis_.gram + alpha * K;
+    b_ = basis_.Moments(1.0, -2.0);  // u* ~ 1 - 2 t, smoothed
+  }
+  Eigen::VectorXd Solution() const { return hessian_.ldlt().solve(b_); }
+  Eigen::VectorXd ApplyInverseGram(const Eigen::VectorXd& v) const override {
+    return basis_.gram_llt.solve(v);
+  }
+  double ConditionNumber() const {
+    const Eigen::VectorXd lambda =
+        Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd>(hessian_, basis_.gram,
+                                                                  Eigen::EigenvaluesOnly)
+            .eigenvalues();
+    return lambda.maxCoeff() / lambda.minCoeff();
+  }
+
+ protected:
+  bool Compute(const Eigen::VectorXd& c, double* cost, Eigen::VectorXd* gradient,
+               std::string*) override {
+    *cost = 0.5 * c.dot(hessian_ * c) - b_.dot(c);
+    if (gradient) *gradient = hessian_ * c - b_;
+    return true;
+  }
+
+ private:
+  ControlBasis basis_;
+  Eigen::MatrixXd hessian_;
+  Eigen::VectorXd b_;
+};
+
 void Report(const char* what, const SolverSummary& s) {
   std::printf("[counts] %-44s %-10s iterations %4d evaluations %4ld\n", what,
               ocp::MethodName(s.method), s.num_iterations, s.num_evaluations);
@@ -56,7 +114,8 @@ TEST(Sweep, ReachesTheLqOptimum) {
 }
 
 TEST(Sweep, FirstSweepWithOmegaOneIsTheStationarityUpdate) {
-  // From c = 0 the update c <- c - G^-1 dJ/dc with omega = 1 gives c_1 = -G^-1 g(0) exactly.
+  // From c = 0 the update c <- c - G^-1 dJ/dc with omega = 1 gives c_1 = -G^-1 g(0) exactly
+  // (no history yet, and max |G^-1 g(0)| < 1 leaves the adaptive first omega at 1).
   LqObjective lq = MakeLq(ControlBasis::kPiecewiseConstant, 20, 0.5);
   Eigen::VectorXd c0 = Eigen::VectorXd::Zero(lq.num_parameters()), g0;
   double J0;
@@ -75,12 +134,14 @@ TEST(Sweep, FirstSweepWithOmegaOneIsTheStationarityUpdate) {
 
 TEST(Sweep, HalvesOmegaWhenTheCostIncreases) {
   // Terminal weight 10: omega = 1 overshoots the stiff terminal modes and J grows; the
-  // safeguard halves omega until the sweep contracts, and it still converges.
+  // safeguard of the plain sweep halves omega until it contracts, and it still converges.
   LqObjective lq = MakeLq(ControlBasis::kPiecewiseConstant, 40, 10.0);
   const Eigen::VectorXd star = lq.UnconstrainedSolution();
   Eigen::VectorXd c = Eigen::VectorXd::Zero(lq.num_parameters());
   SolverSummary summary;
-  ocp::Minimize(SweepOptions(1e-8), &lq, &c, &summary);
+  SolverOptions options = PlainSweepOptions(1e-8);
+  options.line_search_cost_noise = 0.0;  // J is exact: no rise is noise
+  ocp::Minimize(options, &lq, &c, &summary);
   Report("LQ PC N=40, weight 10", summary);
   EXPECT_EQ(summary.termination_type, TerminationType::kConverged) << summary.message;
   EXPECT_LT((c - star).lpNorm<Eigen::Infinity>(), 1e-6 * star.lpNorm<Eigen::Infinity>());
@@ -90,13 +151,14 @@ TEST(Sweep, HalvesOmegaWhenTheCostIncreases) {
     EXPECT_LE(summary.iterations[i].cost, summary.iterations[i - 1].cost);
 }
 
-TEST(Sweep, NeedsMoreSolvesThanLbfgs) {
-  // DESIGN.md 2.4 expects the gradient methods to need far fewer state/adjoint solves.
+TEST(Sweep, PlainSweepNeedsMoreSolvesThanLbfgs) {
+  // DESIGN.md 2.4 expects the gradient methods to need far fewer state/adjoint solves than
+  // the plain sweep.
   long evaluations[2];
   for (int i = 0; i < 2; ++i) {
     LqObjective lq = MakeLq(ControlBasis::kPiecewiseConstant, 40, 10.0);
     Eigen::VectorXd c = Eigen::VectorXd::Zero(lq.num_parameters());
-    SolverOptions options = SweepOptions(1e-8);
+    SolverOptions options = PlainSweepOptions(1e-8);
     options.method = i == 0 ? Method::kSweep : Method::kLbfgs;
     SolverSummary summary;
     ocp::Minimize(options, &lq, &c, &summary);
@@ -105,6 +167,71 @@ TEST(Sweep, NeedsMoreSolvesThanLbfgs) {
     evaluations[i] = summary.num_evaluations;
   }
   EXPECT_GT(evaluations[0], 3 * evaluations[1]);
+}
+
+TEST(Sweep, AndersonAccelerationNeedsFarFewerSweepsOnAnIllConditionedQuadratic) {
+  // Condition number 300 of the L2 Hessian: the plain sweep (adaptive omega, so it does not
+  // also pay for many halvings) contracts by ~ 1 - 1/300 per sweep in the smooth modes;
+  // Anderson acceleration (memory 8) combines the last sweeps like a truncated Krylov method.
+  // Measured: 3211 solves plain, 358 accelerated (memory 20: 88, 50: 53).
+  SmoothingQuadratic quadratic(50, 0.01);
+  std::printf("condition number of G^-1 H: %.1f\n", quadratic.ConditionNumber());
+  ASSERT_GT(quadratic.ConditionNumber(), 100.0);
+  const Eigen::VectorXd star = quadratic.Solution();
+  long evaluations[2];
+  for (int memory : {0, 8}) {
+    SolverOptions options = SweepOptions(1e-7);
+    options.max_iterations = options.max_evaluations = 20000;
+    options.sweep_anderson_memory = memory;
+    Eigen::VectorXd c = Eigen::VectorXd::Zero(quadratic.num_parameters());
+    SolverSummary summary;
+    ocp::Minimize(options, &quadratic, &c, &summary);
+    Report(memory == 0 ? "smoothing quadratic, plain sweep" : "smoothing quadratic, Anderson 8",
+           summary);
+    EXPECT_EQ(summary.termination_type, TerminationType::kConverged) << summary.message;
+    EXPECT_LT((c - star).lpNorm<Eigen::Infinity>(), 1e-5 * star.lpNorm<Eigen::Infinity>());
+    evaluations[memory == 0 ? 0 : 1] = summary.num_evaluations;
+  }
+  EXPECT_LT(5 * evaluations[1], evaluations[0]);
+}
+
+TEST(Sweep, AndersonReachesTheOptimumWhereOmegaOneOvershoots) {
+  // Terminal weight 10 with omega = 1 (HalvesOmegaWhenTheCostIncreases for the plain sweep):
+  // every accepted step lowers J, and the accelerated sweep needs a handful of solves.
+  LqObjective lq = MakeLq(ControlBasis::kPiecewiseConstant, 40, 10.0);
+  const Eigen::VectorXd star = lq.UnconstrainedSolution();
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(lq.num_parameters());
+  SolverSummary summary;
+  SolverOptions options = SweepOptions(1e-10);
+  options.line_search_cost_noise = 0.0;  // J is exact: no rise is noise
+  ocp::Minimize(options, &lq, &c, &summary);
+  Report("LQ PC N=40, weight 10, Anderson", summary);
+  EXPECT_EQ(summary.termination_type, TerminationType::kConverged) << summary.message;
+  EXPECT_LT((c - star).lpNorm<Eigen::Infinity>(), 1e-8 * star.lpNorm<Eigen::Infinity>());
+  EXPECT_LE(summary.num_evaluations, 10);
+  for (size_t i = 1; i < summary.iterations.size(); ++i)
+    EXPECT_LE(summary.iterations[i].cost, summary.iterations[i - 1].cost);
+}
+
+TEST(Sweep, AdaptiveFirstStepChangesNoCoefficientByMoreThanOne) {
+  // Terminal weight 1000 from c = 0: G^-1 g(0) is in the hundreds; the first sweep with omega
+  // = 1 would move u by as much. The adaptive first trial moves no coefficient by more than
+  // max(1, max|c|) = 1, and the solve still converges.
+  LqObjective lq = MakeLq(ControlBasis::kPiecewiseLinear, 40, 1000.0);
+  Eigen::VectorXd c0 = Eigen::VectorXd::Zero(lq.num_parameters()), g0;
+  double J0;
+  std::string error;
+  ASSERT_TRUE(lq.Evaluate(c0, &J0, &g0, &error));
+  ASSERT_GT(lq.ApplyInverseGram(g0).lpNorm<Eigen::Infinity>(), 100.0);
+  const Eigen::VectorXd star = lq.UnconstrainedSolution();
+  Eigen::VectorXd c = c0;
+  SolverSummary summary;
+  ocp::Minimize(SweepOptions(1e-10), &lq, &c, &summary);
+  Report("LQ PL N=40, weight 1000, Anderson", summary);
+  ASSERT_GE(summary.iterations.size(), 2u);
+  EXPECT_LE(summary.iterations[1].step_norm, 1.0 + 1e-12);
+  EXPECT_EQ(summary.termination_type, TerminationType::kConverged) << summary.message;
+  EXPECT_LT((c - star).lpNorm<Eigen::Infinity>(), 1e-6 * star.lpNorm<Eigen::Infinity>());
 }
 
 TEST(Sweep, ProjectsOntoTheBounds) {

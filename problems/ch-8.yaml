@@ -60,9 +60,17 @@ cost:
       velocities: [link1.omega, link2.omega, link3.omega, link4.omega, link5.omega, link6.omega, link7.omega, link8.omega]
       target: 0
       weight: beta
+# Solver: Newton-CG (trust region, Hessian-vector products by differences of adjoint
+# gradients). On the chains L-BFGS creeps and ends at the noise floor of the gradient
+# (NO_PROGRESS) while the Newton steps converge:
+#   CH-8: 58 iterations, 1007 solves, 4 min; L-BFGS ends at its noise floor, 1.4e-5, after 557.
+# gradient_tolerance 1e-6 on the relative stationarity norm s: J - J* ~ (s max(1, |J|))^2
+# / (2 mu), mu >= 1 (the u^2 weight), below 1e-8 of J (CH-8: J at s = 1.4e-5 and at
+# s = 4.7e-7 agree to 2e-9). max_evaluations: one CG step costs one gradient each.
 solver:
-  method: lbfgs
+  method: newton-cg
   max_iterations: 200
+  max_evaluations: 5000
   gradient_tolerance: 1e-6
   integrator: {formulation: ggl, rtol: 1e-9, atol: 1e-11}
 reference: {model: chain}

@@ -30,6 +30,11 @@ control:
 cost:
   running:
     - {type: control, inputs: [u], weight: 1}
+# Solver: u* = 0 is the initial guess: L-BFGS stops at iteration 0 with a zero gradient.
+# gradient_tolerance 1e-6 on the relative stationarity norm s: near the optimum
+# J - J* ~ (s max(1, |J|))^2 / (2 mu), mu >= 1 the curvature in the control's L2 metric (the
+# u^2 weight), i.e. below 1e-8 of J, under the 1e-8 .. 1e-6 error of the 100-interval
+# control; rtol 1e-9 keeps J and its gradient accurate enough for s = 1e-6 (DESIGN.md 3).
 solver:
   method: lbfgs
   max_iterations: 200

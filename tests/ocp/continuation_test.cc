@@ -1,0 +1,160 @@
+// Accuracy continuation in ocp::Solve (solve.h, SolverOptions::accuracy_continuation): PD-2b
+// (N = 100, piecewise linear, rtol 1e-9) solved with and without it must reach the same J, with
+// less integration work (IDAS steps, forward + backward, over both stages: a count, not a
+// time); the two stages must read as one solve in the summary; and the switch must stay out of
+// the way where it cannot help.
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "dae/input_error.h"
+#include "ocp/catalogue_problems.h"
+#include "ocp/solve.h"
+
+namespace ocp {
+namespace {
+
+SolverOptions Pd2bOptions(bool continuation) {
+  SolverOptions options;  // gradient_tolerance 1e-6, as problems/pd-2b.yaml
+  options.integrator.rtol = 1e-9;
+  options.integrator.atol = 1e-11;
+  options.accuracy_continuation = continuation;
+  return options;
+}
+
+struct SolveRun {
+  SolverSummary summary;
+  Solution solution;
+  long steps = 0;  // IDAS steps, forward and backward, whole solve
+};
+
+SolveRun SolvePd2b(const SolverOptions& options) {
+  const Problem problem = MakeCatalogueProblem("PD-2b", ControlKind::kPiecewiseLinear, 100);
+  SolveRun run;
+  Solve(options, problem, &run.summary, &run.solution);
+  run.steps = run.solution.forward_stats.steps + run.solution.backward_stats.steps;
+  std::printf("PD-2b %s, continuation %s: J = %.10f, (J - J*)/J* = %.2e, %ld IDAS steps\n  %s\n",
+              MethodName(options.method), UsesAccuracyContinuation(options) ? "on" : "off",
+              run.solution.cost,
+              (run.solution.cost - CatalogueReferenceCost("PD-2b")) /
+                  CatalogueReferenceCost("PD-2b"),
+              run.steps, run.summary.BriefReport().c_str());
+  return run;
+}
+
+const SolveRun& Plain() {
+  static const SolveRun run = SolvePd2b(Pd2bOptions(false));
+  return run;
+}
+
+TEST(AccuracyContinuation, ReachesTheSameCostWithLessIntegrationWork) {
+  const SolveRun& plain = Plain();
+  const SolveRun continued = SolvePd2b(Pd2bOptions(true));
+  ASSERT_TRUE(plain.solution.ok && continued.solution.ok);
+  EXPECT_EQ(continued.summary.termination_type, TerminationType::kConverged)
+      << continued.summary.message;
+  const double j = plain.solution.cost;
+  EXPECT_LT(std::abs(continued.solution.cost - j) / j, 1e-7);
+  const double j_star = CatalogueReferenceCost("PD-2b");
+  EXPECT_LT(std::abs(continued.solution.cost - j_star) / j_star, 1e-6);
+  // Measured: 54.9k -> 36.1k steps (0.66): the loose stage takes few steps per solve.
+  EXPECT_LT(continued.steps, 0.8 * plain.steps);
+}
+
+TEST(AccuracyContinuation, TheStagesReadAsOneSolve) {
+  const SolveRun run = SolvePd2b(Pd2bOptions(true));
+  const SolverSummary& s = run.summary;
+  ASSERT_EQ(static_cast<int>(s.iterations.size()), s.num_iterations + 1);
+  long evaluations = 0;
+  for (size_t k = 0; k < s.iterations.size(); ++k) {
+    EXPECT_EQ(s.iterations[k].iteration, static_cast<int>(k));
+    evaluations += s.iterations[k].evaluations;
+    if (k > 0) {
+      EXPECT_GE(s.iterations[k].forward_solves, s.iterations[k - 1].forward_solves);
+      EXPECT_GE(s.iterations[k].cumulative_time_seconds,
+                s.iterations[k - 1].cumulative_time_seconds);
+    }
+  }
+  EXPECT_EQ(evaluations, s.num_evaluations);
+  EXPECT_EQ(s.iterations.back().forward_solves, s.forward_solves);
+  EXPECT_EQ(s.forward_solves, s.num_evaluations);
+  EXPECT_EQ(s.final_cost, s.iterations.back().cost);
+  EXPECT_GE(s.total_time_seconds, s.iterations.back().cumulative_time_seconds);
+}
+
+TEST(AccuracyContinuation, NewtonCgReachesTheSameCost) {
+  SolverOptions options = Pd2bOptions(true);
+  options.method = Method::kNewtonCg;
+  const SolveRun run = SolvePd2b(options);
+  ASSERT_TRUE(run.solution.ok);
+  EXPECT_EQ(run.summary.termination_type, TerminationType::kConverged) << run.summary.message;
+  EXPECT_LT(std::abs(run.solution.cost - Plain().solution.cost) / Plain().solution.cost, 1e-7);
+}
+
+TEST(AccuracyContinuation, SharesTheIterationBudget) {
+  SolverOptions options = Pd2bOptions(true);
+  options.max_iterations = 3;  // all spent in the loose stage
+  const SolveRun run = SolvePd2b(options);
+  EXPECT_EQ(run.summary.num_iterations, 3);
+  EXPECT_EQ(run.summary.termination_type, TerminationType::kNoConvergence)
+      << run.summary.message;
+  EXPECT_TRUE(run.solution.ok);
+}
+
+TEST(AccuracyContinuation, OnlyWhereItCanHelp) {
+  SolverOptions options;
+  options.integrator.rtol = 1e-9;
+  EXPECT_TRUE(UsesAccuracyContinuation(options));
+  SolverOptions off = options;
+  off.accuracy_continuation = false;
+  EXPECT_FALSE(UsesAccuracyContinuation(off));
+  off = options;
+  off.method = Method::kSweep;
+  EXPECT_FALSE(UsesAccuracyContinuation(off));
+  off = options;
+  off.integrator.rtol = off.continuation_rtol;  // nothing looser to start with
+  EXPECT_FALSE(UsesAccuracyContinuation(off));
+  off = options;
+  off.gradient_tolerance = off.continuation_gradient_tolerance;  // the loose stage would finish
+  EXPECT_FALSE(UsesAccuracyContinuation(off));
+  off = options;
+  off.max_iterations = 0;
+  EXPECT_FALSE(UsesAccuracyContinuation(off));
+}
+
+TEST(AccuracyContinuation, TheLooseStageKeepsTheToleranceRatios) {
+  SolverOptions options;
+  options.integrator.rtol = 1e-9;
+  options.integrator.atol = 1e-11;
+  options.line_search_cost_noise = 1e-8;
+  options.continuation_rtol = 1e-5;
+  options.continuation_gradient_tolerance = 2e-3;
+  const SolverOptions loose = ContinuationStageOptions(options);
+  EXPECT_DOUBLE_EQ(loose.integrator.rtol, 1e-5);
+  EXPECT_DOUBLE_EQ(loose.integrator.atol, 1e-7);
+  EXPECT_DOUBLE_EQ(loose.line_search_cost_noise, 1e-4);
+  EXPECT_DOUBLE_EQ(loose.gradient_tolerance, 2e-3);
+  EXPECT_TRUE(loose.IsValid(nullptr));
+}
+
+TEST(AccuracyContinuation, InvalidOptionsAreRejected) {
+  SolverOptions options;
+  std::string error;
+  options.continuation_rtol = 0.0;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("continuation_rtol"), std::string::npos) << error;
+  options.continuation_rtol = 1.0;
+  EXPECT_FALSE(options.IsValid(&error));
+  options = SolverOptions();
+  options.continuation_gradient_tolerance = -1.0;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("continuation_gradient_tolerance"), std::string::npos) << error;
+  const Problem problem = MakeCatalogueProblem("PD-2b", ControlKind::kPiecewiseLinear, 10);
+  SolverSummary summary;
+  Solution solution;
+  EXPECT_THROW(Solve(options, problem, &summary, &solution), dae::InputError);
+}
+
+}  // namespace
+}  // namespace ocp

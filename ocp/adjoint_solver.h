@@ -14,9 +14,12 @@
 //   2. IDASolveB to the segment begin with the adjoint DAE of adjoint_dae.h (sparse KLU Newton
 //      matrix assembled from the forward blocks, transposed), algebraic parts out of the error
 //      test, tolerances like the forward's scaled by the adjoint's magnitude;
-//   3. the quadrature of -a_v^T B phi_k for the coefficients active on the segment (1 basis
-//      function per input for piecewise-constant controls, 2 for piecewise-linear); IDAS
-//      integrates fQB = -integrand from the segment end, so IDAGetQuadB returns +integral.
+//   3. the integral of -a_v^T B phi_k for the coefficients active on the segment (1 basis
+//      function per input for piecewise-constant controls, 2 for piecewise-linear): 4-point
+//      Gauss-Legendre on every control piece (the integrand is smooth there), a_v from IDAS's
+//      dense output of the backward solution (IDASolveB to the points: interpolation only).
+//      With quadrature_error_control: IDAS's backward quadrature instead (fQB = -integrand
+//      from the segment end, so IDAGetQuadB returns +integral).
 // The part integral g_u phi_k dt is exact instead: the control terms are weighted squares,
 // g_u = W (u - u_target), so it is W (G c - u_target G 1) with the Gram matrix G. (Integrated
 // by IDAS, this polynomial with an absolute tolerance and a zero start at every node forced
@@ -49,10 +52,10 @@ struct AdjointOptions {
   // multiplied by max(1, |a(tf)|_inf) so that they are relative to the adjoint's size.
   double rtol = 0.0;
   double atol = 0.0;
-  // Whether the gradient quadratures take part in IDAS's error test. Off by default: they start
-  // from 0 at every node, where an absolute tolerance forces steps ~1e-6 at order 1 (SM-1b:
-  // 4.6e4 steps per segment); their integrand -B^T a_v phi_k is as smooth as the
-  // error-controlled a_v, so the steps chosen for the adjoint integrate it as accurately.
+  // Integrate the gradient with IDAS's backward quadrature, in its error test. Off by default
+  // (Gauss-Legendre per control piece from the dense output, 3, above): with an absolute
+  // tolerance from a zero start at every node the error test forced steps ~1e-6 at order 1
+  // (SM-1b: 4.6e4 steps per segment).
   bool quadrature_error_control = false;
 };
 

@@ -136,10 +136,26 @@ TEST(Tracking, GradientOfCoordinateAndVelocityTrackingMatchesDifferences) {
 // Piecewise-linear u without restarts at the nodes (the forward integrator crosses them with
 // IDAS's history; one backward problem for the whole horizon, no jump needed for GGL).
 TEST(NoRestarts, GradientMatchesFiniteDifferences) {
+  // MP-3b against central differences first (the same control and step as its restart case).
+  {
+    const Problem mp = MakeCatalogueProblem("MP-3b", ControlKind::kPiecewiseLinear, 10);
+    dae::IntegratorOptions o = Tight();
+    o.restart_at_continuous_breakpoints = false;
+    OcpObjective obj(mp, o);
+    GradientCheckOptions g;
+    g.fd_step = 3e-2;
+    g.taylor_steps.clear();
+    const GradientCheckReport r = CheckGradient(&obj, SmoothControl(obj, 0.5, 2.0), g);
+    ASSERT_TRUE(r.ok) << r.error;
+    std::printf("MP-3b PWL without restarts: gradient error %.2e, %d forward segment(s)\n",
+                r.max_relative_error, obj.integrator().num_segments());
+    EXPECT_EQ(obj.integrator().num_segments(), 1);
+    EXPECT_LT(r.max_relative_error, kGradientTolerance);
+  }
   const Problem problem = MakeCatalogueProblem("PD-2b", ControlKind::kPiecewiseLinear, 10);
   dae::IntegratorOptions o = Tight();
   o.restart_at_continuous_breakpoints = false;
-  o.checkpoint_steps = 5000;  // IDAS's re-integration would ignore the stops at the nodes
+  o.checkpoint_steps = 5000;  // all steps in memory: no re-integration (see below)
   OcpObjective obj(problem, o);
   GradientCheckOptions g;
   g.fd_step = 5e-3;
@@ -151,14 +167,67 @@ TEST(NoRestarts, GradientMatchesFiniteDifferences) {
   EXPECT_EQ(obj.integrator().num_segments(), 1);
   EXPECT_LT(r.max_relative_error, kGradientTolerance);
 
-  // With the default checkpoint interval the adjoint refuses (a status, not a crash).
+  // The default checkpoint interval: IDAS re-integrates the forward problem between
+  // checkpoints, and since it reproduces the recorded steps (fresh KLU factorizations while
+  // recording) the gradient is the one of the all-in-memory run.
   o.checkpoint_steps = 100;
-  OcpObjective refused(problem, o);
+  OcpObjective reintegrated(problem, o);
   double j = 0;
   Eigen::VectorXd grad;
   std::string error;
-  EXPECT_FALSE(refused.Evaluate(SmoothControl(refused, 20.0, 10.0), &j, &grad, &error));
-  EXPECT_NE(error.find("checkpoint_steps"), std::string::npos) << error;
+  ASSERT_TRUE(reintegrated.Evaluate(SmoothControl(reintegrated, 20.0, 10.0), &j, &grad, &error))
+      << error;
+  EXPECT_GT(reintegrated.forward_stats().steps, 3 * o.checkpoint_steps);
+  EXPECT_LT((grad - r.gradient).lpNorm<Eigen::Infinity>(),
+            1e-10 * r.gradient.lpNorm<Eigen::Infinity>());
+}
+
+// At the problem files' settings (N = 100, GGL, rtol 1e-9, atol 1e-11) and a control whose
+// slope jumps at every node: the gradient with merged segments (one segment, thousands of steps
+// across 99 nodes, IDAS's re-integration between checkpoints) against the one with restarts at
+// every node and against a tight reference (restarts, rtol 1e-11), max |dg| / max |g|.
+// Measured: PD-2b merged 1.6e-8, restarts 3.8e-8; MP-3b merged 7.3e-8, restarts 1.5e-7.
+TEST(NoRestarts, GradientAtTheProblemFilesSettingsMatchesRestartsAndATightReference) {
+  for (const char* id : {"PD-2b", "MP-3b"}) {
+    const Problem problem = MakeCatalogueProblem(id, ControlKind::kPiecewiseLinear, 100);
+    dae::IntegratorOptions o;
+    o.rtol = 1e-9;
+    o.atol = 1e-11;
+    auto gradient = [&](const dae::IntegratorOptions& opts, int* segments) {
+      OcpObjective obj(problem, opts);
+      const auto& p = obj.parameterization();
+      Eigen::VectorXd c(p.num_parameters());
+      for (int k = 0; k < p.num_basis(); ++k)
+        for (int j = 0; j < p.nu(); ++j)
+          c[p.index(k, j)] = 5.0 * std::sin(2.0 * M_PI * k / (p.num_basis() - 1) + j);
+      double cost = 0;
+      Eigen::VectorXd g;
+      std::string error;
+      EXPECT_TRUE(obj.Evaluate(c, &cost, &g, &error)) << id << ": " << error;
+      *segments = obj.integrator().num_segments();
+      return g;
+    };
+    int segments = 0;
+    const Eigen::VectorXd restart = gradient(o, &segments);
+    EXPECT_EQ(segments, 100);
+    dae::IntegratorOptions merged_options = o;
+    merged_options.restart_at_continuous_breakpoints = false;
+    const Eigen::VectorXd merged = gradient(merged_options, &segments);
+    EXPECT_EQ(segments, 1);
+    dae::IntegratorOptions tight = o;
+    tight.rtol = 1e-11;
+    tight.atol = 1e-13;
+    const Eigen::VectorXd reference = gradient(tight, &segments);
+    const double scale = reference.lpNorm<Eigen::Infinity>();
+    const double e_merged = (merged - reference).lpNorm<Eigen::Infinity>() / scale;
+    const double e_restart = (restart - reference).lpNorm<Eigen::Infinity>() / scale;
+    const double e_between = (merged - restart).lpNorm<Eigen::Infinity>() / scale;
+    std::printf("%s N = 100, rtol 1e-9: gradient error merged %.2e, restarts %.2e, between %.2e\n",
+                id, e_merged, e_restart, e_between);
+    EXPECT_LT(e_merged, 2e-7) << id;
+    EXPECT_LT(e_restart, 3e-7) << id;
+    EXPECT_LT(e_between, 3e-7) << id;
+  }
 }
 
 // Consistent values but projected along the wrong directions (Euclidean, no Phidot_q term):

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <memory>
 
 #include "dae/input_error.h"
 #include "ocp/lbfgsb.h"
@@ -27,12 +28,24 @@ void Solve(const SolverOptions& options, const Problem& problem, SolverSummary* 
   Solve(options, problem, DefaultOutputTimes(problem), Eigen::VectorXd(), summary, solution);
 }
 
-bool UsesAccuracyContinuation(const SolverOptions& options) {
-  return options.accuracy_continuation &&
-         (options.method == Method::kLbfgs || options.method == Method::kNewtonCg) &&
-         options.continuation_rtol > options.integrator.rtol &&
-         options.gradient_tolerance < options.continuation_gradient_tolerance &&
+namespace {
+bool StagedMethod(const SolverOptions& options) {
+  return (options.method == Method::kLbfgs || options.method == Method::kNewtonCg) &&
          options.max_iterations > 0 && options.max_evaluations > 1;
+}
+}  // namespace
+
+bool UsesAccuracyContinuation(const SolverOptions& options) {
+  return options.accuracy_continuation && StagedMethod(options) &&
+         options.continuation_rtol > options.integrator.rtol &&
+         options.gradient_tolerance < options.continuation_gradient_tolerance;
+}
+
+bool UsesMeshContinuation(const SolverOptions& options, const Problem& problem,
+                          bool warm_start) {
+  return options.mesh_continuation_intervals > 0 && StagedMethod(options) && !warm_start &&
+         2 * options.mesh_continuation_intervals <= problem.control.intervals &&
+         options.gradient_tolerance < options.mesh_continuation_gradient_tolerance;
 }
 
 SolverOptions ContinuationStageOptions(const SolverOptions& options) {
@@ -45,6 +58,35 @@ SolverOptions ContinuationStageOptions(const SolverOptions& options) {
   return loose;
 }
 
+Problem CoarseProblem(const Problem& problem, int intervals) {
+  Problem coarse = problem;
+  coarse.control.intervals = intervals;
+  if (problem.control.initial_coefficients.size()) {
+    coarse.control.initial_coefficients =
+        ProlongCoefficients(problem, problem.control.initial_coefficients, coarse);
+  }
+  return coarse;
+}
+
+Eigen::VectorXd ProlongCoefficients(const Problem& from, const Eigen::VectorXd& c,
+                                    const Problem& to) {
+  const ControlParameterization source = from.MakeParameterization();
+  return to.MakeParameterization().Interpolate(
+      [&](double t) { return Eigen::VectorXd(source.Sample(c, {t}).col(0)); });
+}
+
+LbfgsPairs ProlongPairs(const Problem& from, const LbfgsPairs& pairs, const Problem& to) {
+  const ControlParameterization source = from.MakeParameterization();
+  const ControlParameterization target = to.MakeParameterization();
+  LbfgsPairs out;
+  for (size_t i = 0; i < pairs.s.size(); ++i) {
+    out.s.push_back(ProlongCoefficients(from, pairs.s[i], to));
+    out.y.push_back(
+        target.ApplyGram(ProlongCoefficients(from, source.ApplyInverseGram(pairs.y[i]), to)));
+  }
+  return out;
+}
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -54,26 +96,24 @@ double SecondsSince(Clock::time_point start) {
 }
 
 // The records of the stages as one log: iterations, cumulative solve counts and times continue
-// across the switch, and the second stage's iteration 0 (the tight evaluation of the point
-// reached) is no step: its evaluation joins the next record.
+// across the switches, and a later stage's iteration 0 (the evaluation of the point reached,
+// on the new objective) is no step: its evaluation joins the next record.
 class StageLog {
  public:
   StageLog(const SolverOptions& options, SolverSummary* total)
       : options_(options), total_(total) {}
 
-  // Starts stage `stage` (0, 1) at `seconds` into the solve.
-  void BeginStage(int stage, double seconds) {
-    stage_ = stage;
-    if (stage > 0) {
-      iteration_offset_ = static_cast<int>(total_->iterations.size()) - 1;
-      forward_offset_ = total_->forward_solves;
-      backward_offset_ = total_->backward_solves;
-    }
+  // Starts a stage at `seconds` into the solve.
+  void BeginStage(double seconds) {
+    first_stage_ = total_->iterations.empty();
+    iteration_offset_ = first_stage_ ? 0 : static_cast<int>(total_->iterations.size()) - 1;
+    forward_offset_ = total_->forward_solves;
+    backward_offset_ = total_->backward_solves;
     time_offset_ = seconds;
   }
 
   void Add(IterationRecord record) {
-    if (stage_ > 0 && record.iteration == 0) {
+    if (!first_stage_ && record.iteration == 0) {
       pending_evaluations_ += record.evaluations;
       return;
     }
@@ -95,7 +135,7 @@ class StageLog {
  private:
   const SolverOptions& options_;
   SolverSummary* total_;
-  int stage_ = 0;
+  bool first_stage_ = true;
   int iteration_offset_ = 0;
   long forward_offset_ = 0, backward_offset_ = 0;
   double time_offset_ = 0.0;
@@ -124,71 +164,89 @@ void RunMinimizer(const SolverOptions& options, Objective* objective, Eigen::Vec
   }
 }
 
-// Minimises on a loose objective, then on *objective from where that stopped.
-// *loose_solution receives the loose objective's integrator statistics and times.
-void MinimizeWithContinuation(const SolverOptions& options, const Problem& problem,
-                              OcpObjective* objective, Eigen::VectorXd* c,
-                              SolverSummary* summary, Solution* loose_solution) {
+// One stage of a continuation: the problem (the requested one or its coarse version) and the
+// options it is minimised with.
+struct Stage {
+  const Problem* problem;
+  SolverOptions options;
+  const char* what;
+};
+
+// Adds the integration work of an objective to *work (statistics and times only).
+void AddWork(const OcpObjective& objective, Solution* work) {
+  work->forward_stats.Add(objective.forward_stats());
+  work->backward_stats.Add(objective.backward_stats());
+  work->forward_seconds += objective.forward_seconds();
+  work->backward_seconds += objective.backward_seconds();
+}
+
+// Minimises stage by stage; the last stage is the requested problem and options, on
+// *objective. *c is on the last stage's grid on return (and expected on the first's on entry).
+// *work receives the integration work of the other stages' objectives.
+void MinimizeInStages(const SolverOptions& options, const std::vector<Stage>& stages,
+                      OcpObjective* objective, Eigen::VectorXd* c, SolverSummary* summary,
+                      Solution* work) {
   const Clock::time_point start = Clock::now();
   *summary = SolverSummary();
   StageLog log(options, summary);
-  auto stage_options = [&](SolverOptions stage) {
-    stage.log_to_stdout = false;
-    stage.iteration_callback = [&log](const IterationRecord& r) { log.Add(r); };
-    return stage;
-  };
-
-  // Stage 1: loose tolerances.
-  const SolverOptions loose = stage_options(ContinuationStageOptions(options));
-  SolverSummary first;
   LbfgsPairs pairs;
-  {
-    OcpObjective loose_objective(problem, loose.integrator);
+  SolverSummary last;
+  for (size_t i = 0; i < stages.size(); ++i) {
+    const Stage& stage = stages[i];
+    const bool final_stage = i + 1 == stages.size();
+    if (i > 0 && stage.problem != stages[i - 1].problem) {
+      *c = ProlongCoefficients(*stages[i - 1].problem, *c, *stage.problem);
+      pairs = ProlongPairs(*stages[i - 1].problem, pairs, *stage.problem);
+    }
+    SolverOptions stage_options = stage.options;
+    stage_options.log_to_stdout = false;
+    stage_options.iteration_callback = [&log](const IterationRecord& r) { log.Add(r); };
+    stage_options.max_iterations = std::max(0, options.max_iterations - summary->num_iterations);
+    stage_options.max_evaluations =
+        options.max_evaluations - static_cast<int>(summary->num_evaluations);
+    stage_options.time_limit_seconds = options.time_limit_seconds - SecondsSince(start);
+    if (i > 0) {
+      if (last.termination_type == TerminationType::kTimeLimit ||
+          stage_options.max_evaluations < 1 || !(stage_options.time_limit_seconds > 0.0))
+        break;
+      if (options.log_to_stdout) {
+        std::printf("continuation: %s (rtol %.1e, %d intervals) after %d iterations (%s)\n",
+                    stage.what, stage.options.integrator.rtol, stage.problem->control.intervals,
+                    summary->num_iterations, last.message.c_str());
+        std::fflush(stdout);
+      }
+    }
+    std::unique_ptr<OcpObjective> own;
+    OcpObjective* stage_objective = objective;
+    if (!final_stage) {
+      own = std::make_unique<OcpObjective>(*stage.problem, stage.options.integrator);
+      stage_objective = own.get();
+    }
     Eigen::VectorXd x = *c;
-    log.BeginStage(0, 0.0);
-    RunMinimizer(loose, &loose_objective, &x, &first, &pairs);
-    if (first.IsSolutionUsable()) *c = x;
-    loose_solution->forward_stats = loose_objective.forward_stats();
-    loose_solution->backward_stats = loose_objective.backward_stats();
-    loose_solution->forward_seconds = loose_objective.forward_seconds();
-    loose_solution->backward_seconds = loose_objective.backward_seconds();
+    log.BeginStage(SecondsSince(start));
+    SolverSummary result;
+    RunMinimizer(stage_options, stage_objective, &x, &result, &pairs);
+    if (result.IsSolutionUsable() || final_stage) *c = x;
+    if (own) AddWork(*own, work);
+    AddCounters(result, summary);
+    if (i == 0) {
+      summary->method = result.method;
+      summary->initial_cost = result.initial_cost;
+      summary->initial_gradient_norm = result.initial_gradient_norm;
+    }
+    summary->num_parameters = result.num_parameters;
+    summary->bounded = result.bounded;
+    last = result;
   }
-  AddCounters(first, summary);
-  summary->method = first.method;
-  summary->num_parameters = first.num_parameters;
-  summary->bounded = first.bounded;
-  summary->initial_cost = first.initial_cost;
-  summary->initial_gradient_norm = first.initial_gradient_norm;
-  auto finish_with = [&](const SolverSummary& last) {
-    summary->termination_type = last.termination_type;
-    summary->message = last.message;
-    summary->final_cost = last.final_cost;
-    summary->final_gradient_norm = last.final_gradient_norm;
-    summary->final_relative_gradient_norm = last.final_relative_gradient_norm;
-    summary->total_time_seconds = SecondsSince(start);
-  };
-
-  // Stage 2: the requested tolerances, with what is left of the budgets.
-  SolverOptions tight = stage_options(options);
-  tight.max_iterations = std::max(0, options.max_iterations - first.num_iterations);
-  tight.max_evaluations = options.max_evaluations - static_cast<int>(first.num_evaluations);
-  tight.time_limit_seconds = options.time_limit_seconds - SecondsSince(start);
-  if (first.termination_type == TerminationType::kTimeLimit || tight.max_evaluations < 1 ||
-      !(tight.time_limit_seconds > 0.0)) {
-    finish_with(first);
-    return;
-  }
-  if (options.log_to_stdout) {
-    std::printf("accuracy continuation: rtol %.1e -> %.1e after %d iterations (%s)\n",
-                loose.integrator.rtol, options.integrator.rtol, first.num_iterations,
-                first.message.c_str());
-    std::fflush(stdout);
-  }
-  SolverSummary second;
-  log.BeginStage(1, SecondsSince(start));
-  RunMinimizer(tight, objective, c, &second, &pairs);
-  AddCounters(second, summary);
-  finish_with(second);
+  // Stopped before the last stage (time limit, budget): *c back on the requested grid.
+  if (stages.back().problem != stages.front().problem && c->size() != objective->num_parameters())
+    *c = ProlongCoefficients(*stages.front().problem, *c, *stages.back().problem);
+  summary->termination_type = last.termination_type;
+  summary->message = last.message;
+  summary->final_cost = last.final_cost;
+  summary->final_gradient_norm = last.final_gradient_norm;
+  summary->final_relative_gradient_norm = last.final_relative_gradient_norm;
+  summary->total_time_seconds = SecondsSince(start);
 }
 
 }  // namespace
@@ -201,13 +259,34 @@ void Solve(const SolverOptions& options, const Problem& problem,
   OcpObjective objective(problem, options.integrator);
   Eigen::VectorXd c =
       initial_coefficients.size() ? initial_coefficients : problem.InitialCoefficients();
+  // The problem's own initial guess passed explicitly (as the CLI does) is no warm start.
+  const bool warm_start = initial_coefficients.size() > 0 &&
+                          (initial_coefficients.size() != c.size() ||
+                           initial_coefficients != problem.InitialCoefficients());
   if (c.size() != objective.num_parameters())
     throw dae::InputError("initial coefficients",
                           "expected " + std::to_string(objective.num_parameters()) +
                               " values, got " + std::to_string(c.size()));
-  Solution loose;  // the first stage's integration work, if any
-  if (UsesAccuracyContinuation(options)) {
-    MinimizeWithContinuation(options, problem, &objective, &c, summary, &loose);
+
+  // The stages: coarse grid (loose), requested grid loose, requested grid as asked.
+  const bool loose_first = UsesAccuracyContinuation(options);
+  const bool coarse_first = UsesMeshContinuation(options, problem, warm_start);
+  const SolverOptions loose = ContinuationStageOptions(options);
+  Problem coarse;
+  std::vector<Stage> stages;
+  if (coarse_first) {
+    coarse = CoarseProblem(problem, options.mesh_continuation_intervals);
+    SolverOptions coarse_options = loose_first ? loose : options;
+    coarse_options.gradient_tolerance = options.mesh_continuation_gradient_tolerance;
+    stages.push_back({&coarse, coarse_options, "coarse grid"});
+    c = coarse.InitialCoefficients();
+  }
+  if (loose_first) stages.push_back({&problem, loose, "requested grid, loose tolerances"});
+  stages.push_back({&problem, options, "requested grid and tolerances"});
+
+  Solution work;  // the other stages' integration work
+  if (stages.size() > 1) {
+    MinimizeInStages(options, stages, &objective, &c, summary, &work);
   } else {
     Minimize(options, &objective, &c, summary);
   }
@@ -220,11 +299,11 @@ void Solve(const SolverOptions& options, const Problem& problem,
   solution->terminal_cost = objective.terminal_cost();
   solution->running_cost = objective.running_cost();
   solution->forward_stats = objective.forward_stats();
-  solution->forward_stats.Add(loose.forward_stats);
+  solution->forward_stats.Add(work.forward_stats);
   solution->backward_stats = objective.backward_stats();
-  solution->backward_stats.Add(loose.backward_stats);
-  solution->forward_seconds = objective.forward_seconds() + loose.forward_seconds;
-  solution->backward_seconds = objective.backward_seconds() + loose.backward_seconds;
+  solution->backward_stats.Add(work.backward_stats);
+  solution->forward_seconds = objective.forward_seconds() + work.forward_seconds;
+  solution->backward_seconds = objective.backward_seconds() + work.backward_seconds;
 }
 
 }  // namespace ocp

@@ -87,6 +87,12 @@ bool SolverOptions::IsValid(std::string* error) const {
   if (!(continuation_gradient_tolerance >= 0.0))
     return Reject(error, "continuation_gradient_tolerance", continuation_gradient_tolerance,
                   "must be >= 0");
+  if (!(mesh_continuation_intervals >= 0))
+    return Reject(error, "mesh_continuation_intervals", mesh_continuation_intervals,
+                  "must be >= 0");
+  if (!(mesh_continuation_gradient_tolerance >= 0.0))
+    return Reject(error, "mesh_continuation_gradient_tolerance",
+                  mesh_continuation_gradient_tolerance, "must be >= 0");
   std::string integrator_error;
   if (!integrator.IsValid(&integrator_error)) {
     if (error) *error = "SolverOptions.integrator: " + integrator_error;

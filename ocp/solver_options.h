@@ -113,6 +113,17 @@ struct SolverOptions {
   bool accuracy_continuation = true;
   double continuation_rtol = 1e-5;
   double continuation_gradient_tolerance = 1e-3;
+  // Mesh continuation (ocp::Solve, same methods): before anything else, minimise the problem on
+  // mesh_continuation_intervals control intervals (same kind and bounds; at the loose stage's
+  // tolerances when accuracy_continuation is on) until the relative stationarity norm is
+  // mesh_continuation_gradient_tolerance, and start the requested grid from that control
+  // interpolated. Far from the optimum the coarse control captures the large moves at a
+  // fraction of the cost (an evaluation on 10 intervals costs a few of 100's: every interval
+  // restarts the integrator). Off when 0, when 2 * mesh_continuation_intervals exceeds the
+  // problem's intervals, when ocp::Solve is given initial coefficients other than the
+  // problem's own initial guess (a warm start is already better than a coarse solution), or when gradient_tolerance is not below the coarse one.
+  int mesh_continuation_intervals = 10;
+  double mesh_continuation_gradient_tolerance = 1e-4;
 
   // ---- Logging --------------------------------------------------------------------------------
   // Print the iteration table (FormatIterationHeader / FormatIterationLine) as the solve runs.

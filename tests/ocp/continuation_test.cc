@@ -1,8 +1,9 @@
-// Accuracy continuation in ocp::Solve (solve.h, SolverOptions::accuracy_continuation): PD-2b
-// (N = 100, piecewise linear, rtol 1e-9) solved with and without it must reach the same J, with
-// less integration work (IDAS steps, forward + backward, over both stages: a count, not a
-// time); the two stages must read as one solve in the summary; and the switch must stay out of
-// the way where it cannot help.
+// Accuracy and mesh continuation in ocp::Solve (solve.h, SolverOptions "Accuracy
+// continuation"): PD-2b (N = 100, piecewise linear, rtol 1e-9) solved with and without them must
+// reach the same J, with less integration work (IDAS steps, forward + backward, over all stages:
+// a count, not a time); the stages must read as one solve in the summary; the prolongation onto
+// the fine grid must be exact for nested grids; and the stages must stay out of the way where
+// they cannot help.
 #include <cmath>
 #include <cstdio>
 
@@ -10,16 +11,19 @@
 
 #include "dae/input_error.h"
 #include "ocp/catalogue_problems.h"
+#include "ocp/lbfgsb.h"
 #include "ocp/solve.h"
 
 namespace ocp {
 namespace {
 
-SolverOptions Pd2bOptions(bool continuation) {
+// continuation: accuracy continuation; mesh: mesh continuation (10 intervals) before it.
+SolverOptions Pd2bOptions(bool continuation, bool mesh = false) {
   SolverOptions options;  // gradient_tolerance 1e-6, as problems/pd-2b.yaml
   options.integrator.rtol = 1e-9;
   options.integrator.atol = 1e-11;
   options.accuracy_continuation = continuation;
+  options.mesh_continuation_intervals = mesh ? 10 : 0;
   return options;
 }
 
@@ -34,8 +38,9 @@ SolveRun SolvePd2b(const SolverOptions& options) {
   SolveRun run;
   Solve(options, problem, &run.summary, &run.solution);
   run.steps = run.solution.forward_stats.steps + run.solution.backward_stats.steps;
-  std::printf("PD-2b %s, continuation %s: J = %.10f, (J - J*)/J* = %.2e, %ld IDAS steps\n  %s\n",
+  std::printf("PD-2b %s, accuracy continuation %s, mesh continuation %s: J = %.10f, (J - J*)/J* = %.2e, %ld IDAS steps\n  %s\n",
               MethodName(options.method), UsesAccuracyContinuation(options) ? "on" : "off",
+              UsesMeshContinuation(options, problem, false) ? "on" : "off",
               run.solution.cost,
               (run.solution.cost - CatalogueReferenceCost("PD-2b")) /
                   CatalogueReferenceCost("PD-2b"),
@@ -62,8 +67,67 @@ TEST(AccuracyContinuation, ReachesTheSameCostWithLessIntegrationWork) {
   EXPECT_LT(continued.steps, 0.8 * plain.steps);
 }
 
+TEST(MeshContinuation, ReachesTheSameCostWithLessIntegrationWork) {
+  const SolveRun& plain = Plain();
+  const SolveRun continued = SolvePd2b(Pd2bOptions(true, true));
+  ASSERT_TRUE(plain.solution.ok && continued.solution.ok);
+  EXPECT_EQ(continued.summary.termination_type, TerminationType::kConverged)
+      << continued.summary.message;
+  const double j = plain.solution.cost;
+  EXPECT_LT(std::abs(continued.solution.cost - j) / j, 1e-7);
+  // Measured: 54.9k -> 26.6k steps (0.48; accuracy continuation alone 36.1k).
+  EXPECT_LT(continued.steps, 0.6 * plain.steps);
+}
+
+TEST(MeshContinuation, IsTheDefault) {
+  const Problem problem = MakeCatalogueProblem("PD-2b", ControlKind::kPiecewiseLinear, 100);
+  SolverOptions options;
+  EXPECT_TRUE(UsesMeshContinuation(options, problem, false));
+  EXPECT_FALSE(UsesMeshContinuation(options, problem, true));  // a warm start
+  SolverOptions off = options;
+  off.mesh_continuation_intervals = 51;  // not coarse enough to pay
+  EXPECT_FALSE(UsesMeshContinuation(off, problem, false));
+  off = options;
+  off.method = Method::kSweep;
+  EXPECT_FALSE(UsesMeshContinuation(off, problem, false));
+  off = options;
+  off.gradient_tolerance = off.mesh_continuation_gradient_tolerance;
+  EXPECT_FALSE(UsesMeshContinuation(off, problem, false));
+}
+
+// For nested grids the prolongation is exact: a coarse control is the same function on the fine
+// grid, and the pairs keep s^T y (P^T G_fine P = G_coarse).
+TEST(MeshContinuation, ProlongationKeepsControlsAndCurvature) {
+  for (ControlKind kind : {ControlKind::kPiecewiseLinear, ControlKind::kPiecewiseConstant}) {
+    const Problem fine = MakeCatalogueProblem("MP-3b", kind, 100);
+    const Problem coarse = CoarseProblem(fine, 10);
+    const ControlParameterization pc = coarse.MakeParameterization();
+    const ControlParameterization pf = fine.MakeParameterization();
+    ASSERT_EQ(pc.intervals(), 10);
+    LbfgsPairs pairs;
+    for (int i = 0; i < 3; ++i) {
+      pairs.s.push_back(Eigen::VectorXd::Random(pc.num_parameters()));
+      pairs.y.push_back(Eigen::VectorXd::Random(pc.num_parameters()));
+    }
+    const Eigen::VectorXd c = pairs.s[0];
+    const Eigen::VectorXd cf = ProlongCoefficients(coarse, c, fine);
+    ASSERT_EQ(cf.size(), pf.num_parameters());
+    std::vector<double> t;
+    for (int k = 0; k <= 997; ++k) t.push_back(fine.t0 + (fine.tf - fine.t0) * k / 997.0);
+    EXPECT_LT((pf.Sample(cf, t) - pc.Sample(c, t)).cwiseAbs().maxCoeff(), 1e-12)
+        << ControlKindName(kind);
+    const LbfgsPairs fine_pairs = ProlongPairs(coarse, pairs, fine);
+    ASSERT_EQ(fine_pairs.s.size(), 3u);
+    for (int i = 0; i < 3; ++i) {
+      const double sy = pairs.s[i].dot(pairs.y[i]);
+      EXPECT_NEAR(fine_pairs.s[i].dot(fine_pairs.y[i]), sy, 1e-12 * (1.0 + std::abs(sy)))
+          << ControlKindName(kind);
+    }
+  }
+}
+
 TEST(AccuracyContinuation, TheStagesReadAsOneSolve) {
-  const SolveRun run = SolvePd2b(Pd2bOptions(true));
+  const SolveRun run = SolvePd2b(Pd2bOptions(true, true));
   const SolverSummary& s = run.summary;
   ASSERT_EQ(static_cast<int>(s.iterations.size()), s.num_iterations + 1);
   long evaluations = 0;
@@ -84,7 +148,7 @@ TEST(AccuracyContinuation, TheStagesReadAsOneSolve) {
 }
 
 TEST(AccuracyContinuation, NewtonCgReachesTheSameCost) {
-  SolverOptions options = Pd2bOptions(true);
+  SolverOptions options = Pd2bOptions(true, true);
   options.method = Method::kNewtonCg;
   const SolveRun run = SolvePd2b(options);
   ASSERT_TRUE(run.solution.ok);
@@ -93,8 +157,8 @@ TEST(AccuracyContinuation, NewtonCgReachesTheSameCost) {
 }
 
 TEST(AccuracyContinuation, SharesTheIterationBudget) {
-  SolverOptions options = Pd2bOptions(true);
-  options.max_iterations = 3;  // all spent in the loose stage
+  SolverOptions options = Pd2bOptions(true, true);
+  options.max_iterations = 3;  // all spent on the coarse grid: the result is prolonged
   const SolveRun run = SolvePd2b(options);
   EXPECT_EQ(run.summary.num_iterations, 3);
   EXPECT_EQ(run.summary.termination_type, TerminationType::kNoConvergence)

@@ -86,7 +86,7 @@ cost:
       weight: beta
 # Solver: L-BFGS with room to converge: the long chains need hundreds of iterations (CH-8:
 # 557), each one gradient, where Newton-CG spends about twice as many gradients on its
-# CG steps (CH-8: 1007 solves against L-BFGS's 616).
+# CG steps (CH-8: 1007 solves against L-BFGS's 616, before ocp::Solve's accuracy continuation).
 #   CH-16: 750 iterations, 804 solves, 8 min on the shared machine.
 # gradient_tolerance 1e-5 on the relative stationarity norm s, not 1e-6: the gradient's
 # noise floor at rtol 1e-9 is near 1e-5 on the chains (L-BFGS: NO_PROGRESS at 1.4e-5 on

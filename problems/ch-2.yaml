@@ -45,10 +45,12 @@ cost:
 # Solver: Newton-CG (trust region, Hessian-vector products by differences of adjoint
 # gradients). On the chains L-BFGS creeps and ends at the noise floor of the gradient
 # (NO_PROGRESS) while the Newton steps converge:
-#   CH-2: 15 iterations, 109 solves; L-BFGS stops at its noise floor, relative stationarity 2.5e-5 .. 9e-5.
+#   CH-2: 45 iterations, 259 solves, 4 s; L-BFGS converged in one run and ended at its
+#   noise floor (NO_PROGRESS at relative stationarity 2.5e-5 .. 9e-5) in others.
 # gradient_tolerance 1e-6 on the relative stationarity norm s: J - J* ~ (s max(1, |J|))^2
 # / (2 mu), mu >= 1 (the u^2 weight), below 1e-8 of J (CH-8: J at s = 1.4e-5 and at
 # s = 4.7e-7 agree to 2e-9). max_evaluations: one CG step costs one gradient each.
+# Numbers: bench/results/catalogue-solves.md (solves at rtol 1e-5 in the first stage count).
 solver:
   method: newton-cg
   max_iterations: 200

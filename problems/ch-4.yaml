@@ -51,10 +51,11 @@ cost:
 # Solver: Newton-CG (trust region, Hessian-vector products by differences of adjoint
 # gradients). On the chains L-BFGS creeps and ends at the noise floor of the gradient
 # (NO_PROGRESS) while the Newton steps converge:
-#   CH-4: 35 iterations, 488 solves, 32 s; L-BFGS is at 1e-3 after its 200 iterations.
+#   CH-4: 77 iterations, 889 solves, 27 s; L-BFGS: NO_PROGRESS at 2.1e-5 after 196.
 # gradient_tolerance 1e-6 on the relative stationarity norm s: J - J* ~ (s max(1, |J|))^2
 # / (2 mu), mu >= 1 (the u^2 weight), below 1e-8 of J (CH-8: J at s = 1.4e-5 and at
 # s = 4.7e-7 agree to 2e-9). max_evaluations: one CG step costs one gradient each.
+# Numbers: bench/results/catalogue-solves.md (solves at rtol 1e-5 in the first stage count).
 solver:
   method: newton-cg
   max_iterations: 200

@@ -46,8 +46,8 @@ cost:
       target: {link1.x: l1, link1.y: 0, link1.theta: 0, link2.x: 2*l1 + l2, link2.y: 0, link2.theta: 0}
       weight: alpha
     - {type: velocity, velocities: all, target: 0, weight: beta}
-# Solver: L-BFGS converges in ~100 iterations (the terminal penalties make it ill-conditioned;
-#   Newton-CG needs fewer iterations but as many solves), within max_iterations 200.
+# Solver: L-BFGS converges in 80 .. 100 iterations (the terminal penalties make it
+#   ill-conditioned; Newton-CG needs fewer iterations but as many solves), within 200.
 # gradient_tolerance 1e-6 on the relative stationarity norm s: near the optimum
 # J - J* ~ (s max(1, |J|))^2 / (2 mu), mu >= 1 the curvature in the control's L2 metric (the
 # u^2 weight), i.e. below 1e-8 of J, under the 1e-8 .. 1e-6 error of the 100-interval

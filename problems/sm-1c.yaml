@@ -30,7 +30,7 @@ cost:
   running:
     - {type: control, inputs: [u], weight: 1}
     - {type: reaction, joints: [tie], weight: 1}
-# Solver: L-BFGS converges in 6 iterations (linear-quadratic problem).
+# Solver: L-BFGS converges in a few iterations (7; linear-quadratic problem).
 # gradient_tolerance 1e-6 on the relative stationarity norm s: near the optimum
 # J - J* ~ (s max(1, |J|))^2 / (2 mu), mu >= 1 the curvature in the control's L2 metric (the
 # u^2 weight), i.e. below 1e-8 of J, under the 1e-8 .. 1e-6 error of the 100-interval

@@ -87,7 +87,7 @@ cost:
 # Solver: L-BFGS with room to converge: the long chains need hundreds of iterations (CH-8:
 # 557), each one gradient, where Newton-CG spends about twice as many gradients on its
 # CG steps (CH-8: 1007 solves against L-BFGS's 616, before ocp::Solve's accuracy continuation).
-#   CH-16: 750 iterations, 804 solves, 8 min on the shared machine.
+#   CH-16: 346 iterations, 480 solves, 3 min (before the accuracy continuation: 750, 804, 8 min).
 # gradient_tolerance 1e-5 on the relative stationarity norm s, not 1e-6: the gradient's
 # noise floor at rtol 1e-9 is near 1e-5 on the chains (L-BFGS: NO_PROGRESS at 1.4e-5 on
 # CH-8). J - J* ~ (s |J|)^2 / (2 mu), mu >= 1 (the u^2 weight), so the relative error is

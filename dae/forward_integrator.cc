@@ -5,6 +5,7 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
@@ -104,6 +105,10 @@ struct ForwardIntegrator::Impl {
   int num_segments = 0;
   double horizon = 1.0;        // tf - t0 of the last Solve: the time scale of the weight scaling
   std::string callback_error;  // an exception or pattern violation inside a callback
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  bool has_deadline = false;
+  bool deadline_hit = false;  // the residual refused because the deadline passed
+  double deadline_t = 0.0;    // at this time
   Eigen::VectorXd u, mu, quad_out;
   std::vector<double> quad_start;  // the integrals up to the begin of the segment being set up
   Eigen::VectorXd jq, jv, jl, qq, qv, ql;  // Jacobian / quadrature workspaces
@@ -167,6 +172,12 @@ int ForwardIntegrator::Impl::Residual(double t, N_Vector yy, N_Vector yp, N_Vect
                                       void* user_data) {
   auto* s = static_cast<Impl::Segment*>(user_data);
   Impl& m = *s->owner;
+  if (m.has_deadline && std::chrono::steady_clock::now() > m.deadline) {
+    m.deadline_hit = true;
+    m.deadline_t = t;
+    m.callback_error = "time limit reached during the forward solve at t = " + Num(t);
+    return -1;
+  }
   try {
     m.control->Eval(t, s->PieceAt(t), &m.u, nullptr);
     ForwardResidual(m.model, m.ggl, AsEigen(yy), AsEigen(yp), m.u, &m.data, AsEigen(rr));
@@ -487,6 +498,13 @@ const ConsistentState& ForwardIntegrator::segment_end_state(int k) const {
   return impl_->segments.at(k)->end_state;
 }
 SUNContext ForwardIntegrator::sun_context() const { return impl_->ctx.get(); }
+void ForwardIntegrator::set_deadline(std::chrono::steady_clock::time_point deadline) {
+  impl_->deadline = deadline;
+  impl_->has_deadline = deadline != std::chrono::steady_clock::time_point::max();
+}
+std::chrono::steady_clock::time_point ForwardIntegrator::deadline() const {
+  return impl_->deadline;
+}
 int ForwardIntegrator::size() const { return impl_->n; }
 int ForwardIntegrator::offset_v() const { return impl_->nq; }
 int ForwardIntegrator::offset_lambda() const { return 2 * impl_->nq; }
@@ -564,6 +582,7 @@ IntegrationResult ForwardIntegrator::Solve(const ConsistentState& x0, double tf,
   m.control = &u;
   m.quadrature = quadrature && quadrature->size() > 0 ? quadrature : nullptr;
   m.callback_error.clear();
+  m.deadline_hit = false;
   m.num_segments = 0;
   m.horizon = tf - t0;
 
@@ -581,6 +600,13 @@ IntegrationResult ForwardIntegrator::Solve(const ConsistentState& x0, double tf,
 
   IntegrationResult result;
   auto fail = [&](int k, double t, const std::string& what) {
+    if (m.deadline_hit) {
+      result.status = IntegrationStatus::kTimeLimit;
+      result.message = "time limit reached during the forward solve at t = " +
+                       Num(m.deadline_t) + " (segment " + std::to_string(k + 1) + " of " +
+                       std::to_string(nseg) + ")";
+      return result;
+    }
     result.status = IntegrationStatus::kFailure;
     result.message = "forward integration failed at t = " + Num(t) + " in segment " +
                      std::to_string(k + 1) + " of " + std::to_string(nseg) + " [" + Num(bounds[k]) +

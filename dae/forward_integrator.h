@@ -6,6 +6,7 @@
 // IDAS adjoint checkpoints (IDAAdjInit) so that ocp:: can integrate the adjoint backward on it.
 #pragma once
 
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -38,7 +39,8 @@ struct ConsistentState {
   Eigen::VectorXd q, v, a, lambda;
 };
 
-enum class IntegrationStatus { kSuccess, kFailure };
+// kTimeLimit: the deadline (ForwardIntegrator::set_deadline) passed during the solve.
+enum class IntegrationStatus { kSuccess, kFailure, kTimeLimit };
 
 struct IntegrationResult {
   IntegrationStatus status = IntegrationStatus::kSuccess;
@@ -70,6 +72,13 @@ class ForwardIntegrator {
                           const std::vector<double>& output_times,
                           const QuadratureIntegrand* quadrature, Trajectory* out,
                           bool record_for_adjoint = false);
+
+  // A wall-clock deadline for Solve (and for IDAS's re-integrations of the recorded solution
+  // during a backward pass): checked in the residual callback (one clock read per residual,
+  // ~1e-2 of its cost), after it the residual fails and Solve returns kTimeLimit with "time
+  // limit reached during the forward solve at t = ...". time_point::max(): none (the default).
+  void set_deadline(std::chrono::steady_clock::time_point deadline);
+  std::chrono::steady_clock::time_point deadline() const;
 
   // ---- access for the adjoint (valid after Solve with record_for_adjoint) ----
   const DescriptorModel& model() const;

@@ -29,6 +29,7 @@
 // never thrown.
 #pragma once
 
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -74,6 +75,9 @@ struct AdjointResult {
   double max_projection_residual = 0.0;
   // Backward solves started (one per segment, more when a first step had to be retried).
   int attempts = 0;
+  // !ok because the deadline (set_deadline) passed: message "time limit reached during the
+  // backward solve at t = ...".
+  bool time_limit = false;
 };
 
 class AdjointSolver {
@@ -93,6 +97,10 @@ class AdjointSolver {
   AdjointResult Solve(const ParameterizedControl& u, Eigen::VectorXd* gradient,
                       const std::vector<double>& output_times = {},
                       AdjointTrajectory* trajectory = nullptr);
+
+  // A wall-clock deadline, checked in the backward residual callback (the forward
+  // integrator's own deadline covers IDAS's re-integrations); time_point::max(): none.
+  void set_deadline(std::chrono::steady_clock::time_point deadline);
 
   const AdjointOptions& options() const;
   void set_options(const AdjointOptions& options);

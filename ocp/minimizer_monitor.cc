@@ -40,6 +40,16 @@ MinimizerMonitor::MinimizerMonitor(const SolverOptions& options, Objective* obje
     throw dae::InputError("bounds", "bounds have " + std::to_string(box_.size()) +
                                         " entries, c " + std::to_string(c->size()));
   *c = box_.Project(*c);
+  if (std::isfinite(options_.time_limit_seconds)) {
+    has_deadline_ = true;
+    objective_->SetDeadline(
+        start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                     std::chrono::duration<double>(options_.time_limit_seconds)));
+  }
+}
+
+MinimizerMonitor::~MinimizerMonitor() {
+  if (has_deadline_) objective_->SetDeadline(std::chrono::steady_clock::time_point::max());
 }
 
 double MinimizerMonitor::Seconds() const {
@@ -64,6 +74,9 @@ bool MinimizerMonitor::Evaluate(const Eigen::VectorXd& c, double* cost, Eigen::V
   if (!ok) {
     ++summary_->num_failed_evaluations;
     if (message.empty()) message = "Objective::Evaluate failed (no message)";
+    if (has_deadline_ && deadline_message_.empty() &&
+        Seconds() > options_.time_limit_seconds)
+      deadline_message_ = message;
     if (error) *error = message;
   }
   summary_->evaluation_time_seconds +=
@@ -155,8 +168,10 @@ bool MinimizerMonitor::StopBeforeIteration(double cost, double gradient_norm) {
   }
   const double seconds = Seconds();
   if (seconds > options_.time_limit_seconds) {
-    Finish(TerminationType::kTimeLimit, "time limit " + Sci(options_.time_limit_seconds) +
-                                            " s exceeded after " + Sci(seconds) + " s");
+    Finish(TerminationType::kTimeLimit,
+           "time limit " + Sci(options_.time_limit_seconds) + " s exceeded after " +
+               Sci(seconds) + " s" +
+               (deadline_message_.empty() ? "" : " (" + deadline_message_ + ")"));
     return true;
   }
   return false;
@@ -206,8 +221,20 @@ bool MinimizerMonitor::StopAfterStep(const IterationRecord& record) {
 }
 
 void MinimizerMonitor::Finish(TerminationType type, const std::string& message) {
+  const bool failure =
+      type == TerminationType::kEvaluationFailure || type == TerminationType::kLineSearchFailure;
+  if (failure && !deadline_message_.empty()) {
+    type = TerminationType::kTimeLimit;
+    summary_->message = "time limit " + Sci(options_.time_limit_seconds) + " s: " +
+                        deadline_message_ + "; the last accepted point is returned";
+  } else {
+    summary_->message = message;
+  }
   summary_->termination_type = type;
-  summary_->message = message;
+  if (has_deadline_) {
+    objective_->SetDeadline(std::chrono::steady_clock::time_point::max());
+    has_deadline_ = false;
+  }
   const EvaluationCounters& counters = objective_->counters();
   summary_->forward_solves = counters.forward_solves - counters_at_start_.forward_solves;
   summary_->backward_solves = counters.backward_solves - counters_at_start_.backward_solves;

@@ -20,8 +20,13 @@ class MinimizerMonitor {
  public:
   // Checks the input and resets *summary; projects *c onto the bounds. Throws dae::InputError
   // for invalid options, a c of the wrong size, or inconsistent bounds.
+  // Sets the objective's deadline (Objective::SetDeadline) from time_limit_seconds, so that an
+  // evaluation running past the limit stops; Finish and the destructor clear it.
   MinimizerMonitor(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
                    SolverSummary* summary);
+  ~MinimizerMonitor();
+  MinimizerMonitor(const MinimizerMonitor&) = delete;
+  MinimizerMonitor& operator=(const MinimizerMonitor&) = delete;
 
   const SolverOptions& options() const { return options_; }
   Objective* objective() { return objective_; }
@@ -58,7 +63,9 @@ class MinimizerMonitor {
   bool StopAfterStep(const IterationRecord& record);
   static constexpr int kMaxRises = 3;
 
-  // Ends the solve: termination, message, final values, counters and times.
+  // Ends the solve: termination, message, final values, counters and times. A failure
+  // (kEvaluationFailure, kLineSearchFailure) after an evaluation stopped at the deadline is
+  // kTimeLimit, with that evaluation's message: the optimisers keep the last accepted point.
   void Finish(TerminationType type, const std::string& message);
 
  private:
@@ -77,6 +84,8 @@ class MinimizerMonitor {
   double last_record_seconds_ = 0.0;
   double reference_gradient_norm_ = std::numeric_limits<double>::infinity();
   int rises_ = 0;
+  bool has_deadline_ = false;
+  std::string deadline_message_;  // of the evaluation the deadline stopped, if one did
   long evaluations_at_last_record_ = 0;
 };
 

@@ -5,6 +5,7 @@
 // initial Hessian for quasi-Newton methods.
 #pragma once
 
+#include <chrono>
 #include <string>
 
 #include <Eigen/Core>
@@ -33,6 +34,11 @@ class Objective {
                                     Eigen::VectorXd* Hd) {
     return false;
   }
+  // A wall-clock deadline for the evaluations that follow: an evaluation still running then
+  // stops and returns false with a message that says so ("time limit reached during ..."),
+  // instead of running on (one wild trial point can cost minutes). time_point::max(): none.
+  // MinimizerMonitor sets it from SolverOptions::time_limit_seconds. Default: ignored.
+  virtual void SetDeadline(std::chrono::steady_clock::time_point deadline) {}
   // x = G^-1 b with the Gram matrix of the control basis.
   virtual Eigen::VectorXd ApplyInverseGram(const Eigen::VectorXd& b) const = 0;
   virtual const EvaluationCounters& counters() const = 0;

@@ -80,6 +80,11 @@ Eigen::VectorXd OcpObjective::upper_bounds() const {
   return param_.ExpandBounds(problem_.control.upper, INFINITY);
 }
 
+void OcpObjective::SetDeadline(std::chrono::steady_clock::time_point deadline) {
+  forward_->set_deadline(deadline);
+  adjoint_->set_deadline(deadline);
+}
+
 Eigen::VectorXd OcpObjective::ApplyInverseGram(const Eigen::VectorXd& b) const {
   return param_.ApplyInverseGram(b);
 }

@@ -38,6 +38,8 @@ class OcpObjective : public Objective {
   bool Evaluate(const Eigen::VectorXd& c, double* cost, Eigen::VectorXd* gradient,
                 std::string* error) override;
   Eigen::VectorXd ApplyInverseGram(const Eigen::VectorXd& b) const override;
+  // To the forward integrator and the adjoint solver (their residual callbacks check it).
+  void SetDeadline(std::chrono::steady_clock::time_point deadline) override;
   const EvaluationCounters& counters() const override { return counters_; }
 
   // Evaluate with outputs: the forward solution on `times` (and, when adjoint is non-null, the

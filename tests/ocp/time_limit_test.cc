@@ -1,0 +1,156 @@
+// SolverOptions::time_limit_seconds inside an evaluation: MinimizerMonitor hands the deadline to
+// the objective (Objective::SetDeadline), whose forward integrator and adjoint solver check it
+// in their residual callbacks, so that one long evaluation cannot overrun the limit; the solve
+// ends with kTimeLimit at the last accepted point.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "ocp/catalogue_problems.h"
+#include "ocp/minimize.h"
+#include "ocp/ocp_objective.h"
+#include "ocp/solve.h"
+
+namespace ocp {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+dae::IntegratorOptions FileTolerances() {
+  dae::IntegratorOptions o;
+  o.rtol = 1e-9;
+  o.atol = 1e-11;
+  return o;
+}
+
+// A deadline already past: the forward solve stops at its first residual, with the message.
+TEST(TimeLimit, ForwardSolveStopsAtThePassedDeadline) {
+  const Problem problem = MakeCatalogueProblem("MP-3b", ControlKind::kPiecewiseLinear, 100);
+  OcpObjective obj(problem, FileTolerances());
+  const Eigen::VectorXd c = Eigen::VectorXd::Constant(obj.num_parameters(), 1.0);
+  obj.SetDeadline(Clock::now());
+  double cost = 0;
+  Eigen::VectorXd g;
+  std::string error;
+  const auto start = Clock::now();
+  EXPECT_FALSE(obj.Evaluate(c, &cost, &g, &error));
+  EXPECT_LT(SecondsSince(start), 0.01);
+  // At IDAS's first residual, just after t0.
+  EXPECT_NE(error.find("time limit reached during the forward solve at t = "), std::string::npos)
+      << error;
+  EXPECT_NE(error.find("(segment 1 of 100)"), std::string::npos) << error;
+  // Cleared, the same evaluation succeeds.
+  obj.SetDeadline(Clock::time_point::max());
+  EXPECT_TRUE(obj.Evaluate(c, &cost, &g, &error)) << error;
+}
+
+// The deadline passes between the forward and the backward solve: the adjoint stops.
+TEST(TimeLimit, BackwardSolveStopsAtThePassedDeadline) {
+  const Problem problem = MakeCatalogueProblem("PD-2b", ControlKind::kPiecewiseLinear, 100);
+  OcpObjective obj(problem, FileTolerances());
+  const Eigen::VectorXd c = Eigen::VectorXd::Constant(obj.num_parameters(), 3.0);
+  double cost = 0;
+  std::string error;
+  Eigen::VectorXd g;
+  ASSERT_TRUE(obj.Evaluate(c, &cost, &g, &error)) << error;  // recorded for the adjoint
+  const ParameterizedControl u(obj.parameterization(), c);
+  obj.SetDeadline(Clock::now());
+  const auto start = Clock::now();
+  const AdjointResult r = obj.adjoint_solver().Solve(u, &g);
+  EXPECT_LT(SecondsSince(start), 0.01);
+  EXPECT_FALSE(r.ok);
+  EXPECT_TRUE(r.time_limit);
+  EXPECT_NE(r.message.find("time limit reached during the backward solve at t = "),
+            std::string::npos)
+      << r.message;
+  EXPECT_EQ(r.attempts, 1);  // no retries with other first steps after the deadline
+}
+
+// MP-3b from the file's initial guess (an evaluation ~50-100 ms here) with a limit a few
+// evaluations long: L-BFGS (ocp::Minimize on N = 100; ocp::Solve might first run a coarse
+// stage) ends with kTimeLimit within the limit plus one iteration, and the returned point is
+// the last accepted one (J there is the last record's).
+TEST(TimeLimit, MinimizeEndsWithTimeLimitAtTheLastAcceptedPoint) {
+  const Problem problem = MakeCatalogueProblem("MP-3b", ControlKind::kPiecewiseLinear, 100);
+  SolverOptions options;
+  options.method = Method::kLbfgs;
+  options.integrator = FileTolerances();
+  options.gradient_tolerance = 1e-12;  // not reachable in the time
+  options.time_limit_seconds = 0.4;
+  OcpObjective obj(problem, options.integrator);
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(obj.num_parameters());
+  SolverSummary summary;
+  Minimize(options, &obj, &c, &summary);
+  EXPECT_EQ(summary.termination_type, TerminationType::kTimeLimit) << summary.message;
+  double longest_iteration = 0.0;
+  for (const IterationRecord& r : summary.iterations)
+    longest_iteration = std::max(longest_iteration, r.iteration_time_seconds);
+  std::printf("time limit %.2f s: optimiser %.3f s (longest iteration %.3f s), %d iterations; "
+              "%s\n",
+              options.time_limit_seconds, summary.total_time_seconds, longest_iteration,
+              summary.num_iterations, summary.message.c_str());
+  EXPECT_GE(summary.total_time_seconds, options.time_limit_seconds);
+  EXPECT_LT(summary.total_time_seconds, 2.0 * options.time_limit_seconds + longest_iteration);
+  double cost = 0;
+  Eigen::VectorXd g;
+  std::string error;
+  ASSERT_TRUE(obj.Evaluate(c, &cost, &g, &error)) << error;  // the deadline is cleared
+  EXPECT_NEAR(cost, summary.final_cost, 1e-12 * std::abs(summary.final_cost));
+}
+
+// ocp::Solve with the same limit: kTimeLimit, and the limit holds for the optimisation.
+TEST(TimeLimit, SolveEndsWithTimeLimit) {
+  const Problem problem = MakeCatalogueProblem("MP-3b", ControlKind::kPiecewiseLinear, 100);
+  SolverOptions options;
+  options.method = Method::kLbfgs;
+  options.integrator = FileTolerances();
+  options.gradient_tolerance = 1e-12;
+  options.time_limit_seconds = 0.3;
+  SolverSummary summary;
+  Solution solution;
+  Solve(options, problem, &summary, &solution);
+  ASSERT_TRUE(solution.ok) << solution.message;
+  EXPECT_EQ(summary.termination_type, TerminationType::kTimeLimit) << summary.message;
+  EXPECT_LT(summary.total_time_seconds, 2.0 * options.time_limit_seconds + 0.2);
+}
+
+// The deadline stops an evaluation in progress: a limit far below one evaluation's time ends
+// the solve right after the limit, not after the evaluation (the initial point's here).
+TEST(TimeLimit, AnEvaluationInProgressStopsAtTheLimit) {
+  const Problem problem = MakeCatalogueProblem("MP-3b", ControlKind::kPiecewiseLinear, 100);
+  SolverOptions options;
+  options.method = Method::kLbfgs;
+  options.integrator = FileTolerances();
+  options.integrator.rtol = 1e-11;  // an evaluation of ~0.2 s
+  options.integrator.atol = 1e-13;
+  options.time_limit_seconds = 0.01;
+  OcpObjective obj(problem, options.integrator);
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(obj.num_parameters());
+  SolverSummary summary;
+  const auto start = Clock::now();
+  Minimize(options, &obj, &c, &summary);
+  const double wall = SecondsSince(start);
+  std::printf("time limit %.3f s: ended after %.3f s: %s\n", options.time_limit_seconds, wall,
+              summary.message.c_str());
+  EXPECT_EQ(summary.termination_type, TerminationType::kTimeLimit) << summary.message;
+  EXPECT_NE(summary.message.find("time limit reached during the forward solve at t = "),
+            std::string::npos)
+      << summary.message;
+  EXPECT_LT(wall, 0.08);
+  // The objective's deadline is cleared when the solve ends.
+  double cost = 0;
+  Eigen::VectorXd g;
+  std::string error;
+  EXPECT_TRUE(obj.Evaluate(c, &cost, &g, &error)) << error;
+}
+
+}  // namespace
+}  // namespace ocp

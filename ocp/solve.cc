@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -90,6 +91,9 @@ LbfgsPairs ProlongPairs(const Problem& from, const LbfgsPairs& pairs, const Prob
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// A stage that ends below this fraction of the initial J has found a zero optimum.
+constexpr double kZeroOptimumRatio = 1e-6;
 
 double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -191,13 +195,11 @@ void MinimizeInStages(const SolverOptions& options, const std::vector<Stage>& st
   StageLog log(options, summary);
   LbfgsPairs pairs;
   SolverSummary last;
+  const Problem* current = stages.front().problem;  // the grid *c is on
   for (size_t i = 0; i < stages.size(); ++i) {
     const Stage& stage = stages[i];
     const bool final_stage = i + 1 == stages.size();
-    if (i > 0 && stage.problem != stages[i - 1].problem) {
-      *c = ProlongCoefficients(*stages[i - 1].problem, *c, *stage.problem);
-      pairs = ProlongPairs(*stages[i - 1].problem, pairs, *stage.problem);
-    }
+
     SolverOptions stage_options = stage.options;
     stage_options.log_to_stdout = false;
     stage_options.iteration_callback = [&log](const IterationRecord& r) { log.Add(r); };
@@ -209,6 +211,11 @@ void MinimizeInStages(const SolverOptions& options, const std::vector<Stage>& st
       if (last.termination_type == TerminationType::kTimeLimit ||
           stage_options.max_evaluations < 1 || !(stage_options.time_limit_seconds > 0.0))
         break;
+      // The previous stage's start already met its tolerance (PD-2a: u = 0 is optimal): a
+      // loose stage would only evaluate it once more.
+      if (!final_stage && last.termination_type == TerminationType::kConverged &&
+          last.num_iterations == 0)
+        continue;
       if (options.log_to_stdout) {
         std::printf("continuation: %s (rtol %.1e, %d intervals) after %d iterations (%s)\n",
                     stage.what, stage.options.integrator.rtol, stage.problem->control.intervals,
@@ -216,11 +223,29 @@ void MinimizeInStages(const SolverOptions& options, const std::vector<Stage>& st
         std::fflush(stdout);
       }
     }
+    if (stage.problem != current) {
+      *c = ProlongCoefficients(*current, *c, *stage.problem);
+      pairs = ProlongPairs(*current, pairs, *stage.problem);
+      current = stage.problem;
+    }
     std::unique_ptr<OcpObjective> own;
     OcpObjective* stage_objective = objective;
     if (!final_stage) {
       own = std::make_unique<OcpObjective>(*stage.problem, stage.options.integrator);
       stage_objective = own.get();
+    }
+    // OcpObjective scales its running-cost quadrature by the running cost at its first
+    // evaluation. When the previous stage reached J ~ 0 (a zero optimum: SM-1a/b, PD-2a, MP-3a),
+    // a fresh objective first evaluated there takes a scale of ~1e-24 and then resolves the
+    // rounding noise of lambda^2: SM-1b took 26 s instead of 0.3. One forward solve at the
+    // problem's initial guess gives it the scale it has without continuation.
+    const Eigen::VectorXd initial_guess = stage.problem->InitialCoefficients();
+    if (i > 0 &&
+        !(std::abs(last.final_cost) > kZeroOptimumRatio * std::abs(summary->initial_cost)) &&
+        *c != initial_guess) {
+      double cost = 0.0;
+      std::string ignored;
+      stage_objective->Evaluate(initial_guess, &cost, nullptr, &ignored);
     }
     Eigen::VectorXd x = *c;
     log.BeginStage(SecondsSince(start));
@@ -239,8 +264,8 @@ void MinimizeInStages(const SolverOptions& options, const std::vector<Stage>& st
     last = result;
   }
   // Stopped before the last stage (time limit, budget): *c back on the requested grid.
-  if (stages.back().problem != stages.front().problem && c->size() != objective->num_parameters())
-    *c = ProlongCoefficients(*stages.front().problem, *c, *stages.back().problem);
+  if (current != stages.back().problem)
+    *c = ProlongCoefficients(*current, *c, *stages.back().problem);
   summary->termination_type = last.termination_type;
   summary->message = last.message;
   summary->final_cost = last.final_cost;

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "analytic_objectives.h"
+#include "dae/input_error.h"
 #include "ocp/minimize.h"
 #include "ocp/projected_line_search.h"
 #include "ocp/wolfe_line_search.h"
@@ -369,6 +370,48 @@ TEST(Lbfgsb, ThePendulumSwingConverges) {
   Report("pendulum swing PC N=50 (defaults)", summary);
   EXPECT_EQ(summary.termination_type, TerminationType::kConverged) << summary.message;
   EXPECT_LE(summary.final_relative_gradient_norm, options.gradient_tolerance);
+}
+
+// A solve continued from where another stopped (ocp::Solve's continuation stages) with the
+// (s, y) memory of the first keeps its curvature model: fewer evaluations than starting the
+// model again from the steepest-descent step.
+TEST(Lbfgsb, ContinuesWithTheMemoryOfAPreviousSolve) {
+  PendulumObjective pendulum(ControlBasis(ControlBasis::kPiecewiseConstant, 50, 3.0), 4, 100.0,
+                             Eigen::Vector2d(0, 0), Eigen::Vector2d(M_PI, 0.0));
+  SolverOptions loose;
+  loose.gradient_tolerance = 1e-3;
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(pendulum.num_parameters());
+  SolverSummary first;
+  ocp::LbfgsPairs pairs;
+  ocp::MinimizeLbfgsb(loose, &pendulum, &c, &first, &pairs);
+  ASSERT_EQ(first.termination_type, TerminationType::kConverged) << first.message;
+  ASSERT_FALSE(pairs.s.empty());
+  EXPECT_LE(static_cast<int>(pairs.s.size()), loose.lbfgs_memory);
+
+  SolverOptions tight;
+  tight.gradient_tolerance = 1e-8;
+  Eigen::VectorXd with_memory = c, without_memory = c;
+  SolverSummary warm, cold;
+  ocp::MinimizeLbfgsb(tight, &pendulum, &with_memory, &warm, &pairs);
+  ocp::MinimizeLbfgsb(tight, &pendulum, &without_memory, &cold, nullptr);
+  Report("pendulum swing from 1e-3 to 1e-8, with memory", warm);
+  Report("pendulum swing from 1e-3 to 1e-8, without", cold);
+  EXPECT_EQ(warm.termination_type, TerminationType::kConverged) << warm.message;
+  EXPECT_EQ(cold.termination_type, TerminationType::kConverged) << cold.message;
+  EXPECT_LT(warm.num_evaluations, cold.num_evaluations);
+}
+
+TEST(Lbfgsb, MemoryOfTheWrongSizeIsAnInputError) {
+  LqObjective lq = MakeLq(ControlBasis::kPiecewiseConstant, 10);
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(lq.num_parameters());
+  SolverSummary summary;
+  ocp::LbfgsPairs pairs;
+  pairs.s.push_back(Eigen::VectorXd::Ones(lq.num_parameters() + 1));
+  pairs.y.push_back(Eigen::VectorXd::Ones(lq.num_parameters() + 1));
+  EXPECT_THROW(ocp::MinimizeLbfgsb(Tight(), &lq, &c, &summary, &pairs), dae::InputError);
+  pairs.s[0] = Eigen::VectorXd::Ones(lq.num_parameters());
+  pairs.y.clear();
+  EXPECT_THROW(ocp::MinimizeLbfgsb(Tight(), &lq, &c, &summary, &pairs), dae::InputError);
 }
 
 }  // namespace

@@ -6,7 +6,7 @@
 //
 //   gradient_cost [--case pd-2b|mp-3b] [--control zero|swing|FILE] [--repeat R] [--rtol X]
 //                 [--atol X] [--merge] [--solve-to FILE] [--checkpoint-steps K]
-//                 [--gradient-to FILE]
+//                 [--gradient-to FILE] [--no-gradient]
 // --control FILE reads the coefficients (one per line, as written by --solve-to). --solve-to
 // first solves the problem with ocp::Solve (L-BFGS, gradient tolerance 1e-8) and writes c* there.
 // Under callgrind (--collect-atstart=no) only the last evaluation is counted: use --repeat 2
@@ -47,6 +47,7 @@ void WriteVector(const std::string& path, const Eigen::VectorXd& c) {
 int main(int argc, char** argv) {
   std::string name = "pd-2b", control = "swing", solve_to, gradient_to;
   int repeat = 5;
+  bool with_gradient = true;  // --no-gradient: J only (the forward solve with its quadrature)
   dae::IntegratorOptions options;
   options.rtol = 1e-9;
   options.atol = 1e-11;
@@ -69,6 +70,7 @@ int main(int argc, char** argv) {
     else if (a == "--checkpoint-steps") options.checkpoint_steps = std::atoi(next().c_str());
     else if (a == "--solve-to") solve_to = next();
     else if (a == "--gradient-to") gradient_to = next();
+    else if (a == "--no-gradient") with_gradient = false;
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 2;
@@ -120,7 +122,7 @@ int main(int argc, char** argv) {
     const bool measured = r == repeat - 1;
     if (measured) CALLGRIND_TOGGLE_COLLECT;
     const auto start = std::chrono::steady_clock::now();
-    const bool ok = objective.Evaluate(c, &cost, &g, &error);
+    const bool ok = objective.Evaluate(c, &cost, with_gradient ? &g : nullptr, &error);
     if (measured) CALLGRIND_TOGGLE_COLLECT;
     if (!ok) {
       std::fprintf(stderr, "evaluation failed: %s\n", error.c_str());
@@ -134,11 +136,13 @@ int main(int argc, char** argv) {
     fs.residual_evals = objective.forward_stats().residual_evals - f0.residual_evals;
     bs.residual_evals = objective.backward_stats().residual_evals - b0.residual_evals;
   }
-  std::printf("%s %s rtol %.0e %s: J = %.15g |g| = %.10g, %.2f ms per gradient, forward %ld "
-              "steps / %ld res, backward %ld steps / %ld res\n",
+  const double j_star = ocp::CatalogueReferenceCost(id);
+  std::printf("%s %s rtol %.0e %s: J = %.15g ((J - J*)/J* = %.2e) |g| = %.10g, %.2f ms per "
+              "gradient, forward %ld steps / %ld res, backward %ld steps / %ld res\n",
               id.c_str(), control.c_str(), options.rtol,
-              options.restart_at_continuous_breakpoints ? "restart" : "merged", cost, g.norm(),
-              1e3 * best, fs.steps, fs.residual_evals, bs.steps, bs.residual_evals);
+              options.restart_at_continuous_breakpoints ? "restart" : "merged", cost,
+              (cost - j_star) / j_star, g.norm(), 1e3 * best, fs.steps, fs.residual_evals,
+              bs.steps, bs.residual_evals);
   if (!gradient_to.empty()) WriteVector(gradient_to, g);
   return 0;
 }

@@ -45,7 +45,9 @@ struct IntegratorOptions {
   // scale_weights_by_step (the seed's setting, DESIGN.md 1 table).
   enum class VelocityErrorTest { kAuto, kInclude, kExclude };
   VelocityErrorTest velocity_error_test = VelocityErrorTest::kAuto;
-  // IDAAdjInit: steps between adjoint checkpoints (record_for_adjoint).
+  // IDAAdjInit: steps between adjoint checkpoints (record_for_adjoint). A segment with more
+  // steps is integrated twice (IDAS re-integrates each checkpoint interval but the last during
+  // the backward pass); IDAS stores checkpoint_steps + 1 points (y, y') per segment memory.
   int checkpoint_steps = 100;
   // Restart (new IDAS segment, order 1, re-projection) at every control breakpoint. When false,
   // breakpoints where the control says u is continuous (ControlFunction::IsContinuousAt) are
@@ -56,8 +58,13 @@ struct IntegratorOptions {
   // then spans several control pieces (ForwardIntegrator::segment_breakpoints), and the
   // reported multipliers on it come from the augmented system at (q, v, u) (IDAS's lambda,
   // interpolated across a kink of lambda', was off by 3.5e-6 of max |lambda| on MP-3a). Jumps
-  // of u always restart. The default keeps one segment per control interval, which ocp::'s
-  // adjoint relies on.
+  // of u always restart. ocp::'s adjoint handles both (merged segments of any length: IDAS's
+  // re-integration between checkpoints reproduces the recorded steps). The default keeps one
+  // segment per control interval: for a gradient (forward + adjoint) it is the cheaper one at
+  // the problem files' tolerances, since the backward solve across the nodes' kinks takes
+  // 1.4x the steps at 2.2 instead of 1.7 residuals per step (bench/forward_accuracy/
+  // forward_cost.md, "Gradient": PD-2b at the optimum 229M instructions with restarts, 276M
+  // merged with checkpoint_steps 5000, 356M with 100; MP-3b 474M / 654M / 872M).
   // Measured (bench/forward_accuracy/forward_cost, PWL on 100 intervals, rtol 1e-9): a smooth
   // control (u = 0) takes 4.5-7x fewer steps without restarts (PD-2b 3385 -> 487, MP-3b
   // 3344 -> 724); where the slope jumps at every node (the solution's v'' jumps there) only

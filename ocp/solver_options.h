@@ -15,7 +15,8 @@ namespace ocp {
 enum class Method {
   // Projected L-BFGS with a Wolfe line search, initial inverse Hessian gamma * G^-1 (lbfgsb.h).
   kLbfgs,
-  // Suh's forward-backward sweep: c <- P(c - omega G^-1 dJ/dc) (sweep_solver.h).
+  // Suh's forward-backward sweep: c <- P(c - omega G^-1 dJ/dc), Anderson-accelerated by
+  // default (sweep_solver.h).
   kSweep,
   // Truncated Newton, trust region: G^-1-preconditioned Steihaug CG on Hessian-vector
   // products (newton_cg.h).
@@ -69,7 +70,8 @@ struct SolverOptions {
   double line_search_cost_noise = 1e-8;
 
   // ---- Sweep ----------------------------------------------------------------------------------
-  // Initial relaxation omega of c <- P(c - omega G^-1 dJ/dc); halved whenever J would increase.
+  // Relaxation omega of c <- P(c - omega G^-1 dJ/dc): the initial and largest value (the
+  // adaptive relaxation below may start lower); halved whenever J would increase.
   double sweep_relaxation = 1.0;
   // Halvings of omega allowed within one iteration before giving up (kLineSearchFailure).
   int sweep_max_halvings = 30;

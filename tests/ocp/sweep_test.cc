@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "analytic_objectives.h"
+#include "dae/input_error.h"
 #include "ocp/minimize.h"
 
 namespace ocp_test {
@@ -266,6 +267,18 @@ TEST(Sweep, GivesUpAfterTheAllowedHalvings) {
   EXPECT_NE(summary.message.find("integration failed"), std::string::npos) << summary.message;
   EXPECT_TRUE(summary.IsSolutionUsable());
   EXPECT_EQ(c, Eigen::VectorXd::Zero(lq.num_parameters()));
+}
+
+TEST(Sweep, RejectsAnOutOfRangeAndersonMemory) {
+  LqObjective lq = MakeLq(ControlBasis::kPiecewiseConstant, 10, 0.5);
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(lq.num_parameters());
+  SolverOptions options = SweepOptions(1e-8);
+  options.sweep_anderson_memory = -1;
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("sweep_anderson_memory"), std::string::npos) << error;
+  SolverSummary summary;
+  EXPECT_THROW(ocp::Minimize(options, &lq, &c, &summary), dae::InputError);
 }
 
 TEST(Sweep, FailureAtTheInitialPointIsReported) {

@@ -152,7 +152,7 @@ void MinimizeSweep(const SolverOptions& options, Objective* objective, Eigen::Ve
       }
       if (!accepted) history.Clear();
     }
-    for (; !accepted; ++halvings) {
+    while (!accepted) {
       if (out_of_evaluations()) {
         stopped = true;
         break;
@@ -170,7 +170,10 @@ void MinimizeSweep(const SolverOptions& options, Objective* objective, Eigen::Ve
       const int failed_before = static_cast<int>(summary->num_failed_evaluations);
       accepted = try_point(box.Project(x - omega * residual));
       failures += static_cast<int>(summary->num_failed_evaluations) - failed_before;
-      if (!accepted) omega *= 0.5;
+      if (!accepted) {
+        omega *= 0.5;
+        ++halvings;
+      }
     }
     if (!accepted) break;
 

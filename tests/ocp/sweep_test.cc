@@ -172,9 +172,9 @@ TEST(Sweep, PlainSweepNeedsMoreSolvesThanLbfgs) {
 
 TEST(Sweep, AndersonAccelerationNeedsFarFewerSweepsOnAnIllConditionedQuadratic) {
   // Condition number 300 of the L2 Hessian: the plain sweep (adaptive omega, so it does not
-  // also pay for many halvings) contracts by ~ 1 - 1/300 per sweep in the smooth modes;
+  // start from a useless omega) contracts by ~ 1 - 1/300 per sweep in the smooth modes;
   // Anderson acceleration (memory 8) combines the last sweeps like a truncated Krylov method.
-  // Measured: 3211 solves plain, 358 accelerated (memory 20: 88, 50: 53).
+  // Measured: 2145 solves plain (1533 sweeps), 358 accelerated (memory 20: 88, 50: 53).
   SmoothingQuadratic quadratic(50, 0.01);
   std::printf("condition number of G^-1 H: %.1f\n", quadratic.ConditionNumber());
   ASSERT_GT(quadratic.ConditionNumber(), 100.0);

@@ -1,6 +1,7 @@
 #include "ocp/sweep_solver.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <deque>
 #include <string>
@@ -96,6 +97,7 @@ class AndersonHistory {
 void MinimizeSweep(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
                    SolverSummary* summary) {
   MinimizerMonitor monitor(options, objective, c, summary);
+  const auto start = std::chrono::steady_clock::now();
   const BoxConstraints& box = monitor.box();
   Eigen::VectorXd x = *c, g;
   double f = 0.0;
@@ -134,15 +136,27 @@ void MinimizeSweep(const SolverOptions& options, Objective* objective, Eigen::Ve
     };
     int trials = 0, failures = 0, halvings = 0;
     bool accepted = false, accelerated = false;
-    auto out_of_evaluations = [&] {
-      if (monitor.EvaluationsLeft()) return false;
-      monitor.Finish(TerminationType::kNoConvergence,
-                     "max_evaluations " + std::to_string(options.max_evaluations) +
-                         " reached inside a sweep");
+    // Checked before every trial: a trial cut off by the objective's deadline
+    // (Objective::SetDeadline) fails at once, and halving omega after it would not help.
+    auto out_of_budget = [&] {
+      if (!monitor.EvaluationsLeft()) {
+        monitor.Finish(TerminationType::kNoConvergence,
+                       "max_evaluations " + std::to_string(options.max_evaluations) +
+                           " reached inside a sweep");
+        return true;
+      }
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (!(seconds > options.time_limit_seconds)) return false;
+      monitor.Finish(TerminationType::kTimeLimit,
+                     "time limit " + std::to_string(options.time_limit_seconds) +
+                         " s exceeded inside a sweep after " + std::to_string(seconds) + " s" +
+                         (failures > 0 ? "; last evaluation error: " + error : "") +
+                         "; the last accepted point is returned");
       return true;
     };
     if (!history.empty()) {
-      if (out_of_evaluations()) break;
+      if (out_of_budget()) break;
       Eigen::VectorXd d;
       if (history.Step(mask, residual, omega, *objective, &d) > 0) {
         ++trials;
@@ -153,7 +167,7 @@ void MinimizeSweep(const SolverOptions& options, Objective* objective, Eigen::Ve
       if (!accepted) history.Clear();
     }
     while (!accepted) {
-      if (out_of_evaluations()) {
+      if (out_of_budget()) {
         stopped = true;
         break;
       }

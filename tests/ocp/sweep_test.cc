@@ -1,9 +1,11 @@
 // Suh's forward-backward sweep (ocp/sweep_solver.h) on the analytic objectives.
 #include "ocp/sweep_solver.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <thread>
 
 #include <Eigen/Eigenvalues>
 
@@ -267,6 +269,55 @@ TEST(Sweep, GivesUpAfterTheAllowedHalvings) {
   EXPECT_NE(summary.message.find("integration failed"), std::string::npos) << summary.message;
   EXPECT_TRUE(summary.IsSolutionUsable());
   EXPECT_EQ(c, Eigen::VectorXd::Zero(lq.num_parameters()));
+}
+
+// Every evaluation takes `seconds`; one that ends past the deadline (Objective::SetDeadline)
+// fails the way OcpObjective's does.
+class DeadlineObjective : public ocp::Objective {
+ public:
+  DeadlineObjective(ocp::Objective* inner, double seconds) : inner_(inner), seconds_(seconds) {}
+  int num_parameters() const override { return inner_->num_parameters(); }
+  Eigen::VectorXd lower_bounds() const override { return inner_->lower_bounds(); }
+  Eigen::VectorXd upper_bounds() const override { return inner_->upper_bounds(); }
+  Eigen::VectorXd ApplyInverseGram(const Eigen::VectorXd& b) const override {
+    return inner_->ApplyInverseGram(b);
+  }
+  const ocp::EvaluationCounters& counters() const override { return inner_->counters(); }
+  void SetDeadline(std::chrono::steady_clock::time_point deadline) override {
+    deadline_ = deadline;
+  }
+  bool Evaluate(const Eigen::VectorXd& c, double* cost, Eigen::VectorXd* gradient,
+                std::string* error) override {
+    std::this_thread::sleep_for(std::chrono::duration<double>(seconds_));
+    if (std::chrono::steady_clock::now() > deadline_) {
+      *error = "time limit reached during the forward solve";
+      return false;
+    }
+    return inner_->Evaluate(c, cost, gradient, error);
+  }
+
+ private:
+  ocp::Objective* inner_;
+  double seconds_;
+  std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();
+};
+
+TEST(Sweep, StopsAtTheTimeLimitInsideAnIteration) {
+  // ~360 evaluations of 2 ms needed, 0.1 s allowed: the trial cut off by the deadline ends the
+  // solve (kTimeLimit, last accepted point) instead of being retried with halved omegas.
+  SmoothingQuadratic quadratic(50, 0.01);
+  DeadlineObjective slow(&quadratic, 0.002);
+  SolverOptions options = SweepOptions(1e-7);
+  options.time_limit_seconds = 0.1;
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(quadratic.num_parameters());
+  SolverSummary summary;
+  ocp::Minimize(options, &slow, &c, &summary);
+  std::printf("%s\n", summary.message.c_str());
+  EXPECT_EQ(summary.termination_type, TerminationType::kTimeLimit) << summary.message;
+  EXPECT_LE(summary.num_failed_evaluations, 1);
+  EXPECT_LT(summary.total_time_seconds, 0.1 + 0.05);
+  EXPECT_TRUE(summary.IsSolutionUsable());
+  EXPECT_LT(summary.final_cost, summary.initial_cost);
 }
 
 TEST(Sweep, RejectsAnOutOfRangeAndersonMemory) {

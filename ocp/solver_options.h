@@ -83,8 +83,9 @@ struct SolverOptions {
   // Choose omega from the problem instead of only halving it: the first trial changes no
   // coefficient by more than max(1, max_k |c_k|), the following omega is the inverse curvature
   // of J along that first sweep (capped at sweep_relaxation), and omega grows back by 1.5 (up to
-  // sweep_relaxation) after each plain sweep accepted without halving. false: omega starts at
-  // sweep_relaxation and is only ever halved (the original sweep).
+  // sweep_relaxation) after each plain sweep accepted without halving; a rejected plain sweep
+  // cuts omega to the minimiser of the quadratic model (by 1/2 to 1/100). false: omega starts
+  // at sweep_relaxation and is only ever halved (the original sweep).
   bool sweep_adaptive_relaxation = true;
 
   // ---- Newton-CG ------------------------------------------------------------------------------

@@ -22,6 +22,8 @@ namespace {
 constexpr double kDropTolerance = 1e-3;
 // The plain sweep's omega grows by this after a sweep accepted without halving.
 constexpr double kRelaxationGrowth = 1.5;
+// A rejected plain sweep cuts omega by at least this (adaptive relaxation).
+constexpr double kMinCut = 0.01;
 // With a non-positive curvature along the first sweep omega grows by this instead.
 constexpr double kNoCurvatureGrowth = 4.0;
 
@@ -187,9 +189,18 @@ void MinimizeSweep(const SolverOptions& options, Objective* objective, Eigen::Ve
       ++trials;
       const int failed_before = static_cast<int>(summary->num_failed_evaluations);
       accepted = try_point(box.Project(x - omega * residual));
-      failures += static_cast<int>(summary->num_failed_evaluations) - failed_before;
+      const bool failed = static_cast<int>(summary->num_failed_evaluations) > failed_before;
+      failures += failed ? 1 : 0;
       if (!accepted) {
-        omega *= 0.5;
+        // Adaptive: the minimiser of the quadratic through J(0), J'(0) = -||r||^2 and the
+        // rejected J(omega), kept within [kMinCut, 1/2] omega; otherwise (and after a failed
+        // evaluation) halving.
+        double cut = 0.5;
+        const double slope = residual.dot(free_gradient);
+        const double rise = trial_cost - f + omega * slope;  // = omega^2 kappa ||r||^2 / 2
+        if (adaptive && !failed && slope > 0.0 && rise > 0.0)
+          cut = std::max(kMinCut, std::min(0.5, 0.5 * omega * slope / rise));
+        omega *= cut;
         ++halvings;
       }
     }

@@ -27,10 +27,13 @@
 //    accepted plain sweep s = -omega r measures the curvature kappa = s^T (g' - g) / ||s||^2 of J
 //    along r, and omega becomes min(sweep_relaxation, 1 / kappa) (the line minimiser of the
 //    quadratic model); omega grows by 1.5 up to sweep_relaxation after every plain sweep
-//    accepted without halving.
+//    accepted at once, and a rejected plain sweep cuts omega to the minimiser of the quadratic
+//    through J(0), J'(0) = -||r||^2 and J(omega), within [0.01, 0.5] omega (halving needs
+//    log2(omega kappa) trials).
 //
 // Safeguard of the plain sweep (as before): when the trial raises J (or the evaluation fails)
-// it is rejected and omega halved, up to sweep_max_halvings times per iteration. Stops on the
+// it is rejected and omega halved (cut, above), up to sweep_max_halvings times per iteration;
+// past time_limit_seconds the solve ends with the last accepted point (kTimeLimit). Stops on the
 // same tests as the other methods (solver_options.h).
 #pragma once
 

@@ -173,13 +173,14 @@ TEST(Sweep, PlainSweepNeedsMoreSolvesThanLbfgs) {
 }
 
 TEST(Sweep, AndersonAccelerationNeedsFarFewerSweepsOnAnIllConditionedQuadratic) {
-  // Condition number 300 of the L2 Hessian: the plain sweep (adaptive omega, so it does not
-  // start from a useless omega) contracts by ~ 1 - 1/300 per sweep in the smooth modes;
+  // Condition number 900 of the L2 Hessian: the plain sweep (adaptive omega, so it does not
+  // start from a useless omega) contracts by ~ 1 - 1/900 per sweep in the smooth modes;
   // Anderson acceleration (memory 8) combines the last sweeps like a truncated Krylov method.
-  // Measured: 2145 solves plain (1533 sweeps), 358 accelerated (memory 20: 88, 50: 53).
-  SmoothingQuadratic quadratic(50, 0.01);
+  // Measured: 4083 solves plain (3351 sweeps), 496 accelerated (490). Condition number 300:
+  // 1563 / 378, 3000: 7643 / 1652 (memory 8 is too short there).
+  SmoothingQuadratic quadratic(50, 0.03);
   std::printf("condition number of G^-1 H: %.1f\n", quadratic.ConditionNumber());
-  ASSERT_GT(quadratic.ConditionNumber(), 100.0);
+  ASSERT_GT(quadratic.ConditionNumber(), 500.0);
   const Eigen::VectorXd star = quadratic.Solution();
   long evaluations[2];
   for (int memory : {0, 8}) {
@@ -235,6 +236,30 @@ TEST(Sweep, AdaptiveFirstStepChangesNoCoefficientByMoreThanOne) {
   EXPECT_LE(summary.iterations[1].step_norm, 1.0 + 1e-12);
   EXPECT_EQ(summary.termination_type, TerminationType::kConverged) << summary.message;
   EXPECT_LT((c - star).lpNorm<Eigen::Infinity>(), 1e-6 * star.lpNorm<Eigen::Infinity>());
+}
+
+TEST(Sweep, AdaptiveRelaxationCutsOmegaByTheQuadraticModel) {
+  // Terminal weight 1000, started near the optimum so the bounded first trial is omega = 1:
+  // J grows along G^-1 g by a factor ~ kappa ~ 10^2..10^3. Halving needs ~ log2(kappa) trials;
+  // the minimiser of the quadratic through J(0), J'(0) and J(omega) needs ~ 2.
+  LqObjective lq = MakeLq(ControlBasis::kPiecewiseConstant, 40, 1000.0);
+  const Eigen::VectorXd start = lq.UnconstrainedSolution() * 1.01;
+  int first_trials[2];
+  for (bool adaptive : {false, true}) {
+    SolverOptions options = SweepOptions(1e-10);
+    options.sweep_anderson_memory = 0;
+    options.sweep_adaptive_relaxation = adaptive;
+    options.max_iterations = 1;
+    Eigen::VectorXd c = start;
+    SolverSummary summary;
+    ocp::Minimize(options, &lq, &c, &summary);
+    ASSERT_EQ(summary.num_iterations, 1) << summary.message;
+    first_trials[adaptive ? 1 : 0] = summary.iterations[1].inner_iterations;
+    std::printf("adaptive %d: first sweep after %d trials, omega %.3e\n", adaptive,
+                summary.iterations[1].inner_iterations, summary.iterations[1].step_size);
+  }
+  EXPECT_GE(first_trials[0], 6);
+  EXPECT_LE(first_trials[1], 3);
 }
 
 TEST(Sweep, ProjectsOntoTheBounds) {

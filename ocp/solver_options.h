@@ -100,7 +100,7 @@ struct SolverOptions {
   double newton_cg_difference_step = 1e-5;
   bool newton_cg_central_differences = false;
 
-  // ---- Accuracy continuation (ocp::Solve; L-BFGS and Newton-CG) ---------------------------
+  // ---- Accuracy continuation (ocp::Solve; every method) -----------------------------------
   // Far from the optimum a step needs far less accuracy than the final iterations: ocp::Solve
   // first minimises an objective integrated at rtol = continuation_rtol (atol scaled by the same
   // factor, so atol / rtol stays that of `integrator`; line_search_cost_noise too) until the
@@ -108,8 +108,7 @@ struct SolverOptions {
   // its own: noise floor, line-search failure), then continues from that point with
   // `integrator`, within what is left of max_iterations, max_evaluations and
   // time_limit_seconds. L-BFGS keeps its memory across the switch. Off when
-  // continuation_rtol <= integrator.rtol or gradient_tolerance >= the stage's tolerance; the
-  // sweep ignores it. Measured (L-BFGS, rtol 1e-9, CPU time of ocp::Solve): MP-3b 4.7 -> 2.8 s
+  // continuation_rtol <= integrator.rtol or gradient_tolerance >= the stage's tolerance. Measured (L-BFGS, rtol 1e-9, CPU time of ocp::Solve): MP-3b 4.7 -> 2.8 s
   // (67 of 83 iterations at 1e-5, a gradient there costs 0.46 of one at 1e-9), PD-2b 0.27 ->
   // 0.23 s, J the same to 1e-9 relative; stage rtol 1e-6 / 1e-4 and stage tolerance 1e-2 measured
   // no better.

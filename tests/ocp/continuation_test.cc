@@ -88,8 +88,8 @@ TEST(MeshContinuation, IsTheDefault) {
   off.mesh_continuation_intervals = 51;  // not coarse enough to pay
   EXPECT_FALSE(UsesMeshContinuation(off, problem, false));
   off = options;
-  off.method = Method::kSweep;
-  EXPECT_FALSE(UsesMeshContinuation(off, problem, false));
+  off.method = Method::kSweep;  // every method goes through the stages
+  EXPECT_TRUE(UsesMeshContinuation(off, problem, false));
   off = options;
   off.gradient_tolerance = off.mesh_continuation_gradient_tolerance;
   EXPECT_FALSE(UsesMeshContinuation(off, problem, false));
@@ -175,7 +175,7 @@ TEST(AccuracyContinuation, OnlyWhereItCanHelp) {
   EXPECT_FALSE(UsesAccuracyContinuation(off));
   off = options;
   off.method = Method::kSweep;
-  EXPECT_FALSE(UsesAccuracyContinuation(off));
+  EXPECT_TRUE(UsesAccuracyContinuation(off));
   off = options;
   off.integrator.rtol = off.continuation_rtol;  // nothing looser to start with
   EXPECT_FALSE(UsesAccuracyContinuation(off));

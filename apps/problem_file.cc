@@ -555,7 +555,10 @@ class Reader {
     ocp::SolverOptions& o = spec_.solver.options;
     node.ExpectMap({"method", "max_iterations", "max_evaluations", "gradient_tolerance",
                     "cost_tolerance", "time_limit", "lbfgs_memory", "sweep_relaxation",
-                    "integrator"});
+                    "sweep_anderson_memory", "sweep_adaptive_relaxation",
+                    "mesh_continuation_intervals", "mesh_continuation_gradient_tolerance",
+                    "accuracy_continuation", "continuation_rtol",
+                    "continuation_gradient_tolerance", "integrator"});
     if (node.Has("method")) {
       const SpecNode m = node.Get("method");
       if (!ocp::ParseMethod(m.String(), &o.method)) {
@@ -573,6 +576,27 @@ class Reader {
     if (node.Has("time_limit")) o.time_limit_seconds = node.Get("time_limit").Positive();
     if (node.Has("lbfgs_memory")) o.lbfgs_memory = node.Get("lbfgs_memory").Integer(1);
     if (node.Has("sweep_relaxation")) o.sweep_relaxation = node.Get("sweep_relaxation").Positive();
+    if (node.Has("sweep_anderson_memory")) {
+      o.sweep_anderson_memory = node.Get("sweep_anderson_memory").Integer(0);
+    }
+    if (node.Has("sweep_adaptive_relaxation")) {
+      o.sweep_adaptive_relaxation = node.Get("sweep_adaptive_relaxation").Bool();
+    }
+    // ocp::Solve's stages before the requested accuracy (solver_options.h).
+    if (node.Has("mesh_continuation_intervals")) {
+      o.mesh_continuation_intervals = node.Get("mesh_continuation_intervals").Integer(0);
+    }
+    if (node.Has("mesh_continuation_gradient_tolerance")) {
+      o.mesh_continuation_gradient_tolerance =
+          node.Get("mesh_continuation_gradient_tolerance").Positive();
+    }
+    if (node.Has("accuracy_continuation")) {
+      o.accuracy_continuation = node.Get("accuracy_continuation").Bool();
+    }
+    if (node.Has("continuation_rtol")) o.continuation_rtol = node.Get("continuation_rtol").Positive();
+    if (node.Has("continuation_gradient_tolerance")) {
+      o.continuation_gradient_tolerance = node.Get("continuation_gradient_tolerance").Positive();
+    }
     if (node.Has("integrator")) {
       const SpecNode in = node.Get("integrator");
       in.ExpectMap({"formulation", "rtol", "atol", "max_steps", "initial_step", "max_order"});

@@ -111,6 +111,33 @@ TEST(ProblemFile, TimeDependentInitialGuessIsSampledOnTheGrid) {
   for (int k = 0; k <= 4; ++k) EXPECT_NEAR(s.control.initial_coefficients[k], 0.75 * k, kExact);
 }
 
+TEST(ProblemFile, SweepAndContinuationOptions) {
+  const std::string file = std::string(DMOC_SOURCE_DIR) + "/problems/pd-2b.yaml";
+  const ProblemSpec defaults = ReadProblemFile(file, {});
+  const ocp::SolverOptions d;
+  EXPECT_EQ(defaults.solver.options.mesh_continuation_intervals, d.mesh_continuation_intervals);
+  EXPECT_EQ(defaults.solver.options.accuracy_continuation, d.accuracy_continuation);
+  const ProblemSpec s = ReadProblemFile(
+      file, {"solver.sweep_anderson_memory=3", "solver.sweep_adaptive_relaxation=false",
+             "solver.mesh_continuation_intervals=0", "solver.accuracy_continuation=false",
+             "solver.continuation_rtol=1e-6", "solver.continuation_gradient_tolerance=1e-2",
+             "solver.mesh_continuation_gradient_tolerance=1e-3"});
+  const ocp::SolverOptions& o = s.solver.options;
+  EXPECT_EQ(o.sweep_anderson_memory, 3);
+  EXPECT_FALSE(o.sweep_adaptive_relaxation);
+  EXPECT_EQ(o.mesh_continuation_intervals, 0);
+  EXPECT_FALSE(o.accuracy_continuation);
+  EXPECT_DOUBLE_EQ(o.continuation_rtol, 1e-6);
+  EXPECT_DOUBLE_EQ(o.continuation_gradient_tolerance, 1e-2);
+  EXPECT_DOUBLE_EQ(o.mesh_continuation_gradient_tolerance, 1e-3);
+  try {
+    ReadProblemFile(file, {"solver.mesh_continuation_interval=0"});
+    ADD_FAILURE() << "a misspelt continuation key was accepted";
+  } catch (const dae::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("mesh_continuation_intervals"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ProblemFile, JsonIsAcceptedToo) {
   const YAML::Node root = YAML::Load(R"({"bodies": {"b": {"mass": 1, "inertia": 2}},
       "inputs": {"u": {"type": "force_x", "body": "b"}}, "horizon": {"tf": 2}})");

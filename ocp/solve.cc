@@ -197,6 +197,7 @@ void MinimizeInStages(const SolverOptions& options, const std::vector<Stage>& st
   LbfgsPairs pairs;
   SolverSummary last;
   const Problem* current = stages.front().problem;  // the grid *c is on
+  const char* current_what = stages.front().what;
   for (size_t i = 0; i < stages.size(); ++i) {
     const Stage& stage = stages[i];
     const bool final_stage = i + 1 == stages.size();
@@ -250,6 +251,7 @@ void MinimizeInStages(const SolverOptions& options, const std::vector<Stage>& st
     }
     Eigen::VectorXd x = *c;
     log.BeginStage(SecondsSince(start));
+    current_what = stage.what;
     SolverSummary result;
     RunMinimizer(stage_options, stage_objective, &x, &result, &pairs);
     if (result.IsSolutionUsable() || final_stage) *c = x;
@@ -269,6 +271,14 @@ void MinimizeInStages(const SolverOptions& options, const std::vector<Stage>& st
     *c = ProlongCoefficients(*current, *c, *stages.back().problem);
   summary->termination_type = last.termination_type;
   summary->message = last.message;
+  // A stage runs with what is left of the time limit, so its own message quotes that remainder
+  // and the stage's time: lead with the solve's limit and time.
+  if (last.termination_type == TerminationType::kTimeLimit && stages.size() > 1) {
+    char text[160];
+    std::snprintf(text, sizeof text, "time limit %.3e s exceeded after %.3e s, in the %s stage: ",
+                  options.time_limit_seconds, SecondsSince(start), current_what);
+    summary->message = text + last.message;
+  }
   summary->final_cost = last.final_cost;
   summary->final_gradient_norm = last.final_gradient_norm;
   summary->final_relative_gradient_norm = last.final_relative_gradient_norm;

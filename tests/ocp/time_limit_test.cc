@@ -120,6 +120,8 @@ TEST(TimeLimit, SolveEndsWithTimeLimit) {
   ASSERT_TRUE(solution.ok) << solution.message;
   EXPECT_EQ(summary.termination_type, TerminationType::kTimeLimit) << summary.message;
   EXPECT_LT(summary.total_time_seconds, 2.0 * options.time_limit_seconds + 0.2);
+  // The message quotes the solve's limit, not what was left of it for the last stage.
+  EXPECT_NE(summary.message.find("time limit 3.000e-01 s"), std::string::npos) << summary.message;
 }
 
 // The deadline stops an evaluation in progress: a limit far below one evaluation's time ends

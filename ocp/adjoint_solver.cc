@@ -196,7 +196,7 @@ int AdjointSolver::Impl::QuadratureRhs(double t, N_Vector yy, N_Vector, N_Vector
     // times the active basis functions; the g_u part is exact (ControlTermsGradient).
     Eigen::VectorXd& r = m.quad_r;  // workspace: no allocation per call
     r.noalias() = -(m.adjoint.model().input_matrix().transpose() * a_v);
-    double phi[2];
+    double phi[kMaxActiveBasis];
     const int piece = s->PieceAt(t);
     m.param.BasisValues(t, piece, phi);
     auto out = dae::AsEigen(rhsQB);
@@ -528,7 +528,7 @@ AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorX
           IDAGetDky(bmem, t, 0, s->dky.get());
           const Eigen::Map<const Eigen::VectorXd> a_v(N_VGetArrayPointer(s->dky.get()) + nq, nq);
           m.quad_r.noalias() = -(m.adjoint.model().input_matrix().transpose() * a_v);
-          double phi[2];
+          double phi[kMaxActiveBasis];
           m.param.BasisValues(t, piece, phi);
           for (int j = 0; j < m.param.num_active(); ++j)
             gauss_sum.segment((local + j) * nu, nu) += (half * kGaussW[i] * phi[j]) * m.quad_r;

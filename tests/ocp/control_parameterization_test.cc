@@ -1,4 +1,4 @@
-// Control parameterisation (PWC / PWL on a uniform grid), the cost terms, and Problem::Validate.
+// Control parameterisation (PWC / PWL on a uniform grid; the cubic spline in spline_test.cc), the cost terms, and Problem::Validate.
 #include <cmath>
 #include <random>
 
@@ -88,13 +88,17 @@ INSTANTIATE_TEST_SUITE_P(Kinds, Parameterization,
                                            ControlKind::kPiecewiseLinear));
 
 TEST(ControlKind, NamesRoundTrip) {
-  for (ControlKind k : {ControlKind::kPiecewiseConstant, ControlKind::kPiecewiseLinear}) {
+  for (ControlKind k : {ControlKind::kPiecewiseConstant, ControlKind::kPiecewiseLinear,
+                        ControlKind::kCubicSpline}) {
     ControlKind parsed;
     ASSERT_TRUE(ParseControlKind(ControlKindName(k), &parsed));
     EXPECT_EQ(parsed, k);
   }
   ControlKind k;
-  EXPECT_FALSE(ParseControlKind("spline", &k));
+  ASSERT_TRUE(ParseControlKind("spline", &k));
+  EXPECT_EQ(k, ControlKind::kCubicSpline);
+  EXPECT_STREQ(ControlKindName(ControlKind::kCubicSpline), "cubic_spline");
+  EXPECT_FALSE(ParseControlKind("cubic", &k));
   EXPECT_THROW(ControlParameterization(ControlKind::kPiecewiseLinear, 1, 0.0, 1.0, 0),
                dae::InputError);
 }

@@ -274,7 +274,8 @@ struct Accuracy {
   double seconds = 0.0;
 };
 
-Accuracy Measure(const char* id, ControlKind kind, int n, double rtol) {
+Accuracy Measure(const char* id, ControlKind kind, int n, double rtol, double gtol = 1e-8,
+                 bool restarts = true) {
   const Problem problem = MakeCatalogueProblem(id, kind, n);
   problems::ReferenceOptions ro;
   ro.output_times = FineGrid(problem, 2000);
@@ -286,7 +287,8 @@ Accuracy Measure(const char* id, ControlKind kind, int n, double rtol) {
   options.method = Method::kLbfgs;
   options.integrator.rtol = rtol;
   options.integrator.atol = rtol * 1e-2;
-  options.gradient_tolerance = 1e-8;
+  options.gradient_tolerance = gtol;
+  options.integrator.restart_at_continuous_breakpoints = restarts;
   SolverSummary summary;
   Solution solution;
   const auto start = std::chrono::steady_clock::now();
@@ -302,6 +304,14 @@ Accuracy Measure(const char* id, ControlKind kind, int n, double rtol) {
   a.control_error = e.maxCoeff() / umax;
   const int tail = static_cast<int>(0.95 * (ref.t.size() - 1));
   a.tail_error = e.rightCols(ref.t.size() - tail).maxCoeff() / umax;
+  if (getenv("SPLINE_PROFILE")) {
+    for (int w = 0; w < 20; ++w) {
+      const int i0 = w * 100, i1 = std::min<int>(ref.t.size(), (w + 1) * 100 + 1);
+      std::printf("  [%.3f, %.3f]: %.2e  |u_ref| %.3e\n", ref.t[i0], ref.t[i1 - 1],
+                  e.middleCols(i0, i1 - i0).maxCoeff() / umax,
+                  ref.u.middleCols(i0, i1 - i0).cwiseAbs().maxCoeff());
+    }
+  }
   std::printf("%s %s N = %d rtol %.0e: (J - J_ref)/J_ref = %.2e, max|u - u_ref|/max|u_ref| = "
               "%.2e (last 5 %%: %.2e), %d iterations, %.2f s\n  %s\n",
               id, ControlKindName(kind), n, rtol, a.cost_error, a.control_error, a.tail_error,
@@ -309,8 +319,30 @@ Accuracy Measure(const char* id, ControlKind kind, int n, double rtol) {
   return a;
 }
 
-TEST(SplineAccuracy, Pd2bMatchesTheReference) {
+// PD-2b at N = 100, rtol 1e-9 (measured: J 2.3e-9, u 6.1e-8 of max |u|, the last 5 % 2.0e-8;
+// piecewise linear at the same N and rtol: J 1.8e-9, u 9.1e-5, largest at tf). Already N = 20
+// meets 1e-6 in u (measured 4.8e-7).
+TEST(SplineAccuracy, Pd2bMatchesTheReferenceWhereLinearDoesNot) {
   const Accuracy a = Measure("PD-2b", kSpline, 100, 1e-9);
+  EXPECT_LT(std::abs(a.cost_error), 1e-8);
+  EXPECT_LT(a.control_error, 2e-7);
+  EXPECT_LT(a.tail_error, 1e-7);
+  const Accuracy coarse = Measure("PD-2b", kSpline, 20, 1e-9);
+  EXPECT_LT(std::abs(coarse.cost_error), 1e-8);
+  EXPECT_LT(coarse.control_error, 1e-6);
+  const Accuracy linear = Measure("PD-2b", ControlKind::kPiecewiseLinear, 100, 1e-9);
+  EXPECT_LT(std::abs(linear.cost_error), 1e-8);
+  EXPECT_GT(linear.control_error, 3e-5);  // the O(h^2) of the linear control
+}
+
+// MP-3b: the spline's error is O(h^4) (N = 20, 40, 100, 200 at rtol 1e-9: 1.1e-3, 5.9e-5,
+// 1.09e-6, 1.7e-7; 6.6e-8 at N = 200, rtol 1e-10) and largest on [0.9, 1] where u turns fast
+// (|u_ref| 5.8 -> 9.0). At N = 100 it is 1.09e-6 whatever rtol (1e-10: 1.10e-6) or gradient
+// tolerance (1e-10: 1.12e-6), so the discretisation: N = 120 is the smallest multiple of 10
+// (mesh continuation from 10 intervals) that meets 1e-6 (measured 5.2e-7, J 4.5e-9).
+// Piecewise linear at N = 100: u 6.1e-4.
+TEST(SplineAccuracy, Mp3bMatchesTheReferenceAtN120) {
+  const Accuracy a = Measure("MP-3b", kSpline, 120, 1e-9);
   EXPECT_LT(std::abs(a.cost_error), 1e-8);
   EXPECT_LT(a.control_error, 1e-6);
 }

@@ -1,12 +1,12 @@
 // Cost of one objective evaluation with gradient as ocp::Solve runs it (OcpObjective::Evaluate:
 // forward solve with the running-cost quadrature, backward adjoint solve, gradient quadrature)
-// on PD-2b and MP-3b, PWL on 100 intervals, the problem files' tolerances (GGL, rtol 1e-9,
+// on PD-2b and MP-3b, PWL (or --kind) on 100 intervals (or --intervals), the problem files' tolerances (GGL, rtol 1e-9,
 // atol 1e-11) unless changed. Prints wall time per evaluation (best of --repeat), forward and
 // backward steps, J and |dJ/dc|.
 //
 //   gradient_cost [--case pd-2b|mp-3b] [--control zero|swing|FILE] [--repeat R] [--rtol X]
 //                 [--atol X] [--merge] [--solve-to FILE] [--checkpoint-steps K]
-//                 [--gradient-to FILE] [--no-gradient]
+//                 [--gradient-to FILE] [--no-gradient] [--kind pwc|pwl|spline] [--intervals N]
 // --control FILE reads the coefficients (one per line, as written by --solve-to). --solve-to
 // first solves the problem with ocp::Solve (L-BFGS, gradient tolerance 1e-8) and writes c* there.
 // Under callgrind (--collect-atstart=no) only the last evaluation is counted: use --repeat 2
@@ -48,6 +48,8 @@ int main(int argc, char** argv) {
   std::string name = "pd-2b", control = "swing", solve_to, gradient_to;
   int repeat = 5;
   bool with_gradient = true;  // --no-gradient: J only (the forward solve with its quadrature)
+  ocp::ControlKind kind = ocp::ControlKind::kPiecewiseLinear;
+  int intervals = 100;
   dae::IntegratorOptions options;
   options.rtol = 1e-9;
   options.atol = 1e-11;
@@ -71,6 +73,14 @@ int main(int argc, char** argv) {
     else if (a == "--solve-to") solve_to = next();
     else if (a == "--gradient-to") gradient_to = next();
     else if (a == "--no-gradient") with_gradient = false;
+    else if (a == "--intervals") intervals = std::atoi(next().c_str());
+    else if (a == "--kind") {
+      const std::string k = next();
+      if (!ocp::ParseControlKind(k, &kind)) {
+        std::fprintf(stderr, "unknown control kind %s\n", k.c_str());
+        return 2;
+      }
+    }
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 2;
@@ -80,7 +90,7 @@ int main(int argc, char** argv) {
   for (char& ch : id)
     if (std::isalpha(static_cast<unsigned char>(ch)) && &ch < &id[id.find('-')])
       ch = static_cast<char>(std::toupper(ch));
-  const ocp::Problem problem = ocp::MakeCatalogueProblem(id, ocp::ControlKind::kPiecewiseLinear, 100);
+  const ocp::Problem problem = ocp::MakeCatalogueProblem(id, kind, intervals);
 
   if (!solve_to.empty()) {
     ocp::SolverOptions so;

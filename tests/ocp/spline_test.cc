@@ -226,17 +226,24 @@ TEST(SplineProlongation, IsExactOnNestedGrids) {
 // ---- gradient ---------------------------------------------------------------------------------
 
 // As gradient_test.cc: N = 10, rtol 1e-11, a smooth non-optimal control; central differences
-// (Richardson) to 1e-6 of max |g| and the Taylor remainder slope 2.
+// (Richardson) to 1e-6 of max |g| and the Taylor remainder slope 2; with a restart at every node
+// and with merged segments (the spline is continuous at every node: no adjoint re-projection,
+// IDAS steps across the nodes).
 TEST(SplineGradient, MatchesFiniteDifferencesAndTaylorSlopeIsTwo) {
   struct Case {
     const char* id;
     double a, b, fd_step, direction;
+    bool restarts;
   };
-  for (const Case& cs : {Case{"PD-2b", 20.0, 10.0, 5e-3, 10.0}, Case{"MP-3b", 0.5, 2.0, 3e-2, 2.0}}) {
+  for (const Case& cs : {Case{"PD-2b", 20.0, 10.0, 5e-3, 10.0, true},
+                         Case{"MP-3b", 0.5, 2.0, 3e-2, 2.0, true},
+                         Case{"PD-2b", 20.0, 10.0, 5e-3, 10.0, false},
+                         Case{"MP-3b", 0.5, 2.0, 3e-2, 2.0, false}}) {
     const Problem problem = MakeCatalogueProblem(cs.id, kSpline, 10);
     dae::IntegratorOptions integrator;
     integrator.rtol = 1e-11;
     integrator.atol = 1e-13;
+    integrator.restart_at_continuous_breakpoints = cs.restarts;
     OcpObjective obj(problem, integrator);
     const auto& p = obj.parameterization();
     const Eigen::VectorXd c = p.Interpolate([&](double t) {
@@ -249,10 +256,11 @@ TEST(SplineGradient, MatchesFiniteDifferencesAndTaylorSlopeIsTwo) {
     o.direction_scale = cs.direction;
     o.taylor_steps = {1.0, 0.3, 0.1, 0.03, 0.01, 0.003, 0.001};
     const GradientCheckReport r = CheckGradient(&obj, c, o);
-    std::printf("%s cubic_spline\n%s", cs.id, r.log.c_str());
+    std::printf("%s cubic_spline %s\n%s", cs.id, cs.restarts ? "restarts" : "merged",
+                r.log.c_str());
     ASSERT_TRUE(r.ok) << r.error;
-    EXPECT_LT(r.max_relative_error, 1e-6) << cs.id;
-    EXPECT_NEAR(r.taylor_slope, 2.0, 0.2) << cs.id;
+    EXPECT_LT(r.max_relative_error, 1e-6) << cs.id << (cs.restarts ? " restarts" : " merged");
+    EXPECT_NEAR(r.taylor_slope, 2.0, 0.2) << cs.id << (cs.restarts ? " restarts" : " merged");
   }
 }
 

@@ -70,6 +70,8 @@ Problem CoarseProblem(const Problem& problem, int intervals) {
   return coarse;
 }
 
+// Exact when to's grid refines from's (PWC, PWL, and the cubic spline, whose Interpolate
+// reproduces every spline of its space: spline_test.cc), otherwise an interpolant.
 Eigen::VectorXd ProlongCoefficients(const Problem& from, const Eigen::VectorXd& c,
                                     const Problem& to) {
   const ControlParameterization source = from.MakeParameterization();

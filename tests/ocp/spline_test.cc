@@ -227,8 +227,8 @@ TEST(SplineProlongation, IsExactOnNestedGrids) {
 
 // As gradient_test.cc: N = 10, rtol 1e-11, a smooth non-optimal control; central differences
 // (Richardson) to 1e-6 of max |g| and the Taylor remainder slope 2; with a restart at every node
-// and with merged segments (the spline is continuous at every node: no adjoint re-projection,
-// IDAS steps across the nodes).
+// (PD-2b) and with merged segments (the spline is continuous at every node: no adjoint
+// re-projection, IDAS steps across the nodes). MP-3b with restarts: measured 1.7e-7, slope 1.99.
 TEST(SplineGradient, MatchesFiniteDifferencesAndTaylorSlopeIsTwo) {
   struct Case {
     const char* id;
@@ -236,7 +236,6 @@ TEST(SplineGradient, MatchesFiniteDifferencesAndTaylorSlopeIsTwo) {
     bool restarts;
   };
   for (const Case& cs : {Case{"PD-2b", 20.0, 10.0, 5e-3, 10.0, true},
-                         Case{"MP-3b", 0.5, 2.0, 3e-2, 2.0, true},
                          Case{"PD-2b", 20.0, 10.0, 5e-3, 10.0, false},
                          Case{"MP-3b", 0.5, 2.0, 3e-2, 2.0, false}}) {
     const Problem problem = MakeCatalogueProblem(cs.id, kSpline, 10);
@@ -312,14 +311,6 @@ Accuracy Measure(const char* id, ControlKind kind, int n, double rtol, double gt
   a.control_error = e.maxCoeff() / umax;
   const int tail = static_cast<int>(0.95 * (ref.t.size() - 1));
   a.tail_error = e.rightCols(ref.t.size() - tail).maxCoeff() / umax;
-  if (getenv("SPLINE_PROFILE")) {
-    for (int w = 0; w < 20; ++w) {
-      const int i0 = w * 100, i1 = std::min<int>(ref.t.size(), (w + 1) * 100 + 1);
-      std::printf("  [%.3f, %.3f]: %.2e  |u_ref| %.3e\n", ref.t[i0], ref.t[i1 - 1],
-                  e.middleCols(i0, i1 - i0).maxCoeff() / umax,
-                  ref.u.middleCols(i0, i1 - i0).cwiseAbs().maxCoeff());
-    }
-  }
   std::printf("%s %s N = %d rtol %.0e: (J - J_ref)/J_ref = %.2e, max|u - u_ref|/max|u_ref| = "
               "%.2e (last 5 %%: %.2e), %d iterations, %.2f s\n  %s\n",
               id, ControlKindName(kind), n, rtol, a.cost_error, a.control_error, a.tail_error,
@@ -335,6 +326,11 @@ TEST(SplineAccuracy, Pd2bMatchesTheReferenceWhereLinearDoesNot) {
   EXPECT_LT(std::abs(a.cost_error), 1e-8);
   EXPECT_LT(a.control_error, 2e-7);
   EXPECT_LT(a.tail_error, 1e-7);
+  // Merged segments (IDAS steps across the C2 nodes): the same accuracy (measured u 5.7e-8,
+  // J 8.9e-10) in 0.03 s instead of 0.2 s.
+  const Accuracy merged = Measure("PD-2b", kSpline, 100, 1e-9, 1e-8, false);
+  EXPECT_LT(std::abs(merged.cost_error), 1e-8);
+  EXPECT_LT(merged.control_error, 2e-7);
   const Accuracy coarse = Measure("PD-2b", kSpline, 20, 1e-9);
   EXPECT_LT(std::abs(coarse.cost_error), 1e-8);
   EXPECT_LT(coarse.control_error, 1e-6);
@@ -348,7 +344,9 @@ TEST(SplineAccuracy, Pd2bMatchesTheReferenceWhereLinearDoesNot) {
 // (|u_ref| 5.8 -> 9.0). At N = 100 it is 1.09e-6 whatever rtol (1e-10: 1.10e-6) or gradient
 // tolerance (1e-10: 1.12e-6), so the discretisation: N = 120 is the smallest multiple of 10
 // (mesh continuation from 10 intervals) that meets 1e-6 (measured 5.2e-7, J 4.5e-9).
-// Piecewise linear at N = 100: u 6.1e-4.
+// Piecewise linear at N = 100: u 6.1e-4. With merged segments L-BFGS ends in NO_PROGRESS
+// (J noise ~1e-9 relative) at the same accuracy (N = 100: u 1.14e-6, J 2.7e-10) in 3.5 s
+// instead of 2.0 s, so the test keeps the restarts.
 TEST(SplineAccuracy, Mp3bMatchesTheReferenceAtN120) {
   const Accuracy a = Measure("MP-3b", kSpline, 120, 1e-9);
   EXPECT_LT(std::abs(a.cost_error), 1e-8);

@@ -426,7 +426,8 @@ AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorX
       continue;
     }
     pieces += 1 + static_cast<int>(fwd.segment_breakpoints(k).size());
-    if (!m.adjoint.ggl())
+    // Index 3: a_q jumps where lambda' does, i.e. where du/dt does; the cubic spline is C2.
+    if (!m.adjoint.ggl() && m.param.kind() != ControlKind::kCubicSpline)
       return fail(k, "index 3 needs a restart at every control node "
                      "(IntegratorOptions::restart_at_continuous_breakpoints): its adjoint jumps "
                      "there (a_q, with lambda')");

@@ -6,7 +6,8 @@
 // after a forward dae::ForwardIntegrator::Solve(..., record_for_adjoint = true). The forward
 // integration restarts at every control node by default, one IDAS memory per interval (with
 // IntegratorOptions::restart_at_continuous_breakpoints = false a segment spans several pieces
-// of a piecewise-linear control; GGL only, whose adjoint does not jump there). For each segment
+// of a piecewise-linear control, GGL only, whose adjoint does not jump there; of a cubic-spline
+// control for GGL and index 3, since no du/dt jumps). For each segment
 // k = last..0 one backward problem lives on segment_memory(k) (IDACreateB once, then
 // IDAReInitB / IDAQuadReInitB on later evaluations):
 //   1. its final value at the segment end: at tf the consistent terminal conditions, at an
@@ -15,7 +16,8 @@
 //      matrix assembled from the forward blocks, transposed), algebraic parts out of the error
 //      test, tolerances like the forward's scaled by the adjoint's magnitude;
 //   3. the integral of -a_v^T B phi_k for the coefficients active on the segment (1 basis
-//      function per input for piecewise-constant controls, 2 for piecewise-linear): 4-point
+//      function per input for piecewise-constant controls, 2 for piecewise-linear, 4 for the
+//      cubic spline): 4-point
 //      Gauss-Legendre on every control piece (the integrand is smooth there), a_v from IDAS's
 //      dense output of the backward solution (IDASolveB to the points: interpolation only).
 //      With quadrature_error_control: IDAS's backward quadrature instead (fQB = -integrand

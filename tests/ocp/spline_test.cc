@@ -263,6 +263,52 @@ TEST(SplineGradient, MatchesFiniteDifferencesAndTaylorSlopeIsTwo) {
   }
 }
 
+// Index 3 (a_lambda from the acceleration-level condition) against the GGL adjoint gradient at
+// rtol 1e-11 (itself within 1.7e-7 of the finite differences, test above),
+// with a restart at every node and with merged segments: the adjoint's a_q jumps where lambda'
+// does, i.e. where du/dt jumps, which the C2 spline never does, so AdjointSolver accepts merged
+// segments at index 3 for it (not for PWL/PWC). Measured against the GGL differences: PD-2b
+// 3.6e-7 / 6.9e-7, MP-3b 1.2e-6 / 1.2e-6 (the index-3 forward accuracy; gradient_test.cc: 5e-6).
+TEST(SplineGradient, IndexThreeWithMergedSegmentsAgreesWithGgl) {
+  for (const char* id : {"PD-2b", "MP-3b"}) {
+    const bool pd = id[0] == 'P';
+    const double a = pd ? 20.0 : 0.5, b = pd ? 10.0 : 2.0;
+    const Problem problem = MakeCatalogueProblem(id, kSpline, 10);
+    auto control = [&](const OcpObjective& obj) {
+      const auto& p = obj.parameterization();
+      return p.Interpolate([&](double t) {
+        Eigen::VectorXd u(p.nu());
+        for (int j = 0; j < p.nu(); ++j) u[j] = a * (1 + j) + b * std::sin(3.0 * t + j);
+        return u;
+      });
+    };
+    dae::IntegratorOptions ggl_options;
+    ggl_options.rtol = 1e-11;
+    ggl_options.atol = 1e-13;
+    OcpObjective ggl(problem, ggl_options);
+    double j_ggl = 0;
+    Eigen::VectorXd g_ggl;
+    std::string ggl_error;
+    ASSERT_TRUE(ggl.Evaluate(control(ggl), &j_ggl, &g_ggl, &ggl_error)) << ggl_error;
+    for (bool restarts : {true, false}) {
+      dae::IntegratorOptions o;
+      o.formulation = dae::Formulation::kIndex3;
+      o.rtol = 1e-10;
+      o.atol = 1e-12;
+      o.restart_at_continuous_breakpoints = restarts;
+      OcpObjective obj(problem, o);
+      double j = 0;
+      Eigen::VectorXd g;
+      std::string error;
+      ASSERT_TRUE(obj.Evaluate(control(obj), &j, &g, &error)) << error;
+      const double e = (g - g_ggl).lpNorm<Eigen::Infinity>() / g_ggl.lpNorm<Eigen::Infinity>();
+      std::printf("%s cubic_spline index 3, %s: gradient error %.2e\n", id,
+                  restarts ? "restarts" : "merged", e);
+      EXPECT_LT(e, 5e-6) << id << (restarts ? " restarts" : " merged");
+    }
+  }
+}
+
 // ---- accuracy against the minimal-coordinate references ---------------------------------------
 
 // A fine grid over the whole horizon (the last 5 % included) for the reference output.

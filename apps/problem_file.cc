@@ -1,5 +1,7 @@
 #include "apps/problem_file.h"
 
+#include "ocp/control_parameterization.h"
+
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -11,6 +13,7 @@
 #include "apps/spec_node.h"
 #include "apps/suggest.h"
 #include "dae/input_error.h"
+#include "ocp/control_parameterization.h"
 
 namespace apps {
 
@@ -388,8 +391,8 @@ class Reader {
       const SpecNode p = node.Get("parameterization");
       if (!ocp::ParseControlKind(p.String(), &c.kind)) {
         p.Fail("unknown parameterization '" + p.String() + "'" +
-               DidYouMean(p.String(), {"piecewise_constant", "piecewise_linear"}) +
-               "; known: 'piecewise_constant', 'piecewise_linear'");
+               DidYouMean(p.String(), {"piecewise_constant", "piecewise_linear", "cubic_spline"}) +
+               "; known: 'piecewise_constant', 'piecewise_linear', 'cubic_spline'");
       }
     }
     if (node.Has("intervals")) c.intervals = node.Get("intervals").Integer(1);
@@ -427,13 +430,11 @@ class Reader {
       }
     }
 
-    // The guess is sampled where the parameterisation's coefficients live: node values
-    // (linear) or interval midpoints (constant).
-    const int n = c.intervals;
-    const bool linear = c.kind == ocp::ControlKind::kPiecewiseLinear;
-    const int num_basis = linear ? n + 1 : n;
-    const double h = (spec_.tf - spec_.t0) / n;
-    c.initial_coefficients = Eigen::VectorXd::Zero(num_basis * nu);
+    // The guess is sampled where the parameterisation's coefficients live (Interpolate: node
+    // values (linear), interval midpoints (constant), the spline through the nodes and two
+    // points near the ends (cubic spline)).
+    const ocp::ControlParameterization param(c.kind, nu, spec_.t0, spec_.tf, c.intervals);
+    c.initial_coefficients = Eigen::VectorXd::Zero(param.num_parameters());
     if (!node.Has("initial_guess")) return;
     // Per input (a map), or one value or expression for every input.
     const SpecNode guess = node.Get("initial_guess");
@@ -443,9 +444,9 @@ class Reader {
     } else {
       for (const auto& [name, g] : guess.Entries()) guesses.emplace_back(input_index(g, name), g);
     }
-    for (const auto& [j, g] : guesses) {
-      for (int k = 0; k < num_basis; ++k) {
-        const double t = spec_.t0 + (linear ? k : k + 0.5) * h;
+    auto guess_at = [&](double t) {
+      Eigen::VectorXd u = Eigen::VectorXd::Zero(nu);
+      for (const auto& [j, g] : guesses) {
         ExpressionScope scope;
         const ExpressionScope* outer = parameters_.scope();
         scope.resolve = [&](const std::string& s, double* value) {
@@ -468,7 +469,17 @@ class Reader {
           g.Fail(FormatNumber(value) + " at t = " + FormatNumber(t) + " is outside the bounds [" +
                  FormatNumber(c.lower[j]) + ", " + FormatNumber(c.upper[j]) + "]");
         }
-        c.initial_coefficients[k * nu + j] = value;
+        u[j] = value;
+      }
+      return u;
+    };
+    c.initial_coefficients = param.Interpolate(guess_at);
+    // A spline through values inside the bounds can overshoot them between the nodes; its
+    // coefficients held inside the bounds keep u inside (convex hull), so clamp them.
+    for (int k = 0; k < param.num_basis(); ++k) {
+      for (int j = 0; j < nu; ++j) {
+        double& value = c.initial_coefficients[param.index(k, j)];
+        value = std::min(std::max(value, c.lower[j]), c.upper[j]);
       }
     }
   }

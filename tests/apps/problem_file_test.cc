@@ -13,6 +13,7 @@
 #include "dae/catalogue_models.h"
 #include "dae/consistent_state.h"
 #include "dae/input_error.h"
+#include "ocp/control_parameterization.h"
 
 namespace apps {
 namespace {
@@ -136,6 +137,20 @@ TEST(ProblemFile, SweepAndContinuationOptions) {
   } catch (const dae::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("mesh_continuation_intervals"), std::string::npos) << e.what();
   }
+}
+
+TEST(ProblemFile, CubicSplineGuessReproducesTheExpression) {
+  const std::string file = std::string(DMOC_SOURCE_DIR) + "/problems/pd-2b.yaml";
+  const ProblemSpec s = ReadProblemFile(
+      file, {"control.parameterization=cubic_spline", "control.initial_guess.u=3*t^2-t",
+             "control.intervals=4"});
+  ASSERT_EQ(s.control.kind, ocp::ControlKind::kCubicSpline);
+  const ocp::ControlParameterization param(s.control.kind, 1, s.t0, s.tf, 4);
+  ASSERT_EQ(s.control.initial_coefficients.size(), param.num_parameters());  // N + 3
+  const std::vector<double> times = {0.0, 0.1, 0.37, 0.5, 0.9, 1.0};
+  const Eigen::MatrixXd u = param.Sample(s.control.initial_coefficients, times);
+  for (size_t i = 0; i < times.size(); ++i)
+    EXPECT_NEAR(u(0, i), 3 * times[i] * times[i] - times[i], 1e-12) << "t = " << times[i];
 }
 
 TEST(ProblemFile, JsonIsAcceptedToo) {

@@ -281,6 +281,14 @@ void MinimizeInStages(const SolverOptions& options, const std::vector<Stage>& st
                   options.time_limit_seconds, SecondsSince(start), current_what);
     summary->message = text + last.message;
   }
+  // Likewise the iteration and evaluation budgets: a stage gets what is left of them.
+  if (last.termination_type == TerminationType::kNoConvergence && stages.size() > 1) {
+    summary->message = "max_iterations " + std::to_string(options.max_iterations) +
+                       " / max_evaluations " + std::to_string(options.max_evaluations) +
+                       " of the solve used up (" + std::to_string(summary->num_iterations) +
+                       " iterations, " + std::to_string(summary->num_evaluations) +
+                       " evaluations), in the " + current_what + " stage: " + last.message;
+  }
   summary->final_cost = last.final_cost;
   summary->final_gradient_norm = last.final_gradient_norm;
   summary->final_relative_gradient_norm = last.final_relative_gradient_norm;

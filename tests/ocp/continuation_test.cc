@@ -163,6 +163,9 @@ TEST(AccuracyContinuation, SharesTheIterationBudget) {
   EXPECT_EQ(run.summary.num_iterations, 3);
   EXPECT_EQ(run.summary.termination_type, TerminationType::kNoConvergence)
       << run.summary.message;
+  // The message quotes the solve's budget, not the stage's remainder.
+  EXPECT_NE(run.summary.message.find("max_iterations 3 "), std::string::npos)
+      << run.summary.message;
   EXPECT_TRUE(run.solution.ok);
 }
 

@@ -610,7 +610,8 @@ class Reader {
     }
     if (node.Has("integrator")) {
       const SpecNode in = node.Get("integrator");
-      in.ExpectMap({"formulation", "rtol", "atol", "max_steps", "initial_step", "max_order"});
+      in.ExpectMap({"formulation", "rtol", "atol", "max_steps", "initial_step", "max_order",
+                    "restart_at_continuous_nodes", "checkpoint_steps"});
       dae::IntegratorOptions& io = o.integrator;
       if (in.Has("formulation")) {
         const SpecNode f = in.Get("formulation");
@@ -628,6 +629,12 @@ class Reader {
         io.max_order = mo.Integer(1);
         if (io.max_order > 5) mo.Fail("must be at most 5 (BDF), got " + std::to_string(io.max_order));
       }
+      // Integrate across the nodes where the control is continuous (cubic spline: all of them;
+      // piecewise linear: where only the slope jumps) instead of restarting at each.
+      if (in.Has("restart_at_continuous_nodes")) {
+        io.restart_at_continuous_breakpoints = in.Get("restart_at_continuous_nodes").Bool();
+      }
+      if (in.Has("checkpoint_steps")) io.checkpoint_steps = in.Get("checkpoint_steps").Integer(1);
       std::string error;
       if (!io.IsValid(&error)) in.Fail(error);
     }

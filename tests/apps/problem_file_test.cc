@@ -153,6 +153,17 @@ TEST(ProblemFile, CubicSplineGuessReproducesTheExpression) {
     EXPECT_NEAR(u(0, i), 3 * times[i] * times[i] - times[i], 1e-12) << "t = " << times[i];
 }
 
+TEST(ProblemFile, IntegrationAcrossContinuousNodes) {
+  const std::string file = std::string(DMOC_SOURCE_DIR) + "/problems/pd-2b.yaml";
+  EXPECT_TRUE(ReadProblemFile(file, {}).solver.options.integrator.restart_at_continuous_breakpoints);
+  const ProblemSpec s = ReadProblemFile(
+      file, {"solver.integrator.restart_at_continuous_nodes=false",
+             "solver.integrator.checkpoint_steps=5000"});
+  EXPECT_FALSE(s.solver.options.integrator.restart_at_continuous_breakpoints);
+  EXPECT_EQ(s.solver.options.integrator.checkpoint_steps, 5000);
+  EXPECT_THROW(ReadProblemFile(file, {"solver.integrator.checkpoint_steps=0"}), dae::InputError);
+}
+
 TEST(ProblemFile, JsonIsAcceptedToo) {
   const YAML::Node root = YAML::Load(R"({"bodies": {"b": {"mass": 1, "inertia": 2}},
       "inputs": {"u": {"type": "force_x", "body": "b"}}, "horizon": {"tf": 2}})");

@@ -64,6 +64,13 @@ class OcpObjective : public Objective {
   double forward_seconds() const { return forward_seconds_; }
   double backward_seconds() const { return backward_seconds_; }
 
+  // The running-cost scale taken at the first evaluation (0 before it), which floors every later
+  // scale. A continuation stage hands it to the next stage's fresh objective, so a stage that
+  // starts at a zero optimum (J ~ 0: SM-1a/b) keeps the problem's scale instead of taking ~1e-24
+  // there and resolving the rounding noise of lambda^2 (SM-1b took 26 s instead of 0.3).
+  double first_running_cost_scale() const { return first_scale_; }
+  void set_first_running_cost_scale(double scale) { first_scale_ = scale; }
+
  private:
   class RunningIntegrand;
   double RunningCostScale(const dae::ConsistentState& x0, const Eigen::VectorXd& c);

@@ -95,9 +95,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// A stage that ends below this fraction of the initial J has found a zero optimum.
-constexpr double kZeroOptimumRatio = 1e-6;
-
 double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
@@ -200,6 +197,7 @@ void MinimizeInStages(const SolverOptions& options, const std::vector<Stage>& st
   SolverSummary last;
   const Problem* current = stages.front().problem;  // the grid *c is on
   const char* current_what = stages.front().what;
+  double first_scale = 0.0;  // of the first stage's objective, for the later ones
   for (size_t i = 0; i < stages.size(); ++i) {
     const Stage& stage = stages[i];
     const bool final_stage = i + 1 == stages.size();
@@ -238,25 +236,15 @@ void MinimizeInStages(const SolverOptions& options, const std::vector<Stage>& st
       own = std::make_unique<OcpObjective>(*stage.problem, stage.options.integrator);
       stage_objective = own.get();
     }
-    // OcpObjective scales its running-cost quadrature by the running cost at its first
-    // evaluation. When the previous stage reached J ~ 0 (a zero optimum: SM-1a/b, PD-2a, MP-3a),
-    // a fresh objective first evaluated there takes a scale of ~1e-24 and then resolves the
-    // rounding noise of lambda^2: SM-1b took 26 s instead of 0.3. One forward solve at the
-    // problem's initial guess gives it the scale it has without continuation.
-    const Eigen::VectorXd initial_guess = stage.problem->InitialCoefficients();
-    if (i > 0 &&
-        !(std::abs(last.final_cost) > kZeroOptimumRatio * std::abs(summary->initial_cost)) &&
-        *c != initial_guess) {
-      double cost = 0.0;
-      std::string ignored;
-      stage_objective->Evaluate(initial_guess, &cost, nullptr, &ignored);
-    }
+    if (i > 0 && stage_objective->first_running_cost_scale() == 0.0)
+      stage_objective->set_first_running_cost_scale(first_scale);
     Eigen::VectorXd x = *c;
     log.BeginStage(SecondsSince(start));
     current_what = stage.what;
     SolverSummary result;
     RunMinimizer(stage_options, stage_objective, &x, &result, &pairs);
     if (result.IsSolutionUsable() || final_stage) *c = x;
+    if (i == 0) first_scale = stage_objective->first_running_cost_scale();
     if (own) AddWork(*own, work);
     AddCounters(result, summary);
     if (i == 0) {

@@ -7,7 +7,6 @@
 //    continuous control, has nu1 = nu2 = 0.
 #include <algorithm>
 #include <cmath>
-#include <random>
 
 #include <gtest/gtest.h>
 
@@ -17,6 +16,7 @@
 #include "ocp/catalogue_problems.h"
 #include "ocp/ocp_objective.h"
 #include "ocp/terminal_conditions.h"
+#include "tests/ocp/random_vector.h"
 
 namespace ocp {
 namespace {
@@ -64,13 +64,7 @@ struct Fixture {
   }
 };
 
-Eigen::VectorXd Random(int n, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::uniform_real_distribution<double> d(-1.0, 1.0);
-  Eigen::VectorXd x(n);
-  for (int i = 0; i < n; ++i) x[i] = d(gen);
-  return x;
-}
+using ocp_test::RandomVector;
 
 class AdjointDaeTest : public ::testing::TestWithParam<std::tuple<const char*, Formulation>> {};
 
@@ -81,7 +75,7 @@ TEST_P(AdjointDaeTest, ForwardTableMatchesTheIntegratorsNewtonMatrix) {
   const CostFunctional cost = fx.problem.MakeCost();
   AdjointDae dae(model, f, cost);
   const ForwardPoint x = fx.End(4);
-  const Eigen::VectorXd mu = 0.01 * Random(model.nlambda(), 3);
+  const Eigen::VectorXd mu = 0.01 * RandomVector(model.nlambda(), 3);
   dae.recompute_lambda = false;
   dae.SetForwardPoint(x.q, x.v, x.lambda, dae.ggl() ? &mu : nullptr, x.u);
   // The integrator's matrix from the same blocks.
@@ -110,7 +104,7 @@ TEST_P(AdjointDaeTest, BackwardMatrixIsTheDerivativeOfTheResidual) {
   const ForwardPoint x = fx.End(6);
   dae.SetForwardPoint(x.q, x.v, x.lambda, nullptr, x.u);
   const int n = dae.size();  // the residual is affine in (a, a'): any point will do
-  const Eigen::VectorXd a = 10.0 * Random(n, 1), ad = 10.0 * Random(n, 2);
+  const Eigen::VectorXd a = 10.0 * RandomVector(n, 1), ad = 10.0 * RandomVector(n, 2);
   const double cj = 123.0;
   Eigen::MatrixXd fd(n, n);
   Eigen::VectorXd rp(n), rm(n);
@@ -173,7 +167,7 @@ TEST_P(AdjointDaeTest, BreakpointProjectionIsIdempotent) {
   Eigen::VectorXd h_q, h_v;
   cost.TerminalGradient(x.q, x.v, &h_q, &h_v);
   ProjectedAdjoint once, twice;
-  projector.Terminal(x, 50.0 * Random(dae.nq(), 5), h_v, AdjointProjection::kConsistent, &once);
+  projector.Terminal(x, 50.0 * RandomVector(dae.nq(), 5), h_v, AdjointProjection::kConsistent, &once);
   projector.Breakpoint(x, once.a, AdjointProjection::kConsistent, &twice);
   const int n2 = 2 * dae.nq();
   const double scale = once.a.lpNorm<Eigen::Infinity>();

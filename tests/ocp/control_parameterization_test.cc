@@ -1,6 +1,5 @@
 // Control parameterisation (PWC / PWL on a uniform grid; the cubic spline in spline_test.cc), the cost terms, and Problem::Validate.
 #include <cmath>
-#include <random>
 
 #include <gtest/gtest.h>
 
@@ -9,19 +8,14 @@
 #include "ocp/control_parameterization.h"
 #include "ocp/cost_terms.h"
 #include "ocp/problem.h"
+#include "tests/ocp/random_vector.h"
 
 namespace ocp {
 namespace {
 
 constexpr double kExact = 1e-13;
 
-Eigen::VectorXd Random(int n, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::uniform_real_distribution<double> d(-1.0, 1.0);
-  Eigen::VectorXd x(n);
-  for (int i = 0; i < n; ++i) x[i] = d(gen);
-  return x;
-}
+using ocp_test::RandomVector;
 
 // Gauss-Legendre (3 points per interval: exact for the quadratic products of the basis).
 double Integrate(const ControlParameterization& p, const std::function<double(double, int)>& f) {
@@ -40,7 +34,7 @@ class Parameterization : public ::testing::TestWithParam<ControlKind> {};
 TEST_P(Parameterization, GramMatrixIsTheL2InnerProductOfTheBasis) {
   const ControlParameterization p(GetParam(), 2, 0.5, 2.0, 7);
   const int n = p.num_parameters();
-  const Eigen::VectorXd c = Random(n, 1), d = Random(n, 2);
+  const Eigen::VectorXd c = RandomVector(n, 1), d = RandomVector(n, 2);
   // c^T G d = integral u_c . u_d dt.
   const double l2 = Integrate(p, [&](double t, int k) {
     Eigen::VectorXd uc, ud;
@@ -112,7 +106,7 @@ TEST(CostTerms, GradientsMatchDifferences) {
   running.push_back(VelocityTracking(*problem.model, {"link2.omega"}, Eigen::VectorXd::Constant(1, 4.0),
                                      Eigen::VectorXd::Constant(1, 1.0)));
   const CostFunctional cost(running, problem.terminal_cost, 6, 4, 2);
-  const Eigen::VectorXd q = Random(6, 1), v = Random(6, 2), l = 10 * Random(4, 3), u = Random(2, 4);
+  const Eigen::VectorXd q = RandomVector(6, 1), v = RandomVector(6, 2), l = 10 * RandomVector(4, 3), u = RandomVector(2, 4);
   Eigen::VectorXd gq, gv, gl, gu, hq, hv;
   cost.RunningGradient(q, v, l, u, &gq, &gv, &gl, &gu);
   cost.TerminalGradient(q, v, &hq, &hv);

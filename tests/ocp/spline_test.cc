@@ -18,19 +18,14 @@
 #include "ocp/ocp_objective.h"
 #include "ocp/solve.h"
 #include "problems/reference/solve_reference.h"
+#include "tests/ocp/random_vector.h"
 
 namespace ocp {
 namespace {
 
 constexpr ControlKind kSpline = ControlKind::kCubicSpline;
 
-Eigen::VectorXd Random(int n, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::uniform_real_distribution<double> d(-1.0, 1.0);
-  Eigen::VectorXd x(n);
-  for (int i = 0; i < n; ++i) x[i] = d(gen);
-  return x;
-}
+using ocp_test::RandomVector;
 
 // ---- basis ------------------------------------------------------------------------------------
 
@@ -75,7 +70,7 @@ TEST(SplineBasis, IsTwiceContinuouslyDifferentiableAtTheNodes) {
   const int n = 9;
   const ControlParameterization p(kSpline, 1, 0.0, 3.0, n);
   const double h = p.step();
-  const Eigen::VectorXd c = 5.0 * Random(p.num_parameters(), 4);
+  const Eigen::VectorXd c = 5.0 * RandomVector(p.num_parameters(), 4);
   const double scale = c.cwiseAbs().maxCoeff();
   auto eval = [&](int k, double t, double* u, double* ud) {
     Eigen::VectorXd uu, uud;
@@ -145,7 +140,7 @@ TEST(SplineBasis, GramMatrixMatchesQuadratureAndIsBanded) {
 TEST(SplineBasis, InverseGramUndoesGram) {
   for (int n : {1, 2, 7, 300}) {
     const ControlParameterization p(kSpline, 2, 0.0, 4.0, n);
-    const Eigen::VectorXd c = Random(p.num_parameters(), n);
+    const Eigen::VectorXd c = RandomVector(p.num_parameters(), n);
     EXPECT_LT((p.ApplyInverseGram(p.ApplyGram(c)) - c).lpNorm<Eigen::Infinity>(), 1e-12)
         << "N = " << n;
     EXPECT_LT((p.ApplyGram(p.ApplyInverseGram(c)) - c).lpNorm<Eigen::Infinity>(), 1e-12)
@@ -187,7 +182,7 @@ TEST(SplineBasis, CoefficientBoundsBoundTheControl) {
     EXPECT_EQ(hi[p.index(k, 1)], 0.5);
   }
   // Random coefficients at the bounds (the extreme case) stay inside.
-  const Eigen::VectorXd r = Random(p.num_parameters(), 9);
+  const Eigen::VectorXd r = RandomVector(p.num_parameters(), 9);
   Eigen::VectorXd c(p.num_parameters());
   for (int i = 0; i < c.size(); ++i) c[i] = r[i] > 0 ? hi[i] : lo[i];
   std::vector<double> t(2001);
@@ -208,7 +203,7 @@ TEST(SplineProlongation, IsExactOnNestedGrids) {
   const Problem fine = MakeCatalogueProblem("MP-3b", kSpline, 30);
   const ControlParameterization pc = coarse.MakeParameterization();
   const ControlParameterization pf = fine.MakeParameterization();
-  const Eigen::VectorXd c = Random(pc.num_parameters(), 11);
+  const Eigen::VectorXd c = RandomVector(pc.num_parameters(), 11);
   const Eigen::VectorXd cf = ProlongCoefficients(coarse, c, fine);
   ASSERT_EQ(cf.size(), pf.num_parameters());
   std::vector<double> t(1201);
@@ -218,7 +213,7 @@ TEST(SplineProlongation, IsExactOnNestedGrids) {
   EXPECT_LT((ProlongCoefficients(fine, cf, coarse) - c).lpNorm<Eigen::Infinity>(), 1e-12);
   LbfgsPairs pairs;
   pairs.s.push_back(c);
-  pairs.y.push_back(Random(pc.num_parameters(), 12));
+  pairs.y.push_back(RandomVector(pc.num_parameters(), 12));
   const LbfgsPairs out = ProlongPairs(coarse, pairs, fine);
   EXPECT_NEAR(out.s[0].dot(out.y[0]), c.dot(pairs.y[0]), 1e-12 * c.norm() * pairs.y[0].norm());
 }

@@ -14,6 +14,7 @@
 
 #include "dae/augmented_solver.h"
 #include "dae/consistent_state.h"
+#include "dae/deadline.h"
 #include "dae/idas_util.h"
 #include "dae/input_error.h"
 #include "dae/newton_matrix.h"
@@ -105,10 +106,7 @@ struct ForwardIntegrator::Impl {
   int num_segments = 0;
   double horizon = 1.0;        // tf - t0 of the last Solve: the time scale of the weight scaling
   std::string callback_error;  // an exception or pattern violation inside a callback
-  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
-  bool has_deadline = false;
-  bool deadline_hit = false;  // the residual refused because the deadline passed
-  double deadline_t = 0.0;    // at this time
+  Deadline deadline;  // hit(): the residual refused because it passed, at deadline.t()
   Eigen::VectorXd u, mu, quad_out;
   std::vector<double> quad_start;  // the integrals up to the begin of the segment being set up
   Eigen::VectorXd jq, jv, jl, qq, qv, ql;  // Jacobian / quadrature workspaces
@@ -172,9 +170,7 @@ int ForwardIntegrator::Impl::Residual(double t, N_Vector yy, N_Vector yp, N_Vect
                                       void* user_data) {
   auto* s = static_cast<Impl::Segment*>(user_data);
   Impl& m = *s->owner;
-  if (m.has_deadline && std::chrono::steady_clock::now() > m.deadline) {
-    m.deadline_hit = true;
-    m.deadline_t = t;
+  if (m.deadline.PassedAt(t)) {
     m.callback_error = "time limit reached during the forward solve at t = " + Num(t);
     return -1;
   }
@@ -499,11 +495,10 @@ const ConsistentState& ForwardIntegrator::segment_end_state(int k) const {
 }
 SUNContext ForwardIntegrator::sun_context() const { return impl_->ctx.get(); }
 void ForwardIntegrator::set_deadline(std::chrono::steady_clock::time_point deadline) {
-  impl_->deadline = deadline;
-  impl_->has_deadline = deadline != std::chrono::steady_clock::time_point::max();
+  impl_->deadline.Set(deadline);
 }
 std::chrono::steady_clock::time_point ForwardIntegrator::deadline() const {
-  return impl_->deadline;
+  return impl_->deadline.at();
 }
 int ForwardIntegrator::size() const { return impl_->n; }
 int ForwardIntegrator::offset_v() const { return impl_->nq; }
@@ -582,7 +577,7 @@ IntegrationResult ForwardIntegrator::Solve(const ConsistentState& x0, double tf,
   m.control = &u;
   m.quadrature = quadrature && quadrature->size() > 0 ? quadrature : nullptr;
   m.callback_error.clear();
-  m.deadline_hit = false;
+  m.deadline.Reset();
   m.num_segments = 0;
   m.horizon = tf - t0;
 
@@ -600,10 +595,10 @@ IntegrationResult ForwardIntegrator::Solve(const ConsistentState& x0, double tf,
 
   IntegrationResult result;
   auto fail = [&](int k, double t, const std::string& what) {
-    if (m.deadline_hit) {
+    if (m.deadline.hit()) {
       result.status = IntegrationStatus::kTimeLimit;
       result.message = "time limit reached during the forward solve at t = " +
-                       Num(m.deadline_t) + " (segment " + std::to_string(k + 1) + " of " +
+                       Num(m.deadline.t()) + " (segment " + std::to_string(k + 1) + " of " +
                        std::to_string(nseg) + ")";
       return result;
     }

@@ -10,6 +10,7 @@
 #include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
+#include "dae/deadline.h"
 #include "dae/idas_util.h"
 #include "dae/input_error.h"
 
@@ -73,16 +74,7 @@ struct AdjointSolver::Impl {
   const dae::ControlFunction* control = nullptr;
   std::string callback_error;
   Eigen::VectorXd u, quad_r;
-  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
-  bool has_deadline = false;
-  bool deadline_hit = false;
-  double deadline_t = 0.0;
-  bool DeadlinePassed(double t) {
-    if (!has_deadline || std::chrono::steady_clock::now() <= deadline) return false;
-    if (!deadline_hit) deadline_t = t;
-    deadline_hit = true;
-    return true;
-  }
+  dae::Deadline deadline;
 
   // attempt 0, 1, 2: the preferred first step, the other strategy, a thousand times smaller.
   std::string Prepare(Segment* s, const ProjectedAdjoint& start, double t_end, double scale,
@@ -155,7 +147,7 @@ int AdjointSolver::Impl::Residual(double t, N_Vector yy, N_Vector, N_Vector yB, 
                                   N_Vector rrB, void* user_data) {
   auto* s = static_cast<Segment*>(user_data);
   Impl& m = *s->owner;
-  if (m.DeadlinePassed(t)) return -1;
+  if (m.deadline.PassedAt(t)) return -1;
   try {
     m.SetForwardPoint(t, s->PieceAt(t), yy);
     m.adjoint.Residual(N_VGetArrayPointer(yB), N_VGetArrayPointer(ypB), N_VGetArrayPointer(rrB));
@@ -346,8 +338,7 @@ AdjointSolver::~AdjointSolver() = default;
 const AdjointOptions& AdjointSolver::options() const { return impl_->options; }
 void AdjointSolver::set_options(const AdjointOptions& options) { impl_->options = options; }
 void AdjointSolver::set_deadline(std::chrono::steady_clock::time_point deadline) {
-  impl_->deadline = deadline;
-  impl_->has_deadline = deadline != std::chrono::steady_clock::time_point::max();
+  impl_->deadline.Set(deadline);
 }
 AdjointDae& AdjointSolver::dae() { return impl_->adjoint; }
 
@@ -398,15 +389,15 @@ AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorX
   const int nseg = fwd.num_segments();
   const int nq = m.adjoint.nq(), nu = m.param.nu(), n = m.adjoint.size();
   *gradient = ControlTermsGradient(m.cost, m.param, u.coefficients());
-  m.deadline_hit = false;
+  m.deadline.Reset();
   auto fwd_segment_time = [&](int k) { return k < nseg ? fwd.segment_end(k) : 0.0; };
   auto fail = [&](int k, const std::string& what) {
     result.ok = false;
     // The deadline, seen here or by the forward integrator's re-integration between checkpoints.
-    if (m.deadline_hit || (m.has_deadline && std::chrono::steady_clock::now() > m.deadline)) {
+    if (m.deadline.hit() || m.deadline.Passed()) {
       result.time_limit = true;
       result.message = "time limit reached during the backward solve at t = " +
-                       Num(m.deadline_hit ? m.deadline_t : fwd_segment_time(k)) + " (segment " +
+                       Num(m.deadline.hit() ? m.deadline.t() : fwd_segment_time(k)) + " (segment " +
                        std::to_string(k + 1) + " of " + std::to_string(nseg) + ")";
       return result;
     }
@@ -564,7 +555,7 @@ AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorX
         void* bmem = IDAGetAdjIDABmem(mem, s->which);
         double t_prev = te;
         while (t_prev > tb + eps) {
-          if (m.DeadlinePassed(t_prev)) {
+          if (m.deadline.PassedAt(t_prev)) {
             what = "deadline";
             break;
           }
@@ -605,7 +596,7 @@ AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorX
         }
       }
       Impl::current = nullptr;
-      if (what.empty() || m.deadline_hit) break;
+      if (what.empty() || m.deadline.hit()) break;
       if (!s->log.last().empty()) what += ": " + s->log.last();
     }
     if (!what.empty()) return fail(k, what);

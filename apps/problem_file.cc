@@ -565,7 +565,8 @@ class Reader {
   void ReadSolver(const SpecNode& node) {
     ocp::SolverOptions& o = spec_.solver.options;
     node.ExpectMap({"method", "max_iterations", "max_evaluations", "gradient_tolerance",
-                    "cost_tolerance", "time_limit", "lbfgs_memory", "sweep_relaxation",
+                    "cost_tolerance", "time_limit", "lbfgs_memory",
+                    "gauss_newton_interval", "sweep_relaxation",
                     "sweep_anderson_memory", "sweep_adaptive_relaxation",
                     "mesh_continuation_intervals", "mesh_continuation_gradient_tolerance",
                     "accuracy_continuation", "continuation_rtol",
@@ -586,6 +587,9 @@ class Reader {
     if (node.Has("cost_tolerance")) o.cost_tolerance = node.Get("cost_tolerance").NonNegative();
     if (node.Has("time_limit")) o.time_limit_seconds = node.Get("time_limit").Positive();
     if (node.Has("lbfgs_memory")) o.lbfgs_memory = node.Get("lbfgs_memory").Integer(1);
+    if (node.Has("gauss_newton_interval")) {
+      o.gauss_newton_interval = node.Get("gauss_newton_interval").Integer(0);
+    }
     if (node.Has("sweep_relaxation")) o.sweep_relaxation = node.Get("sweep_relaxation").Positive();
     if (node.Has("sweep_anderson_memory")) {
       o.sweep_anderson_memory = node.Get("sweep_anderson_memory").Integer(0);

@@ -50,6 +50,7 @@ nlohmann::json MakeSummary(const LoadedProblem& p, const SimulationResult& sim,
                    {"max_evaluations", so.max_evaluations},
                    {"gradient_tolerance", so.gradient_tolerance},
                    {"cost_tolerance", so.cost_tolerance},
+                   {"gauss_newton_interval", so.gauss_newton_interval},
                    {"time_limit", Number(so.time_limit_seconds)}};  // null: none
   }
   j["multiplier_convention"] = kMultiplierConvention;

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <memory>
 #include <string>
 
 #include "dae/input_error.h"
 #include "ocp/box_line_search.h"
+#include "ocp/gauss_newton_preconditioner.h"
 #include "ocp/minimizer_monitor.h"
 
 namespace ocp {
@@ -54,8 +56,10 @@ class LbfgsMemory {
   }
 
   // -H_FF g_F on the free mask (1 free, 0 held), zero outside F.
+  // H0 = gamma G^-1, or P^-1 of the Gauss-Newton model when there is one.
   Eigen::VectorXd Direction(const Eigen::VectorXd& g, const Eigen::VectorXd& mask,
-                            const Objective& objective) const {
+                            const Objective& objective,
+                            const GaussNewtonPreconditioner* model) const {
     const int m = static_cast<int>(pairs_.size());
     std::vector<Eigen::VectorXd> s(m), y(m);
     std::vector<double> rho(m, 0.0), alpha(m, 0.0);
@@ -71,15 +75,20 @@ class LbfgsMemory {
       alpha[i] = rho[i] * s[i].dot(q);
       q -= alpha[i] * y[i];
     }
-    // gamma: the largest s^T y / y^T G^-1 y of the memory (see lbfgsb.h).
-    double gamma = 0.0;
-    for (int i = m - 1; i >= 0; --i) {
-      if (rho[i] == 0.0) continue;
-      const double yHy = y[i].dot(objective.ApplyInverseGram(y[i]).cwiseProduct(mask));
-      if (yHy > 0.0) gamma = std::max(gamma, 1.0 / (rho[i] * yHy));
+    Eigen::VectorXd r;
+    if (model) {
+      r = model->Apply(q, mask);
+    } else {
+      // gamma: the largest s^T y / y^T G^-1 y of the memory (see lbfgsb.h).
+      double gamma = 0.0;
+      for (int i = m - 1; i >= 0; --i) {
+        if (rho[i] == 0.0) continue;
+        const double yHy = y[i].dot(objective.ApplyInverseGram(y[i]).cwiseProduct(mask));
+        if (yHy > 0.0) gamma = std::max(gamma, 1.0 / (rho[i] * yHy));
+      }
+      if (!(gamma > 0.0)) gamma = 1.0;
+      r = gamma * objective.ApplyInverseGram(q).cwiseProduct(mask);
     }
-    if (!(gamma > 0.0)) gamma = 1.0;
-    Eigen::VectorXd r = gamma * objective.ApplyInverseGram(q).cwiseProduct(mask);
     for (int i = 0; i < m; ++i) {
       if (rho[i] == 0.0) continue;
       const double beta = rho[i] * y[i].dot(r);
@@ -134,15 +143,31 @@ void MinimizeLbfgsb(const SolverOptions& options, Objective* objective, Eigen::V
   double gradient_norm = 0.0;
   if (!monitor.EvaluateInitialPoint(x, &f, &g, &gradient_norm)) return;
 
+  std::unique_ptr<GaussNewtonPreconditioner> model;
+  bool use_model = options.gauss_newton_interval > 0;
+  int iteration = 0;
   while (!monitor.StopBeforeIteration(f, gradient_norm)) {
+    if (use_model && iteration++ % options.gauss_newton_interval == 0) {
+      GaussNewtonModel gn;
+      if (objective->GaussNewton(x, &gn, &error)) {
+        model = std::make_unique<GaussNewtonPreconditioner>(gn, *objective);
+        // The pairs corrected the old model; on top of the new one they did harm (CH-8 kept:
+        // 167 iterations, 42 s; cleared: 41 iterations, 21 s).
+        memory.Clear();
+      } else {
+        // No model (error empty), or its backward solves failed: plain gamma G^-1 from here.
+        use_model = false;
+        model.reset();
+      }
+    }
     const Eigen::VectorXd mask = box.EpsilonFreeMask(x, g, objective->ApplyInverseGram(g));
-    Eigen::VectorXd d = memory.Direction(g, mask, *objective);
+    Eigen::VectorXd d = memory.Direction(g, mask, *objective, model.get());
     box.CompleteDirection(x, g, mask, &d);
     double slope = g.dot(d);
     if (!(slope < 0.0) && !memory.empty()) {
       // Rounding made the quasi-Newton direction useless: start the model again.
       memory.Clear();
-      d = memory.Direction(g, mask, *objective);
+      d = memory.Direction(g, mask, *objective, model.get());
       box.CompleteDirection(x, g, mask, &d);
       slope = g.dot(d);
     }
@@ -152,7 +177,9 @@ void MinimizeLbfgsb(const SolverOptions& options, Objective* objective, Eigen::V
                          "); the gradient is zero on the free variables to rounding");
       break;
     }
-    const double initial_step = memory.empty() ? std::min(1.0, 1.0 / std::sqrt(-slope)) : 1.0;
+    // With the model the first step is a Gauss-Newton step: unit length.
+    const double initial_step =
+        memory.empty() && !model ? std::min(1.0, 1.0 / std::sqrt(-slope)) : 1.0;
     const double curvature = memory.empty()
                                  ? std::min(options.line_search_curvature, kFirstStepCurvature)
                                  : options.line_search_curvature;

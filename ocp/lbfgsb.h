@@ -23,6 +23,13 @@
 // when the first trial stays in the box, else the Armijo search on the projection arc, which
 // adds many bounds in one iteration (box_line_search.h).
 //
+// With SolverOptions::gauss_newton_interval > 0 and an objective that offers the
+// Gauss-Newton model (Objective::GaussNewton), H0 = P^-1 of that model instead
+// (gauss_newton_preconditioner.h), rebuilt with the memory cleared every that many
+// iterations: between rebuilds the pairs learn what the model leaves out (the curvature of the
+// dynamics and of state-dependent running terms). The first step after a rebuild is the
+// Gauss-Newton step, trial length 1.
+//
 // A failed line search clears the memory and retries once with the steepest-descent step; a
 // second failure ends the solve (kLineSearchFailure, or kEvaluationFailure when every trial
 // failed to evaluate). Called by ocp::Minimize; usable directly with the same contract.

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "ocp/box_line_search.h"
+#include "ocp/gauss_newton_preconditioner.h"
 #include "ocp/minimizer_monitor.h"
 
 namespace ocp {
@@ -138,10 +140,27 @@ void MinimizeNewtonCg(const SolverOptions& options, Objective* objective, Eigen:
   HessianVectorProduct hessian(&monitor);
   SteihaugPath path;
   double radius = 0.0;  // 0: not yet known
+  std::unique_ptr<GaussNewtonPreconditioner> model;
+  bool use_model = options.gauss_newton_interval > 0;
+  int iteration = 0;
   while (!monitor.StopBeforeIteration(f, gradient_norm)) {
+    if (use_model && iteration++ % options.gauss_newton_interval == 0) {
+      // Rebuilt models are near the old one, so the radius (in the model's norm) carries over.
+      GaussNewtonModel gn;
+      if (objective->GaussNewton(x, &gn, &error)) {
+        model = std::make_unique<GaussNewtonPreconditioner>(gn, *objective);
+      } else {
+        // None, or its backward solves failed: G^-1 from here, in whose norm the radius is new.
+        use_model = false;
+        if (model) radius = 0.0;
+        model.reset();
+      }
+    }
     const Eigen::VectorXd mask = box.EpsilonFreeMask(x, g, objective->ApplyInverseGram(g));
-    // Preconditioner M = (G^-1)_FF: G^-1 restricted to the free subspace.
+    // Preconditioner M = (G^-1)_FF, G^-1 restricted to the free subspace, or the Gauss-Newton
+    // model's (P^-1)_FF.
     auto precondition = [&](const Eigen::VectorXd& v) {
+      if (model) return model->Apply(v, mask);
       return Eigen::VectorXd(objective->ApplyInverseGram(v.cwiseProduct(mask)).cwiseProduct(mask));
     };
 

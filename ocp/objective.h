@@ -17,6 +17,19 @@ struct EvaluationCounters {
   long backward_solves = 0;
 };
 
+// A Gauss-Newton model of the Hessian of J at c, for preconditioning the optimisers:
+//
+//     H ~ B + R^T R,   B = diag(control_weights) G,   R = dr/dc,
+//
+// B the exact curvature of the control terms of the running cost (g_uu = W, constant per
+// input, so diag(control_weights) commutes with G), and R the Jacobian of the weighted terminal
+// residuals r (h = |r|^2 / 2), one row per residual. It leaves out the curvature of the
+// dynamics and of the state-dependent running terms, which the quasi-Newton pairs then learn.
+struct GaussNewtonModel {
+  Eigen::VectorXd control_weights;  // one per coefficient, > 0
+  Eigen::MatrixXd R;                // num residuals x num_parameters
+};
+
 class Objective {
  public:
   virtual ~Objective() = default;
@@ -32,6 +45,13 @@ class Objective {
   // Returns false when it cannot (the default); Newton-CG then differences two gradients.
   virtual bool HessianVectorProduct(const Eigen::VectorXd& c, const Eigen::VectorXd& d,
                                     Eigen::VectorXd* Hd) {
+    return false;
+  }
+  // The model above at c (its cost is the objective's: one backward solve per row of R,
+  // counted). Returns false with *error empty when the problem has none (no terminal penalty,
+  // or an input without a control weight), with *error set when an integration failed.
+  virtual bool GaussNewton(const Eigen::VectorXd& c, GaussNewtonModel* model,
+                           std::string* error) {
     return false;
   }
   // A wall-clock deadline for the evaluations that follow: an evaluation still running then

@@ -174,4 +174,92 @@ bool OcpObjective::Simulate(const Eigen::VectorXd& c, const std::vector<double>&
   return true;
 }
 
+bool OcpObjective::GaussNewton(const Eigen::VectorXd& c, GaussNewtonModel* model,
+                               std::string* error) {
+  if (error) error->clear();
+  const int nu = param_.nu(), n = num_parameters();
+  // B: the control terms' weights per input; every input needs one (else B is singular).
+  Eigen::VectorXd input_weight = Eigen::VectorXd::Zero(nu);
+  for (const RunningTerm& t : cost_.running_terms()) {
+    if (t.variable != Variable::kControl) continue;
+    for (size_t i = 0; i < t.indices.size(); ++i) input_weight[t.indices[i]] += t.weights[i];
+  }
+  if (!(input_weight.minCoeff() > 0.0)) return false;
+  // The weighted terminal residuals r = sqrt(w_i) (x_k(tf) - target_i).
+  struct Residual {
+    Variable variable;
+    int index;
+    double sqrt_weight;
+  };
+  std::vector<Residual> residuals;
+  for (const TerminalTerm& t : cost_.terminal_terms())
+    for (size_t i = 0; i < t.indices.size(); ++i)
+      if (t.weights[i] > 0.0) residuals.push_back({t.variable, t.indices[i], std::sqrt(t.weights[i])});
+  if (residuals.empty()) return false;
+
+  // A fresh forward recording at c without the running-cost quadrature (see the header).
+  control_ = std::make_unique<ParameterizedControl>(param_, c);
+  {
+    const auto fstart = std::chrono::steady_clock::now();
+    ++counters_.forward_solves;
+    dae::Trajectory traj;
+    dae::IntegrationResult fr;
+    try {
+      const dae::ConsistentState x0 = forward_->MakeConsistent(
+          problem_.t0, problem_.InitialPositions(), problem_.InitialVelocities(), *control_,
+          problem_.held_q, problem_.held_v, problem_.max_initial_correction);
+      fr = forward_->Solve(x0, problem_.tf, *control_, {}, nullptr, &traj, true);
+    } catch (const dae::InputError& e) {
+      if (error) *error = e.what();
+      return false;
+    }
+    forward_stats_.Add(traj.stats);
+    forward_seconds_ += Seconds(fstart);
+    if (fr.status != dae::IntegrationStatus::kSuccess) {
+      if (error) *error = "Gauss-Newton model: " + fr.message;
+      return false;
+    }
+  }
+  model->control_weights.resize(n);
+  for (int k = 0; k < param_.num_basis(); ++k)
+    for (int j = 0; j < nu; ++j) model->control_weights[param_.index(k, j)] = input_weight[j];
+  model->R.resize(static_cast<int>(residuals.size()), n);
+
+  // The adjoint solver reads the cost through a reference to cost_: swap in h = x_k(tf) (as a
+  // square with target x_k(tf) - 1, so that h_x = 1 at the recorded end state), restore after.
+  const dae::DescriptorModel& dm = *problem_.model;
+  const dae::ConsistentState& xf = forward_->segment_end_state(forward_->num_segments() - 1);
+  const CostFunctional saved = cost_;
+  struct Restore {
+    CostFunctional& cost;
+    const CostFunctional& saved;
+    ~Restore() { cost = saved; }
+  } restore{cost_, saved};
+  const auto bstart = std::chrono::steady_clock::now();
+  bool ok = true;
+  for (size_t r = 0; r < residuals.size() && ok; ++r) {
+    const Residual& res = residuals[r];
+    TerminalTerm unit;
+    unit.name = "Gauss-Newton row " + std::to_string(r);
+    unit.variable = res.variable;
+    unit.indices = {res.index};
+    unit.weights = Eigen::VectorXd::Ones(1);
+    const double x = res.variable == Variable::kCoordinate ? xf.q[res.index] : xf.v[res.index];
+    unit.targets = Eigen::VectorXd::Constant(1, x - 1.0);
+    cost_ = CostFunctional({}, {unit}, dm.nq(), dm.nlambda(), dm.nu());
+    Eigen::VectorXd row;
+    ++counters_.backward_solves;
+    const AdjointResult ar = adjoint_->Solve(*control_, &row);
+    backward_stats_.Add(ar.stats);
+    if (!ar.ok || !row.allFinite()) {
+      if (error) *error = "Gauss-Newton model: " + (ar.ok ? std::string("row not finite") : ar.message);
+      ok = false;
+      break;
+    }
+    model->R.row(static_cast<int>(r)) = res.sqrt_weight * row.transpose();
+  }
+  backward_seconds_ += Seconds(bstart);
+  return ok;
+}
+
 }  // namespace ocp

@@ -38,6 +38,14 @@ class OcpObjective : public Objective {
   bool Evaluate(const Eigen::VectorXd& c, double* cost, Eigen::VectorXd* gradient,
                 std::string* error) override;
   Eigen::VectorXd ApplyInverseGram(const Eigen::VectorXd& b) const override;
+  // R by one backward solve per terminal residual, each the adjoint of h = x_k(tf) alone (its
+  // gradient is the row d x_k(tf) / dc), all on one new forward recording at c made without the
+  // running-cost quadrature: IDAS re-solves a backward problem on a recording whose
+  // checkpoints carry an error-controlled quadrature only once; on the second pass its
+  // re-integration of the last checkpoint interval overran the interval's storage (a crash
+  // inside IDASolveB, found with valgrind; a recording without it serves any number of passes).
+  bool GaussNewton(const Eigen::VectorXd& c, GaussNewtonModel* model,
+                   std::string* error) override;
   // To the forward integrator and the adjoint solver (their residual callbacks check it).
   void SetDeadline(std::chrono::steady_clock::time_point deadline) override;
   const EvaluationCounters& counters() const override { return counters_; }

@@ -57,6 +57,9 @@ bool SolverOptions::IsValid(std::string* error) const {
     return Reject(error, "time_limit_seconds", time_limit_seconds, "must be > 0");
   if (!(lbfgs_memory >= 1 && lbfgs_memory <= 1000))
     return Reject(error, "lbfgs_memory", lbfgs_memory, "must be in [1, 1000]");
+  if (!(gauss_newton_interval >= 0))
+    return Reject(error, "gauss_newton_interval", gauss_newton_interval,
+                  "must be >= 0 (0: off)");
   if (!(line_search_sufficient_decrease > 0.0 && line_search_sufficient_decrease < 0.5))
     return Reject(error, "line_search_sufficient_decrease", line_search_sufficient_decrease,
                   "must be in (0, 0.5)");

@@ -54,6 +54,15 @@ struct SolverOptions {
   // nothing next to a simulation; measured on MP-3b / CH-2 (PWL, 50 intervals), 30 pairs need
   // 97 / 175 evaluations where 10 need 162 / > 249.
   int lbfgs_memory = 30;
+  // The Gauss-Newton model of the terminal penalties (objective.h, gauss_newton_preconditioner.h)
+  // as L-BFGS's initial inverse Hessian instead of gamma G^-1 (the pairs cleared at each
+  // rebuild) and as Newton-CG's CG preconditioner instead of G^-1: built at the start and
+  // rebuilt every gauss_newton_interval iterations, at one forward and one backward solve per
+  // terminal residual each time; 0: off. Objectives without a model (Objective::GaussNewton
+  // false) ignore it. Worth it where many terminal residuals make the Hessian's large
+  // eigenvalues (the chains), not on PD-2b / MP-3b (MP-3b, L-BFGS: 78 -> 33 iterations but
+  // 100 -> 231 backward solves). README "Gauss-Newton model" has the measurements.
+  int gauss_newton_interval = 0;
 
   // ---- Line search (L-BFGS; Newton-CG at bounds and as fallback) --------------------------
   // Strong Wolfe conditions on phi(alpha) = J(c + alpha d):

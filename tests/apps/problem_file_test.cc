@@ -139,6 +139,15 @@ TEST(ProblemFile, SweepAndContinuationOptions) {
   }
 }
 
+TEST(ProblemFile, GaussNewtonInterval) {
+  const std::string file = std::string(DMOC_SOURCE_DIR) + "/problems/pd-2b.yaml";
+  EXPECT_EQ(ReadProblemFile(file, {}).solver.options.gauss_newton_interval, 0);
+  EXPECT_EQ(ReadProblemFile(file, {"solver.gauss_newton_interval=3"})
+                .solver.options.gauss_newton_interval,
+            3);
+  EXPECT_THROW(ReadProblemFile(file, {"solver.gauss_newton_interval=-1"}), dae::InputError);
+}
+
 TEST(ProblemFile, CubicSplineGuessReproducesTheExpression) {
   const std::string file = std::string(DMOC_SOURCE_DIR) + "/problems/pd-2b.yaml";
   const ProblemSpec s = ReadProblemFile(

@@ -40,6 +40,8 @@ TEST(SolverOptions, EachBadValueIsRejectedByName) {
       {"cost_tolerance", [](SolverOptions* o) { o->cost_tolerance = -1.0; }},
       {"time_limit_seconds", [](SolverOptions* o) { o->time_limit_seconds = 0.0; }},
       {"lbfgs_memory", [](SolverOptions* o) { o->lbfgs_memory = 0; }},
+      {"gauss_newton_interval",
+       [](SolverOptions* o) { o->gauss_newton_interval = -1; }},
       {"line_search_sufficient_decrease",
        [](SolverOptions* o) { o->line_search_sufficient_decrease = 0.0; }},
       {"line_search_curvature", [](SolverOptions* o) { o->line_search_curvature = 1.0; }},

@@ -42,19 +42,21 @@ cost:
       velocities: [link1.omega, link2.omega]
       target: 0
       weight: beta
-# Solver: Newton-CG (trust region, Hessian-vector products by differences of adjoint
-# gradients). On the chains L-BFGS creeps and ends at the noise floor of the gradient
-# (NO_PROGRESS) while the Newton steps converge:
-#   CH-2: 45 iterations, 259 solves, 4 s; L-BFGS converged in one run and ended at its
-#   noise floor (NO_PROGRESS at relative stationarity 2.5e-5 .. 9e-5) in others.
+# Solver: L-BFGS started from the Gauss-Newton model of the terminal penalties, rebuilt every
+# 3 iterations (gauss_newton_interval; one forward and 2N backward solves each time): the
+# chain's 2N terminal residuals make the Hessian's largest eigenvalues, which plain L-BFGS must
+# learn pair by pair and plain Newton-CG meets with many CG steps. Measured (from u = 0, this
+# file): CH-2 1.5 s (Newton-CG 4.2 s), CH-4 7.9 s (Newton-CG 26.8 s, L-BFGS NO_PROGRESS at the
+# noise floor), CH-8 29 s (Newton-CG 169 s), CH-16 71 s (L-BFGS 183 s); README "Gauss-Newton
+# model". CH-32 and CH-64 converge with neither (bench/results/catalogue-solves.md).
 # gradient_tolerance 1e-6 on the relative stationarity norm s: J - J* ~ (s max(1, |J|))^2
 # / (2 mu), mu >= 1 (the u^2 weight), below 1e-8 of J (CH-8: J at s = 1.4e-5 and at
-# s = 4.7e-7 agree to 2e-9). max_evaluations: one CG step costs one gradient each.
-# Numbers: bench/results/catalogue-solves.md (solves at rtol 1e-5 in the first stage count).
+# s = 4.7e-7 agree to 2e-9).
 solver:
-  method: newton-cg
-  max_iterations: 200
-  max_evaluations: 5000
+  method: lbfgs
+  gauss_newton_interval: 3
+  max_iterations: 2000
+  max_evaluations: 6000
   gradient_tolerance: 1e-6
   integrator: {formulation: ggl, rtol: 1e-9, atol: 1e-11}
 reference: {model: chain}

@@ -8,9 +8,13 @@
 //                        batch runs (at most once a second) and at the end
 // A re-run skips the jobs whose row exists and matches the manifest's job (same file, command
 // and overrides): a batch killed half-way resumes where it stopped, and no job is listed twice.
+// Jobs start largest first (EstimatedWork), so that the longest one does not start last and
+// leave the other threads idle at the end (longest-processing-time scheduling); results.csv
+// stays in manifest order.
 #include <dirent.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -141,6 +145,21 @@ void RemoveStaleTemporaries(const std::string& dir) {
   for (const std::string& f : stale) ::unlink(f.c_str());
 }
 
+// A size measure of a job for the start order, not a time: the work of a solve grows with the
+// model (coordinates + multipliers) times the control coefficients (more parameters, more
+// terminal residuals, more iterations); a simulation is one integration. Files that do not load
+// get 0: they fail at once when run.
+double EstimatedWork(const BatchJob& job) {
+  try {
+    const LoadedProblem p = LoadProblem(job.file, job.overrides);
+    const double size = p.model->nq() + p.model->nlambda();
+    if (job.command == "simulate") return size;
+    return size * p.problem.MakeParameterization().num_parameters();
+  } catch (const std::exception&) {
+    return 0.0;
+  }
+}
+
 std::string Duration(double seconds) {
   if (seconds < 60) return fmt::format("{:.1f} s", seconds);
   if (seconds < 3600) return fmt::format("{}m{:02d}s", int(seconds) / 60, int(seconds) % 60);
@@ -169,6 +188,13 @@ int RunBatch(const BatchOptions& options) {
   }
   RemoveStaleTemporaries(jobs_dir);
   RemoveStaleTemporaries(options.out);
+  {
+    std::map<const BatchJob*, double> work;
+    for (const BatchJob* job : todo) work[job] = EstimatedWork(*job);
+    std::stable_sort(todo.begin(), todo.end(), [&](const BatchJob* a, const BatchJob* b) {
+      return work[a] > work[b];
+    });
+  }
   const size_t total = jobs.size(), skipped = rows.size();
   int failed_before = 0;
   for (const auto& entry : rows) failed_before += entry.second["status"] != "ok";

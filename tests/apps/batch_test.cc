@@ -1,6 +1,7 @@
 // dmoc batch through the binary: a parameter grid of >= 200 jobs killed with SIGKILL half-way
 // and re-run lists every job exactly once; a failing job is reported and the others go on.
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -146,6 +147,39 @@ TEST(Batch, AFailingJobIsReportedAndTheOthersRun) {
   EXPECT_NE(csv.find("must be positive, got -1"), std::string::npos) << csv;
   EXPECT_FALSE(ReadFile(dir + "/out/jobs/0001/summary.json").empty());
   EXPECT_TRUE(ReadFile(dir + "/out/jobs/0002/summary.json").empty());
+}
+
+// Finish time of a job's row file.
+double RowTime(const std::string& path) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) return -1.0;
+  return st.st_mtim.tv_sec + 1e-9 * st.st_mtim.tv_nsec;
+}
+
+TEST(Batch, LargestJobsStartFirst) {
+  // On one thread the chain (12 coordinates + 8 multipliers) runs before the sliding masses
+  // listed before it, and the pendulum (3 + 2) last; results.csv keeps manifest order.
+  const std::string dir = MakeTempDir();
+  const std::string problems = std::string(DMOC_SOURCE_DIR) + "/problems";
+  WriteFile(dir + "/jobs.txt",
+            problems + "/sm-1c.yaml --command simulate --set control.intervals=4\n" +
+                problems + "/ch-4.yaml --command simulate --set control.intervals=4\n" +
+                problems + "/pd-2a.yaml --command simulate --set control.intervals=4\n");
+  const RunResult r = RunDmoc("batch '" + dir + "/jobs.txt' --jobs 1 --out '" + dir + "/out'");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const double sm = RowTime(dir + "/out/jobs/0001.json");
+  const double ch = RowTime(dir + "/out/jobs/0002.json");
+  const double pd = RowTime(dir + "/out/jobs/0003.json");
+  ASSERT_GT(sm, 0.0);
+  EXPECT_LT(ch, sm);
+  EXPECT_LT(sm, pd);
+  std::string header;
+  const std::multimap<int, std::string> rows = ReadResults(dir + "/out/results.csv", &header);
+  ASSERT_EQ(rows.size(), 3u);
+  int expected = 1;
+  for (const auto& row : rows) EXPECT_EQ(row.first, expected++);
+  const std::string csv = ReadFile(dir + "/out/results.csv");
+  EXPECT_LT(csv.find("sm-1c.yaml"), csv.find("ch-4.yaml")) << csv;
 }
 
 }  // namespace

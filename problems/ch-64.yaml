@@ -228,13 +228,12 @@ cost:
       velocities: [link1.omega, link2.omega, link3.omega, link4.omega, link5.omega, link6.omega, link7.omega, link8.omega, link9.omega, link10.omega, link11.omega, link12.omega, link13.omega, link14.omega, link15.omega, link16.omega, link17.omega, link18.omega, link19.omega, link20.omega, link21.omega, link22.omega, link23.omega, link24.omega, link25.omega, link26.omega, link27.omega, link28.omega, link29.omega, link30.omega, link31.omega, link32.omega, link33.omega, link34.omega, link35.omega, link36.omega, link37.omega, link38.omega, link39.omega, link40.omega, link41.omega, link42.omega, link43.omega, link44.omega, link45.omega, link46.omega, link47.omega, link48.omega, link49.omega, link50.omega, link51.omega, link52.omega, link53.omega, link54.omega, link55.omega, link56.omega, link57.omega, link58.omega, link59.omega, link60.omega, link61.omega, link62.omega, link63.omega, link64.omega]
       target: 0
       weight: beta
-# Solver: L-BFGS started from the Gauss-Newton model of the terminal penalties, rebuilt every
-# 3 iterations (gauss_newton_interval; one forward and 2N backward solves each time): the
-# chain's 2N terminal residuals make the Hessian's largest eigenvalues, which plain L-BFGS must
-# learn pair by pair and plain Newton-CG meets with many CG steps. Measured (from u = 0, this
-# file): CH-2 1.5 s (Newton-CG 4.2 s), CH-4 7.9 s (Newton-CG 26.8 s, L-BFGS NO_PROGRESS at the
-# noise floor), CH-8 29 s (Newton-CG 169 s), CH-16 71 s (L-BFGS 183 s); README "Gauss-Newton
-# model". CH-32 and CH-64 converge with neither (bench/results/catalogue-solves.md).
+# Solver: plain L-BFGS. The Gauss-Newton model that the shorter chains use
+# (gauss_newton_interval 3) costs 2N backward solves per rebuild and, measured on CH-32 from
+# u = 0, got less far in the same time: J 5414.6 after 705 s against 5357 after 720 s without
+# it. Neither converges: from u = 0 the long chains need many short steps (the Hessian is
+# indefinite there, and a Gauss-Newton step holds for a tenth of its length; README "Known
+# gaps"), bench/results/catalogue-solves.md has the committed run.
 # gradient_tolerance 1e-5 on the relative stationarity norm s, not 1e-6: the gradient's
 # noise floor at rtol 1e-9 is near 1e-5 on the long chains. J - J* ~ (s |J|)^2 / (2 mu),
 # mu >= 1 (the u^2 weight), so the relative error is at most s^2 |J| / 2 = 5e-11 |J|: 4e-8 on
@@ -242,7 +241,6 @@ cost:
 # bound is loose: on CH-8, J at s = 1.4e-5 is within 2e-9 of J at s = 4.7e-7.
 solver:
   method: lbfgs
-  gauss_newton_interval: 3
   max_iterations: 5000
   max_evaluations: 12000
   gradient_tolerance: 1e-5

@@ -33,4 +33,18 @@ Eigen::VectorXd GaussNewtonPreconditioner::Apply(const Eigen::VectorXd& q,
   return z.cwiseProduct(mask);
 }
 
+GaussNewtonSchedule::Event GaussNewtonSchedule::Update(Objective* objective,
+                                                       const Eigen::VectorXd& x) {
+  if (!active_ || interval_ <= 0 || iteration_++ % interval_ != 0) return Event::kUnchanged;
+  GaussNewtonModel gn;
+  if (objective->GaussNewton(x, &gn, &error_)) {
+    model_ = std::make_unique<GaussNewtonPreconditioner>(gn, *objective);
+    return Event::kRebuilt;
+  }
+  active_ = false;
+  const bool had_model = model_ != nullptr;
+  model_.reset();
+  return had_model ? Event::kDropped : Event::kUnchanged;
+}
+
 }  // namespace ocp

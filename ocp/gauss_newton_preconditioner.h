@@ -12,6 +12,9 @@
 // model leaves out.
 #pragma once
 
+#include <memory>
+#include <string>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
@@ -33,6 +36,26 @@ class GaussNewtonPreconditioner {
   Eigen::VectorXd weights_;
   Eigen::MatrixXd R_, Y_;
   Eigen::LDLT<Eigen::MatrixXd> S_;
+};
+
+// When the optimisers rebuild the model (SolverOptions::gauss_newton_interval): at their
+// iterations 0, interval, 2 interval, ...; for good without it once the objective offers none
+// or a rebuild fails (its backward solves, e.g. at the time limit: error() says why).
+class GaussNewtonSchedule {
+ public:
+  enum class Event { kUnchanged, kRebuilt, kDropped };
+  explicit GaussNewtonSchedule(int interval) : interval_(interval) {}
+  // Call once per iteration, at the current point x.
+  Event Update(Objective* objective, const Eigen::VectorXd& x);
+  const GaussNewtonPreconditioner* model() const { return model_.get(); }
+  const std::string& error() const { return error_; }
+
+ private:
+  int interval_;
+  int iteration_ = 0;
+  bool active_ = true;
+  std::unique_ptr<GaussNewtonPreconditioner> model_;
+  std::string error_;
 };
 
 }  // namespace ocp

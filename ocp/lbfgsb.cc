@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
-#include <memory>
 #include <string>
 
 #include "dae/input_error.h"
@@ -143,31 +142,21 @@ void MinimizeLbfgsb(const SolverOptions& options, Objective* objective, Eigen::V
   double gradient_norm = 0.0;
   if (!monitor.EvaluateInitialPoint(x, &f, &g, &gradient_norm)) return;
 
-  std::unique_ptr<GaussNewtonPreconditioner> model;
-  bool use_model = options.gauss_newton_interval > 0;
-  int iteration = 0;
+  GaussNewtonSchedule gauss_newton(options.gauss_newton_interval);
   while (!monitor.StopBeforeIteration(f, gradient_norm)) {
-    if (use_model && iteration++ % options.gauss_newton_interval == 0) {
-      GaussNewtonModel gn;
-      if (objective->GaussNewton(x, &gn, &error)) {
-        model = std::make_unique<GaussNewtonPreconditioner>(gn, *objective);
-        // The pairs corrected the old model; on top of the new one they did harm (CH-8 kept:
-        // 167 iterations, 42 s; cleared: 41 iterations, 21 s).
-        memory.Clear();
-      } else {
-        // No model (error empty), or its backward solves failed: plain gamma G^-1 from here.
-        use_model = false;
-        model.reset();
-      }
-    }
+    // The pairs corrected the old model; on top of a new one they did harm (CH-8 kept: 167
+    // iterations, 42 s; cleared: 41 iterations, 21 s).
+    if (gauss_newton.Update(objective, x) != GaussNewtonSchedule::Event::kUnchanged)
+      memory.Clear();
+    const GaussNewtonPreconditioner* model = gauss_newton.model();
     const Eigen::VectorXd mask = box.EpsilonFreeMask(x, g, objective->ApplyInverseGram(g));
-    Eigen::VectorXd d = memory.Direction(g, mask, *objective, model.get());
+    Eigen::VectorXd d = memory.Direction(g, mask, *objective, model);
     box.CompleteDirection(x, g, mask, &d);
     double slope = g.dot(d);
     if (!(slope < 0.0) && !memory.empty()) {
       // Rounding made the quasi-Newton direction useless: start the model again.
       memory.Clear();
-      d = memory.Direction(g, mask, *objective, model.get());
+      d = memory.Direction(g, mask, *objective, model);
       box.CompleteDirection(x, g, mask, &d);
       slope = g.dot(d);
     }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -140,22 +139,12 @@ void MinimizeNewtonCg(const SolverOptions& options, Objective* objective, Eigen:
   HessianVectorProduct hessian(&monitor);
   SteihaugPath path;
   double radius = 0.0;  // 0: not yet known
-  std::unique_ptr<GaussNewtonPreconditioner> model;
-  bool use_model = options.gauss_newton_interval > 0;
-  int iteration = 0;
+  GaussNewtonSchedule gauss_newton(options.gauss_newton_interval);
   while (!monitor.StopBeforeIteration(f, gradient_norm)) {
-    if (use_model && iteration++ % options.gauss_newton_interval == 0) {
-      // Rebuilt models are near the old one, so the radius (in the model's norm) carries over.
-      GaussNewtonModel gn;
-      if (objective->GaussNewton(x, &gn, &error)) {
-        model = std::make_unique<GaussNewtonPreconditioner>(gn, *objective);
-      } else {
-        // None, or its backward solves failed: G^-1 from here, in whose norm the radius is new.
-        use_model = false;
-        if (model) radius = 0.0;
-        model.reset();
-      }
-    }
+    // The radius is in the preconditioner's norm: a rebuilt model is near the old one and keeps
+    // it; back to G^-1, the norm is another one.
+    if (gauss_newton.Update(objective, x) == GaussNewtonSchedule::Event::kDropped) radius = 0.0;
+    const GaussNewtonPreconditioner* model = gauss_newton.model();
     const Eigen::VectorXd mask = box.EpsilonFreeMask(x, g, objective->ApplyInverseGram(g));
     // Preconditioner M = (G^-1)_FF, G^-1 restricted to the free subspace, or the Gauss-Newton
     // model's (P^-1)_FF.

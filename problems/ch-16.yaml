@@ -87,10 +87,11 @@ cost:
 # Solver: L-BFGS started from the Gauss-Newton model of the terminal penalties, rebuilt every
 # 3 iterations (gauss_newton_interval; one forward and 2N backward solves each time): the
 # chain's 2N terminal residuals make the Hessian's largest eigenvalues, which plain L-BFGS must
-# learn pair by pair and plain Newton-CG meets with many CG steps. Measured (from u = 0, this
-# file): CH-2 1.5 s (Newton-CG 4.2 s), CH-4 7.9 s (Newton-CG 26.8 s, L-BFGS NO_PROGRESS at the
-# noise floor), CH-8 29 s (Newton-CG 169 s), CH-16 71 s (L-BFGS 183 s); README "Gauss-Newton
-# model". CH-32 and CH-64 converge with neither (bench/results/catalogue-solves.md).
+# learn pair by pair and plain Newton-CG meets with many CG steps. Measured from u = 0 with the
+# files (bench/results/catalogue-solves.md, 7fba636): CH-2 1.1 s (Newton-CG 4.2 s), CH-4 8.2 s
+# (Newton-CG 26.8 s, L-BFGS NO_PROGRESS at the noise floor), CH-8 33.5 s (Newton-CG 169 s),
+# CH-16 70.3 s (L-BFGS 183 s); README "Gauss-Newton model". CH-32 and CH-64 converge with
+# neither and keep plain L-BFGS.
 # gradient_tolerance 1e-5 on the relative stationarity norm s, not 1e-6: the gradient's
 # noise floor at rtol 1e-9 is near 1e-5 on the long chains. J - J* ~ (s |J|)^2 / (2 mu),
 # mu >= 1 (the u^2 weight), so the relative error is at most s^2 |J| / 2 = 5e-11 |J|: 4e-8 on

@@ -51,10 +51,11 @@ cost:
 # Solver: L-BFGS started from the Gauss-Newton model of the terminal penalties, rebuilt every
 # 3 iterations (gauss_newton_interval; one forward and 2N backward solves each time): the
 # chain's 2N terminal residuals make the Hessian's largest eigenvalues, which plain L-BFGS must
-# learn pair by pair and plain Newton-CG meets with many CG steps. Measured (from u = 0, this
-# file): CH-2 1.5 s (Newton-CG 4.2 s), CH-4 7.9 s (Newton-CG 26.8 s, L-BFGS NO_PROGRESS at the
-# noise floor), CH-8 29 s (Newton-CG 169 s), CH-16 71 s (L-BFGS 183 s); README "Gauss-Newton
-# model". CH-32 and CH-64 converge with neither (bench/results/catalogue-solves.md).
+# learn pair by pair and plain Newton-CG meets with many CG steps. Measured from u = 0 with the
+# files (bench/results/catalogue-solves.md, 7fba636): CH-2 1.1 s (Newton-CG 4.2 s), CH-4 8.2 s
+# (Newton-CG 26.8 s, L-BFGS NO_PROGRESS at the noise floor), CH-8 33.5 s (Newton-CG 169 s),
+# CH-16 70.3 s (L-BFGS 183 s); README "Gauss-Newton model". CH-32 and CH-64 converge with
+# neither and keep plain L-BFGS.
 # gradient_tolerance 1e-6 on the relative stationarity norm s: J - J* ~ (s max(1, |J|))^2
 # / (2 mu), mu >= 1 (the u^2 weight), below 1e-8 of J (CH-8: J at s = 1.4e-5 and at
 # s = 4.7e-7 agree to 2e-9).

@@ -1,7 +1,7 @@
 // The Gauss-Newton model of the terminal penalties (objective.h, GaussNewtonModel): its rows
 // R = dr/dc, one backward solve each on the forward recording, against central differences of
 // the simulated end state; its preconditioner against the dense inverse of B + R^T R; and
-// L-BFGS with it on CH-4, where the terminal penalties' eigenvalues dominate.
+// L-BFGS and Newton-CG with it on CH-2, against plain L-BFGS.
 #include <cmath>
 #include <cstdio>
 #include <vector>

@@ -10,9 +10,12 @@
 #include "ocp/catalogue_problems.h"
 #include "ocp/gradient_check.h"
 #include "ocp/ocp_objective.h"
+#include "tests/ocp/smooth_control.h"
 
 namespace ocp {
 namespace {
+
+using ocp_test::SmoothControl;
 
 constexpr double kGradientTolerance = 1e-6;  // max |g - g_fd| / max |g_fd|
 constexpr double kSlopeTolerance = 0.2;      // Taylor remainder slope 2 +- this
@@ -26,16 +29,6 @@ dae::IntegratorOptions Tight(dae::Formulation f = dae::Formulation::kGGL) {
   o.rtol = 1e-11;
   o.atol = 1e-13;
   return o;
-}
-
-// A smooth non-optimal control: u_j(t) = a (1 + j) + b sin(3 t + j).
-Eigen::VectorXd SmoothControl(const OcpObjective& obj, double a, double b) {
-  const auto& p = obj.parameterization();
-  return p.Interpolate([&](double t) {
-    Eigen::VectorXd u(p.nu());
-    for (int j = 0; j < p.nu(); ++j) u[j] = a * (1 + j) + b * std::sin(3.0 * t + j);
-    return u;
-  });
 }
 
 struct Case {

@@ -19,6 +19,7 @@
 #include "ocp/solve.h"
 #include "problems/reference/solve_reference.h"
 #include "tests/ocp/random_vector.h"
+#include "tests/ocp/smooth_control.h"
 
 namespace ocp {
 namespace {
@@ -269,14 +270,7 @@ TEST(SplineGradient, IndexThreeWithMergedSegmentsAgreesWithGgl) {
     const bool pd = id[0] == 'P';
     const double a = pd ? 20.0 : 0.5, b = pd ? 10.0 : 2.0;
     const Problem problem = MakeCatalogueProblem(id, kSpline, 10);
-    auto control = [&](const OcpObjective& obj) {
-      const auto& p = obj.parameterization();
-      return p.Interpolate([&](double t) {
-        Eigen::VectorXd u(p.nu());
-        for (int j = 0; j < p.nu(); ++j) u[j] = a * (1 + j) + b * std::sin(3.0 * t + j);
-        return u;
-      });
-    };
+    auto control = [&](const OcpObjective& obj) { return ocp_test::SmoothControl(obj, a, b); };
     dae::IntegratorOptions ggl_options;
     ggl_options.rtol = 1e-11;
     ggl_options.atol = 1e-13;

@@ -90,7 +90,16 @@ LoadedProblem LoadProblem(const std::string& file, const std::vector<std::string
 }
 
 std::vector<double> OutputTimes(const LoadedProblem& p) {
-  return p.problem.MakeParameterization().nodes();
+  const std::vector<double> nodes = p.problem.MakeParameterization().nodes();
+  if (p.problem.control.kind != ocp::ControlKind::kCubicSpline) return nodes;
+  std::vector<double> t;
+  for (size_t k = 0; k + 1 < nodes.size(); ++k) {
+    for (int i = 0; i < kSplineSamplesPerInterval; ++i) {
+      t.push_back(nodes[k] + (nodes[k + 1] - nodes[k]) * i / kSplineSamplesPerInterval);
+    }
+  }
+  t.push_back(nodes.back());
+  return t;
 }
 
 std::unique_ptr<dae::ControlFunction> InitialGuessControl(const LoadedProblem& p) {

@@ -37,6 +37,11 @@ nlohmann::json MakeSummary(const LoadedProblem& p, const SimulationResult& sim,
                   {"intervals", p.spec.control.intervals},
                   {"t0", p.spec.t0},
                   {"tf", p.spec.tf}};
+  if (info.coefficients.size()) {
+    j["control"]["coefficients"] =
+        std::vector<double>(info.coefficients.data(),
+                            info.coefficients.data() + info.coefficients.size());
+  }
   j["integrator"] = {{"formulation", dae::FormulationName(io.formulation)},
                      {"rtol", io.rtol},
                      {"atol", io.atol},

@@ -52,6 +52,7 @@ SolveOutcome SolveLoaded(const LoadedProblem& p, bool log) {
   info.backward_solves = summary.backward_solves + 1;
   info.gradient_norm = summary.final_gradient_norm;
   info.relative_gradient_norm = summary.final_relative_gradient_norm;
+  info.coefficients = solution.coefficients;
   info.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!summary.IsSolutionUsable()) {

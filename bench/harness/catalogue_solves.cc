@@ -114,7 +114,7 @@ Json SolveRow(const CatalogueOptions& o, const std::string& work, const std::str
   row["exit_code"] = r.exit_code;
   row["wall_seconds"] = r.wall_seconds;  // the child's, from exec to exit
   row["peak_rss_mb"] = r.max_rss_mb;
-  row["trajectory"] = dir + "/trajectory.csv";
+  row["trajectory"] = dir + "/summary.json";  // its control.coefficients: the core's point
   const Json s = ReadJson(dir + "/summary.json");
   // Exit 1 with a summary: the solve ended without converging; its outputs are complete.
   row["ok"] = r.started && r.exited && !r.timed_out && s.is_object();

@@ -23,6 +23,16 @@ constexpr double kDerivativeTolerance = 1e-6;
 // At the files' tolerances (rtol ~1e-9) the adjoint gradient is good to ~1e-7 (README).
 constexpr double kGradientTolerance = 1e-5;
 constexpr double kTaylorSlopeTolerance = 0.3;
+// The differences are taken at most at this rtol (atol scaled alike) and with a restart at
+// every control node: J is smooth in c only to about its integration error, which central
+// differences divide by their step, and without restarts that error varies ~50x more with c.
+// Measured on PD-2b (cubic spline, N = 100, the file crosses its nodes): differences off by
+// 1.2e-5 at rtol 1e-11 without restarts, 2e-7 with them, where the two adjoint gradients agree
+// to 1e-9. The file's own integration is then compared with that checked gradient.
+constexpr double kGradientCheckRtol = 1e-11;
+// A gradient below this times max(1, |J|) vanishes (u* = 0 given as the guess: SM-1a, PD-2a):
+// there is nothing to divide by, and the check compares absolutely.
+constexpr double kVanishingGradient = 1e-8;
 
 const char* JointTypeName(JointType t) {
   switch (t) {
@@ -60,6 +70,84 @@ std::string Join(const std::vector<std::string>& names) {
   std::string s;
   for (size_t i = 0; i < names.size(); ++i) s += (i ? " " : "") + names[i];
   return s;
+}
+
+// check --gradient: the adjoint gradient at the initial guess against central differences of J
+// (a spread of at most 8 coefficients, to keep it quick) and the Taylor remainder along a
+// smooth direction, at tight tolerances with restarts (kGradientCheckRtol); then the gradient
+// of the file's own integration against the checked one.
+int RunGradientCheck(const LoadedProblem& p) {
+  const ProblemSpec& s = p.spec;
+  const dae::IntegratorOptions& file_integrator = s.solver.options.integrator;
+  dae::IntegratorOptions integrator = file_integrator;
+  const double factor = std::min(1.0, kGradientCheckRtol / integrator.rtol);
+  integrator.rtol *= factor;
+  integrator.atol *= factor;
+  integrator.restart_at_continuous_breakpoints = true;
+  fmt::print("gradient check integrated at rtol {:.2g}, atol {:.2g}, a restart at every node\n",
+             integrator.rtol, integrator.atol);
+  ocp::OcpObjective objective(p.problem, integrator);
+  ocp::GradientCheckOptions gc;
+  // h = 3e-2 (Richardson keeps the truncation O(h^4)) and a Taylor test over three decades that
+  // stops at e = 1e-3, where the remainder is still far above J's noise.
+  gc.fd_step = 3e-2;
+  gc.taylor_steps = {1.0, 0.3, 0.1, 0.03, 0.01, 0.003, 0.001};
+  const int n = objective.num_parameters();
+  const int checked = std::min(n, 8);
+  for (int k = 0; k < checked; ++k) gc.components.push_back(k * (n - 1) / std::max(1, checked - 1));
+  const Eigen::VectorXd c = p.problem.InitialCoefficients();
+  const ocp::GradientCheckReport report = ocp::CheckGradient(&objective, c, gc);
+  if (!report.ok) {
+    fmt::print(stderr, "error: {}: gradient check: {}\n", s.file, report.error);
+    return kExitNumericalFailure;
+  }
+  fmt::print("{}", report.log);
+
+  double largest = report.gradient.lpNorm<Eigen::Infinity>();
+  for (int k : report.components) largest = std::max(largest, std::abs(report.fd_gradient[k]));
+  const double vanishing = kVanishingGradient * std::max(1.0, std::abs(report.cost));
+  const bool stationary = largest <= vanishing;
+  const bool slope_ok = std::abs(report.taylor_slope - 2.0) <= kTaylorSlopeTolerance;
+  const bool gradient_ok = (stationary || report.max_relative_error <= kGradientTolerance) && slope_ok;
+  if (stationary) {
+    fmt::print("gradient check at the initial guess: the gradient vanishes (max |dJ/dc| and its "
+               "differences {:.2g} <= {:.2g}), Taylor slope {:.3f} ({})\n",
+               largest, vanishing, report.taylor_slope, gradient_ok ? "ok" : "FAILED");
+  } else {
+    fmt::print("gradient check at the initial guess: max relative error {:.2g}, Taylor slope "
+               "{:.3f} ({})\n", report.max_relative_error, report.taylor_slope,
+               gradient_ok ? "ok" : "FAILED");
+  }
+  if (!gradient_ok) {
+    fmt::print(stderr, "error: {}: the adjoint gradient disagrees with finite differences "
+                       "(max relative error {:.2g}, Taylor slope {:.3f})\n",
+               s.file, report.max_relative_error, report.taylor_slope);
+    return kExitNumericalFailure;
+  }
+
+  // What the solver gets: the file's tolerances (and node crossings).
+  ocp::OcpObjective file_objective(p.problem, file_integrator);
+  double cost = 0.0;
+  Eigen::VectorXd gradient;
+  std::string error;
+  if (!file_objective.Evaluate(c, &cost, &gradient, &error)) {
+    fmt::print(stderr, "error: {}: gradient at the file's tolerances: {}\n", s.file, error);
+    return kExitNumericalFailure;
+  }
+  const double difference = (gradient - report.gradient).lpNorm<Eigen::Infinity>() /
+                            std::max(largest, vanishing);
+  const bool file_ok = difference <= kGradientTolerance;
+  fmt::print("the file's integration (rtol {:.2g}, {}) gives it within {:.2g} ({})\n",
+             file_integrator.rtol,
+             file_integrator.restart_at_continuous_breakpoints ? "restarts at the nodes"
+                                                               : "across continuous nodes",
+             difference, file_ok ? "ok" : "FAILED");
+  if (!file_ok) {
+    fmt::print(stderr, "error: {}: the gradient at the file's tolerances is {:.2g} off the "
+                       "checked one; tighten solver.integrator.rtol\n", s.file, difference);
+    return kExitNumericalFailure;
+  }
+  return kExitOk;
 }
 
 }  // namespace
@@ -176,30 +264,8 @@ int RunCheck(const RunOptions& options) {
     return kExitNumericalFailure;
   }
   if (options.gradient) {
-    // The adjoint gradient at the initial guess against central differences of J (a spread of
-    // at most 8 coefficients, to keep it quick) and the Taylor remainder along a smooth direction.
-    ocp::OcpObjective objective(p.problem, s.solver.options.integrator);
-    ocp::GradientCheckOptions gc;
-    const int n = objective.num_parameters();
-    for (int k = 0; k < std::min(n, 8); ++k) gc.components.push_back(k * (n - 1) / std::max(1, std::min(n, 8) - 1));
-    const ocp::GradientCheckReport report =
-        ocp::CheckGradient(&objective, p.problem.InitialCoefficients(), gc);
-    if (!report.ok) {
-      fmt::print(stderr, "error: {}: gradient check: {}\n", s.file, report.error);
-      return kExitNumericalFailure;
-    }
-    fmt::print("{}", report.log);
-    const bool gradient_ok = report.max_relative_error <= kGradientTolerance &&
-                             std::abs(report.taylor_slope - 2.0) <= kTaylorSlopeTolerance;
-    fmt::print("gradient check at the initial guess: max relative error {:.2g}, Taylor slope "
-               "{:.3f} ({})\n", report.max_relative_error, report.taylor_slope,
-               gradient_ok ? "ok" : "FAILED");
-    if (!gradient_ok) {
-      fmt::print(stderr, "error: {}: the adjoint gradient disagrees with finite differences "
-                         "(max relative error {:.2g}, Taylor slope {:.3f})\n",
-                 s.file, report.max_relative_error, report.taylor_slope);
-      return kExitNumericalFailure;
-    }
+    const int status = RunGradientCheck(p);
+    if (status != kExitOk) return status;
   }
   fmt::print("check: ok\n");
   return kExitOk;

@@ -68,8 +68,8 @@ initial_state:
          link1.omega, link2.omega, link3.omega, link4.omega, link5.omega, link6.omega, link7.omega, link8.omega, link9.omega, link10.omega, link11.omega, link12.omega, link13.omega, link14.omega, link15.omega, link16.omega]
 horizon: {t0: 0, tf: 1}
 control:
-  parameterization: piecewise_linear
-  intervals: 50
+  parameterization: cubic_spline   # on 20 intervals; why: the solver comment below
+  intervals: 20
   initial_guess: 0
 cost:
   running:
@@ -84,16 +84,25 @@ cost:
       velocities: [link1.omega, link2.omega, link3.omega, link4.omega, link5.omega, link6.omega, link7.omega, link8.omega, link9.omega, link10.omega, link11.omega, link12.omega, link13.omega, link14.omega, link15.omega, link16.omega]
       target: 0
       weight: beta
+# Control: a cubic spline on 20 intervals (N + 3 = 23 coefficients per torque), integrated
+# straight across its nodes (C2 there: no restart, no re-projection of the adjoint;
+# checkpoint_steps 5000 keeps the horizon in one checkpoint interval). Measured against the
+# piecewise-linear control on 50 intervals with a restart at every node (one-off runs, README
+# "Catalogue files"): CH-2 0.5 .. 0.75 s instead of 1.1 s, CH-4 3.5 s instead of 8.2 s, CH-8
+# 13 .. 16 s instead of 33.5 s, CH-16 44 s instead of 70 s, CH-32 J 5281.5 after 600 s instead
+# of 5342.6 after 720 s; J against the minimal-coordinate reference's continuous optimum:
+# CH-2 5.5e-11, CH-4 8.2e-9 (the 50-interval PWL 4.1e-9, 5.7e-9). rtol 1e-10, not 1e-9:
+# without restarts J's noise at 1e-9 stopped CH-16 with NO_PROGRESS at s = 2.9e-5.
 # Solver: L-BFGS started from the Gauss-Newton model of the terminal penalties, rebuilt every
 # 3 iterations (gauss_newton_interval; one forward and 2N backward solves each time): the
 # chain's 2N terminal residuals make the Hessian's largest eigenvalues, which plain L-BFGS must
 # learn pair by pair and plain Newton-CG meets with many CG steps. Measured from u = 0 with the
-# files (bench/results/catalogue-solves.md, 7fba636): CH-2 1.1 s (Newton-CG 4.2 s), CH-4 8.2 s
-# (Newton-CG 26.8 s, L-BFGS NO_PROGRESS at the noise floor), CH-8 33.5 s (Newton-CG 169 s),
-# CH-16 70.3 s (L-BFGS 183 s); README "Gauss-Newton model". CH-32 and CH-64 converge with
-# neither and keep plain L-BFGS.
+# 50-interval PWL control (bench/results/catalogue-solves.md, 7fba636): CH-2 1.1 s
+# (Newton-CG 4.2 s), CH-4 8.2 s (Newton-CG 26.8 s, L-BFGS NO_PROGRESS at the noise floor),
+# CH-8 33.5 s (Newton-CG 169 s), CH-16 70.3 s (L-BFGS 183 s); README "Gauss-Newton model".
+# CH-32 and CH-64 converge with neither and keep plain L-BFGS.
 # gradient_tolerance 1e-5 on the relative stationarity norm s, not 1e-6: the gradient's
-# noise floor at rtol 1e-9 is near 1e-5 on the long chains. J - J* ~ (s |J|)^2 / (2 mu),
+# noise floor (measured at rtol 1e-9) is near 1e-5 on the long chains. J - J* ~ (s |J|)^2 / (2 mu),
 # mu >= 1 (the u^2 weight), so the relative error is at most s^2 |J| / 2 = 5e-11 |J|: 4e-8 on
 # CH-16 (J = 839), below 3e-7 on CH-32 and 2e-6 on CH-64 (J < J(u = 0) = 5594, 41697). The
 # bound is loose: on CH-8, J at s = 1.4e-5 is within 2e-9 of J at s = 4.7e-7.
@@ -103,5 +112,6 @@ solver:
   max_iterations: 2000
   max_evaluations: 6000
   gradient_tolerance: 1e-5
-  integrator: {formulation: ggl, rtol: 1e-9, atol: 1e-11}
+  integrator: {formulation: ggl, rtol: 1e-10, atol: 1e-12, restart_at_continuous_nodes: false,
+               checkpoint_steps: 5000}
 reference: {model: chain}

@@ -34,7 +34,7 @@ initial_state:
   hold: [link1.theta, link2.theta, link1.omega, link2.omega]
 horizon: {t0: 0, tf: 1}
 control:
-  parameterization: piecewise_linear
+  parameterization: cubic_spline   # why: the solver comment below
   intervals: 100
   initial_guess: {u1: 0, u2: 0}
 cost:
@@ -46,12 +46,18 @@ cost:
       target: {link1.x: l1, link1.y: 0, link1.theta: 0, link2.x: 2*l1 + l2, link2.y: 0, link2.theta: 0}
       weight: alpha
     - {type: velocity, velocities: all, target: 0, weight: beta}
-# Solver: L-BFGS converges in 80 .. 100 iterations (the terminal penalties make it
-#   ill-conditioned; Newton-CG needs fewer iterations but as many solves), within 200.
+# Control and solver: a cubic spline, restarted at every node (the default). Measured against
+# the piecewise-linear control (README "Optimal control"): 1.0 .. 1.3 s instead of 1.3 .. 1.5 s,
+# u within 2e-6 .. 5e-6 of the reference instead of 6e-4, J 4e-9 off. Integrated straight
+# across its nodes it costs 0.4 .. 1.1 s, but whether L-BFGS then converges or stops with
+# NO_PROGRESS at a relative stationarity norm of 2e-6 .. 1.6e-5 turns on the last digit of
+# atol: without restarts J's noise is what a line search sees near the optimum.
+# L-BFGS converges in 80 .. 100 iterations (the terminal penalties make it ill-conditioned;
+# Newton-CG needs fewer iterations but more solves), within 200.
 # gradient_tolerance 1e-6 on the relative stationarity norm s: near the optimum
 # J - J* ~ (s max(1, |J|))^2 / (2 mu), mu >= 1 the curvature in the control's L2 metric (the
-# u^2 weight), i.e. below 1e-8 of J, under the 1e-8 .. 1e-6 error of the 100-interval
-# control; rtol 1e-9 keeps J and its gradient accurate enough for s = 1e-6 (DESIGN.md 3).
+# u^2 weight), i.e. below 1e-8 of J; rtol 1e-9 keeps J and its gradient accurate enough for
+# s = 1e-6 (DESIGN.md 3).
 solver:
   method: lbfgs
   max_iterations: 200

@@ -27,7 +27,7 @@ initial_state:
   hold: [rod.theta, rod.omega]   # given; x, y and their rates follow from the pin
 horizon: {t0: 0, tf: 1}
 control:
-  parameterization: piecewise_linear
+  parameterization: cubic_spline   # C2, N + 3 coefficients; why: the solver comment below
   intervals: 100
   initial_guess: {u: 0}
 cost:
@@ -39,14 +39,18 @@ cost:
       target: {rod.x: l*cos(theta_d), rod.y: l*sin(theta_d), rod.theta: theta_d}
       weight: alpha
     - {type: velocity, velocities: all, target: 0, weight: beta}
-# Solver: L-BFGS converges in 7 iterations.
-# gradient_tolerance 1e-6 on the relative stationarity norm s: near the optimum
-# J - J* ~ (s max(1, |J|))^2 / (2 mu), mu >= 1 the curvature in the control's L2 metric (the
-# u^2 weight), i.e. below 1e-8 of J, under the 1e-8 .. 1e-6 error of the 100-interval
-# control; rtol 1e-9 keeps J and its gradient accurate enough for s = 1e-6 (DESIGN.md 3).
+# Control and solver: a cubic spline integrated straight across its nodes (it is C2 there, so
+# no restart, no re-projection of the adjoint; checkpoint_steps 5000 keeps the whole horizon in
+# one checkpoint interval). Measured against the piecewise-linear control with a restart at
+# every node (README "Optimal control"): 27 ms instead of 205 ms, and the trajectories match the
+# minimal-coordinate reference to 6e-8 of their largest values instead of 9e-5 (J 1e-10 off).
+# gradient_tolerance 1e-8 on the relative stationarity norm s, because the flat directions of
+# J (which move u but hardly J) converge last: at 1e-6 u is still 8e-5 off, at 1e-7 4e-6. L-BFGS
+# converges in 8 iterations; rtol 1e-9 keeps J and its gradient accurate enough for that.
 solver:
   method: lbfgs
   max_iterations: 200
-  gradient_tolerance: 1e-6
-  integrator: {formulation: ggl, rtol: 1e-9, atol: 1e-11}
+  gradient_tolerance: 1e-8
+  integrator: {formulation: ggl, rtol: 1e-9, atol: 1e-11, restart_at_continuous_nodes: false,
+               checkpoint_steps: 5000}
 reference: {model: pendulum}

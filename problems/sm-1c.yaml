@@ -23,21 +23,26 @@ initial_state:
   hold: [mass1.x, mass1.vx]
 horizon: {t0: 0, tf: 1}
 control:
-  parameterization: piecewise_linear
+  parameterization: cubic_spline   # why: the solver comment below
   intervals: 100
   initial_guess: {u: 0}
 cost:
   running:
     - {type: control, inputs: [u], weight: 1}
     - {type: reaction, joints: [tie], weight: 1}
-# Solver: L-BFGS converges in a few iterations (7; linear-quadratic problem).
+# Control and solver: a cubic spline integrated straight across its nodes (C2 there: no
+# restart, no re-projection of the adjoint). Measured against the piecewise-linear control with
+# a restart at every node (README "Optimal control"): 35 ms instead of 178 ms, u within 7e-8 of
+# the exact linear-quadratic optimum instead of 7e-5, J 5e-9 off.
+# L-BFGS converges in a few iterations (7; linear-quadratic problem).
 # gradient_tolerance 1e-6 on the relative stationarity norm s: near the optimum
 # J - J* ~ (s max(1, |J|))^2 / (2 mu), mu >= 1 the curvature in the control's L2 metric (the
-# u^2 weight), i.e. below 1e-8 of J, under the 1e-8 .. 1e-6 error of the 100-interval
-# control; rtol 1e-9 keeps J and its gradient accurate enough for s = 1e-6 (DESIGN.md 3).
+# u^2 weight), i.e. below 1e-8 of J; rtol 1e-9 keeps J and its gradient accurate enough for
+# s = 1e-6 (DESIGN.md 3).
 solver:
   method: lbfgs
   max_iterations: 200
   gradient_tolerance: 1e-6
-  integrator: {formulation: ggl, rtol: 1e-9, atol: 1e-11}
+  integrator: {formulation: ggl, rtol: 1e-9, atol: 1e-11, restart_at_continuous_nodes: false,
+               checkpoint_steps: 5000}
 reference: {model: sliding_masses}

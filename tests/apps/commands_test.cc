@@ -20,9 +20,9 @@ std::string FirstLine(const std::string& text) { return text.substr(0, text.find
 
 int CountRows(const std::string& csv) { return CountLines(csv) - 1; }
 
-// SM-1c is linear-quadratic: the descriptor optimum on 20 piecewise-linear intervals and the
-// reference (continuous control) agree to the discretisation error, and J of the reference is
-// the catalogue's J* = 4.1308424976.
+// SM-1c is linear-quadratic: the descriptor optimum on 20 cubic-spline intervals (the file's
+// control) and the reference (continuous control) agree to the integration error, and J of the
+// reference is the catalogue's J* = 4.1308424976.
 TEST(Commands, SolveAndReferenceAgreeOnTheSlidingMasses) {
   const std::string dir = MakeTempDir();
   const RunResult solve = RunDmoc("solve problems/sm-1c.yaml --set control.intervals=20 --out '" +
@@ -52,7 +52,7 @@ TEST(Commands, SolveAndReferenceAgreeOnTheSlidingMasses) {
             "t,u,mass1.x,mass1.y,mass1.theta,mass2.x,mass2.y,mass2.theta,mass1.vx,mass1.vy,"
             "mass1.omega,mass2.vx,mass2.vy,mass2.omega,guide1.fn,guide1.m,guide2.fn,guide2.m,"
             "tie.f");
-  EXPECT_EQ(CountRows(csv), 21);  // the control nodes
+  EXPECT_EQ(CountRows(csv), 81);  // the 21 control nodes and 3 samples inside each interval
   for (const char* png : {"controls.png", "coordinates.png", "velocities.png", "reactions.png"}) {
     EXPECT_EQ(ReadFile(dir + "/solve/" + png).substr(1, 3), "PNG") << png;
   }
@@ -62,10 +62,13 @@ TEST(Commands, SolveAndReferenceAgreeOnTheSlidingMasses) {
   ASSERT_EQ(ref.exit_code, 0) << ref.out << ref.err;
   const double j_ref = Summary(dir + "/ref")["J"].get<double>();
   EXPECT_NEAR(j_ref, 4.1308424976, 1e-9);
-  // A piecewise-linear control approaches J* from above, within its discretisation error.
+  // The spline's discretisation error in J is far below the integration error at rtol 1e-9
+  // (measured J - J* = -1.5e-8 = -3.6e-9 J*).
   const double j = s["J"].get<double>();
-  EXPECT_GT(j, j_ref - 1e-8);
-  EXPECT_LT(j - j_ref, 1e-3 * j_ref);
+  EXPECT_NEAR(j, j_ref, 1e-7 * j_ref);
+  // Every kind writes its coefficients: for the spline N + 3 of them.
+  ASSERT_TRUE(s["control"].contains("coefficients")) << s.dump();
+  EXPECT_EQ(s["control"]["coefficients"].size(), 23u);
 
   const RunResult cmp = RunDmoc("compare '" + dir + "/solve' '" + dir + "/ref'");
   ASSERT_EQ(cmp.exit_code, 0) << cmp.err;
@@ -146,6 +149,19 @@ TEST(Commands, CheckGradientAgreesWithFiniteDifferences) {
   double slope = 0.0;
   rest >> word >> word >> word >> slope;  // ", Taylor slope 2.xxx"
   EXPECT_NEAR(slope, 2.0, 0.3) << r.out;
+  // The differences run at rtol 1e-11 with restarts; the file's own integration (across the
+  // spline's nodes at rtol 1e-9) is compared with the checked gradient.
+  EXPECT_NE(r.out.find("the file's integration (rtol 1e-09, across continuous nodes) gives it "
+                       "within "), std::string::npos) << r.out;
+}
+
+// At u* = 0 given as the guess the gradient vanishes: nothing to divide by (this used to report
+// "max relative error 1 ... FAILED" on SM-1a, PD-2a and MP-3a).
+TEST(Commands, CheckGradientAtAStationaryGuess) {
+  const RunResult r = RunDmoc("check problems/pd-2a.yaml --gradient --set control.intervals=10");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("the gradient vanishes"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("check: ok"), std::string::npos) << r.out;
 }
 
 TEST(Commands, OptimiserThatDoesNotConvergeSaysSoAndExitsNonZero) {

@@ -84,6 +84,7 @@ TEST(TabulatedControl, SimulatesAcrossItsSamplesWithoutRestarts) {
   LoadedProblem p = LoadProblem(kPd2b, {});
   const std::string dir = apps_test::MakeTempDir();
   const auto u = TabulatedControlFromCsv(p, WriteControlCsv(dir, 0.0));
+  p.spec.solver.options.integrator.restart_at_continuous_breakpoints = true;  // the file: false
   const SimulationResult restarted = Simulate(p, *u);
   p.spec.solver.options.integrator.restart_at_continuous_breakpoints = false;
   const SimulationResult merged = Simulate(p, *u);

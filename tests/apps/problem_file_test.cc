@@ -107,7 +107,8 @@ TEST(ProblemFile, SetOnAParameterPropagates) {
 TEST(ProblemFile, TimeDependentInitialGuessIsSampledOnTheGrid) {
   const std::string file = std::string(DMOC_SOURCE_DIR) + "/problems/pd-2b.yaml";
   const ProblemSpec s = ReadProblemFile(
-      file, {"control.initial_guess.u=3*t", "control.intervals=4"});
+      file, {"control.initial_guess.u=3*t", "control.intervals=4",
+             "control.parameterization=piecewise_linear"});
   ASSERT_EQ(s.control.initial_coefficients.size(), 5);  // piecewise linear: N + 1 nodes
   for (int k = 0; k <= 4; ++k) EXPECT_NEAR(s.control.initial_coefficients[k], 0.75 * k, kExact);
 }
@@ -163,13 +164,21 @@ TEST(ProblemFile, CubicSplineGuessReproducesTheExpression) {
 }
 
 TEST(ProblemFile, IntegrationAcrossContinuousNodes) {
-  const std::string file = std::string(DMOC_SOURCE_DIR) + "/problems/pd-2b.yaml";
-  EXPECT_TRUE(ReadProblemFile(file, {}).solver.options.integrator.restart_at_continuous_breakpoints);
+  // PD-2a's file leaves both keys out (the defaults); PD-2b's sets them for its cubic spline.
+  const std::string file = std::string(DMOC_SOURCE_DIR) + "/problems/pd-2a.yaml";
+  const dae::IntegratorOptions defaults = ReadProblemFile(file, {}).solver.options.integrator;
+  EXPECT_TRUE(defaults.restart_at_continuous_breakpoints);
+  EXPECT_EQ(defaults.checkpoint_steps, dae::IntegratorOptions().checkpoint_steps);
   const ProblemSpec s = ReadProblemFile(
       file, {"solver.integrator.restart_at_continuous_nodes=false",
              "solver.integrator.checkpoint_steps=5000"});
   EXPECT_FALSE(s.solver.options.integrator.restart_at_continuous_breakpoints);
   EXPECT_EQ(s.solver.options.integrator.checkpoint_steps, 5000);
+  const dae::IntegratorOptions pd2b =
+      ReadProblemFile(std::string(DMOC_SOURCE_DIR) + "/problems/pd-2b.yaml", {})
+          .solver.options.integrator;
+  EXPECT_FALSE(pd2b.restart_at_continuous_breakpoints);
+  EXPECT_EQ(pd2b.checkpoint_steps, 5000);
   EXPECT_THROW(ReadProblemFile(file, {"solver.integrator.checkpoint_steps=0"}), dae::InputError);
 }
 

@@ -34,8 +34,8 @@ initial_state:
   hold: [link1.theta, link2.theta, link1.omega, link2.omega]
 horizon: {t0: 0, tf: 1}
 control:
-  parameterization: cubic_spline   # why: the solver comment below
-  intervals: 100
+  parameterization: cubic_spline   # on 120 intervals; why: the solver comment below
+  intervals: 120
   initial_guess: {u1: 0, u2: 0}
 cost:
   running:
@@ -46,21 +46,22 @@ cost:
       target: {link1.x: l1, link1.y: 0, link1.theta: 0, link2.x: 2*l1 + l2, link2.y: 0, link2.theta: 0}
       weight: alpha
     - {type: velocity, velocities: all, target: 0, weight: beta}
-# Control and solver: a cubic spline, restarted at every node (the default). Measured against
-# the piecewise-linear control (README "Optimal control"): 1.0 .. 1.3 s instead of 1.3 .. 1.5 s,
-# u within 2e-6 .. 5e-6 of the reference instead of 6e-4, J 4e-9 off. Integrated straight
-# across its nodes it costs 0.4 .. 1.1 s, but whether L-BFGS then converges or stops with
-# NO_PROGRESS at a relative stationarity norm of 2e-6 .. 1.6e-5 turns on the last digit of
-# atol: without restarts J's noise is what a line search sees near the optimum.
-# L-BFGS converges in 80 .. 100 iterations (the terminal penalties make it ill-conditioned;
-# Newton-CG needs fewer iterations but more solves), within 200.
-# gradient_tolerance 1e-6 on the relative stationarity norm s: near the optimum
-# J - J* ~ (s max(1, |J|))^2 / (2 mu), mu >= 1 the curvature in the control's L2 metric (the
-# u^2 weight), i.e. below 1e-8 of J; rtol 1e-9 keeps J and its gradient accurate enough for
-# s = 1e-6 (DESIGN.md 3).
+# Control and solver: a cubic spline on 120 intervals, restarted at every node (the default),
+# gradient_tolerance 1e-8 on the relative stationarity norm. Measured against the reference
+# (README "Optimal control"): every column of the trajectory within 7.9e-7 of its largest value
+# over the whole horizon (u 7e-7; the spline's error falls as h^4 and sits where u turns fast,
+# near tf: N = 100 leaves u 3e-6 off), J 4.5e-9 off, in 1.1 .. 1.3 s. The piecewise-linear
+# control on 100 intervals took 1.3 .. 1.5 s with u 6e-4 off. Integrated straight across the
+# nodes the spline costs 0.4 .. 1.1 s, but whether L-BFGS then converges or stops with
+# NO_PROGRESS at a relative stationarity norm of 2e-6 .. 1.6e-5 turns on the last digit of atol:
+# without restarts J's noise is ~50x larger (apps/check_command.cc) and a line search sees it.
+# L-BFGS converges in 90 .. 100 iterations (the terminal penalties make it ill-conditioned;
+# Newton-CG needs fewer iterations but more solves), within 200. J - J* ~ (s max(1, |J|))^2 /
+# (2 mu), mu >= 1 the curvature in the control's L2 metric, so gradient_tolerance 1e-8 is for u,
+# not for J; rtol 1e-9 keeps J and its gradient accurate enough for it (DESIGN.md 3).
 solver:
   method: lbfgs
   max_iterations: 200
-  gradient_tolerance: 1e-6
+  gradient_tolerance: 1e-8
   integrator: {formulation: ggl, rtol: 1e-9, atol: 1e-11}
 reference: {model: manipulator}

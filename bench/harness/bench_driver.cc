@@ -275,17 +275,16 @@ Json BaselineSection(const DriverOptions& o, Runner* runner, const Json& accurac
   for (const auto& [id, n] : o.quick ? kQuickBaselines : kBaselines) {
     if (!Selected(o, id)) continue;
     const Json base = runner->Run(runner->Case("baseline", id, "", n));
-    // dmoc with L-BFGS on the same number of intervals (the file's parameterisation): the row
-    // of the accuracy table when the file has N intervals, else one more solve.
+    // dmoc as the file ships (L-BFGS, the file's control and tolerances, whatever its N): the
+    // comparison is of accuracy in J against time, and the file's cubic spline needs fewer
+    // intervals than IPOPT's piecewise-constant control. The row of the accuracy table, else
+    // one more solve.
     Json dmoc;
     for (const Json& r : accuracy.value("rows", Json::array())) {
-      if (r.value("problem", "") == CatalogueId(id) && r.value("method", "") == "lbfgs" &&
-          r.contains("size") && r["size"].value("intervals", 0) == n) {
-        dmoc = r;
-      }
+      if (r.value("problem", "") == CatalogueId(id) && r.value("method", "") == "lbfgs") dmoc = r;
     }
     if (dmoc.is_null()) {
-      dmoc = AccuracyRow(id, runner->Run(runner->Case("solve", id, "lbfgs", n)), Json::object());
+      dmoc = AccuracyRow(id, runner->Run(runner->Case("solve", id, "lbfgs")), Json::object());
     }
     const double j_star = ocp::CatalogueReferenceCost(CatalogueId(id));
     Json row;
@@ -305,7 +304,9 @@ Json BaselineSection(const DriverOptions& o, Runner* runner, const Json& accurac
     row["baseline_peak_rss_mb"] = PeakMb(base);
     row["dmoc_ok"] = dmoc.value("ok", false);
     if (dmoc.contains("error")) row["dmoc_error"] = dmoc["error"];
-    row["dmoc_control"] = dmoc.contains("size") ? dmoc["size"].value("control", "") : "";
+    row["dmoc_control"] = dmoc.contains("size") ? dmoc["size"].value("control", "") + ", " +
+                                                      std::to_string(dmoc["size"].value("intervals", 0))
+                                                : "";
     row["dmoc_J"] = Number(dmoc, "J");
     row["dmoc_J_error"] = std::abs(Number(dmoc, "J") - j_star) / j_star;
     row["dmoc_iterations"] = dmoc.value("iterations", 0);

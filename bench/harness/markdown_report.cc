@@ -148,16 +148,18 @@ void Baselines(const Json& results, std::ostringstream& md) {
     md << "Not measured: " << Str(b, "reason") << ".\n\n";
     return;
   }
-  md << "Same number of control intervals N. dmoc: L-BFGS on the problem file's parameterisation; "
-        "IPOPT: Hermite-Simpson, piecewise-constant control, exact Hessian (bench/baselines). "
+  md << "dmoc: L-BFGS on the problem file as shipped (its control, intervals and tolerances); "
+        "IPOPT: Hermite-Simpson on N intervals (the brief's calibration), piecewise-constant "
+        "control, exact Hessian (bench/baselines). "
         "Errors relative to J* of PROBLEMS.md; IPOPT's J as the NLP reports it and re-simulated "
         "(RK4) from its control.\n\n";
-  md << "| problem | N | dmoc err J | IPOPT err J (NLP / sim.) | dmoc [s] | IPOPT [s] | "
-        "dmoc / IPOPT | iter dmoc / IPOPT |\n";
-  md << "|---|---|---|---|---|---|---|---|\n";
+  md << "| problem | dmoc control | dmoc err J | IPOPT N | IPOPT err J (NLP / sim.) | dmoc [s] | "
+        "IPOPT [s] | dmoc / IPOPT | iter dmoc / IPOPT |\n";
+  md << "|---|---|---|---|---|---|---|---|---|\n";
   for (const Json& r : b["rows"]) {
-    md << "| " << Str(r, "problem") << " | " << Str(r, "intervals") << " | "
-       << Fmt("%.1e", Num(r, "dmoc_J_error")) << " | " << Fmt("%.1e", Num(r, "baseline_J_error"))
+    md << "| " << Str(r, "problem") << " | " << Str(r, "dmoc_control") << " | "
+       << Fmt("%.1e", Num(r, "dmoc_J_error")) << " | " << Str(r, "intervals") << " | "
+       << Fmt("%.1e", Num(r, "baseline_J_error"))
        << " / " << Fmt("%.1e", Num(r, "baseline_J_simulated_error")) << " | "
        << Fmt("%.3f", Num(r, "dmoc_seconds")) << " | " << Fmt("%.3f", Num(r, "baseline_seconds"))
        << " | " << Fmt("%.2f", Num(r, "dmoc_over_baseline")) << " | " << Str(r, "dmoc_iterations")

@@ -25,7 +25,7 @@ constexpr double kGradientTolerance = 1e-5;
 constexpr double kTaylorSlopeTolerance = 0.3;
 // The differences are taken at most at this rtol (atol scaled alike) and with a restart at
 // every control node: J is smooth in c only to about its integration error, which central
-// differences divide by their step, and without restarts that error varies ~50x more with c.
+// differences divide by their step, and without restarts that error varies ~60x more with c.
 // Measured on PD-2b (cubic spline, N = 100, the file crosses its nodes): differences off by
 // 1.2e-5 at rtol 1e-11 without restarts, 2e-7 with them, where the two adjoint gradients agree
 // to 1e-9. The file's own integration is then compared with that checked gradient.

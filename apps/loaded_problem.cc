@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
 
 #include "apps/model_builder.h"
 #include "apps/outputs.h"
@@ -103,6 +106,42 @@ std::vector<double> OutputTimes(const LoadedProblem& p) {
 }
 
 std::unique_ptr<dae::ControlFunction> InitialGuessControl(const LoadedProblem& p) {
+  return CoefficientControl(p, p.problem.InitialCoefficients());
+}
+
+Eigen::VectorXd CoefficientsFromSummary(const LoadedProblem& p, const std::string& summary) {
+  std::ifstream in(summary);
+  if (!in) throw dae::InputError(summary, "cannot be read");
+  const nlohmann::json s = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (!s.is_object() || !s.contains("control") || !s["control"].is_object() ||
+      !s["control"].contains("coefficients") || !s["control"]["coefficients"].is_array()) {
+    throw dae::InputError(summary, "control.coefficients: missing (not the summary.json of a solve)");
+  }
+  const nlohmann::json& control = s["control"];
+  const ocp::ControlParameterization par = p.problem.MakeParameterization();
+  const std::string kind = control.value("parameterization", "");
+  const int intervals = control.value("intervals", -1);
+  if (kind != ocp::ControlKindName(par.kind()) || intervals != par.intervals()) {
+    throw dae::InputError(summary, "control: " + kind + " on " + std::to_string(intervals) +
+                                       " intervals, the problem has " +
+                                       ocp::ControlKindName(par.kind()) + " on " +
+                                       std::to_string(par.intervals()));
+  }
+  std::vector<double> c;
+  for (const nlohmann::json& x : control["coefficients"]) {
+    if (!x.is_number()) throw dae::InputError(summary, "control.coefficients: not a number");
+    c.push_back(x.get<double>());
+  }
+  if (static_cast<int>(c.size()) != par.num_parameters()) {
+    throw dae::InputError(summary, "control.coefficients: " + std::to_string(c.size()) +
+                                       " values, the problem has " +
+                                       std::to_string(par.num_parameters()));
+  }
+  return Eigen::Map<const Eigen::VectorXd>(c.data(), static_cast<Eigen::Index>(c.size()));
+}
+
+std::unique_ptr<dae::ControlFunction> CoefficientControl(const LoadedProblem& p,
+                                                         const Eigen::VectorXd& c) {
   // ParameterizedControl keeps a reference to its parameterisation: own both.
   struct Owning : dae::ControlFunction {
     Owning(ocp::ControlParameterization par, Eigen::VectorXd c)
@@ -116,8 +155,7 @@ std::unique_ptr<dae::ControlFunction> InitialGuessControl(const LoadedProblem& p
     ocp::ControlParameterization parameterization;
     ocp::ParameterizedControl control;
   };
-  return std::make_unique<Owning>(p.problem.MakeParameterization(),
-                                  p.problem.InitialCoefficients());
+  return std::make_unique<Owning>(p.problem.MakeParameterization(), c);
 }
 
 std::unique_ptr<dae::ControlFunction> TabulatedControlFromCsv(const LoadedProblem& p,

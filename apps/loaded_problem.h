@@ -51,6 +51,16 @@ SimulationResult Simulate(const LoadedProblem& p, const dae::ControlFunction& u)
 // The file's initial guess as a control function.
 std::unique_ptr<dae::ControlFunction> InitialGuessControl(const LoadedProblem& p);
 
+// The control of the file's parameterisation with coefficients c (size num_parameters).
+std::unique_ptr<dae::ControlFunction> CoefficientControl(const LoadedProblem& p,
+                                                         const Eigen::VectorXd& c);
+
+// The coefficients a solve wrote into its summary.json ("control.coefficients"): exact for
+// every kind, where a trajectory.csv's samples are not for the cubic spline. Throws InputError
+// naming the file when they are missing or the summary's control (kind, intervals, count)
+// differs from the problem's.
+Eigen::VectorXd CoefficientsFromSummary(const LoadedProblem& p, const std::string& summary);
+
 // A control read from a CSV file with a column t and one column per input (other columns are
 // ignored, so a trajectory.csv of an earlier run works): linear interpolation in t, constant
 // beyond the first and last rows, breakpoints at the interior sample times. Throws InputError

@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
   CLI::App* simulate = app.add_subcommand("simulate", "forward simulation only");
   add_run_options(simulate, true);
   simulate->add_option("--controls", run.controls,
-                       "CSV with columns t and one per input (default: the file's initial guess)");
+                       "CSV with columns t and one per input (linear in t), or a solve's "
+                       "summary.json (its exact control; default: the file's initial guess)");
 
   CLI::App* solve = app.add_subcommand("solve", "solve the optimal control problem");
   add_run_options(solve, true);

@@ -54,7 +54,7 @@ cost:
 # control on 100 intervals took 1.3 .. 1.5 s with u 6e-4 off. Integrated straight across the
 # nodes the spline costs 0.4 .. 1.1 s, but whether L-BFGS then converges or stops with
 # NO_PROGRESS at a relative stationarity norm of 2e-6 .. 1.6e-5 turns on the last digit of atol:
-# without restarts J's noise is ~50x larger (apps/check_command.cc) and a line search sees it.
+# without restarts J's noise is ~60x larger (apps/check_command.cc) and a line search sees it.
 # L-BFGS converges in 90 .. 100 iterations (the terminal penalties make it ill-conditioned;
 # Newton-CG needs fewer iterations but more solves), within 200. J - J* ~ (s max(1, |J|))^2 /
 # (2 mu), mu >= 1 the curvature in the control's L2 metric, so gradient_tolerance 1e-8 is for u,

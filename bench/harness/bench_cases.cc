@@ -301,24 +301,6 @@ bool EndsWith(const std::string& s, const std::string& end) {
   return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
 }
 
-// The coefficients a solve wrote into its summary.json ("control.coefficients", every kind;
-// the only way to the cubic spline's, which its samples on the nodes do not determine).
-Eigen::VectorXd CoefficientsFromSummary(const std::string& path,
-                                        const ocp::ControlParameterization& par) {
-  std::ifstream in(path);
-  const Json s = Json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (!s.is_object() || !s.contains("control") || !s["control"].contains("coefficients")) {
-    throw dae::InputError(path, "no control.coefficients (not the summary of a solve?)");
-  }
-  const std::vector<double> v = s["control"]["coefficients"].get<std::vector<double>>();
-  if (static_cast<int>(v.size()) != par.num_parameters()) {
-    throw dae::InputError(path, "control.coefficients has " + std::to_string(v.size()) +
-                                    " values, the problem " +
-                                    std::to_string(par.num_parameters()));
-  }
-  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
-}
-
 Json RunCore(const CaseOptions& o) {
   const apps::LoadedProblem p = Load(o, false);
   const ocp::ControlParameterization file_par = p.problem.MakeParameterization();
@@ -331,7 +313,7 @@ Json RunCore(const CaseOptions& o) {
   if (!o.controls.empty()) {
     const Eigen::VectorXd c =
         EndsWith(o.controls, ".json")
-            ? CoefficientsFromSummary(o.controls, core.MakeParameterization())
+            ? apps::CoefficientsFromSummary(p, o.controls)  // the core's parameterisation too
             : CoefficientsFromCsv(o.controls, p.spec.InputNames(), core.MakeParameterization());
     // The core's J at the point, and the file's problem through the same objective class: the
     // first against summary.json says file == code, the second that the objective and the

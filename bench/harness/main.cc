@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
   app.add_option("--intervals", one.intervals, "case: control intervals (0: the file's)");
   app.add_option("--warmup", one.warmup, "case: untimed runs first");
   app.add_option("--time-limit", one.time_limit_seconds, "case: the optimiser's time limit [s]");
-  app.add_option("--controls", one.controls, "case core: CSV whose control is evaluated");
+  app.add_option("--controls", one.controls, "case core: the solve's summary.json (its coefficients) or a CSV on the nodes, whose control is evaluated");
   app.add_flag("--core-solve", one.core_solve, "case core: also the core's own solve");
   app.add_option("--result", result_path, "case: where to write its JSON");
   app.add_option("--set", one.overrides, "case: a further override PATH=VALUE of the problem file")

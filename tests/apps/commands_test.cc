@@ -115,6 +115,39 @@ TEST(Commands, SimulateWritesTheSameOutputsAndReadsAControlCsv) {
   EXPECT_NEAR(s["J"].get<double>(), 25.0 / 6.0, 1e-6);
 }
 
+// A solve's summary.json as --controls replays its control exactly (the cubic spline's node
+// samples in trajectory.csv do not determine it: interpolated linearly they moved CH-4's J by
+// 2.7e-6); a summary of another grid is an input error naming both.
+TEST(Commands, SimulateReplaysASolveFromItsSummary) {
+  const std::string dir = MakeTempDir();
+  const RunResult solve = RunDmoc("solve problems/sm-1c.yaml --quiet --set control.intervals=10 "
+                                  "--out '" + dir + "/solve'");
+  ASSERT_EQ(solve.exit_code, 0) << solve.err;
+  const RunResult sim = RunDmoc("simulate problems/sm-1c.yaml --set control.intervals=10 "
+                                "--controls '" + dir + "/solve/summary.json' --out '" + dir +
+                                "/sim'");
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  // The solve's J comes from the objective's quadrature, simulate's from its own: they agree to
+  // the integration error (measured 3.9e-9); the trajectory.csv's samples, interpolated
+  // linearly, miss the spline by more (7.1e-8).
+  const double j_solve = Summary(dir + "/solve")["J"].get<double>();
+  const double j_sim = Summary(dir + "/sim")["J"].get<double>();
+  EXPECT_NEAR(j_sim, j_solve, 2e-8 * j_solve);
+  const RunResult csv = RunDmoc("simulate problems/sm-1c.yaml --set control.intervals=10 "
+                                "--controls '" + dir + "/solve/trajectory.csv' --out '" + dir +
+                                "/csv'");
+  ASSERT_EQ(csv.exit_code, 0) << csv.err;
+  const double j_csv = Summary(dir + "/csv")["J"].get<double>();
+  EXPECT_GT(std::abs(j_csv - j_solve), 3.0 * std::abs(j_sim - j_solve));
+  const RunResult other = RunDmoc("simulate problems/sm-1c.yaml --set control.intervals=5 "
+                                  "--controls '" + dir + "/solve/summary.json' --out '" + dir +
+                                  "/other'");
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_NE(other.err.find("control: cubic_spline on 10 intervals, the problem has cubic_spline "
+                           "on 5"), std::string::npos) << other.err;
+  EXPECT_FALSE(std::ifstream(dir + "/other/summary.json").good());
+}
+
 TEST(Commands, SetReachesTheReference) {
   const std::string dir = MakeTempDir();
   const RunResult r = RunDmoc("reference problems/pd-2b.yaml --quiet --set bodies.rod.inertia=1 "

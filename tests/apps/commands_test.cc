@@ -146,6 +146,13 @@ TEST(Commands, SimulateReplaysASolveFromItsSummary) {
   EXPECT_NE(other.err.find("control: cubic_spline on 10 intervals, the problem has cubic_spline "
                            "on 5"), std::string::npos) << other.err;
   EXPECT_FALSE(std::ifstream(dir + "/other/summary.json").good());
+  // A simulation's summary has no coefficients to replay.
+  const RunResult again = RunDmoc("simulate problems/sm-1c.yaml --set control.intervals=10 "
+                                  "--controls '" + dir + "/sim/summary.json' --out '" + dir +
+                                  "/again'");
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_NE(again.err.find("control.coefficients: missing (not the summary.json of a solve)"),
+            std::string::npos) << again.err;
 }
 
 TEST(Commands, SetReachesTheReference) {

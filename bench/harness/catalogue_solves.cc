@@ -423,7 +423,7 @@ std::string CatalogueMarkdown(const nlohmann::json& r) {
         << Format("%.0f", Number(meta, "core_solve_limit_seconds"))
         << " s). err J = against J* of PROBLEMS.md or the reference solver (CH-2, CH-4): "
            "relative, absolute where J* = 0; it contains the discretisation error of the "
-           "piecewise-linear control.\n\n";
+           "file's control and the integration error.\n\n";
   md << "| file | method | tol | status | J | rel. stat. | iter | fwd/bwd | wall [s] | peak [MB] "
         "| J core(c*) | core solve: status, J diff | err J |\n";
   md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";

@@ -109,10 +109,16 @@ std::unique_ptr<dae::ControlFunction> InitialGuessControl(const LoadedProblem& p
   return CoefficientControl(p, p.problem.InitialCoefficients());
 }
 
+bool IsJsonPath(const std::string& path) {
+  const std::string end = ".json";
+  return path.size() >= end.size() && path.compare(path.size() - end.size(), end.size(), end) == 0;
+}
+
 Eigen::VectorXd CoefficientsFromSummary(const LoadedProblem& p, const std::string& summary) {
   std::ifstream in(summary);
   if (!in) throw dae::InputError(summary, "cannot be read");
   const nlohmann::json s = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (s.is_discarded()) throw dae::InputError(summary, "not valid JSON");
   if (!s.is_object() || !s.contains("control") || !s["control"].is_object() ||
       !s["control"].contains("coefficients") || !s["control"]["coefficients"].is_array()) {
     throw dae::InputError(summary, "control.coefficients: missing (not the summary.json of a solve)");

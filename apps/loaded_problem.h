@@ -61,6 +61,9 @@ std::unique_ptr<dae::ControlFunction> CoefficientControl(const LoadedProblem& p,
 // differs from the problem's.
 Eigen::VectorXd CoefficientsFromSummary(const LoadedProblem& p, const std::string& summary);
 
+// Whether a --controls path names a summary.json (any *.json) rather than a CSV.
+bool IsJsonPath(const std::string& path);
+
 // A control read from a CSV file with a column t and one column per input (other columns are
 // ignored, so a trajectory.csv of an earlier run works): linear interpolation in t, constant
 // beyond the first and last rows, breakpoints at the interior sample times. Throws InputError

@@ -11,12 +11,11 @@ int RunSimulate(const RunOptions& options) {
   const LoadedProblem p = LoadProblem(options.file, options.overrides);
   // --controls: a CSV, interpolated linearly, or a solve's summary.json, whose coefficients
   // replay that solve's control exactly (the cubic spline's samples do not determine it).
-  const bool summary = options.controls.size() >= 5 &&
-                       options.controls.compare(options.controls.size() - 5, 5, ".json") == 0;
   const auto control =
       options.controls.empty() ? InitialGuessControl(p)
-      : summary ? CoefficientControl(p, CoefficientsFromSummary(p, options.controls))
-                : TabulatedControlFromCsv(p, options.controls);
+      : IsJsonPath(options.controls)
+          ? CoefficientControl(p, CoefficientsFromSummary(p, options.controls))
+          : TabulatedControlFromCsv(p, options.controls);
   const SimulationResult sim = Simulate(p, *control);
   if (!sim.ok) {
     fmt::print(stderr, "error: {}: integration failed: {}\n", p.spec.file, sim.message);

@@ -297,10 +297,6 @@ Eigen::VectorXd CoefficientsFromCsv(const std::string& csv, const std::vector<st
   return c;
 }
 
-bool EndsWith(const std::string& s, const std::string& end) {
-  return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
-}
-
 Json RunCore(const CaseOptions& o) {
   const apps::LoadedProblem p = Load(o, false);
   const ocp::ControlParameterization file_par = p.problem.MakeParameterization();
@@ -312,7 +308,7 @@ Json RunCore(const CaseOptions& o) {
   bool ok = true;
   if (!o.controls.empty()) {
     const Eigen::VectorXd c =
-        EndsWith(o.controls, ".json")
+        apps::IsJsonPath(o.controls)
             ? apps::CoefficientsFromSummary(p, o.controls)  // the core's parameterisation too
             : CoefficientsFromCsv(o.controls, p.spec.InputNames(), core.MakeParameterization());
     // The core's J at the point, and the file's problem through the same objective class: the

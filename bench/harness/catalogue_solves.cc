@@ -114,7 +114,7 @@ Json SolveRow(const CatalogueOptions& o, const std::string& work, const std::str
   row["exit_code"] = r.exit_code;
   row["wall_seconds"] = r.wall_seconds;  // the child's, from exec to exit
   row["peak_rss_mb"] = r.max_rss_mb;
-  row["trajectory"] = dir + "/summary.json";  // its control.coefficients: the core's point
+  row["summary_path"] = dir + "/summary.json";  // its control.coefficients: the core's point
   const Json s = ReadJson(dir + "/summary.json");
   // Exit 1 with a summary: the solve ended without converging; its outputs are complete.
   row["ok"] = r.started && r.exited && !r.timed_out && s.is_object();
@@ -332,7 +332,7 @@ nlohmann::json RunCatalogueSolves(const CatalogueOptions& o) {
     row["J_error_kind"] = jr == 0.0 ? "absolute" : "relative";
     if (std::isfinite(j)) {
       const bool core_solve = Number(row, "solve_seconds") <= o.core_solve_limit_seconds;
-      const Json core = CoreRow(o, work, id, row["trajectory"].get<std::string>(), core_solve);
+      const Json core = CoreRow(o, work, id, row["summary_path"].get<std::string>(), core_solve);
       row["core"] = core;
       row["J_core_at_controls_difference"] = RelativeDifference(Number(core, "J_core_at_controls"), j);
       row["J_file_at_controls_difference"] = RelativeDifference(Number(core, "J_file_at_controls"), j);
@@ -340,7 +340,7 @@ nlohmann::json RunCatalogueSolves(const CatalogueOptions& o) {
         row["J_core_solve_difference"] = RelativeDifference(Number(core["solve"], "J"), j);
       }
     }
-    row.erase("trajectory");
+    row.erase("summary_path");
     rows.push_back(row);
   }
   results["solves"] = rows;

@@ -92,6 +92,10 @@ LoadedProblem LoadProblem(const std::string& file, const std::vector<std::string
   return p;
 }
 
+namespace {
+constexpr int kSplineSamplesPerInterval = 4;  // OutputTimes: the node and 3 points inside
+}  // namespace
+
 std::vector<double> OutputTimes(const LoadedProblem& p) {
   const std::vector<double> nodes = p.problem.MakeParameterization().nodes();
   if (p.problem.control.kind != ocp::ControlKind::kCubicSpline) return nodes;

@@ -27,9 +27,8 @@ struct LoadedProblem {
 LoadedProblem LoadProblem(const std::string& file, const std::vector<std::string>& overrides);
 
 // The output grid of trajectory.csv: the control grid nodes t0 .. tf; for the cubic spline
-// also kSplineSamplesPerInterval - 1 equally spaced points inside each interval (its nodes
-// alone would draw a spline of 20 intervals as 20 straight pieces).
-constexpr int kSplineSamplesPerInterval = 4;
+// also 3 equally spaced points inside each interval (its nodes alone would draw a spline of
+// 20 intervals as 20 straight pieces).
 std::vector<double> OutputTimes(const LoadedProblem& p);
 
 struct SimulationResult {

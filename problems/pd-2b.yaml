@@ -40,8 +40,9 @@ cost:
       weight: alpha
     - {type: velocity, velocities: all, target: 0, weight: beta}
 # Control and solver: a cubic spline integrated straight across its nodes (it is C2 there, so
-# no restart, no re-projection of the adjoint; checkpoint_steps 5000 keeps the whole horizon in
-# one checkpoint interval). Measured against the piecewise-linear control with a restart at
+# no restart, no re-projection of the adjoint; checkpoint_steps 1000 keeps the whole horizon,
+# ~530 steps at the initial guess, in one checkpoint interval: IDAS allocates that many points
+# per objective, and 5000 cost 29.5 ms against 25 ms a solve, same J). Measured against the piecewise-linear control with a restart at
 # every node (README "Optimal control"): 27 ms instead of 205 ms, and the trajectories match the
 # minimal-coordinate reference to 6e-8 of their largest values instead of 9e-5 (J 1e-10 off).
 # gradient_tolerance 1e-8 on the relative stationarity norm s, because the flat directions of
@@ -52,5 +53,5 @@ solver:
   max_iterations: 200
   gradient_tolerance: 1e-8
   integrator: {formulation: ggl, rtol: 1e-9, atol: 1e-11, restart_at_continuous_nodes: false,
-               checkpoint_steps: 5000}
+               checkpoint_steps: 1000}
 reference: {model: pendulum}

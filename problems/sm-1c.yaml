@@ -43,6 +43,8 @@ solver:
   method: lbfgs
   max_iterations: 200
   gradient_tolerance: 1e-6
+  # checkpoint_steps: the whole horizon (~190 steps) in one checkpoint interval; IDAS allocates
+  # that many points per objective (5000: 38 ms a solve instead of 32, same J).
   integrator: {formulation: ggl, rtol: 1e-9, atol: 1e-11, restart_at_continuous_nodes: false,
-               checkpoint_steps: 5000}
+               checkpoint_steps: 1000}
 reference: {model: sliding_masses}

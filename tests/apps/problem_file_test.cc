@@ -178,7 +178,7 @@ TEST(ProblemFile, IntegrationAcrossContinuousNodes) {
       ReadProblemFile(std::string(DMOC_SOURCE_DIR) + "/problems/pd-2b.yaml", {})
           .solver.options.integrator;
   EXPECT_FALSE(pd2b.restart_at_continuous_breakpoints);
-  EXPECT_EQ(pd2b.checkpoint_steps, 5000);
+  EXPECT_EQ(pd2b.checkpoint_steps, 1000);
   EXPECT_THROW(ReadProblemFile(file, {"solver.integrator.checkpoint_steps=0"}), dae::InputError);
 }
 

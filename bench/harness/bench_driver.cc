@@ -48,6 +48,16 @@ const std::vector<const char*> kFallbacks = {"solver.integrator.rtol=1e-8",
 // The baseline comparisons of the brief: PD-2b with N = 100, MP-3b with N = 200.
 const std::vector<std::pair<std::string, int>> kBaselines = {{"pd-2b", 100}, {"mp-3b", 200}};
 const std::vector<std::pair<std::string, int>> kQuickBaselines = {{"pd-2b", 100}};
+// dmoc a second time beside IPOPT, at settings for the brief's target accuracy (1e-6 in J)
+// instead of the file's (which aim at u to 1e-6 of the reference over the whole horizon):
+// the spline on 20 intervals, stationarity 1e-5 (J - J* ~ (s |J|)^2 / 2 mu), rtol 1e-7. Chosen
+// by one-off solves (README "Performance"); the run measures the J error they reach.
+const std::vector<std::string> kJAccuracySettings = {
+    "control.intervals=20", "solver.gradient_tolerance=1e-5", "solver.integrator.rtol=1e-7",
+    "solver.integrator.atol=1e-9"};
+// PD-2b's 20 intervals are already the coarse grid's size: no mesh continuation stage.
+const std::map<std::string, std::vector<std::string>> kJAccuracyExtra = {
+    {"pd-2b", {"solver.mesh_continuation_intervals=0"}}};
 // Targets reported beside the numbers (never asserted).
 constexpr double kTargetChainMemoryMb = 300.0;
 constexpr double kTargetGradientSlope = 1.1;
@@ -266,6 +276,50 @@ Json AccuracySection(const DriverOptions& o, Runner* runner) {
   return {{"rows", rows}, {"references", refs}};
 }
 
+std::string Join(const std::vector<std::string>& parts) {
+  std::string text;
+  for (const std::string& p : parts) text += (text.empty() ? "" : ", ") + p;
+  return text;
+}
+
+// One line of the IPOPT comparison: a dmoc solve (an AccuracyRow) beside the baseline run.
+Json BaselineRow(const std::string& id, int n, const Json& base, const Json& dmoc,
+                 const std::string& settings) {
+  const double j_star = ocp::CatalogueReferenceCost(CatalogueId(id));
+  Json row;
+  row["dmoc_settings"] = settings;
+  row["problem"] = CatalogueId(id);
+  row["intervals"] = n;
+  row["J_star"] = j_star;
+  row["baseline_ok"] = base.value("ok", false);
+  if (base.contains("error")) row["baseline_error"] = base["error"];
+  row["baseline_J"] = Number(base, "J");
+  row["baseline_J_error"] = std::abs(Number(base, "J") - j_star) / j_star;
+  row["baseline_J_simulated"] = Number(base, "J_simulated");
+  row["baseline_J_simulated_error"] = std::abs(Number(base, "J_simulated") - j_star) / j_star;
+  row["baseline_seconds"] = MedianOf(base, "seconds");
+  row["baseline_seconds_all"] = base.contains("seconds") ? base["seconds"]["all"] : Json();
+  row["baseline_cpu_seconds"] = Number(base, "cpu_seconds");
+  row["baseline_iterations"] = base.value("ipopt_iterations", 0);
+  row["baseline_peak_rss_mb"] = PeakMb(base);
+  row["dmoc_ok"] = dmoc.value("ok", false);
+  if (dmoc.contains("error")) row["dmoc_error"] = dmoc["error"];
+  row["dmoc_control"] = dmoc.contains("size") ? dmoc["size"].value("control", "") + ", " +
+                                                    std::to_string(dmoc["size"].value("intervals", 0))
+                                              : "";
+  row["dmoc_J"] = Number(dmoc, "J");
+  row["dmoc_J_error"] = std::abs(Number(dmoc, "J") - j_star) / j_star;
+  row["dmoc_iterations"] = dmoc.value("iterations", 0);
+  row["dmoc_termination"] = dmoc.value("termination", "");
+  row["dmoc_seconds"] = Number(dmoc, "solve_seconds");
+  row["dmoc_seconds_all"] = dmoc.value("solve_seconds_all", Json());
+  row["dmoc_peak_rss_mb"] = Number(dmoc, "peak_rss_mb");
+  row["dmoc_over_baseline"] = Number(dmoc, "solve_seconds") / MedianOf(base, "seconds");
+  row["dmoc_forward_solves"] = dmoc.value("forward_solves", 0);
+  row["dmoc_solve_over_simulation"] = Number(dmoc, "solve_over_simulation");
+  return row;
+}
+
 Json BaselineSection(const DriverOptions& o, Runner* runner, const Json& accuracy) {
   Json rows = Json::array();
   if (!BaselineAvailable()) {
@@ -286,36 +340,15 @@ Json BaselineSection(const DriverOptions& o, Runner* runner, const Json& accurac
     if (dmoc.is_null()) {
       dmoc = AccuracyRow(id, runner->Run(runner->Case("solve", id, "lbfgs")), Json::object());
     }
-    const double j_star = ocp::CatalogueReferenceCost(CatalogueId(id));
-    Json row;
-    row["problem"] = CatalogueId(id);
-    row["intervals"] = n;
-    row["J_star"] = j_star;
-    row["baseline_ok"] = base.value("ok", false);
-    if (base.contains("error")) row["baseline_error"] = base["error"];
-    row["baseline_J"] = Number(base, "J");
-    row["baseline_J_error"] = std::abs(Number(base, "J") - j_star) / j_star;
-    row["baseline_J_simulated"] = Number(base, "J_simulated");
-    row["baseline_J_simulated_error"] = std::abs(Number(base, "J_simulated") - j_star) / j_star;
-    row["baseline_seconds"] = MedianOf(base, "seconds");
-    row["baseline_seconds_all"] = base.contains("seconds") ? base["seconds"]["all"] : Json();
-    row["baseline_cpu_seconds"] = Number(base, "cpu_seconds");
-    row["baseline_iterations"] = base.value("ipopt_iterations", 0);
-    row["baseline_peak_rss_mb"] = PeakMb(base);
-    row["dmoc_ok"] = dmoc.value("ok", false);
-    if (dmoc.contains("error")) row["dmoc_error"] = dmoc["error"];
-    row["dmoc_control"] = dmoc.contains("size") ? dmoc["size"].value("control", "") + ", " +
-                                                      std::to_string(dmoc["size"].value("intervals", 0))
-                                                : "";
-    row["dmoc_J"] = Number(dmoc, "J");
-    row["dmoc_J_error"] = std::abs(Number(dmoc, "J") - j_star) / j_star;
-    row["dmoc_iterations"] = dmoc.value("iterations", 0);
-    row["dmoc_termination"] = dmoc.value("termination", "");
-    row["dmoc_seconds"] = Number(dmoc, "solve_seconds");
-    row["dmoc_seconds_all"] = dmoc.value("solve_seconds_all", Json());
-    row["dmoc_peak_rss_mb"] = Number(dmoc, "peak_rss_mb");
-    row["dmoc_over_baseline"] = Number(dmoc, "solve_seconds") / MedianOf(base, "seconds");
-    rows.push_back(row);
+    CaseOptions fast_case = runner->Case("solve", id, "lbfgs");
+    fast_case.overrides = kJAccuracySettings;
+    if (kJAccuracyExtra.count(id)) {
+      const auto& extra = kJAccuracyExtra.at(id);
+      fast_case.overrides.insert(fast_case.overrides.end(), extra.begin(), extra.end());
+    }
+    const Json fast = AccuracyRow(id, runner->Run(fast_case), Json::object());
+    rows.push_back(BaselineRow(id, n, base, dmoc, "file as shipped"));
+    rows.push_back(BaselineRow(id, n, base, fast, "for J to 1e-6: " + Join(fast_case.overrides)));
   }
   return {{"available", true}, {"rows", rows}};
 }

@@ -148,29 +148,34 @@ void Baselines(const Json& results, std::ostringstream& md) {
     md << "Not measured: " << Str(b, "reason") << ".\n\n";
     return;
   }
-  md << "dmoc: L-BFGS on the problem file as shipped (its control, intervals and tolerances); "
+  md << "dmoc: L-BFGS, twice: on the problem file as shipped (its control, intervals and "
+        "tolerances, which aim at u within 1e-6 of the reference over the whole horizon), and with "
+        "the overrides listed, chosen for the brief's target accuracy of 1e-6 in J. "
         "IPOPT: Hermite-Simpson on N intervals (the brief's calibration), piecewise-constant "
         "control, exact Hessian (bench/baselines). "
         "Errors relative to J* of PROBLEMS.md; IPOPT's J as the NLP reports it and re-simulated "
-        "(RK4) from its control.\n\n";
-  md << "| problem | dmoc control | dmoc err J | IPOPT N | IPOPT err J (NLP / sim.) | dmoc [s] | "
-        "IPOPT [s] | dmoc / IPOPT | iter dmoc / IPOPT |\n";
-  md << "|---|---|---|---|---|---|---|---|---|\n";
+        "(RK4) from its control. t/sim = dmoc's solve time / one forward simulation at the same "
+        "settings (the issue's target: <= 15).\n\n";
+  md << "| problem | dmoc settings | dmoc control | dmoc err J | IPOPT N | IPOPT err J (NLP / sim.) | "
+        "dmoc [s] | IPOPT [s] | dmoc / IPOPT | iter dmoc / IPOPT | dmoc fwd | t/sim |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Json& r : b["rows"]) {
-    md << "| " << Str(r, "problem") << " | " << Str(r, "dmoc_control") << " | "
-       << Fmt("%.1e", Num(r, "dmoc_J_error")) << " | " << Str(r, "intervals") << " | "
-       << Fmt("%.1e", Num(r, "baseline_J_error"))
-       << " / " << Fmt("%.1e", Num(r, "baseline_J_simulated_error")) << " | "
+    md << "| " << Str(r, "problem") << " | " << Str(r, "dmoc_settings") << " | "
+       << Str(r, "dmoc_control") << " | " << Fmt("%.1e", Num(r, "dmoc_J_error")) << " | "
+       << Str(r, "intervals") << " | " << Fmt("%.1e", Num(r, "baseline_J_error")) << " / "
+       << Fmt("%.1e", Num(r, "baseline_J_simulated_error")) << " | "
        << Fmt("%.3f", Num(r, "dmoc_seconds")) << " | " << Fmt("%.3f", Num(r, "baseline_seconds"))
        << " | " << Fmt("%.2f", Num(r, "dmoc_over_baseline")) << " | " << Str(r, "dmoc_iterations")
-       << " / " << Str(r, "baseline_iterations") << " |\n";
+       << " / " << Str(r, "baseline_iterations") << " | " << Str(r, "dmoc_forward_solves")
+       << " | " << Fmt("%.0f", Num(r, "dmoc_solve_over_simulation")) << " |\n";
   }
   md << "\n";
   for (const Json& r : b["rows"]) {
     if (!r.value("baseline_ok", false))
       md << "- " << Str(r, "problem") << " IPOPT: " << OneLine(Str(r, "baseline_error")) << "\n";
     if (!r.value("dmoc_ok", false))
-      md << "- " << Str(r, "problem") << " dmoc: " << OneLine(Str(r, "dmoc_error")) << "\n";
+      md << "- " << Str(r, "problem") << " dmoc (" << Str(r, "dmoc_settings")
+         << "): " << OneLine(Str(r, "dmoc_error")) << "\n";
   }
   md << "\n";
 }

@@ -10,7 +10,8 @@
 // and overrides): a batch killed half-way resumes where it stopped, and no job is listed twice.
 // Jobs start largest first (EstimatedWork), so that the longest one does not start last and
 // leave the other threads idle at the end (longest-processing-time scheduling); results.csv
-// stays in manifest order.
+// stays in manifest order. A job that finds a thread idle (the others have run out of jobs)
+// borrows it for its Gauss-Newton model's backward solves (ocp/thread_budget.h).
 #include <dirent.h>
 #include <unistd.h>
 
@@ -32,6 +33,7 @@
 #include "apps/run_outputs.h"
 #include "apps/solve_core.h"
 #include "dae/input_error.h"
+#include "ocp/thread_budget.h"
 
 namespace apps {
 namespace {
@@ -43,7 +45,8 @@ nlohmann::json JobKey(const BatchJob& job) {
 }
 
 // Runs one job; never throws (a failing job is a row with its message).
-nlohmann::json RunOneJob(const BatchJob& job, const std::string& job_dir) {
+nlohmann::json RunOneJob(const BatchJob& job, const std::string& job_dir,
+                         ocp::ThreadBudget* threads) {
   const auto start = std::chrono::steady_clock::now();
   nlohmann::json row = JobKey(job);
   row["job"] = job.id;
@@ -66,7 +69,7 @@ nlohmann::json RunOneJob(const BatchJob& job, const std::string& job_dir) {
       info.wall_seconds = sim.wall_seconds;
       if (!sim.ok) error = "integration failed: " + sim.message;
     } else {
-      SolveOutcome out = SolveLoaded(p, false);
+      SolveOutcome out = SolveLoaded(p, false, threads);
       sim = out.simulation;
       info = out.info;
       error = out.error;
@@ -209,13 +212,17 @@ int RunBatch(const BatchOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const bool tty = ::isatty(STDERR_FILENO);
   double last_results_write = 0.0;
+  // Each worker holds a thread of the budget while it runs; one that has run out of jobs
+  // returns it, and a job still running borrows it for its Gauss-Newton rows.
+  ocp::ThreadBudget budget(options.jobs);
   auto worker = [&]() {
+    const ocp::ThreadBudget::Lease own(&budget);
     for (;;) {
       const size_t k = next++;
       if (k >= todo.size()) return;
       const BatchJob& job = *todo[k];
       const std::string name = JobName(job.id);
-      const nlohmann::json row = RunOneJob(job, jobs_dir + "/" + name);
+      const nlohmann::json row = RunOneJob(job, jobs_dir + "/" + name, &budget);
       std::lock_guard<std::mutex> lock(mutex);
       try {
         WriteFileAtomically(jobs_dir + "/" + name + ".json", row.dump() + "\n");

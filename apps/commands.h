@@ -20,6 +20,7 @@ struct RunOptions {
   bool quiet = false;                  // no iteration log
   std::string controls;                // simulate: a control CSV instead of the initial guess
   bool gradient = false;               // check: also the adjoint gradient vs finite differences
+  int threads = 0;                     // solve: threads it may use (0: the machine's cores)
 };
 
 int RunCheck(const RunOptions& options);

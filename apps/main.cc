@@ -42,6 +42,10 @@ int main(int argc, char** argv) {
   CLI::App* solve = app.add_subcommand("solve", "solve the optimal control problem");
   add_run_options(solve, true);
   solve->add_flag("--quiet", run.quiet, "no iteration log");
+  solve->add_option("--threads", run.threads,
+                    "threads (default: the machine's cores); the Gauss-Newton model's backward "
+                    "solves split across two")
+      ->check(CLI::PositiveNumber);
 
   CLI::App* reference =
       app.add_subcommand("reference", "minimal-coordinate reference solution of the problem");

@@ -1,4 +1,7 @@
 // dmoc solve FILE: the optimal control, with the iteration log as it runs and a summary.
+#include <algorithm>
+#include <thread>
+
 #include <fmt/format.h>
 
 #include "apps/commands.h"
@@ -17,7 +20,11 @@ int RunSolve(const RunOptions& options) {
                count(p.model->nu(), "input"),
                count(p.problem.InitialCoefficients().size(), "control coefficient"));
   }
-  const SolveOutcome out = SolveLoaded(p, !options.quiet);
+  // The solve's own thread and, for the Gauss-Newton model's rows, the others.
+  const unsigned cores = std::thread::hardware_concurrency();
+  ocp::ThreadBudget threads(options.threads > 0 ? options.threads : std::max(1u, cores));
+  const ocp::ThreadBudget::Lease own(&threads);
+  const SolveOutcome out = SolveLoaded(p, !options.quiet, &threads);
   if (!out.ok) {
     fmt::print(stderr, "error: {}: {}\n", p.spec.file, out.error);
     return kExitNumericalFailure;

@@ -13,10 +13,11 @@
 
 namespace apps {
 
-SolveOutcome SolveLoaded(const LoadedProblem& p, bool log) {
+SolveOutcome SolveLoaded(const LoadedProblem& p, bool log, ocp::ThreadBudget* threads) {
   const auto start = std::chrono::steady_clock::now();
   SolveOutcome out;
   ocp::SolverOptions options = p.spec.solver.options;
+  options.thread_budget = threads;
   if (log) {
     std::fputs((ocp::FormatIterationHeader() + "\n").c_str(), stdout);
     options.iteration_callback = [](const ocp::IterationRecord& r) {

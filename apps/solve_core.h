@@ -7,6 +7,7 @@
 
 #include "apps/loaded_problem.h"
 #include "apps/run_outputs.h"
+#include "ocp/thread_budget.h"
 
 namespace apps {
 
@@ -17,8 +18,9 @@ struct SolveOutcome {
   RunInfo info;
 };
 
-// With log, prints the iteration table to stdout as the solve runs. Throws dae::InputError
-// for invalid input only; numerical trouble is reported in the outcome.
-SolveOutcome SolveLoaded(const LoadedProblem& p, bool log);
+// With log, prints the iteration table to stdout as the solve runs. threads: what the solve may
+// borrow beside its own (ocp::SolverOptions::thread_budget; null: nothing). Throws
+// dae::InputError for invalid input only; numerical trouble is reported in the outcome.
+SolveOutcome SolveLoaded(const LoadedProblem& p, bool log, ocp::ThreadBudget* threads = nullptr);
 
 }  // namespace apps

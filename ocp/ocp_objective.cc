@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <thread>
 
 #include "dae/input_error.h"
 #include "ocp/augmented_system.h"
@@ -61,7 +62,7 @@ class OcpObjective::RunningIntegrand : public dae::QuadratureIntegrand {
 OcpObjective::OcpObjective(const Problem& problem, const dae::IntegratorOptions& integrator,
                            const AdjointOptions& adjoint)
     : problem_(Validated(problem)), param_(problem_.MakeParameterization()),
-      cost_(problem_.MakeCost()) {
+      cost_(problem_.MakeCost()), adjoint_options_(adjoint) {
   integrand_ = std::make_unique<RunningIntegrand>(cost_, *problem_.model);
   scale_system_ = std::make_unique<AugmentedSystem>(*problem_.model);
   forward_ = std::make_unique<dae::ForwardIntegrator>(*problem_.model, integrator);
@@ -83,6 +84,7 @@ Eigen::VectorXd OcpObjective::upper_bounds() const {
 void OcpObjective::SetDeadline(std::chrono::steady_clock::time_point deadline) {
   forward_->set_deadline(deadline);
   adjoint_->set_deadline(deadline);
+  if (row_helper_) row_helper_->SetDeadline(deadline);
 }
 
 Eigen::VectorXd OcpObjective::ApplyInverseGram(const Eigen::VectorXd& b) const {
@@ -185,18 +187,68 @@ bool OcpObjective::GaussNewton(const Eigen::VectorXd& c, GaussNewtonModel* model
     for (size_t i = 0; i < t.indices.size(); ++i) input_weight[t.indices[i]] += t.weights[i];
   }
   if (!(input_weight.minCoeff() > 0.0)) return false;
-  // The weighted terminal residuals r = sqrt(w_i) (x_k(tf) - target_i).
-  struct Residual {
-    Variable variable;
-    int index;
-    double sqrt_weight;
-  };
-  std::vector<Residual> residuals;
+  std::vector<TerminalResidual> residuals;
   for (const TerminalTerm& t : cost_.terminal_terms())
     for (size_t i = 0; i < t.indices.size(); ++i)
       if (t.weights[i] > 0.0) residuals.push_back({t.variable, t.indices[i], std::sqrt(t.weights[i])});
   if (residuals.empty()) return false;
+  model->control_weights.resize(n);
+  for (int k = 0; k < param_.num_basis(); ++k)
+    for (int j = 0; j < nu; ++j) model->control_weights[param_.index(k, j)] = input_weight[j];
+  model->R.resize(static_cast<int>(residuals.size()), n);
 
+  // With a thread budget the second half of the rows comes from a helper objective (its own
+  // integrators, its own recording at c), on a borrowed thread when one is free, else here
+  // after the first half. Always in two halves: an adjoint solve's rounding depends on the
+  // solver's history (CH-4: rows 6e-7 apart on a fresh solver), so the result must not depend
+  // on whether a thread was free (threads_test.cc). Without a budget, one recording as before.
+  const int rows = static_cast<int>(residuals.size());
+  if (!thread_budget_ || rows < 2) return SolveGaussNewtonRows(c, residuals, 0, rows, &model->R, error);
+  if (!row_helper_) {
+    row_helper_ = std::make_unique<OcpObjective>(problem_, forward_->options(), adjoint_options_);
+    row_helper_->SetDeadline(forward_->deadline());
+  }
+  const int split = (rows + 1) / 2;
+  bool ok = false, helper_ok = false;
+  std::string helper_error;
+  auto helper_half = [&] {
+    try {  // an exception must not leave the helper thread
+      helper_ok = row_helper_->SolveGaussNewtonRows(c, residuals, split, rows, &model->R,
+                                                    &helper_error);
+    } catch (const std::exception& e) {
+      helper_error = std::string("Gauss-Newton model: ") + e.what();
+    }
+  };
+  {
+    ThreadBudget::Lease lease(thread_budget_);
+    if (lease.held()) {
+      std::thread helper(helper_half);
+      ok = SolveGaussNewtonRows(c, residuals, 0, split, &model->R, error);
+      helper.join();
+    } else {
+      ok = SolveGaussNewtonRows(c, residuals, 0, split, &model->R, error);
+      if (ok) helper_half();
+    }
+  }
+  // The helper's work is this objective's.
+  counters_.forward_solves += row_helper_->counters_.forward_solves;
+  counters_.backward_solves += row_helper_->counters_.backward_solves;
+  forward_stats_.Add(row_helper_->forward_stats_);
+  backward_stats_.Add(row_helper_->backward_stats_);
+  forward_seconds_ += row_helper_->forward_seconds_;
+  backward_seconds_ += row_helper_->backward_seconds_;
+  row_helper_->counters_ = EvaluationCounters();
+  row_helper_->forward_stats_ = dae::IntegratorStats();
+  row_helper_->backward_stats_ = dae::IntegratorStats();
+  row_helper_->forward_seconds_ = row_helper_->backward_seconds_ = 0.0;
+  if (ok && !helper_ok && error) *error = helper_error;
+  return ok && helper_ok;
+}
+
+bool OcpObjective::SolveGaussNewtonRows(const Eigen::VectorXd& c,
+                                        const std::vector<TerminalResidual>& residuals,
+                                        int begin, int end, Eigen::MatrixXd* R,
+                                        std::string* error) {
   // A fresh forward recording at c without the running-cost quadrature (see the header).
   control_ = std::make_unique<ParameterizedControl>(param_, c);
   {
@@ -220,10 +272,6 @@ bool OcpObjective::GaussNewton(const Eigen::VectorXd& c, GaussNewtonModel* model
       return false;
     }
   }
-  model->control_weights.resize(n);
-  for (int k = 0; k < param_.num_basis(); ++k)
-    for (int j = 0; j < nu; ++j) model->control_weights[param_.index(k, j)] = input_weight[j];
-  model->R.resize(static_cast<int>(residuals.size()), n);
 
   // The adjoint solver reads the cost through a reference to cost_: swap in h = x_k(tf) (as a
   // square with target x_k(tf) - 1, so that h_x = 1 at the recorded end state), restore after.
@@ -237,8 +285,8 @@ bool OcpObjective::GaussNewton(const Eigen::VectorXd& c, GaussNewtonModel* model
   } restore{cost_, saved};
   const auto bstart = std::chrono::steady_clock::now();
   bool ok = true;
-  for (size_t r = 0; r < residuals.size() && ok; ++r) {
-    const Residual& res = residuals[r];
+  for (int r = begin; r < end && ok; ++r) {
+    const TerminalResidual& res = residuals[r];
     TerminalTerm unit;
     unit.name = "Gauss-Newton row " + std::to_string(r);
     unit.variable = res.variable;
@@ -256,7 +304,7 @@ bool OcpObjective::GaussNewton(const Eigen::VectorXd& c, GaussNewtonModel* model
       ok = false;
       break;
     }
-    model->R.row(static_cast<int>(r)) = res.sqrt_weight * row.transpose();
+    R->row(r) = res.sqrt_weight * row.transpose();
   }
   backward_seconds_ += Seconds(bstart);
   return ok;

@@ -22,6 +22,7 @@
 #include "ocp/cost_terms.h"
 #include "ocp/objective.h"
 #include "ocp/problem.h"
+#include "ocp/thread_budget.h"
 
 namespace ocp {
 
@@ -46,6 +47,8 @@ class OcpObjective : public Objective {
   // inside IDASolveB, found with valgrind; a recording without it serves any number of passes).
   bool GaussNewton(const Eigen::VectorXd& c, GaussNewtonModel* model,
                    std::string* error) override;
+  // Threads GaussNewton may borrow (ThreadBudget; not owned, may be null: none).
+  void set_thread_budget(ThreadBudget* budget) { thread_budget_ = budget; }
   // To the forward integrator and the adjoint solver (their residual callbacks check it).
   void SetDeadline(std::chrono::steady_clock::time_point deadline) override;
   const EvaluationCounters& counters() const override { return counters_; }
@@ -82,10 +85,21 @@ class OcpObjective : public Objective {
  private:
   class RunningIntegrand;
   double RunningCostScale(const dae::ConsistentState& x0, const Eigen::VectorXd& c);
+  struct TerminalResidual {  // r = sqrt_weight (x_index(tf) - target)
+    Variable variable;
+    int index;
+    double sqrt_weight;
+  };
+  // Rows [begin, end) of R on a new forward recording at c.
+  bool SolveGaussNewtonRows(const Eigen::VectorXd& c, const std::vector<TerminalResidual>& residuals,
+                            int begin, int end, Eigen::MatrixXd* R, std::string* error);
 
   Problem problem_;
   ControlParameterization param_;
   CostFunctional cost_;
+  AdjointOptions adjoint_options_;
+  ThreadBudget* thread_budget_ = nullptr;
+  std::unique_ptr<OcpObjective> row_helper_;  // the rows on a borrowed thread
   std::unique_ptr<RunningIntegrand> integrand_;
   std::unique_ptr<AugmentedSystem> scale_system_;
   double first_scale_ = 0.0;

@@ -234,6 +234,7 @@ void MinimizeInStages(const SolverOptions& options, const std::vector<Stage>& st
     OcpObjective* stage_objective = objective;
     if (!final_stage) {
       own = std::make_unique<OcpObjective>(*stage.problem, stage.options.integrator);
+      own->set_thread_budget(options.thread_budget);
       stage_objective = own.get();
     }
     if (i > 0 && stage_objective->first_running_cost_scale() == 0.0)
@@ -291,6 +292,7 @@ void Solve(const SolverOptions& options, const Problem& problem,
   std::string error;
   if (!options.IsValid(&error)) throw dae::InputError("solver options", error);
   OcpObjective objective(problem, options.integrator);
+  objective.set_thread_budget(options.thread_budget);
   Eigen::VectorXd c =
       initial_coefficients.size() ? initial_coefficients : problem.InitialCoefficients();
   // The problem's own initial guess passed explicitly (as the CLI does) is no warm start.

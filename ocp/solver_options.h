@@ -9,6 +9,7 @@
 
 #include "dae/integrator_options.h"
 #include "ocp/iteration_record.h"
+#include "ocp/thread_budget.h"
 
 namespace ocp {
 
@@ -141,6 +142,12 @@ struct SolverOptions {
   bool log_to_stdout = false;
   // Called after every iteration (iteration 0 included) with the record just appended.
   std::function<void(const IterationRecord&)> iteration_callback;
+
+  // ---- Threads --------------------------------------------------------------------------------
+  // Threads ocp::Solve may borrow beside its own (not owned; null: none): the Gauss-Newton
+  // model's backward solves split across a free one (thread_budget.h). The result does not
+  // depend on it, only the wall time.
+  ThreadBudget* thread_budget = nullptr;
 
   // ---- Integration ----------------------------------------------------------------------------
   // Tolerances of the forward and backward solves behind each evaluation; an optimiser asked

@@ -155,6 +155,27 @@ TEST(Commands, SimulateReplaysASolveFromItsSummary) {
             std::string::npos) << again.err;
 }
 
+// --threads only moves the wall time: CH-2's Gauss-Newton rows on one thread or split across
+// two give the same solve, digit for digit; --threads 0 is refused.
+TEST(Commands, SolveThreadsDoNotChangeTheResult) {
+  const std::string dir = MakeTempDir();
+  const std::string args = "solve problems/ch-2.yaml --quiet --set control.intervals=10 "
+                           "--set solver.gradient_tolerance=1e-5 ";
+  const RunResult one = RunDmoc(args + "--threads 1 --out '" + dir + "/one'");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const RunResult two = RunDmoc(args + "--threads 2 --out '" + dir + "/two'");
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  const nlohmann::json a = Summary(dir + "/one"), b = Summary(dir + "/two");
+  EXPECT_EQ(a["J"], b["J"]);
+  EXPECT_EQ(a["iterations"], b["iterations"]);
+  EXPECT_EQ(a["control"]["coefficients"], b["control"]["coefficients"]);
+  EXPECT_EQ(a["backward_solves"], b["backward_solves"]);
+  const RunResult zero = RunDmoc(args + "--threads 0 --out '" + dir + "/zero'");
+  EXPECT_NE(zero.exit_code, 0);
+  EXPECT_NE(zero.err.find("--threads"), std::string::npos) << zero.err;
+  EXPECT_FALSE(std::ifstream(dir + "/zero/summary.json").good());
+}
+
 TEST(Commands, SetReachesTheReference) {
   const std::string dir = MakeTempDir();
   const RunResult r = RunDmoc("reference problems/pd-2b.yaml --quiet --set bodies.rod.inertia=1 "

@@ -481,7 +481,8 @@ std::string CatalogueMarkdown(const nlohmann::json& r) {
     }
     md << "\n- wall time ratio --jobs 2 / --jobs 1: **" << Cell(b, "ratio", "%.2f")
        << "** (target <= " << Cell(b, "target_ratio", "%.2f")
-       << "; the best two threads can do with these jobs, max(longest, sum / 2) / sum: "
+       << "; the best two threads can do with these jobs if each runs on one, "
+          "max(longest, sum / 2) / sum: "
        << Cell(b, "ideal_ratio", "%.2f") << ")\n";
     md << "- J of " << b.value("jobs_compared", 0) << " of " << b["jobs"].size()
        << " jobs in both runs and in the one-by-one solves: largest relative difference --jobs 2 "

@@ -260,7 +260,8 @@ void Batch(const Json& results, std::ostringstream& md) {
   }
   md << "\n- wall time ratio --jobs 2 / --jobs 1: **" << Fmt("%.2f", Num(b, "ratio"))
      << "** (target <= " << Fmt("%.2f", Num(b, "target_ratio"))
-     << "; the best two threads can do with these jobs, max(longest, sum / 2) / sum: "
+     << "; the best two threads can do with these jobs if each runs on one, "
+          "max(longest, sum / 2) / sum: "
      << Fmt("%.2f", Num(b, "ideal_ratio")) << ")\n";
   md << "- J of the " << Str(b, "jobs_compared") << " jobs with a J in both runs: largest difference "
      << Fmt("%.1e", Num(b, "max_J_difference")) << " (relative, floor 1); "

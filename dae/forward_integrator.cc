@@ -5,6 +5,7 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -41,11 +42,13 @@ std::string Num(double x) {
 // klu_factor: a history the re-integration does not share, so it took other steps and overran
 // its per-checkpoint storage: segfault in IDASolveB). SUNLinSol_KLUReInit before every setup
 // did the same but re-ran the symbolic analysis (COLAMD) each time: 14 % of a PD-2b gradient.
-int (*g_klu_setup)(SUNLinearSolver, SUNMatrix) = nullptr;  // SUNDIALS' own, for the first factorization
+// SUNDIALS' own setup, for the first factorization; atomic: integrators on several threads (batch
+// jobs, a solve's Gauss-Newton helper) set it, to the same value.
+std::atomic<int (*)(SUNLinearSolver, SUNMatrix)> g_klu_setup{nullptr};
 
 int FreshKluSetup(SUNLinearSolver ls, SUNMatrix a) {
   auto* c = static_cast<SUNLinearSolverContent_KLU>(ls->content);
-  if (c->first_factorize || !c->symbolic) return g_klu_setup(ls, a);
+  if (c->first_factorize || !c->symbolic) return g_klu_setup.load()(ls, a);
   if (c->numeric) sun_klu_free_numeric(&c->numeric, &c->common);
   c->numeric = sun_klu_factor(SM_INDEXPTRS_S(a), SM_INDEXVALS_S(a), SM_DATA_S(a), c->symbolic,
                               &c->common);
@@ -323,14 +326,14 @@ std::string ForwardIntegrator::Impl::InitSegment(Segment* s, const ConsistentSta
              .empty())
       return err;
     IDASetJacFn(mem, &Impl::Jacobian);
-    if (!g_klu_setup) g_klu_setup = s->ls->ops->setup;
+    if (!g_klu_setup.load()) g_klu_setup.store(s->ls->ops->setup);
   } else {
     if (!(err = IdaCheck(IDAReInit(mem, x0.t, s->y.get(), s->yp.get()), "IDAReInit", &s->log))
              .empty())
       return err;
   }
   // The KLU object's ops are its own: the fresh-factorization setup only while recording.
-  s->ls->ops->setup = record ? &FreshKluSetup : g_klu_setup;
+  s->ls->ops->setup = record ? &FreshKluSetup : g_klu_setup.load();
   s->h0 = options.initial_step > 0.0 ? options.initial_step : InitialStep(*s, x0, a_dot);
   IDASetInitStep(mem, s->h0);
   IDASetStopTime(mem, s->t_end);

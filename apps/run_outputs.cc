@@ -56,7 +56,8 @@ nlohmann::json MakeSummary(const LoadedProblem& p, const SimulationResult& sim,
                    {"gradient_tolerance", so.gradient_tolerance},
                    {"cost_tolerance", so.cost_tolerance},
                    {"gauss_newton_interval", so.gauss_newton_interval},
-                   {"time_limit", Number(so.time_limit_seconds)}};  // null: none
+                   {"time_limit", Number(so.time_limit_seconds)},  // null: none
+                   {"threads", info.threads}};
   }
   j["multiplier_convention"] = kMultiplierConvention;
   j["columns"] = TrajectoryColumns(*p.model);

@@ -24,6 +24,7 @@ struct RunInfo {
   // ||G^-1 g||_G / max(1, |J|), what gradient_tolerance is compared with (solve only).
   double relative_gradient_norm = std::nan("");
   double wall_seconds = 0.0;
+  int threads = 1;  // solve: the thread budget it ran with (summary.json "solver.threads")
   // solve: the optimal control's coefficients (summary.json "control.coefficients", layout of
   // ocp::ControlParameterization: c[k nu + j] is coefficient k of input j). The trajectory's
   // samples of u determine them only for the piecewise kinds, not for the cubic spline.

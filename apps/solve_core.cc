@@ -56,6 +56,7 @@ SolveOutcome SolveLoaded(const LoadedProblem& p, bool log, ocp::ThreadBudget* th
   info.coefficients = solution.coefficients;
   info.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  info.threads = threads ? threads->capacity() : 1;
   if (!summary.IsSolutionUsable()) {
     out.error = "the optimiser failed (" + info.stop_reason + "): " + summary.message;
     return out;

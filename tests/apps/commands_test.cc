@@ -170,6 +170,8 @@ TEST(Commands, SolveThreadsDoNotChangeTheResult) {
   EXPECT_EQ(a["iterations"], b["iterations"]);
   EXPECT_EQ(a["control"]["coefficients"], b["control"]["coefficients"]);
   EXPECT_EQ(a["backward_solves"], b["backward_solves"]);
+  EXPECT_EQ(a["solver"]["threads"], 1);
+  EXPECT_EQ(b["solver"]["threads"], 2);
   const RunResult zero = RunDmoc(args + "--threads 0 --out '" + dir + "/zero'");
   EXPECT_NE(zero.exit_code, 0);
   EXPECT_NE(zero.err.find("--threads"), std::string::npos) << zero.err;

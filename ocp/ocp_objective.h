@@ -45,6 +45,9 @@ class OcpObjective : public Objective {
   // checkpoints carry an error-controlled quadrature only once; on the second pass its
   // re-integration of the last checkpoint interval overran the interval's storage (a crash
   // inside IDASolveB, found with valgrind; a recording without it serves any number of passes).
+  // With a thread budget (set_thread_budget) the rows come in two halves on two recordings, the
+  // second on a helper objective, on a borrowed thread when one is free (the .cc says why
+  // always two).
   bool GaussNewton(const Eigen::VectorXd& c, GaussNewtonModel* model,
                    std::string* error) override;
   // Threads GaussNewton may borrow (ThreadBudget; not owned, may be null: none).

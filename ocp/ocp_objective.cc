@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+
+#include <Eigen/SVD>
 #include <thread>
 
 #include "dae/input_error.h"
@@ -203,18 +205,21 @@ bool OcpObjective::GaussNewton(const Eigen::VectorXd& c, GaussNewtonModel* model
   // solver's history (CH-4: rows 6e-7 apart on a fresh solver), so the result must not depend
   // on whether a thread was free (threads_test.cc). Without a budget, one recording as before.
   const int rows = static_cast<int>(residuals.size());
-  if (!thread_budget_ || rows < 2) return SolveGaussNewtonRows(c, residuals, 0, rows, &model->R, error);
+  GaussNewtonRows first, second;
+  if (!thread_budget_ || rows < 2) {
+    if (!SolveGaussNewtonRows(c, residuals, -1, &first, error)) return false;
+    model->R = first.M * first.S;
+    return true;
+  }
   if (!row_helper_) {
     row_helper_ = std::make_unique<OcpObjective>(problem_, forward_->options(), adjoint_options_);
     row_helper_->SetDeadline(forward_->deadline());
   }
-  const int split = (rows + 1) / 2;
   bool ok = false, helper_ok = false;
   std::string helper_error;
   auto helper_half = [&] {
     try {  // an exception must not leave the helper thread
-      helper_ok = row_helper_->SolveGaussNewtonRows(c, residuals, split, rows, &model->R,
-                                                    &helper_error);
+      helper_ok = row_helper_->SolveGaussNewtonRows(c, residuals, 1, &second, &helper_error);
     } catch (const std::exception& e) {
       helper_error = std::string("Gauss-Newton model: ") + e.what();
     }
@@ -223,10 +228,10 @@ bool OcpObjective::GaussNewton(const Eigen::VectorXd& c, GaussNewtonModel* model
     ThreadBudget::Lease lease(thread_budget_);
     if (lease.held()) {
       std::thread helper(helper_half);
-      ok = SolveGaussNewtonRows(c, residuals, 0, split, &model->R, error);
+      ok = SolveGaussNewtonRows(c, residuals, 0, &first, error);
       helper.join();
     } else {
-      ok = SolveGaussNewtonRows(c, residuals, 0, split, &model->R, error);
+      ok = SolveGaussNewtonRows(c, residuals, 0, &first, error);
       if (ok) helper_half();
     }
   }
@@ -242,13 +247,58 @@ bool OcpObjective::GaussNewton(const Eigen::VectorXd& c, GaussNewtonModel* model
   row_helper_->backward_stats_ = dae::IntegratorStats();
   row_helper_->forward_seconds_ = row_helper_->backward_seconds_ = 0.0;
   if (ok && !helper_ok && error) *error = helper_error;
-  return ok && helper_ok;
+  if (!ok || !helper_ok) return false;
+  // Both halves were recorded at the same c: the same end state, the same functionals, M.
+  model->R = first.M.leftCols(first.S.rows()) * first.S;
+  if (second.S.rows() > 0) model->R += first.M.rightCols(second.S.rows()) * second.S;
+  return true;
+}
+
+// The functionals behind the rows, at the recorded end state xf. R = E X, X = d(q, v)(tf)/dc,
+// E the weighted selection of the residuals. X's columns lie in the tangent space of the
+// constraint manifold, {Phi_q dq = 0, (Phi_q v)_q dq + Phi_q dv = 0}, of dimension 2 (nq - m)
+// (the degrees of freedom; integration error aside): with an orthonormal basis T of it,
+// X = T T^T X and R = (E T) (T^T X), so d backward solves (one per column of T) give R where the
+// residuals outnumber the degrees of freedom (MP-3b: 12 residuals, d = 4). Otherwise (chains:
+// one angle and one rate per link, d = the residuals) one unit functional per residual.
+OcpObjective::RowFunctionals OcpObjective::GaussNewtonFunctionals(
+    const dae::ConsistentState& xf, const std::vector<TerminalResidual>& residuals) const {
+  const dae::DescriptorModel& dm = *problem_.model;
+  const int nq = dm.nq(), m = dm.nlambda(), nres = static_cast<int>(residuals.size());
+  RowFunctionals f;
+  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(nres, 2 * nq);
+  for (int r = 0; r < nres; ++r)
+    E(r, residuals[r].index + (residuals[r].variable == Variable::kCoordinate ? 0 : nq)) =
+        residuals[r].sqrt_weight;
+  const int dof = 2 * (nq - m);
+  if (m > 0 && dof < nres) {
+    dae::ModelData data = dm.CreateData();
+    const Eigen::VectorXd u = Eigen::VectorXd::Zero(dm.nu());  // the constraints ignore u
+    dm.CalcDerivatives(xf.q, xf.v, xf.lambda, u, &data);
+    Eigen::MatrixXd C = Eigen::MatrixXd::Zero(2 * m, 2 * nq);
+    C.block(0, 0, m, nq) = Eigen::MatrixXd(data.phi_q);
+    C.block(m, 0, m, nq) = Eigen::MatrixXd(data.phi_q_v_q);
+    C.block(m, nq, m, nq) = Eigen::MatrixXd(data.phi_q);
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(C, Eigen::ComputeFullV);
+    const Eigen::VectorXd& sv = svd.singularValues();
+    int rank = 0;
+    while (rank < sv.size() && sv[rank] > 1e-10 * sv[0]) ++rank;
+    if (2 * nq - rank == dof) {  // full row rank, as Validate checked at t0
+      f.W = svd.matrixV().rightCols(dof);
+      f.M = E * f.W;
+      f.reduced = true;
+      return f;
+    }
+  }
+  f.W = E.transpose();  // unused: unit functionals
+  f.M = Eigen::MatrixXd::Identity(nres, nres);
+  for (int r = 0; r < nres; ++r) f.M(r, r) = residuals[r].sqrt_weight;
+  return f;
 }
 
 bool OcpObjective::SolveGaussNewtonRows(const Eigen::VectorXd& c,
-                                        const std::vector<TerminalResidual>& residuals,
-                                        int begin, int end, Eigen::MatrixXd* R,
-                                        std::string* error) {
+                                        const std::vector<TerminalResidual>& residuals, int half,
+                                        GaussNewtonRows* out, std::string* error) {
   // A fresh forward recording at c without the running-cost quadrature (see the header).
   control_ = std::make_unique<ParameterizedControl>(param_, c);
   {
@@ -273,28 +323,53 @@ bool OcpObjective::SolveGaussNewtonRows(const Eigen::VectorXd& c,
     }
   }
 
-  // The adjoint solver reads the cost through a reference to cost_: swap in h = x_k(tf) (as a
-  // square with target x_k(tf) - 1, so that h_x = 1 at the recorded end state), restore after.
   const dae::DescriptorModel& dm = *problem_.model;
   const dae::ConsistentState& xf = forward_->segment_end_state(forward_->num_segments() - 1);
+  const RowFunctionals f = GaussNewtonFunctionals(xf, residuals);
+  const int count = static_cast<int>(f.M.cols()), split = (count + 1) / 2;
+  const int begin = half == 1 ? split : 0, end = half == 0 ? split : count;
+  out->M = f.M;
+  out->S.resize(end - begin, num_parameters());
+
+  // The adjoint solver reads the cost through a reference to cost_: swap in the functional,
+  // restore after. Unit functional h = x_k(tf): a square with target x_k(tf) - 1, so that
+  // h_x = 1 at the recorded end state; a tangent direction w: squares over all of q and v with
+  // targets x(tf) - w, so that h_x = w.
   const CostFunctional saved = cost_;
   struct Restore {
     CostFunctional& cost;
     const CostFunctional& saved;
     ~Restore() { cost = saved; }
   } restore{cost_, saved};
+  const int nq = dm.nq();
+  std::vector<int> all(nq);
+  for (int i = 0; i < nq; ++i) all[i] = i;
   const auto bstart = std::chrono::steady_clock::now();
   bool ok = true;
-  for (int r = begin; r < end && ok; ++r) {
-    const TerminalResidual& res = residuals[r];
-    TerminalTerm unit;
-    unit.name = "Gauss-Newton row " + std::to_string(r);
-    unit.variable = res.variable;
-    unit.indices = {res.index};
-    unit.weights = Eigen::VectorXd::Ones(1);
-    const double x = res.variable == Variable::kCoordinate ? xf.q[res.index] : xf.v[res.index];
-    unit.targets = Eigen::VectorXd::Constant(1, x - 1.0);
-    cost_ = CostFunctional({}, {unit}, dm.nq(), dm.nlambda(), dm.nu());
+  for (int k = begin; k < end && ok; ++k) {
+    std::vector<TerminalTerm> terms;
+    if (f.reduced) {
+      TerminalTerm on_q, on_v;
+      on_q.name = on_v.name = "Gauss-Newton direction " + std::to_string(k);
+      on_q.variable = Variable::kCoordinate;
+      on_v.variable = Variable::kVelocity;
+      on_q.indices = on_v.indices = all;
+      on_q.weights = on_v.weights = Eigen::VectorXd::Ones(nq);
+      on_q.targets = xf.q - f.W.col(k).head(nq);
+      on_v.targets = xf.v - f.W.col(k).tail(nq);
+      terms = {on_q, on_v};
+    } else {
+      const TerminalResidual& res = residuals[k];
+      TerminalTerm unit;
+      unit.name = "Gauss-Newton row " + std::to_string(k);
+      unit.variable = res.variable;
+      unit.indices = {res.index};
+      unit.weights = Eigen::VectorXd::Ones(1);
+      const double x = res.variable == Variable::kCoordinate ? xf.q[res.index] : xf.v[res.index];
+      unit.targets = Eigen::VectorXd::Constant(1, x - 1.0);
+      terms = {unit};
+    }
+    cost_ = CostFunctional({}, terms, dm.nq(), dm.nlambda(), dm.nu());
     Eigen::VectorXd row;
     ++counters_.backward_solves;
     const AdjointResult ar = adjoint_->Solve(*control_, &row);
@@ -304,7 +379,7 @@ bool OcpObjective::SolveGaussNewtonRows(const Eigen::VectorXd& c,
       ok = false;
       break;
     }
-    R->row(r) = res.sqrt_weight * row.transpose();
+    out->S.row(k - begin) = row.transpose();
   }
   backward_seconds_ += Seconds(bstart);
   return ok;

@@ -40,7 +40,10 @@ class OcpObjective : public Objective {
                 std::string* error) override;
   Eigen::VectorXd ApplyInverseGram(const Eigen::VectorXd& b) const override;
   // R by one backward solve per terminal residual, each the adjoint of h = x_k(tf) alone (its
-  // gradient is the row d x_k(tf) / dc), all on one new forward recording at c made without the
+  // gradient is the row d x_k(tf) / dc), or, where the residuals outnumber the terminal degrees
+  // of freedom d (targets on every coordinate of a body: MP-3b 12 residuals, d = 4), one per
+  // direction of the constraint manifold's tangent space (GaussNewtonFunctionals in the .cc),
+  // all on one new forward recording at c made without the
   // running-cost quadrature: IDAS re-solves a backward problem on a recording whose
   // checkpoints carry an error-controlled quadrature only once; on the second pass its
   // re-integration of the last checkpoint interval overran the interval's storage (a crash
@@ -93,9 +96,22 @@ class OcpObjective : public Objective {
     int index;
     double sqrt_weight;
   };
-  // Rows [begin, end) of R on a new forward recording at c.
+  // The rows' functionals h_k(x(tf)) = W_k . (q, v)(tf) and R = M S, S_k = dh_k / dc.
+  struct RowFunctionals {
+    Eigen::MatrixXd W;     // 2 nq x count (tangent basis) when reduced
+    Eigen::MatrixXd M;     // residuals x count
+    bool reduced = false;  // false: unit functionals, one per residual, M = diag(sqrt_weight)
+  };
+  struct GaussNewtonRows {
+    Eigen::MatrixXd M;  // of all functionals
+    Eigen::MatrixXd S;  // the rows of this half's functionals
+  };
+  RowFunctionals GaussNewtonFunctionals(const dae::ConsistentState& xf,
+                                        const std::vector<TerminalResidual>& residuals) const;
+  // On a new forward recording at c, the gradients of the functionals: all (half -1), the
+  // first (0) or the second half (1).
   bool SolveGaussNewtonRows(const Eigen::VectorXd& c, const std::vector<TerminalResidual>& residuals,
-                            int begin, int end, Eigen::MatrixXd* R, std::string* error);
+                            int half, GaussNewtonRows* out, std::string* error);
 
   Problem problem_;
   ControlParameterization param_;

@@ -2,6 +2,7 @@
 // R = dr/dc, one backward solve each on the forward recording, against central differences of
 // the simulated end state; its preconditioner against the dense inverse of B + R^T R; and
 // L-BFGS and Newton-CG with it on CH-2, against plain L-BFGS.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -55,9 +56,13 @@ TEST_P(GaussNewtonRows, MatchCentralDifferencesOfTheEndState) {
   std::string error;
   const EvaluationCounters before = obj.counters();
   ASSERT_TRUE(obj.GaussNewton(c, &model, &error)) << error;
-  // One recorded forward solve at c, then one backward solve per row.
+  // One recorded forward solve at c, then one backward solve per row, or per terminal degree of
+  // freedom where the residuals outnumber them (PD-2b: 6 residuals, 2 backward solves; MP-3b:
+  // 12 and 4; the rows still match the differences below).
   EXPECT_EQ(obj.counters().forward_solves - before.forward_solves, 1);
-  EXPECT_EQ(obj.counters().backward_solves - before.backward_solves, model.R.rows());
+  const long dof = 2 * (problem.model->nq() - problem.model->nlambda());
+  EXPECT_EQ(obj.counters().backward_solves - before.backward_solves,
+            std::min<long>(model.R.rows(), dof));
   EXPECT_TRUE((model.control_weights.array() > 0.0).all());
   const Eigen::VectorXd r0 = TerminalResiduals(&obj, c);
   ASSERT_EQ(model.R.rows(), r0.size());

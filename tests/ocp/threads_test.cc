@@ -67,9 +67,9 @@ TEST(GaussNewtonThreads, RowsDoNotDependOnAFreeThread) {
               1e-5 * unsplit.R.lpNorm<Eigen::Infinity>())
         << id;
     EXPECT_EQ(threaded.control_weights, unsplit.control_weights);
-    // Both halves counted: two recordings, one backward solve per row.
+    // Both halves counted: two recordings, the backward solves of one.
     EXPECT_EQ(with_thread.counters().forward_solves, 2);
-    EXPECT_EQ(with_thread.counters().backward_solves, unsplit.R.rows());
+    EXPECT_EQ(with_thread.counters().backward_solves, plain.counters().backward_solves);
     EXPECT_EQ(without_thread.counters().forward_solves, 2);
   }
 }

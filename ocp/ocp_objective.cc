@@ -208,7 +208,8 @@ bool OcpObjective::GaussNewton(const Eigen::VectorXd& c, GaussNewtonModel* model
   GaussNewtonRows first, second;
   if (!thread_budget_ || rows < 2) {
     if (!SolveGaussNewtonRows(c, residuals, -1, &first, error)) return false;
-    model->R = first.M * first.S;
+    model->R.setZero();
+    first.AddTo(&model->R);
     return true;
   }
   if (!row_helper_) {
@@ -248,10 +249,21 @@ bool OcpObjective::GaussNewton(const Eigen::VectorXd& c, GaussNewtonModel* model
   row_helper_->forward_seconds_ = row_helper_->backward_seconds_ = 0.0;
   if (ok && !helper_ok && error) *error = helper_error;
   if (!ok || !helper_ok) return false;
-  // Both halves were recorded at the same c: the same end state, the same functionals, M.
-  model->R = first.M.leftCols(first.S.rows()) * first.S;
-  if (second.S.rows() > 0) model->R += first.M.rightCols(second.S.rows()) * second.S;
+  // Both halves were recorded at the same c: the same end state, the same functionals.
+  model->R.setZero();
+  first.AddTo(&model->R);
+  second.AddTo(&model->R);
   return true;
+}
+
+void OcpObjective::GaussNewtonRows::AddTo(Eigen::MatrixXd* R) const {
+  const int count = static_cast<int>(S.rows());
+  if (count == 0) return;
+  if (reduced) {
+    *R += M.middleCols(begin, count) * S;
+  } else {  // M diagonal: row k is residual k's
+    R->middleRows(begin, count) += M.diagonal().segment(begin, count).asDiagonal() * S;
+  }
 }
 
 // The functionals behind the rows, at the recorded end state xf. R = E X, X = d(q, v)(tf)/dc,
@@ -290,7 +302,6 @@ OcpObjective::RowFunctionals OcpObjective::GaussNewtonFunctionals(
       return f;
     }
   }
-  f.W = E.transpose();  // unused: unit functionals
   f.M = Eigen::MatrixXd::Identity(nres, nres);
   for (int r = 0; r < nres; ++r) f.M(r, r) = residuals[r].sqrt_weight;
   return f;
@@ -329,6 +340,8 @@ bool OcpObjective::SolveGaussNewtonRows(const Eigen::VectorXd& c,
   const int count = static_cast<int>(f.M.cols()), split = (count + 1) / 2;
   const int begin = half == 1 ? split : 0, end = half == 0 ? split : count;
   out->M = f.M;
+  out->reduced = f.reduced;
+  out->begin = begin;
   out->S.resize(end - begin, num_parameters());
 
   // The adjoint solver reads the cost through a reference to cost_: swap in the functional,

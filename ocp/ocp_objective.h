@@ -98,13 +98,16 @@ class OcpObjective : public Objective {
   };
   // The rows' functionals h_k(x(tf)) = W_k . (q, v)(tf) and R = M S, S_k = dh_k / dc.
   struct RowFunctionals {
-    Eigen::MatrixXd W;     // 2 nq x count (tangent basis) when reduced
+    Eigen::MatrixXd W;     // reduced: 2 nq x count, the tangent basis; else empty
     Eigen::MatrixXd M;     // residuals x count
     bool reduced = false;  // false: unit functionals, one per residual, M = diag(sqrt_weight)
   };
   struct GaussNewtonRows {
     Eigen::MatrixXd M;  // of all functionals
-    Eigen::MatrixXd S;  // the rows of this half's functionals
+    Eigen::MatrixXd S;  // the gradients of this half's functionals, begin, begin + 1, ...
+    int begin = 0;
+    bool reduced = false;
+    void AddTo(Eigen::MatrixXd* R) const;  // R += M(:, begin ..) S
   };
   RowFunctionals GaussNewtonFunctionals(const dae::ConsistentState& xf,
                                         const std::vector<TerminalResidual>& residuals) const;

@@ -15,6 +15,10 @@ namespace ocp {
 
 namespace {
 
+// Singular values of the constraint Jacobian below this fraction of the largest count as zero
+// (the tangent space's dimension); Phi_q of a valid model has full row rank, far above it.
+constexpr double kTangentRankRatio = 1e-10;
+
 const Problem& Validated(const Problem& p) {
   p.Validate();
   return p;
@@ -236,17 +240,7 @@ bool OcpObjective::GaussNewton(const Eigen::VectorXd& c, GaussNewtonModel* model
       if (ok) helper_half();
     }
   }
-  // The helper's work is this objective's.
-  counters_.forward_solves += row_helper_->counters_.forward_solves;
-  counters_.backward_solves += row_helper_->counters_.backward_solves;
-  forward_stats_.Add(row_helper_->forward_stats_);
-  backward_stats_.Add(row_helper_->backward_stats_);
-  forward_seconds_ += row_helper_->forward_seconds_;
-  backward_seconds_ += row_helper_->backward_seconds_;
-  row_helper_->counters_ = EvaluationCounters();
-  row_helper_->forward_stats_ = dae::IntegratorStats();
-  row_helper_->backward_stats_ = dae::IntegratorStats();
-  row_helper_->forward_seconds_ = row_helper_->backward_seconds_ = 0.0;
+  TakeWorkOf(row_helper_.get());
   if (ok && !helper_ok && error) *error = helper_error;
   if (!ok || !helper_ok) return false;
   // Both halves were recorded at the same c: the same end state, the same functionals.
@@ -254,6 +248,19 @@ bool OcpObjective::GaussNewton(const Eigen::VectorXd& c, GaussNewtonModel* model
   first.AddTo(&model->R);
   second.AddTo(&model->R);
   return true;
+}
+
+// The helper's counters, statistics and times become this objective's (and its own start over).
+void OcpObjective::TakeWorkOf(OcpObjective* helper) {
+  counters_.forward_solves += helper->counters_.forward_solves;
+  counters_.backward_solves += helper->counters_.backward_solves;
+  forward_stats_.Add(helper->forward_stats_);
+  backward_stats_.Add(helper->backward_stats_);
+  forward_seconds_ += helper->forward_seconds_;
+  backward_seconds_ += helper->backward_seconds_;
+  helper->counters_ = EvaluationCounters();
+  helper->forward_stats_ = helper->backward_stats_ = dae::IntegratorStats();
+  helper->forward_seconds_ = helper->backward_seconds_ = 0.0;
 }
 
 void OcpObjective::GaussNewtonRows::AddTo(Eigen::MatrixXd* R) const {
@@ -294,7 +301,7 @@ OcpObjective::RowFunctionals OcpObjective::GaussNewtonFunctionals(
     const Eigen::JacobiSVD<Eigen::MatrixXd> svd(C, Eigen::ComputeFullV);
     const Eigen::VectorXd& sv = svd.singularValues();
     int rank = 0;
-    while (rank < sv.size() && sv[rank] > 1e-10 * sv[0]) ++rank;
+    while (rank < sv.size() && sv[rank] > kTangentRankRatio * sv[0]) ++rank;
     if (2 * nq - rank == dof) {  // full row rank, as Validate checked at t0
       f.W = svd.matrixV().rightCols(dof);
       f.M = E * f.W;

@@ -109,6 +109,7 @@ class OcpObjective : public Objective {
     bool reduced = false;
     void AddTo(Eigen::MatrixXd* R) const;  // R += M(:, begin ..) S
   };
+  void TakeWorkOf(OcpObjective* helper);
   RowFunctionals GaussNewtonFunctionals(const dae::ConsistentState& xf,
                                         const std::vector<TerminalResidual>& residuals) const;
   // On a new forward recording at c, the gradients of the functionals: all (half -1), the

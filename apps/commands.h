@@ -19,6 +19,7 @@ struct RunOptions {
   bool plot = false;
   bool quiet = false;                  // no iteration log
   std::string controls;                // simulate: a control CSV instead of the initial guess
+  std::string init;                    // solve: start from this summary.json's control
   bool gradient = false;               // check: also the adjoint gradient vs finite differences
   int threads = 0;                     // solve: threads it may use (0: the machine's cores)
 };

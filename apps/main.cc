@@ -46,6 +46,9 @@ int main(int argc, char** argv) {
                     "threads (default: the machine's cores); the Gauss-Newton model's backward "
                     "solves split across two")
       ->check(CLI::PositiveNumber);
+  solve->add_option("--init", run.init,
+                    "start from the control of a solve's summary.json (same control grid) "
+                    "instead of the file's initial guess");
 
   CLI::App* reference =
       app.add_subcommand("reference", "minimal-coordinate reference solution of the problem");

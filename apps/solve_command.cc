@@ -24,7 +24,9 @@ int RunSolve(const RunOptions& options) {
   const unsigned cores = std::thread::hardware_concurrency();
   ocp::ThreadBudget threads(options.threads > 0 ? options.threads : std::max(1u, cores));
   const ocp::ThreadBudget::Lease own(&threads);
-  const SolveOutcome out = SolveLoaded(p, !options.quiet, &threads);
+  const Eigen::VectorXd initial =
+      options.init.empty() ? Eigen::VectorXd() : CoefficientsFromSummary(p, options.init);
+  const SolveOutcome out = SolveLoaded(p, !options.quiet, &threads, initial);
   if (!out.ok) {
     fmt::print(stderr, "error: {}: {}\n", p.spec.file, out.error);
     return kExitNumericalFailure;

@@ -13,7 +13,8 @@
 
 namespace apps {
 
-SolveOutcome SolveLoaded(const LoadedProblem& p, bool log, ocp::ThreadBudget* threads) {
+SolveOutcome SolveLoaded(const LoadedProblem& p, bool log, ocp::ThreadBudget* threads,
+                         const Eigen::VectorXd& initial) {
   const auto start = std::chrono::steady_clock::now();
   SolveOutcome out;
   ocp::SolverOptions options = p.spec.solver.options;
@@ -27,9 +28,9 @@ SolveOutcome SolveLoaded(const LoadedProblem& p, bool log, ocp::ThreadBudget* th
   }
   // An initial state the constraints cannot absorb within initial_state.max_correction is the
   // file's fault (exit 2, like simulate), not an optimiser failure: check it before iterating.
+  const Eigen::VectorXd start_c = initial.size() ? initial : p.problem.InitialCoefficients();
   WithFile(p.spec.file, [&]() {
-    const ocp::ParameterizedControl guess(p.problem.MakeParameterization(),
-                                          p.problem.InitialCoefficients());
+    const ocp::ParameterizedControl guess(p.problem.MakeParameterization(), start_c);
     dae::ForwardIntegrator(*p.model, options.integrator)
         .MakeConsistent(p.spec.t0, p.problem.InitialPositions(), p.problem.InitialVelocities(),
                         guess, p.problem.held_q, p.problem.held_v,
@@ -38,7 +39,7 @@ SolveOutcome SolveLoaded(const LoadedProblem& p, bool log, ocp::ThreadBudget* th
   ocp::SolverSummary summary;
   ocp::Solution solution;
   WithFile(p.spec.file, [&]() {
-    ocp::Solve(options, p.problem, OutputTimes(p), p.problem.InitialCoefficients(), &summary,
+    ocp::Solve(options, p.problem, OutputTimes(p), start_c, &summary,
                &solution);
   });
 

@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include <Eigen/Core>
+
 #include "apps/loaded_problem.h"
 #include "apps/run_outputs.h"
 #include "ocp/thread_budget.h"
@@ -21,6 +23,8 @@ struct SolveOutcome {
 // With log, prints the iteration table to stdout as the solve runs. threads: what the solve may
 // borrow beside its own (ocp::SolverOptions::thread_budget; null: nothing). Throws
 // dae::InputError for invalid input only; numerical trouble is reported in the outcome.
-SolveOutcome SolveLoaded(const LoadedProblem& p, bool log, ocp::ThreadBudget* threads = nullptr);
+// initial: the control coefficients to start from (empty: the file's initial guess).
+SolveOutcome SolveLoaded(const LoadedProblem& p, bool log, ocp::ThreadBudget* threads = nullptr,
+                         const Eigen::VectorXd& initial = Eigen::VectorXd());
 
 }  // namespace apps

@@ -155,6 +155,41 @@ TEST(Commands, SimulateReplaysASolveFromItsSummary) {
             std::string::npos) << again.err;
 }
 
+// --init resumes a solve from the control a summary.json holds: a solve stopped after one
+// iteration finishes from there at the J of an uninterrupted solve, a converged one starts
+// converged (no iteration), and a summary of another control grid is refused before anything
+// runs.
+TEST(Commands, SolveResumesFromASummary) {
+  const std::string dir = MakeTempDir();
+  const std::string args = "solve problems/sm-1c.yaml --quiet --set control.intervals=10 ";
+  const RunResult full = RunDmoc(args + "--out '" + dir + "/full'");
+  ASSERT_EQ(full.exit_code, 0) << full.err;
+  const RunResult cut = RunDmoc(args + "--set solver.max_iterations=1 --out '" + dir + "/cut'");
+  ASSERT_EQ(cut.exit_code, 1) << cut.err;
+  const RunResult resumed =
+      RunDmoc(args + "--init '" + dir + "/cut/summary.json' --out '" + dir + "/resumed'");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  const nlohmann::json f = Summary(dir + "/full"), c = Summary(dir + "/cut"),
+                       r = Summary(dir + "/resumed");
+  EXPECT_FALSE(c["converged"].get<bool>());
+  EXPECT_TRUE(r["converged"].get<bool>());
+  const double j = f["J"].get<double>();
+  EXPECT_LT(r["J"].get<double>(), c["J"].get<double>());
+  EXPECT_NEAR(r["J"].get<double>(), j, 1e-8 * j);
+  const RunResult again =
+      RunDmoc(args + "--init '" + dir + "/full/summary.json' --out '" + dir + "/again'");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(Summary(dir + "/again")["iterations"], 0);
+  EXPECT_NEAR(Summary(dir + "/again")["J"].get<double>(), j, 1e-10 * j);
+  const RunResult other = RunDmoc("solve problems/sm-1c.yaml --quiet --set control.intervals=5 "
+                                  "--init '" + dir + "/full/summary.json' --out '" + dir +
+                                  "/other'");
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_NE(other.err.find("control: cubic_spline on 10 intervals, the problem has cubic_spline "
+                           "on 5"), std::string::npos) << other.err;
+  EXPECT_FALSE(std::ifstream(dir + "/other/summary.json").good());
+}
+
 // --threads only moves the wall time: CH-2's Gauss-Newton rows on one thread or split across
 // two give the same solve, digit for digit; --threads 0 is refused.
 TEST(Commands, SolveThreadsDoNotChangeTheResult) {

@@ -90,5 +90,68 @@ TEST(ChainTest, PerComponentMuWeightsFailOnSixtyFourLinks) {
   EXPECT_NE(r.message.find("IDA_CONV_FAIL"), std::string::npos) << r.message;
 }
 
+// A smooth torque on every link, no breakpoints.
+class SineTorques : public ControlFunction {
+ public:
+  explicit SineTorques(int nu) : nu_(nu) {}
+  int nu() const override { return nu_; }
+  void Eval(double t, int, Eigen::VectorXd* u, Eigen::VectorXd* u_dot) const override {
+    u->resize(nu_);
+    if (u_dot) u_dot->resize(nu_);
+    for (int k = 0; k < nu_; ++k) {
+      (*u)[k] = 0.5 * std::sin(2 * M_PI * t + k);
+      if (u_dot) (*u_dot)[k] = M_PI * std::cos(2 * M_PI * t + k);
+    }
+  }
+
+ private:
+  int nu_;
+};
+
+// Newton's law for the links k..N below joint k (torques are couples, they add no force):
+// joint1 (ground on link1) = N (a_c - g), joint k >= 2 (link k on link k-1) = M_k (g - a_c),
+// M_k = N - k + 1, a_c the sub-chain's centre of mass. Integrated over [0, T]:
+//     int lambda_k dt = +-M_k (v_c(T) - v_c(0) -+ g T).
+// So 1/2 w int |lambda_k|^2 = 1/2 w M_k^2 (g^2 T - 2 g . (v_c(T) - v_c(0)) + int |a_c|^2): the
+// chains' reaction-force cost holds a term w g M_k^2 v_c,y(T) of the end state alone, whose
+// weight w g sum_k M_k^2 grows as N^3 (README "Known gaps", why CH-32 and CH-64 do not
+// converge). The multipliers of the descriptor integration satisfy it to the integration error.
+TEST(ChainTest, ReactionImpulsesAreTheMomentumChangesOfTheLinksBelow) {
+  const int n = 8;
+  const DescriptorModel model = MakeChain(n);
+  const SineTorques torques(n);
+  IntegratorOptions options;
+  options.rtol = 1e-10;
+  options.atol = 1e-12;
+  ForwardIntegrator integrator(model, options);
+  const ConsistentState x0 = integrator.MakeConsistent(0.0, model.InitialPositions(),
+                                                       model.InitialVelocities(), torques);
+  Trajectory tr;
+  const int steps = 2000;  // Simpson's rule on the output grid: error ~1e-13 here
+  const IntegrationResult r =
+      integrator.Solve(x0, 1.0, torques, testing::Grid(0, 1, steps), nullptr, &tr);
+  ASSERT_EQ(r.status, IntegrationStatus::kSuccess) << r.message;
+  const double h = 1.0 / steps, g = 9.81;
+  const Eigen::Vector2d gravity(0.0, -g);
+  for (int k = 1; k <= n; ++k) {
+    Eigen::Vector2d impulse = Eigen::Vector2d::Zero();
+    for (int i = 0; i <= steps; ++i) {
+      const double simpson = (i == 0 || i == steps) ? 1 : (i % 2 ? 4 : 2);
+      impulse += simpson * h / 3 * tr.lambda.block<2, 1>(2 * (k - 1), i);
+    }
+    Eigen::Vector2d dv = Eigen::Vector2d::Zero();  // momentum change of links k..N (m = 1)
+    for (int b = k - 1; b < n; ++b) {
+      dv += tr.v.block<2, 1>(3 * b, steps) - tr.v.block<2, 1>(3 * b, 0);
+    }
+    const double mass = n - k + 1;
+    const Eigen::Vector2d expected =
+        (k == 1 ? 1.0 : -1.0) * (dv - mass * gravity * 1.0);
+    // Measured 2.6e-10 M_k g (joint1) .. 3.9e-11 M_k g (joint8).
+    EXPECT_LT((impulse - expected).norm(), 1e-8 * mass * g) << "joint" << k;
+    // The motion is not trivial: the links below gained momentum.
+    if (k == 1) EXPECT_GT(dv.norm(), 0.1);
+  }
+}
+
 }  // namespace
 }  // namespace dae

@@ -243,7 +243,10 @@ cost:
 # against 5357 after 720 s without it (with the spline: J 5465 after 91 s, where plain L-BFGS
 # was at 5401 after 90 s). Neither converges: from u = 0 the long chains need many short steps
 # (the Hessian is indefinite there, and a Gauss-Newton step holds for a tenth of its length;
-# README "Known gaps"), bench/results/catalogue-solves.md has the committed run.
+# README "Known gaps"), bench/results/catalogue-solves.md has the committed run. Why: the
+# reaction cost holds a term w g sum_k M_k^2 v_c,y(tf) of the end state (M_k the mass below
+# joint k), 1122 on CH-32, 8774 on CH-64, 147 on CH-16; with w scaled down to CH-16's, both
+# converge (README "Why the long chains do not converge").
 # gradient_tolerance 1e-5 on the relative stationarity norm s, not 1e-6: the gradient's
 # noise floor (measured at rtol 1e-9) is near 1e-5 on the long chains. J - J* ~ (s |J|)^2 / (2 mu),
 # mu >= 1 (the u^2 weight), so the relative error is at most s^2 |J| / 2 = 5e-11 |J|: 4e-8 on

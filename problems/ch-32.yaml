@@ -149,8 +149,9 @@ cost:
 # (the Hessian is indefinite there, and a Gauss-Newton step holds for a tenth of its length;
 # README "Known gaps"), bench/results/catalogue-solves.md has the committed run. Why: the
 # reaction cost holds a term w g sum_k M_k^2 v_c,y(tf) of the end state (M_k the mass below
-# joint k), 1122 on CH-32, 8774 on CH-64, 147 on CH-16; with w scaled down to CH-16's, both
-# converge (README "Why the long chains do not converge").
+# joint k), which makes the end-state cost indefinite at the target from CH-32 on (least
+# eigenvalue 27 on CH-16, -460 on CH-32, -4286 on CH-64); with w scaled down until it is
+# definite, both converge (README "Why the long chains do not converge").
 # gradient_tolerance 1e-5 on the relative stationarity norm s, not 1e-6: the gradient's
 # noise floor (measured at rtol 1e-9) is near 1e-5 on the long chains. J - J* ~ (s |J|)^2 / (2 mu),
 # mu >= 1 (the u^2 weight), so the relative error is at most s^2 |J| / 2 = 5e-11 |J|: 4e-8 on

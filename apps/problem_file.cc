@@ -185,13 +185,32 @@ class Reader {
     if (root_.Has("solver")) ReadSolver(At("solver"));
     if (root_.Has("reference")) {
       const SpecNode r = At("reference");
-      r.ExpectMap({"model"});
+      r.ExpectMap({"model", "shooting_intervals", "continuation"});
       spec_.reference_model = r.Get("model").String();
+      if (r.Has("shooting_intervals"))
+        spec_.reference_shooting_intervals = r.Get("shooting_intervals").Integer(2);
+      if (r.Has("continuation")) ReadContinuation(r.Get("continuation"));
     }
     return spec_;
   }
 
  private:
+  // Increasing scales in (0, 1], the last 1 (problems::ReferenceOptions::continuation).
+  void ReadContinuation(const SpecNode& node) {
+    std::vector<double>& scales = spec_.reference_continuation;
+    for (const SpecNode& item : node.Items()) {
+      const double s = item.Positive();
+      if (s > 1.0) item.Fail("a continuation scale must be in (0, 1], got " + FormatNumber(s));
+      if (!scales.empty() && s <= scales.back()) {
+        item.Fail("the scales must increase, got " + FormatNumber(s) + " after " +
+                  FormatNumber(scales.back()));
+      }
+      scales.push_back(s);
+    }
+    if (scales.empty() || scales.back() != 1.0)
+      node.Fail("the last continuation scale must be 1 (the problem itself)");
+  }
+
   // A top-level entry, with the parameters' scope for its expressions.
   SpecNode At(const std::string& key) const {
     const SpecNode n = root_.Get(key);

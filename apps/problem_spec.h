@@ -134,6 +134,10 @@ struct ProblemSpec {
   std::vector<CostTermSpec> terminal_cost;
   SolverSpec solver;
   std::string reference_model;  // empty: none
+  // reference.shooting_intervals (0: the reference's default) and reference.continuation (the
+  // scales of the terminal and lambda weights solved in turn; empty: the default ladder).
+  int reference_shooting_intervals = 0;
+  std::vector<double> reference_continuation;
 
   // Derived names, in model order.
   std::vector<std::string> CoordinateNames() const;

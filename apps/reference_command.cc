@@ -19,6 +19,9 @@ int RunReference(const RunOptions& options) {
   problems::ReferenceOptions ro;
   ro.output_times = OutputTimes(p);
   ro.verbose = !options.quiet;
+  if (p.spec.reference_shooting_intervals > 0)
+    ro.shooting.intervals = p.spec.reference_shooting_intervals;
+  ro.continuation = p.spec.reference_continuation;
   const problems::ReferenceSolution ref = WithFile(p.spec.file, [&]() {
     return problems::SolveReference(rp, ro);
   });

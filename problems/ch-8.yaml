@@ -88,4 +88,12 @@ solver:
   gradient_tolerance: 1e-6
   integrator: {formulation: ggl, rtol: 1e-10, atol: 1e-12, restart_at_continuous_nodes: false,
                checkpoint_steps: 5000}
-reference: {model: chain}
+# Reference: Newton on Pontryagin's shooting equations needs 20 shooting intervals (not the
+# default 10) and a fine ladder in the weights' scale here; with the default ladder 0.1, 0.3,
+# 0.6, 1 it stalled near 0.45 and did not finish within 600 s (10 or 30 intervals). With these:
+# J = 145.103102963, 19 continuation steps, 112 Newton iterations, residual 7.2e-12, 605 s
+# (`dmoc reference problems/ch-8.yaml`; the solve's J 145.1031039 is 6.6e-9 above it).
+reference:
+  model: chain
+  shooting_intervals: 20
+  continuation: [0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1]

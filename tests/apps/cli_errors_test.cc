@@ -256,5 +256,23 @@ TEST_F(CliErrors, DuplicateKey) {
   ExpectError("bad.yaml", "", {"bodies.rod.mass: duplicate key"});
 }
 
+TEST_F(CliErrors, ReferenceContinuationMustIncrease) {
+  WriteVariant("solver: {integrator:",
+               "reference: {model: pendulum, continuation: [0.5, 0.2, 1]}\nsolver: {integrator:");
+  ExpectError("bad.yaml", "", {"reference.continuation.1: the scales must increase, got 0.2 after 0.5"});
+}
+
+TEST_F(CliErrors, ReferenceContinuationMustEndAtTheProblem) {
+  WriteVariant("solver: {integrator:",
+               "reference: {model: pendulum, continuation: [0.5, 0.7]}\nsolver: {integrator:");
+  ExpectError("bad.yaml", "", {"reference.continuation: the last continuation scale must be 1"});
+}
+
+TEST_F(CliErrors, ReferenceShootingIntervals) {
+  WriteVariant("solver: {integrator:",
+               "reference: {model: pendulum, shooting_intervals: 1}\nsolver: {integrator:");
+  ExpectError("bad.yaml", "", {"reference.shooting_intervals: must be at least 2, got 1"});
+}
+
 }  // namespace
 }  // namespace apps_test

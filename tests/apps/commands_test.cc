@@ -222,6 +222,25 @@ TEST(Commands, SetReachesTheReference) {
       << r.err;
 }
 
+// reference.shooting_intervals and reference.continuation reach the reference solver (CH-8
+// needs them: 20 intervals and a fine ladder); on CH-2 they change the path, not the extremal.
+TEST(Commands, ReferenceTakesItsShootingOptionsFromTheFile) {
+  const std::string dir = MakeTempDir();
+  const RunResult base = RunDmoc("reference problems/ch-2.yaml --quiet --out '" + dir + "/base'");
+  ASSERT_EQ(base.exit_code, 0) << base.err;
+  const RunResult set = RunDmoc("reference problems/ch-2.yaml --quiet "
+                                "--set reference.shooting_intervals=20 "
+                                "--set 'reference.continuation=[0.2, 0.5, 1]' --out '" + dir +
+                                "/set'");
+  ASSERT_EQ(set.exit_code, 0) << set.err;
+  const nlohmann::json a = Summary(dir + "/base"), b = Summary(dir + "/set");
+  EXPECT_NE(b["message"].get<std::string>().find("3 continuation steps"), std::string::npos)
+      << b["message"];
+  EXPECT_EQ(a["message"].get<std::string>().find("3 continuation steps"), std::string::npos)
+      << a["message"];
+  EXPECT_NEAR(b["J"].get<double>(), a["J"].get<double>(), 1e-10 * a["J"].get<double>());
+}
+
 TEST(Commands, CheckReportsTheModel) {
   const RunResult r = RunDmoc("check problems/mp-3b.yaml");
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -91,7 +91,7 @@ solver:
 # Reference: Newton on Pontryagin's shooting equations needs 20 shooting intervals (not the
 # default 10) and a fine ladder in the weights' scale here; with the default ladder 0.1, 0.3,
 # 0.6, 1 it stalled near 0.45 and did not finish within 600 s (10 or 30 intervals). With these:
-# J = 145.103102963, 19 continuation steps, 112 Newton iterations, residual 7.2e-12, 605 s
+# J = 145.103102963, 19 continuation steps, 112 Newton iterations, residual 7.2e-12, 605-712 s
 # (`dmoc reference problems/ch-8.yaml`; the solve's J 145.1031039 is 6.6e-9 above it).
 reference:
   model: chain

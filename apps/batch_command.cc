@@ -32,7 +32,7 @@
 #include "apps/outputs.h"
 #include "apps/run_outputs.h"
 #include "apps/solve_core.h"
-#include "dae/input_error.h"
+#include "common/input_error.h"
 #include "ocp/thread_budget.h"
 
 namespace apps {
@@ -173,8 +173,8 @@ std::string Duration(double seconds) {
 
 int RunBatch(const BatchOptions& options) {
   const std::vector<BatchJob> jobs = ReadManifest(options.manifest);
-  if (options.jobs < 1) throw dae::InputError("--jobs", "must be at least 1");
-  if (options.out.empty()) throw dae::InputError("--out", "an output directory is required");
+  if (options.jobs < 1) throw common::InputError("--jobs", "must be at least 1");
+  if (options.out.empty()) throw common::InputError("--out", "an output directory is required");
   const std::string jobs_dir = options.out + "/jobs";
   MakeDirectories(jobs_dir);
 
@@ -226,7 +226,7 @@ int RunBatch(const BatchOptions& options) {
       std::lock_guard<std::mutex> lock(mutex);
       try {
         WriteFileAtomically(jobs_dir + "/" + name + ".json", row.dump() + "\n");
-      } catch (const dae::InputError& e) {
+      } catch (const common::InputError& e) {
         fmt::print(stderr, "\nerror: {}\n", e.what());  // the job will run again next time
       }
       rows[job.id] = row;
@@ -244,7 +244,7 @@ int RunBatch(const BatchOptions& options) {
         last_results_write = elapsed;
         try {
           WriteFileAtomically(options.out + "/results.csv", ResultsCsv(rows));
-        } catch (const dae::InputError& e) {
+        } catch (const common::InputError& e) {
           fmt::print(stderr, "\nerror: {}\n", e.what());
         }
       }

@@ -7,7 +7,7 @@
 #include "apps/outputs.h"
 #include "apps/problem_file.h"
 #include "apps/spec_node.h"
-#include "dae/input_error.h"
+#include "common/input_error.h"
 
 namespace apps {
 namespace {
@@ -126,7 +126,7 @@ std::vector<std::string> Words(const std::string& line, const std::string& where
       in_word = true;
     }
   }
-  if (quote) throw dae::InputError(where, "unterminated quote");
+  if (quote) throw common::InputError(where, "unterminated quote");
   if (in_word) words.push_back(word);
   return words;
 }
@@ -154,12 +154,12 @@ std::vector<BatchJob> ReadLines(const std::string& text, const std::string& mani
           job.command = words[++i];
           bool known = false;
           for (const std::string& c : kCommands) known = known || c == job.command;
-          if (!known) throw dae::InputError(where, "unknown command '" + job.command + "'");
+          if (!known) throw common::InputError(where, "unknown command '" + job.command + "'");
         }
       } else if (w.rfind("--set=", 0) == 0) {
         job.overrides.push_back(w.substr(6));
       } else {
-        throw dae::InputError(where, "unexpected '" + w +
+        throw common::InputError(where, "unexpected '" + w +
                                          "' (expected FILE [--set PATH=VALUE]... [--command C])");
       }
     }
@@ -203,7 +203,7 @@ std::vector<BatchJob> ReadManifest(const std::string& manifest) {
     }
     for (const SpecNode& entry : list.Items()) ExpandEntry(entry, defaults, manifest, &jobs);
   }
-  if (jobs.empty()) throw dae::InputError(manifest, "the manifest lists no jobs");
+  if (jobs.empty()) throw common::InputError(manifest, "the manifest lists no jobs");
   return jobs;
 }
 

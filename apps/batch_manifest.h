@@ -29,7 +29,7 @@ struct BatchJob {
   std::vector<std::string> overrides;  // "path=value", applied in order
 };
 
-// Throws dae::InputError("<manifest>: <path or line>", ...) on a malformed manifest.
+// Throws common::InputError("<manifest>: <path or line>", ...) on a malformed manifest.
 std::vector<BatchJob> ReadManifest(const std::string& manifest);
 
 }  // namespace apps

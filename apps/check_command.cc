@@ -10,9 +10,9 @@
 #include "apps/model_builder.h"
 #include "apps/spec_node.h"
 #include "dae/derivative_checker.h"
-#include "ocp/control_parameterization.h"
-#include "ocp/gradient_check.h"
-#include "ocp/ocp_objective.h"
+#include "ocp/problem/control_parameterization.h"
+#include "ocp/objective/gradient_check.h"
+#include "ocp/objective/ocp_objective.h"
 
 namespace apps {
 namespace {

@@ -1,6 +1,6 @@
 // The subcommands of dmoc (README "Command line"). Each returns the process exit code:
 //   0 success, 1 numerical failure (integration, optimiser), 2 invalid input (thrown as
-//   dae::InputError and reported by main as one line).
+//   common::InputError and reported by main as one line).
 #pragma once
 
 #include <string>

@@ -11,7 +11,7 @@
 #include "apps/commands.h"
 #include "apps/outputs.h"
 #include "apps/plot.h"
-#include "dae/input_error.h"
+#include "common/input_error.h"
 
 namespace apps {
 namespace {
@@ -21,7 +21,7 @@ nlohmann::json ReadSummary(const std::string& dir) {
   try {
     return nlohmann::json::parse(ReadWholeFile(path));
   } catch (const nlohmann::json::exception& e) {
-    throw dae::InputError(path, std::string("not valid JSON: ") + e.what());
+    throw common::InputError(path, std::string("not valid JSON: ") + e.what());
   }
 }
 
@@ -44,10 +44,10 @@ int RunCompare(const std::string& dir_a, const std::string& dir_b, bool plot,
   const nlohmann::json sa = ReadSummary(dir_a), sb = ReadSummary(dir_b);
   const CsvTable a = ReadCsv(dir_a + "/trajectory.csv"), b = ReadCsv(dir_b + "/trajectory.csv");
   const int ta = a.Column("t"), tb = b.Column("t");
-  if (ta < 0) throw dae::InputError(dir_a + "/trajectory.csv", "no column 't'");
-  if (tb < 0) throw dae::InputError(dir_b + "/trajectory.csv", "no column 't'");
+  if (ta < 0) throw common::InputError(dir_a + "/trajectory.csv", "no column 't'");
+  if (tb < 0) throw common::InputError(dir_b + "/trajectory.csv", "no column 't'");
   if (a.rows.empty() || b.rows.empty()) {
-    throw dae::InputError(a.rows.empty() ? dir_a : dir_b, "trajectory.csv has no rows");
+    throw common::InputError(a.rows.empty() ? dir_a : dir_b, "trajectory.csv has no rows");
   }
 
   fmt::print("A: {} ({} of {})\nB: {} ({} of {})\n", dir_a, sa.value("command", "?"),

@@ -10,8 +10,8 @@
 #include "apps/outputs.h"
 #include "apps/problem_builder.h"
 #include "apps/problem_file.h"
-#include "dae/input_error.h"
-#include "ocp/cost_terms.h"
+#include "common/input_error.h"
+#include "ocp/problem/cost_terms.h"
 
 namespace apps {
 namespace {
@@ -120,30 +120,30 @@ bool IsJsonPath(const std::string& path) {
 
 Eigen::VectorXd CoefficientsFromSummary(const LoadedProblem& p, const std::string& summary) {
   std::ifstream in(summary);
-  if (!in) throw dae::InputError(summary, "cannot be read");
+  if (!in) throw common::InputError(summary, "cannot be read");
   const nlohmann::json s = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (s.is_discarded()) throw dae::InputError(summary, "not valid JSON");
+  if (s.is_discarded()) throw common::InputError(summary, "not valid JSON");
   if (!s.is_object() || !s.contains("control") || !s["control"].is_object() ||
       !s["control"].contains("coefficients") || !s["control"]["coefficients"].is_array()) {
-    throw dae::InputError(summary, "control.coefficients: missing (not the summary.json of a solve)");
+    throw common::InputError(summary, "control.coefficients: missing (not the summary.json of a solve)");
   }
   const nlohmann::json& control = s["control"];
   const ocp::ControlParameterization par = p.problem.MakeParameterization();
   const std::string kind = control.value("parameterization", "");
   const int intervals = control.value("intervals", -1);
   if (kind != ocp::ControlKindName(par.kind()) || intervals != par.intervals()) {
-    throw dae::InputError(summary, "control: " + kind + " on " + std::to_string(intervals) +
+    throw common::InputError(summary, "control: " + kind + " on " + std::to_string(intervals) +
                                        " intervals, the problem has " +
                                        ocp::ControlKindName(par.kind()) + " on " +
                                        std::to_string(par.intervals()));
   }
   std::vector<double> c;
   for (const nlohmann::json& x : control["coefficients"]) {
-    if (!x.is_number()) throw dae::InputError(summary, "control.coefficients: not a number");
+    if (!x.is_number()) throw common::InputError(summary, "control.coefficients: not a number");
     c.push_back(x.get<double>());
   }
   if (static_cast<int>(c.size()) != par.num_parameters()) {
-    throw dae::InputError(summary, "control.coefficients: " + std::to_string(c.size()) +
+    throw common::InputError(summary, "control.coefficients: " + std::to_string(c.size()) +
                                        " values, the problem has " +
                                        std::to_string(par.num_parameters()));
   }
@@ -172,12 +172,12 @@ std::unique_ptr<dae::ControlFunction> TabulatedControlFromCsv(const LoadedProble
                                                               const std::string& csv) {
   const CsvTable table = ReadCsv(csv);
   const int tcol = table.Column("t");
-  if (tcol < 0) throw dae::InputError(csv, "no column 't'");
-  if (table.rows.empty()) throw dae::InputError(csv, "no rows");
+  if (tcol < 0) throw common::InputError(csv, "no column 't'");
+  if (table.rows.empty()) throw common::InputError(csv, "no rows");
   std::vector<double> t;
   for (const auto& row : table.rows) {
     if (!t.empty() && !(row[tcol] > t.back())) {
-      throw dae::InputError(csv, "t must increase, got " + std::to_string(row[tcol]) +
+      throw common::InputError(csv, "t must increase, got " + std::to_string(row[tcol]) +
                                      " after " + std::to_string(t.back()));
     }
     t.push_back(row[tcol]);
@@ -187,7 +187,7 @@ std::unique_ptr<dae::ControlFunction> TabulatedControlFromCsv(const LoadedProble
   for (size_t j = 0; j < inputs.size(); ++j) {
     const int col = table.Column(inputs[j]);
     if (col < 0) {
-      throw dae::InputError(csv, "no column for input '" + inputs[j] + "' of " + p.spec.file);
+      throw common::InputError(csv, "no column for input '" + inputs[j] + "' of " + p.spec.file);
     }
     for (size_t k = 0; k < table.rows.size(); ++k) u(j, k) = table.rows[k][col];
   }

@@ -11,7 +11,7 @@
 #include "dae/descriptor_model.h"
 #include "dae/forward_integrator.h"
 #include "dae/trajectory.h"
-#include "ocp/problem.h"
+#include "ocp/problem/problem.h"
 
 namespace apps {
 
@@ -22,7 +22,7 @@ struct LoadedProblem {
   ocp::Problem problem;
 };
 
-// Reads, overrides, parses, builds the model and the problem. Throws dae::InputError with the
+// Reads, overrides, parses, builds the model and the problem. Throws common::InputError with the
 // file in every message.
 LoadedProblem LoadProblem(const std::string& file, const std::vector<std::string>& overrides);
 
@@ -43,7 +43,7 @@ struct SimulationResult {
   double wall_seconds = 0.0;
 };
 
-// Makes the initial state consistent (InputError if it cannot be), integrates with the file's
+// Makes the initial state consistent (common::InputError if it cannot be), integrates with the file's
 // integrator options and evaluates J along the way (the running cost as an IDAS quadrature).
 SimulationResult Simulate(const LoadedProblem& p, const dae::ControlFunction& u);
 
@@ -55,7 +55,7 @@ std::unique_ptr<dae::ControlFunction> CoefficientControl(const LoadedProblem& p,
                                                          const Eigen::VectorXd& c);
 
 // The coefficients a solve wrote into its summary.json ("control.coefficients"): exact for
-// every kind, where a trajectory.csv's samples are not for the cubic spline. Throws InputError
+// every kind, where a trajectory.csv's samples are not for the cubic spline. Throws common::InputError
 // naming the file when they are missing or the summary's control (kind, intervals, count)
 // differs from the problem's.
 Eigen::VectorXd CoefficientsFromSummary(const LoadedProblem& p, const std::string& summary);
@@ -65,7 +65,7 @@ bool IsJsonPath(const std::string& path);
 
 // A control read from a CSV file with a column t and one column per input (other columns are
 // ignored, so a trajectory.csv of an earlier run works): linear interpolation in t, constant
-// beyond the first and last rows, breakpoints at the interior sample times. Throws InputError
+// beyond the first and last rows, breakpoints at the interior sample times. Throws common::InputError
 // naming the file when a column is missing or t is not increasing.
 std::unique_ptr<dae::ControlFunction> TabulatedControlFromCsv(const LoadedProblem& p,
                                                               const std::string& csv);

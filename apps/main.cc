@@ -8,7 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "apps/commands.h"
-#include "dae/input_error.h"
+#include "common/input_error.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"dmoc: optimal control of planar multibody systems in descriptor coordinates"};
@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
     if (reference->parsed()) return apps::RunReference(run);
     if (compare->parsed()) return apps::RunCompare(dir_a, dir_b, compare_plot, compare_columns);
     if (batch_cmd->parsed()) return apps::RunBatch(batch);
-  } catch (const dae::InputError& e) {
+  } catch (const common::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return apps::kExitInputError;
   } catch (const std::exception& e) {

@@ -11,7 +11,7 @@
 
 namespace apps {
 
-// Builds and finalizes the model. A dae::InputError from the model (a redundant joint, ...) is
+// Builds and finalizes the model. A common::InputError from the model (a redundant joint, ...) is
 // re-thrown with the file in front: "<file>: joint 'tie': ...".
 dae::DescriptorModel BuildModel(const ProblemSpec& spec);
 
@@ -21,22 +21,22 @@ void HeldIndices(const ProblemSpec& spec, std::vector<int>* held_q, std::vector<
 // Index of a name in a list, -1 if absent.
 int IndexOf(const std::vector<std::string>& names, const std::string& name);
 
-// Runs f and re-throws a dae::InputError whose `where` lacks the file with the file in front.
+// Runs f and re-throws a common::InputError whose `where` lacks the file with the file in front.
 template <typename F>
 auto WithFile(const std::string& file, F&& f) -> decltype(f());
 
 }  // namespace apps
 
-#include "dae/input_error.h"
+#include "common/input_error.h"
 
 namespace apps {
 template <typename F>
 auto WithFile(const std::string& file, F&& f) -> decltype(f()) {
   try {
     return f();
-  } catch (const dae::InputError& e) {
+  } catch (const common::InputError& e) {
     if (e.where().compare(0, file.size(), file) == 0) throw;
-    throw dae::InputError(e.where().empty() ? file : file + ": " + e.where(), e.problem());
+    throw common::InputError(e.where().empty() ? file : file + ": " + e.where(), e.problem());
   }
 }
 }  // namespace apps

@@ -14,7 +14,7 @@
 
 #include <fmt/format.h>
 
-#include "dae/input_error.h"
+#include "common/input_error.h"
 
 namespace apps {
 
@@ -30,7 +30,7 @@ void MakeDirectories(const std::string& dir) {
     const size_t slash = dir.find('/', start);
     partial = dir.substr(0, slash == std::string::npos ? dir.size() : slash);
     if (!partial.empty() && ::mkdir(partial.c_str(), 0777) != 0 && errno != EEXIST) {
-      throw dae::InputError(dir, std::string("cannot create the directory: ") +
+      throw common::InputError(dir, std::string("cannot create the directory: ") +
                                      std::strerror(errno));
     }
     if (slash == std::string::npos) break;
@@ -38,7 +38,7 @@ void MakeDirectories(const std::string& dir) {
   }
   struct stat st;
   if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
-    throw dae::InputError(dir, "exists and is not a directory");
+    throw common::InputError(dir, "exists and is not a directory");
   }
 }
 
@@ -51,7 +51,7 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
   name.push_back('\0');
   const int fd = ::mkstemp(name.data());
   if (fd < 0) {
-    throw dae::InputError(path, std::string("cannot create a temporary file: ") +
+    throw common::InputError(path, std::string("cannot create a temporary file: ") +
                                     std::strerror(errno));
   }
   tmp = name.data();
@@ -73,13 +73,13 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
   if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
     const int err = ok ? errno : saved;
     ::unlink(tmp.c_str());
-    throw dae::InputError(path, std::string("cannot write the file: ") + std::strerror(err));
+    throw common::InputError(path, std::string("cannot write the file: ") + std::strerror(err));
   }
 }
 
 std::string ReadWholeFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw dae::InputError(path, "cannot open the file");
+  if (!in) throw common::InputError(path, "cannot open the file");
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
@@ -151,7 +151,7 @@ CsvTable ReadCsv(const std::string& path) {
       continue;
     }
     if (cells.size() != table.columns.size()) {
-      throw dae::InputError(where, "expected " + std::to_string(table.columns.size()) +
+      throw common::InputError(where, "expected " + std::to_string(table.columns.size()) +
                                        " values, got " + std::to_string(cells.size()));
     }
     std::vector<double> row;
@@ -159,14 +159,14 @@ CsvTable ReadCsv(const std::string& path) {
       char* end = nullptr;
       const double value = std::strtod(cells[i].c_str(), &end);
       if (cells[i].empty() || *end != '\0') {
-        throw dae::InputError(where, "column '" + table.columns[i] + "': not a number: '" +
+        throw common::InputError(where, "column '" + table.columns[i] + "': not a number: '" +
                                          cells[i] + "'");
       }
       row.push_back(value);
     }
     table.rows.push_back(std::move(row));
   }
-  if (table.columns.empty()) throw dae::InputError(path, "the file is empty");
+  if (table.columns.empty()) throw common::InputError(path, "the file is empty");
   return table;
 }
 

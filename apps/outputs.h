@@ -16,14 +16,14 @@
 
 namespace apps {
 
-// Creates the directory (and parents). Throws dae::InputError(dir, ...) if that fails.
+// Creates the directory (and parents). Throws common::InputError(dir, ...) if that fails.
 void MakeDirectories(const std::string& dir);
 
 // Writes `content` to `path` atomically (temporary file in the same directory, rename).
-// Throws dae::InputError(path, ...) on failure, leaving no temporary file behind.
+// Throws common::InputError(path, ...) on failure, leaving no temporary file behind.
 void WriteFileAtomically(const std::string& path, const std::string& content);
 
-// Reads a whole file; throws dae::InputError(path, ...) when it cannot be read.
+// Reads a whole file; throws common::InputError(path, ...) when it cannot be read.
 std::string ReadWholeFile(const std::string& path);
 
 // Column names of trajectory.csv: t, inputs, coordinates, velocities, multipliers.
@@ -39,7 +39,7 @@ struct CsvTable {
   std::vector<std::vector<double>> rows;
   int Column(const std::string& name) const;  // -1 if absent
 };
-// Throws dae::InputError("<path>:<line>", ...) on a malformed file.
+// Throws common::InputError("<path>:<line>", ...) on a malformed file.
 CsvTable ReadCsv(const std::string& path);
 
 // The multiplier sign convention, stated in every summary.json.

@@ -3,7 +3,7 @@
 #include <vector>
 
 #include "apps/suggest.h"
-#include "dae/input_error.h"
+#include "common/input_error.h"
 
 namespace apps {
 namespace {
@@ -30,21 +30,21 @@ std::string Join(const std::vector<std::string>& parts, size_t begin, size_t end
 void ApplyOverride(YAML::Node root, const std::string& assignment, const std::string& file) {
   const std::string where = file + ": --set " + assignment;
   const size_t eq = assignment.find('=');
-  if (eq == std::string::npos) throw dae::InputError(where, "expected PATH=VALUE");
+  if (eq == std::string::npos) throw common::InputError(where, "expected PATH=VALUE");
   const std::string path = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
-  if (path.empty()) throw dae::InputError(where, "the path before '=' is empty");
-  if (text.empty()) throw dae::InputError(where, "the value after '=' is empty");
+  if (path.empty()) throw common::InputError(where, "the path before '=' is empty");
+  if (text.empty()) throw common::InputError(where, "the value after '=' is empty");
   YAML::Node value;
   try {
     value = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw dae::InputError(where, "the value is not valid YAML: " + e.msg);
+    throw common::InputError(where, "the value is not valid YAML: " + e.msg);
   }
 
   const std::vector<std::string> parts = Split(path);
   for (const std::string& p : parts) {
-    if (p.empty()) throw dae::InputError(where, "empty component in path '" + path + "'");
+    if (p.empty()) throw common::InputError(where, "empty component in path '" + path + "'");
   }
   YAML::Node node = root;
   size_t i = 0;
@@ -56,7 +56,7 @@ void ApplyOverride(YAML::Node root, const std::string& assignment, const std::st
       bool numeric = p.find_first_not_of("0123456789") == std::string::npos;
       if (numeric) index = std::stoul(p);
       if (!numeric || index >= node.size()) {
-        throw dae::InputError(where, here + " is a list of " + std::to_string(node.size()) +
+        throw common::InputError(where, here + " is a list of " + std::to_string(node.size()) +
                                          " items: expected an index 0.." +
                                          std::to_string(node.size() - 1) + ", got '" + p + "'");
       }
@@ -70,7 +70,7 @@ void ApplyOverride(YAML::Node root, const std::string& assignment, const std::st
       continue;
     }
     if (!node.IsMap()) {
-      throw dae::InputError(where, here + " is a single value, it has no '" + parts[i] + "'");
+      throw common::InputError(where, here + " is a single value, it has no '" + parts[i] + "'");
     }
     // Longest key made of parts[i..j) that the map holds.
     std::vector<std::string> keys;
@@ -84,7 +84,7 @@ void ApplyOverride(YAML::Node root, const std::string& assignment, const std::st
     }
     if (match == 0) {
       if (i + 1 < parts.size() || parts[i].empty()) {
-        throw dae::InputError(where, "no '" + parts[i] + "' in " + here +
+        throw common::InputError(where, "no '" + parts[i] + "' in " + here +
                                          DidYouMean(parts[i], keys));
       }
       node[parts[i]] = value;  // a new key; the parser judges it

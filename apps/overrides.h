@@ -14,7 +14,7 @@
 
 namespace apps {
 
-// Throws dae::InputError("<file>: --set <assignment>", what) on a malformed assignment or an
+// Throws common::InputError("<file>: --set <assignment>", what) on a malformed assignment or an
 // unknown path (with a "did you mean" for near misses).
 void ApplyOverride(YAML::Node root, const std::string& assignment, const std::string& file);
 

@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 
 #include "apps/outputs.h"
-#include "dae/input_error.h"
+#include "common/input_error.h"
 
 namespace apps {
 namespace {
@@ -213,7 +213,7 @@ void WritePng(const Figure& fig, const std::string& path, int width, int height)
   const cairo_status_t status = cairo_surface_write_to_png_stream(surface, AppendToString, &png);
   cairo_surface_destroy(surface);
   if (status != CAIRO_STATUS_SUCCESS) {
-    throw dae::InputError(path, std::string("cannot render the plot: ") +
+    throw common::InputError(path, std::string("cannot render the plot: ") +
                                     cairo_status_to_string(status));
   }
   WriteFileAtomically(path, png);

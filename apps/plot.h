@@ -22,7 +22,7 @@ struct Figure {
   std::vector<PlotSeries> series;
 };
 
-// Renders and writes the PNG atomically. Throws dae::InputError(path, ...) if writing fails.
+// Renders and writes the PNG atomically. Throws common::InputError(path, ...) if writing fails.
 void WritePng(const Figure& figure, const std::string& path, int width = 900, int height = 540);
 
 // Tick positions covering [lo, hi] with about `target` steps of 1, 2 or 5 x 10^k.

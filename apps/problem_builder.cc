@@ -2,7 +2,7 @@
 
 #include "apps/model_builder.h"
 #include "apps/suggest.h"
-#include "dae/input_error.h"
+#include "common/input_error.h"
 
 namespace apps {
 namespace {
@@ -32,7 +32,7 @@ Selected SelectReactions(const ProblemSpec& spec, const CostTermSpec& term,
     const std::vector<std::string> suffixes = model.constraint(k).multiplier_suffixes();
     for (const std::string& c : term.components) {
       if (IndexOf(suffixes, c) < 0) {
-        throw dae::InputError(spec.file + ": " + term.path + ".components",
+        throw common::InputError(spec.file + ": " + term.path + ".components",
                               "joint '" + term.names[i] + "' has no multiplier '" + c + "'" +
                                   DidYouMean(c, suffixes) + "; its multipliers: " +
                                   QuotedList(suffixes));

@@ -7,11 +7,11 @@
 
 #include "apps/problem_spec.h"
 #include "dae/descriptor_model.h"
-#include "ocp/problem.h"
+#include "ocp/problem/problem.h"
 
 namespace apps {
 
-// Throws dae::InputError with the file in front (a reaction component the joint lacks, ...).
+// Throws common::InputError with the file in front (a reaction component the joint lacks, ...).
 ocp::Problem BuildProblem(const ProblemSpec& spec,
                           std::shared_ptr<const dae::DescriptorModel> model);
 

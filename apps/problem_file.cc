@@ -1,6 +1,6 @@
 #include "apps/problem_file.h"
 
-#include "ocp/control_parameterization.h"
+#include "ocp/problem/control_parameterization.h"
 
 #include <cmath>
 #include <fstream>
@@ -12,8 +12,8 @@
 #include "apps/overrides.h"
 #include "apps/spec_node.h"
 #include "apps/suggest.h"
-#include "dae/input_error.h"
-#include "ocp/control_parameterization.h"
+#include "common/input_error.h"
+#include "ocp/problem/control_parameterization.h"
 
 namespace apps {
 
@@ -697,15 +697,15 @@ std::vector<std::string> ProblemSpec::BodyNames() const {
 
 YAML::Node LoadYamlFile(const std::string& file) {
   std::ifstream in(file);
-  if (!in) throw dae::InputError(file, "cannot open the file");
+  if (!in) throw common::InputError(file, "cannot open the file");
   try {
     return YAML::Load(in);
   } catch (const YAML::ParserException& e) {
-    throw dae::InputError(file + ": line " + std::to_string(e.mark.line + 1) + ", column " +
+    throw common::InputError(file + ": line " + std::to_string(e.mark.line + 1) + ", column " +
                               std::to_string(e.mark.column + 1),
                           "YAML syntax error: " + e.msg);
   } catch (const YAML::Exception& e) {
-    throw dae::InputError(file, "cannot read the file: " + e.msg);
+    throw common::InputError(file, "cannot read the file: " + e.msg);
   }
 }
 

@@ -1,7 +1,7 @@
 // Reading a problem file (YAML; JSON is accepted as the YAML subset it is) into a ProblemSpec.
 // The format is documented in the README ("Problem files"). Reading is strict: unknown keys,
 // missing fields, wrong types, unknown names, non-positive masses and inertias, tf <= t0, NaN or
-// Inf all throw dae::InputError with where = "<file>: <dotted path>".
+// Inf all throw common::InputError with where = "<file>: <dotted path>".
 #pragma once
 
 #include <string>
@@ -16,7 +16,7 @@ namespace apps {
 // Loads `file`, applies the `--set` overrides in order (overrides.h), parses.
 ProblemSpec ReadProblemFile(const std::string& file, const std::vector<std::string>& overrides);
 
-// Loads a YAML file; throws InputError for a missing file or a syntax error (with line and
+// Loads a YAML file; throws common::InputError for a missing file or a syntax error (with line and
 // column).
 YAML::Node LoadYamlFile(const std::string& file);
 

@@ -14,7 +14,7 @@
 
 #include "dae/descriptor_model.h"
 #include "dae/integrator_options.h"
-#include "ocp/control_parameterization.h"
+#include "ocp/problem/control_parameterization.h"
 #include "ocp/solver_options.h"
 
 namespace apps {

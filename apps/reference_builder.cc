@@ -7,7 +7,7 @@
 #include "apps/model_builder.h"
 #include "apps/spec_node.h"
 #include "apps/suggest.h"
-#include "dae/input_error.h"
+#include "common/input_error.h"
 #include "problems/minimal/minimal_model.h"
 
 namespace apps {
@@ -23,7 +23,7 @@ class Mapper {
   explicit Mapper(const LoadedProblem& p) : s_(p.spec) {}
 
   [[noreturn]] void Fail(const std::string& path, const std::string& what) const {
-    throw dae::InputError(s_.file + ": " + path,
+    throw common::InputError(s_.file + ": " + path,
                           what + " (reference model '" + s_.reference_model + "')");
   }
   void Expect(bool ok, const std::string& path, const std::string& what) const {
@@ -232,7 +232,7 @@ class Mapper {
 
 problems::ReferenceProblem BuildReferenceProblem(const LoadedProblem& p) {
   if (p.spec.reference_model.empty()) {
-    throw dae::InputError(p.spec.file, "names no minimal-coordinate model (reference.model)");
+    throw common::InputError(p.spec.file, "names no minimal-coordinate model (reference.model)");
   }
   return Mapper(p).Build();
 }

@@ -4,7 +4,7 @@
 // tf, weights, targets), so `--set` reaches the reference too. The file must have the family's
 // shape (bodies, joints, uniform-rod inertias, which multipliers the cost counts, terminal
 // targets on the reference's q(theta_target)); anything the reference cannot represent is an
-// InputError naming the file and the entry.
+// common::InputError naming the file and the entry.
 #pragma once
 
 #include "apps/loaded_problem.h"

@@ -7,7 +7,7 @@
 #include "apps/model_builder.h"
 #include "apps/reference_builder.h"
 #include "apps/run_outputs.h"
-#include "dae/input_error.h"
+#include "common/input_error.h"
 
 #include "problems/reference/solve_reference.h"
 

@@ -4,7 +4,7 @@
 
 #include "apps/outputs.h"
 #include "apps/plot.h"
-#include "ocp/control_parameterization.h"
+#include "ocp/problem/control_parameterization.h"
 
 namespace apps {
 namespace {

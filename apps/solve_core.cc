@@ -6,7 +6,7 @@
 
 #include "apps/model_builder.h"
 #include "dae/forward_integrator.h"
-#include "ocp/control_parameterization.h"
+#include "ocp/problem/control_parameterization.h"
 #include "ocp/solution.h"
 #include "ocp/solve.h"
 #include "ocp/solver_summary.h"

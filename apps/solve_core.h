@@ -22,7 +22,7 @@ struct SolveOutcome {
 
 // With log, prints the iteration table to stdout as the solve runs. threads: what the solve may
 // borrow beside its own (ocp::SolverOptions::thread_budget; null: nothing). Throws
-// dae::InputError for invalid input only; numerical trouble is reported in the outcome.
+// common::InputError for invalid input only; numerical trouble is reported in the outcome.
 // initial: the control coefficients to start from (empty: the file's initial guess).
 SolveOutcome SolveLoaded(const LoadedProblem& p, bool log, ocp::ThreadBudget* threads = nullptr,
                          const Eigen::VectorXd& initial = Eigen::VectorXd());

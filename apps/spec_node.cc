@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 
 #include "apps/suggest.h"
-#include "dae/input_error.h"
+#include "common/input_error.h"
 
 namespace apps {
 
@@ -21,7 +21,7 @@ SpecNode::SpecNode(YAML::Node node, std::string file, std::string path,
 
 std::string SpecNode::where() const { return path_.empty() ? file_ : file_ + ": " + path_; }
 
-void SpecNode::Fail(const std::string& what) const { throw dae::InputError(where(), what); }
+void SpecNode::Fail(const std::string& what) const { throw common::InputError(where(), what); }
 
 std::string SpecNode::Describe() const {
   if (!node_.IsDefined() || node_.IsNull()) return "nothing";

@@ -1,5 +1,5 @@
 // A YAML node together with its dotted path in the file, for strict reading with messages of
-// the form "<file>: <path>: <what is wrong>" (thrown as dae::InputError). Paths use the same
+// the form "<file>: <path>: <what is wrong>" (thrown as common::InputError). Paths use the same
 // dotted form as `--set` (sequence items by index: cost.running.1.weight), so a path from a
 // message can be pasted into an override.
 #pragma once

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <string>
 
-#include "dae/input_error.h"
+#include "common/input_error.h"
 
 namespace dae {
 namespace {
@@ -24,7 +24,7 @@ std::vector<int> FreeIndices(int n, const std::vector<int>& held, const char* wh
   std::vector<char> is_held(n, 0);
   for (int i : held) {
     if (i < 0 || i >= n)
-      throw InputError(kWhere, std::string("held ") + what + " index " + std::to_string(i) +
+      throw common::InputError(kWhere, std::string("held ") + what + " index " + std::to_string(i) +
                                    " out of range [0, " + std::to_string(n) + ")");
     is_held[i] = 1;
   }
@@ -74,7 +74,7 @@ SparseMatrix SparseColumns(const SparseMatrix& a, const std::vector<int>& cols) 
 }
 
 // Solves the M-weighted minimum-norm problem  min 1/2 d^T M_F d  s.t.  G_F d = b  for the free
-// coordinates F: d = M_F^-1 G_F^T nu, S nu = b with S = G_F M_F^-1 G_F^T. Throws InputError if
+// coordinates F: d = M_F^-1 G_F^T nu, S nu = b with S = G_F M_F^-1 G_F^T. Throws common::InputError if
 // G_F has dependent rows, naming the joint of the first dependent row. Sparse (no dense work
 // that grows with the model) unless S looks singular.
 Eigen::VectorXd MinNormCorrection(const DescriptorModel& model, const SparseMatrix& g_sparse,
@@ -95,7 +95,7 @@ Eigen::VectorXd MinNormCorrection(const DescriptorModel& model, const SparseMatr
   qr.setThreshold(1e-10);
   if (qr.rank() < gf.rows()) {
     const int row = qr.colsPermutation().indices()[qr.rank()];
-    throw InputError(kWhere, JointOfRow(model, row) + " cannot be satisfied " + context +
+    throw common::InputError(kWhere, JointOfRow(model, row) + " cannot be satisfied " + context +
                                  ": its constraint rows depend on the others (Phi_q has rank " +
                                  std::to_string(qr.rank()) + " < " + std::to_string(gf.rows()) +
                                  " on the free coordinates)");
@@ -145,7 +145,7 @@ void SolveAugmentedSystem(const DescriptorModel& model, const Eigen::VectorXd& q
   qr.setThreshold(1e-10);
   if (qr.rank() < nl) {
     const int row = qr.colsPermutation().indices()[qr.rank()];
-    throw InputError(kWhere, JointOfRow(model, row) +
+    throw common::InputError(kWhere, JointOfRow(model, row) +
                                  ": the constraint Jacobian loses full row rank here (rank " +
                                  std::to_string(qr.rank()) + " < " + std::to_string(nl) +
                                  "), so the multipliers are not determined");
@@ -162,13 +162,13 @@ ConsistentState ProjectToConsistentState(const DescriptorModel& model, double t,
                                          const ConsistencyOptions& options) {
   const int nq = model.nq(), nl = model.nlambda();
   if (q0.size() != nq || v0.size() != nq)
-    throw InputError(kWhere, "q and v must have " + std::to_string(nq) + " entries (got " +
+    throw common::InputError(kWhere, "q and v must have " + std::to_string(nq) + " entries (got " +
                                  std::to_string(q0.size()) + " and " + std::to_string(v0.size()) +
                                  ")");
   if (u.size() != model.nu())
-    throw InputError(kWhere, "the control must have " + std::to_string(model.nu()) +
+    throw common::InputError(kWhere, "the control must have " + std::to_string(model.nu()) +
                                  " entries (got " + std::to_string(u.size()) + ")");
-  if (!q0.allFinite() || !v0.allFinite()) throw InputError(kWhere, "q or v is not finite");
+  if (!q0.allFinite() || !v0.allFinite()) throw common::InputError(kWhere, "q or v is not finite");
   ModelData data = model.CreateData();
   const Eigen::VectorXd minv = model.mass_diagonal().cwiseInverse();
   const Eigen::VectorXd zero_l = Eigen::VectorXd::Zero(nl);
@@ -231,7 +231,7 @@ ConsistentState ProjectToConsistentState(const DescriptorModel& model, double t,
     if (!(res <= tol)) {
       int row = 0;
       data.phi.cwiseAbs().maxCoeff(&row);
-      throw InputError(kWhere, "cannot satisfy " + JointOfRow(model, row) + " (|Phi| = " +
+      throw common::InputError(kWhere, "cannot satisfy " + JointOfRow(model, row) + " (|Phi| = " +
                                    Format(res) + " after " + std::to_string(it) + " iterations)");
     }
   }
@@ -239,7 +239,7 @@ ConsistentState ProjectToConsistentState(const DescriptorModel& model, double t,
     int i = 0;
     const double move = (x.q - q0).cwiseAbs().maxCoeff(&i);
     if (move > options.max_correction)
-      throw InputError(kWhere, BodyOfCoordinate(model, i, false) + " must move by " + Format(move) +
+      throw common::InputError(kWhere, BodyOfCoordinate(model, i, false) + " must move by " + Format(move) +
                                    " to satisfy the constraints (more than " +
                                    Format(options.max_correction) +
                                    "): the initial state is inconsistent");
@@ -255,7 +255,7 @@ ConsistentState ProjectToConsistentState(const DescriptorModel& model, double t,
     int i = 0;
     const double change = (x.v - v0).cwiseAbs().maxCoeff(&i);
     if (change > options.max_correction)
-      throw InputError(kWhere,
+      throw common::InputError(kWhere,
                        BodyOfCoordinate(model, i, true) + " must change its velocity by " +
                            Format(change) + " to satisfy the velocity constraints (more than " +
                            Format(options.max_correction) + "): the initial state is inconsistent");

@@ -23,12 +23,12 @@ struct ConsistencyOptions {
   int max_iterations = 50;
   // |Phi|_inf accepted as satisfied, relative to max(1, |q|_inf).
   double position_tolerance = 1e-13;
-  // A coordinate (or velocity) moving by more than this is an inconsistent input (InputError).
+  // A coordinate (or velocity) moving by more than this is an inconsistent input (common::InputError).
   double max_correction = 1e-2;
 };
 
 // Steps 1-3 above. u is the control value at t (the segment's one-sided value at a breakpoint).
-// Throws InputError ("initial state: ...") naming the joint that cannot be satisfied, the body
+// Throws common::InputError ("initial state: ...") naming the joint that cannot be satisfied, the body
 // that would have to move too far, or the joint whose rows become dependent given the held set.
 ConsistentState ProjectToConsistentState(const DescriptorModel& model, double t,
                                          const Eigen::VectorXd& q0, const Eigen::VectorXd& v0,
@@ -36,7 +36,7 @@ ConsistentState ProjectToConsistentState(const DescriptorModel& model, double t,
                                          const std::vector<int>& held_v,
                                          const ConsistencyOptions& options);
 
-// Step 3 alone: a = q'' and lambda at a consistent (q, v). Throws InputError naming a joint if
+// Step 3 alone: a = q'' and lambda at a consistent (q, v). Throws common::InputError naming a joint if
 // Phi_q loses full row rank at q.
 void SolveAugmentedSystem(const DescriptorModel& model, const Eigen::VectorXd& q,
                           const Eigen::VectorXd& v, const Eigen::VectorXd& u, ModelData* data,

@@ -8,7 +8,7 @@
 
 #include <Eigen/QR>
 
-#include "dae/input_error.h"
+#include "common/input_error.h"
 
 namespace dae {
 
@@ -57,7 +57,7 @@ void Gather(const std::vector<int>& bodies, const Vector& x, Eigen::VectorXd* lo
 template <typename Vector>
 void CheckSize(const char* what, const Vector& x, int expected) {
   if (x.size() != expected) {
-    throw InputError("DescriptorModel", std::string(what) + " has size " +
+    throw common::InputError("DescriptorModel", std::string(what) + " has size " +
                                             std::to_string(x.size()) + ", expected " +
                                             std::to_string(expected));
   }
@@ -88,12 +88,12 @@ struct DescriptorModel::Impl {
   int nq() const { return 3 * static_cast<int>(bodies.size()); }
   void RequireFinalized(const char* what) const {
     if (!finalized) {
-      throw InputError("DescriptorModel", std::string(what) + " needs Finalize() first");
+      throw common::InputError("DescriptorModel", std::string(what) + " needs Finalize() first");
     }
   }
   void RequireBuilding(const char* what) const {
     if (finalized) {
-      throw InputError("DescriptorModel", std::string(what) + " after Finalize()");
+      throw common::InputError("DescriptorModel", std::string(what) + " after Finalize()");
     }
   }
   void Validate() const;
@@ -124,13 +124,13 @@ int DescriptorModel::AddBody(const Body& body) {
 
 void DescriptorModel::AddConstraint(std::unique_ptr<Constraint> constraint) {
   impl_->RequireBuilding("AddConstraint");
-  if (!constraint) throw InputError("DescriptorModel", "AddConstraint: null constraint");
+  if (!constraint) throw common::InputError("DescriptorModel", "AddConstraint: null constraint");
   impl_->constraints.push_back(std::move(constraint));
 }
 
 void DescriptorModel::AddForceElement(std::unique_ptr<ForceElement> force) {
   impl_->RequireBuilding("AddForceElement");
-  if (!force) throw InputError("DescriptorModel", "AddForceElement: null force element");
+  if (!force) throw common::InputError("DescriptorModel", "AddForceElement: null force element");
   impl_->forces.push_back(std::move(force));
 }
 
@@ -142,44 +142,44 @@ int DescriptorModel::AddInput(const Input& input) {
 
 void DescriptorModel::SetGravity(const Eigen::Vector2d& g) {
   impl_->RequireBuilding("SetGravity");
-  if (!g.allFinite()) throw InputError("model", "gravity must be finite");
+  if (!g.allFinite()) throw common::InputError("model", "gravity must be finite");
   impl_->gravity = g;
 }
 
 void DescriptorModel::Impl::Validate() const {
-  if (bodies.empty()) throw InputError("model", "at least one body is needed");
+  if (bodies.empty()) throw common::InputError("model", "at least one body is needed");
   const int nb = static_cast<int>(bodies.size());
 
   std::unordered_set<std::string> names;
   for (int b = 0; b < nb; ++b) {
     const Body& body = bodies[b];
-    if (body.name.empty()) throw InputError("body #" + std::to_string(b), "name is empty");
+    if (body.name.empty()) throw common::InputError("body #" + std::to_string(b), "name is empty");
     if (!names.insert(body.name).second) {
-      throw InputError(BodyWhere(body.name), "duplicate body name");
+      throw common::InputError(BodyWhere(body.name), "duplicate body name");
     }
     if (!std::isfinite(body.mass) || body.mass <= 0.0) {
-      throw InputError(BodyWhere(body.name), "mass must be positive, got " + Str(body.mass));
+      throw common::InputError(BodyWhere(body.name), "mass must be positive, got " + Str(body.mass));
     }
     if (!std::isfinite(body.inertia) || body.inertia <= 0.0) {
-      throw InputError(BodyWhere(body.name),
+      throw common::InputError(BodyWhere(body.name),
                        "inertia must be positive, got " + Str(body.inertia));
     }
     if (!body.q0.allFinite() || !body.v0.allFinite()) {
-      throw InputError(BodyWhere(body.name), "initial position and velocity must be finite");
+      throw common::InputError(BodyWhere(body.name), "initial position and velocity must be finite");
     }
   }
 
   // Element body lists: valid, distinct indices, at least one body.
   auto check_bodies = [&](const std::string& where, const std::vector<int>& list) {
-    if (list.empty()) throw InputError(where, "touches no body (both ends on the ground?)");
+    if (list.empty()) throw common::InputError(where, "touches no body (both ends on the ground?)");
     std::set<int> seen;
     for (int b : list) {
       if (b < 0 || b >= nb) {
-        throw InputError(where, "unknown body index " + std::to_string(b) + " (the model has " +
+        throw common::InputError(where, "unknown body index " + std::to_string(b) + " (the model has " +
                                     std::to_string(nb) + " bodies)");
       }
       if (!seen.insert(b).second) {
-        throw InputError(where, "connects body '" + bodies[b].name + "' to itself");
+        throw common::InputError(where, "connects body '" + bodies[b].name + "' to itself");
       }
     }
   };
@@ -188,17 +188,17 @@ void DescriptorModel::Impl::Validate() const {
   int rows = 0;
   for (const auto& c : constraints) {
     const std::string where = JointWhere(c->name());
-    if (c->name().empty()) throw InputError("joint #" + std::to_string(&c - &constraints[0]),
+    if (c->name().empty()) throw common::InputError("joint #" + std::to_string(&c - &constraints[0]),
                                             "name is empty");
-    if (!names.insert(c->name()).second) throw InputError(where, "duplicate joint name");
+    if (!names.insert(c->name()).second) throw common::InputError(where, "duplicate joint name");
     check_bodies(where, c->bodies());
-    if (c->size() <= 0) throw InputError(where, "has no equations");
+    if (c->size() <= 0) throw common::InputError(where, "has no equations");
     if (static_cast<int>(c->multiplier_suffixes().size()) != c->size()) {
-      throw InputError(where, "number of multiplier names differs from the number of equations");
+      throw common::InputError(where, "number of multiplier names differs from the number of equations");
     }
     rows += c->size();
     if (rows > nq()) {
-      throw InputError(where, "more constraint equations than coordinates (" +
+      throw common::InputError(where, "more constraint equations than coordinates (" +
                                   std::to_string(rows) + " equations up to this joint, " +
                                   std::to_string(nq()) + " coordinates)");
     }
@@ -207,27 +207,27 @@ void DescriptorModel::Impl::Validate() const {
   names.clear();
   for (const auto& f : forces) {
     const std::string where = ForceWhere(f->name());
-    if (f->name().empty()) throw InputError("force #" + std::to_string(&f - &forces[0]),
+    if (f->name().empty()) throw common::InputError("force #" + std::to_string(&f - &forces[0]),
                                             "name is empty");
-    if (!names.insert(f->name()).second) throw InputError(where, "duplicate force element name");
+    if (!names.insert(f->name()).second) throw common::InputError(where, "duplicate force element name");
     check_bodies(where, f->bodies());
   }
 
   names.clear();
   for (size_t j = 0; j < inputs.size(); ++j) {
     const Input& in = inputs[j];
-    if (in.name.empty()) throw InputError("input #" + std::to_string(j), "name is empty");
+    if (in.name.empty()) throw common::InputError("input #" + std::to_string(j), "name is empty");
     const std::string where = InputWhere(in.name);
-    if (!names.insert(in.name).second) throw InputError(where, "duplicate input name");
+    if (!names.insert(in.name).second) throw common::InputError(where, "duplicate input name");
     if (in.body < 0 || in.body >= nb) {
-      throw InputError(where, "unknown body index " + std::to_string(in.body) +
+      throw common::InputError(where, "unknown body index " + std::to_string(in.body) +
                                   " (an input must act on a body)");
     }
     if (in.reaction_body != kGround && (in.reaction_body < 0 || in.reaction_body >= nb)) {
-      throw InputError(where, "unknown reaction body index " + std::to_string(in.reaction_body));
+      throw common::InputError(where, "unknown reaction body index " + std::to_string(in.reaction_body));
     }
     if (in.reaction_body == in.body) {
-      throw InputError(where, "reaction body is the body the input acts on");
+      throw common::InputError(where, "reaction body is the body the input acts on");
     }
   }
 }
@@ -251,7 +251,7 @@ void DescriptorModel::Impl::CheckElementOutputs() const {
               static_cast<int>(d.hess.size()) == m;
     for (const auto& h : d.hess) ok = ok && h.rows() == n && h.cols() == n;
     if (!ok) {
-      throw InputError(JointWhere(constraints[k]->name()),
+      throw common::InputError(JointWhere(constraints[k]->name()),
                        "Calc returned blocks of the wrong size for " + std::to_string(m) +
                            " equations on " + std::to_string(n) + " local coordinates");
     }
@@ -265,7 +265,7 @@ void DescriptorModel::Impl::CheckElementOutputs() const {
     forces[e]->Calc(ql, Eigen::VectorXd::Zero(n), &d);
     if (d.force.size() != n || d.d_dq.rows() != n || d.d_dq.cols() != n || d.d_dv.rows() != n ||
         d.d_dv.cols() != n) {
-      throw InputError(ForceWhere(forces[e]->name()),
+      throw common::InputError(ForceWhere(forces[e]->name()),
                        "Calc returned blocks of the wrong size for " + std::to_string(n) +
                            " local coordinates");
     }
@@ -305,11 +305,11 @@ void DescriptorModel::Impl::CheckRank() const {
     const std::string where = JointWhere(constraints[k]->name());
     const int own = rank(jt.middleCols(offsets[k], m));
     if (own < m) {
-      throw InputError(where, "its own constraint rows are linearly dependent at the initial "
+      throw common::InputError(where, "its own constraint rows are linearly dependent at the initial "
                               "configuration (rank " + std::to_string(own) + " of " +
                                   std::to_string(m) + ")");
     }
-    throw InputError(where, "constraint rows are redundant with earlier joints (rank " +
+    throw common::InputError(where, "constraint rows are redundant with earlier joints (rank " +
                                 std::to_string(r) + " of " + std::to_string(rows) +
                                 " up to this joint, at the initial configuration): remove the "
                                 "joint or replace it by one with fewer equations");
@@ -430,7 +430,7 @@ int DescriptorModel::num_bodies() const { return static_cast<int>(impl_->bodies.
 
 const Body& DescriptorModel::body(int i) const {
   if (i < 0 || i >= num_bodies()) {
-    throw InputError("DescriptorModel", "body index " + std::to_string(i) + " out of range");
+    throw common::InputError("DescriptorModel", "body index " + std::to_string(i) + " out of range");
   }
   return impl_->bodies[i];
 }
@@ -444,7 +444,7 @@ int DescriptorModel::FindBody(const std::string& name) const {
 
 const Constraint& DescriptorModel::constraint(int k) const {
   if (k < 0 || k >= num_constraints()) {
-    throw InputError("DescriptorModel", "constraint index " + std::to_string(k) + " out of range");
+    throw common::InputError("DescriptorModel", "constraint index " + std::to_string(k) + " out of range");
   }
   return *impl_->constraints[k];
 }
@@ -455,7 +455,7 @@ int DescriptorModel::num_constraints() const {
 
 int DescriptorModel::constraint_offset(int k) const {
   if (k < 0 || k >= num_constraints()) {
-    throw InputError("DescriptorModel", "constraint index " + std::to_string(k) + " out of range");
+    throw common::InputError("DescriptorModel", "constraint index " + std::to_string(k) + " out of range");
   }
   if (impl_->finalized) return impl_->offsets[k];
   int offset = 0;
@@ -465,7 +465,7 @@ int DescriptorModel::constraint_offset(int k) const {
 
 const Input& DescriptorModel::input(int j) const {
   if (j < 0 || j >= nu()) {
-    throw InputError("DescriptorModel", "input index " + std::to_string(j) + " out of range");
+    throw common::InputError("DescriptorModel", "input index " + std::to_string(j) + " out of range");
   }
   return impl_->inputs[j];
 }
@@ -560,7 +560,7 @@ void DescriptorModel::Impl::CheckData(const ModelData& d) const {
       d.phiT_lambda_q.nonZeros() != phiT_lambda_q_pattern.nonZeros() ||
       d.f_q.nonZeros() != f_q_pattern.nonZeros() || d.f_v.nonZeros() != f_q_pattern.nonZeros() ||
       d.phi_q_v_q.nonZeros() != phi_q_pattern.nonZeros()) {
-    throw InputError("DescriptorModel", "ModelData does not belong to this model: create it with "
+    throw common::InputError("DescriptorModel", "ModelData does not belong to this model: create it with "
                                         "CreateData() and keep the sparsity patterns");
   }
 }

@@ -62,14 +62,14 @@ class DescriptorModel {
   DescriptorModel(DescriptorModel&&) noexcept;
   DescriptorModel& operator=(DescriptorModel&&) noexcept;
 
-  // ---- building (throws InputError naming the body/joint on invalid data) ----
+  // ---- building (throws common::InputError naming the body/joint on invalid data) ----
   int AddBody(const Body& body);  // returns the body index
   void AddConstraint(std::unique_ptr<Constraint> constraint);
   void AddForceElement(std::unique_ptr<ForceElement> force);
   int AddInput(const Input& input);  // returns the input index
   void SetGravity(const Eigen::Vector2d& g);  // default (0, -9.81)
   // Checks the model (names unique, masses positive, indices valid, constraint Jacobian of full
-  // row rank at the initial configuration: a redundant constraint set throws an InputError that
+  // row rank at the initial configuration: a redundant constraint set throws an common::InputError that
   // names the joint whose rows are dependent) and fixes the sparsity patterns.
   void Finalize();
 

@@ -15,9 +15,9 @@
 
 #include "dae/augmented_solver.h"
 #include "dae/consistent_state.h"
-#include "dae/deadline.h"
+#include "common/deadline.h"
 #include "dae/idas_util.h"
-#include "dae/input_error.h"
+#include "common/input_error.h"
 #include "dae/newton_matrix.h"
 
 namespace dae {
@@ -109,7 +109,7 @@ struct ForwardIntegrator::Impl {
   int num_segments = 0;
   double horizon = 1.0;        // tf - t0 of the last Solve: the time scale of the weight scaling
   std::string callback_error;  // an exception or pattern violation inside a callback
-  Deadline deadline;  // hit(): the residual refused because it passed, at deadline.t()
+  common::Deadline deadline;  // hit(): the residual refused because it passed, at deadline.t()
   Eigen::VectorXd u, mu, quad_out;
   std::vector<double> quad_start;  // the integrals up to the begin of the segment being set up
   Eigen::VectorXd jq, jv, jl, qq, qv, ql;  // Jacobian / quadrature workspaces
@@ -459,7 +459,7 @@ void ForwardIntegrator::Impl::Sample(const Segment& s, double t, const Eigen::Ve
 ForwardIntegrator::ForwardIntegrator(const DescriptorModel& model, const IntegratorOptions& options)
     : impl_(std::make_unique<Impl>(model, options)) {
   std::string error;
-  if (!options.IsValid(&error)) throw InputError("integrator options", error);
+  if (!options.IsValid(&error)) throw common::InputError("integrator options", error);
   Impl& m = *impl_;
   m.nq = model.nq();
   m.nl = model.nlambda();
@@ -513,7 +513,7 @@ ConsistentState ForwardIntegrator::MakeConsistent(
     const std::vector<int>& held_q, const std::vector<int>& held_v, double max_correction) const {
   const Impl& m = *impl_;
   if (u.nu() != m.nu)
-    throw InputError(
+    throw common::InputError(
         "control", "has " + std::to_string(u.nu()) + " inputs, the model " + std::to_string(m.nu));
   // The right-limit value at a breakpoint: the segment index counts the breakpoints <= t.
   const std::vector<double> bps = u.Breakpoints();
@@ -531,28 +531,28 @@ IntegrationResult ForwardIntegrator::Solve(const ConsistentState& x0, double tf,
                                            const QuadratureIntegrand* quadrature, Trajectory* out,
                                            bool record_for_adjoint) {
   Impl& m = *impl_;
-  // ---- input checks (InputError) ----
+  // ---- input checks (common::InputError) ----
   if (u.nu() != m.nu)
-    throw InputError(
+    throw common::InputError(
         "control", "has " + std::to_string(u.nu()) + " inputs, the model " + std::to_string(m.nu));
   if (x0.q.size() != m.nq || x0.v.size() != m.nq || x0.a.size() != m.nq || x0.lambda.size() != m.nl)
-    throw InputError("initial state", "q, v, a must have " + std::to_string(m.nq) +
+    throw common::InputError("initial state", "q, v, a must have " + std::to_string(m.nq) +
                                           " entries and lambda " + std::to_string(m.nl) +
                                           " (use MakeConsistent)");
   const double t0 = x0.t;
   if (!(tf > t0))
-    throw InputError("time horizon", "tf = " + Num(tf) + " must exceed t0 = " + Num(t0));
+    throw common::InputError("time horizon", "tf = " + Num(tf) + " must exceed t0 = " + Num(t0));
   const double eps = 1e-12 * std::max({1.0, std::abs(t0), std::abs(tf)});
   for (size_t j = 0; j < output_times.size(); ++j) {
     const double t = output_times[j];
     if (!(t >= t0 - eps && t <= tf + eps))
-      throw InputError("output times",
+      throw common::InputError("output times",
                        "t = " + Num(t) + " outside [" + Num(t0) + ", " + Num(tf) + "]");
     if (j > 0 && t < output_times[j - 1])
-      throw InputError("output times", "must be non-decreasing (t[" + std::to_string(j) + "] = " +
+      throw common::InputError("output times", "must be non-decreasing (t[" + std::to_string(j) + "] = " +
                                            Num(t) + " < " + Num(output_times[j - 1]) + ")");
   }
-  if (quadrature && quadrature->size() < 0) throw InputError("quadrature", "negative size");
+  if (quadrature && quadrature->size() < 0) throw common::InputError("quadrature", "negative size");
 
   // ---- segments: restarts at the jumps of u (and, by default, at every breakpoint) ----
   const std::vector<double> all_bps = u.Breakpoints();

@@ -56,7 +56,7 @@ class ForwardIntegrator {
 
   // Projects (q0, v0) onto the position and velocity constraints (Gauss-Newton, minimal
   // M-weighted change; the coordinates listed in held_q and the velocities in held_v are kept
-  // exactly as given) and solves the augmented system. Throws InputError naming the bodies and
+  // exactly as given) and solves the augmented system. Throws common::InputError naming the bodies and
   // joints involved when the state cannot be made consistent (projection diverges, or moves a
   // coordinate by more than `max_correction`, or the held set leaves the constraints unsolvable).
   ConsistentState MakeConsistent(double t, const Eigen::VectorXd& q0, const Eigen::VectorXd& v0,

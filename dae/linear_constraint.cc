@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "dae/body.h"
-#include "dae/input_error.h"
+#include "common/input_error.h"
 
 namespace dae {
 
@@ -12,15 +12,15 @@ LinearConstraint::LinearConstraint(std::string name, std::vector<LinearTerm> ter
                                    double constant)
     : Constraint(std::move(name)), constant_(constant) {
   const std::string where = "joint '" + this->name() + "'";
-  if (terms.empty()) throw InputError(where, "a linear constraint needs at least one term");
-  if (!std::isfinite(constant)) throw InputError(where, "constant must be finite");
+  if (terms.empty()) throw common::InputError(where, "a linear constraint needs at least one term");
+  if (!std::isfinite(constant)) throw common::InputError(where, "constant must be finite");
   for (const LinearTerm& t : terms) {
-    if (t.body == kGround) throw InputError(where, "a term cannot refer to the ground");
+    if (t.body == kGround) throw common::InputError(where, "a term cannot refer to the ground");
     if (t.coordinate < 0 || t.coordinate > 2) {
-      throw InputError(where, "coordinate must be 0 (x), 1 (y) or 2 (theta), got " +
+      throw common::InputError(where, "coordinate must be 0 (x), 1 (y) or 2 (theta), got " +
                                   std::to_string(t.coordinate));
     }
-    if (!std::isfinite(t.coefficient)) throw InputError(where, "coefficients must be finite");
+    if (!std::isfinite(t.coefficient)) throw common::InputError(where, "coefficients must be finite");
     if (std::find(bodies_.begin(), bodies_.end(), t.body) == bodies_.end()) {
       bodies_.push_back(t.body);
     }

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "dae/input_error.h"
+#include "common/input_error.h"
 
 namespace dae {
 
@@ -16,10 +16,10 @@ LinearDamper::LinearDamper(std::string name, int body_i, const Eigen::Vector2d& 
     : ForceElement(std::move(name)), damping_(damping) {
   const std::string where = "force '" + this->name() + "'";
   if (!s_i.allFinite() || !s_j.allFinite()) {
-    throw InputError(where, "attachment points must be finite");
+    throw common::InputError(where, "attachment points must be finite");
   }
   if (!std::isfinite(damping) || damping < 0.0) {
-    throw InputError(where, "damping must be finite and non-negative, got " +
+    throw common::InputError(where, "damping must be finite and non-negative, got " +
                                 std::to_string(damping));
   }
   point_i_.body = body_i;

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "dae/input_error.h"
+#include "common/input_error.h"
 
 namespace dae {
 
@@ -16,14 +16,14 @@ LinearSpring::LinearSpring(std::string name, int body_i, const Eigen::Vector2d& 
     : ForceElement(std::move(name)), stiffness_(stiffness), rest_length_(rest_length) {
   const std::string where = "force '" + this->name() + "'";
   if (!s_i.allFinite() || !s_j.allFinite()) {
-    throw InputError(where, "attachment points must be finite");
+    throw common::InputError(where, "attachment points must be finite");
   }
   if (!std::isfinite(stiffness) || stiffness < 0.0) {
-    throw InputError(where, "stiffness must be finite and non-negative, got " +
+    throw common::InputError(where, "stiffness must be finite and non-negative, got " +
                                 std::to_string(stiffness));
   }
   if (!std::isfinite(rest_length) || rest_length < 0.0) {
-    throw InputError(where, "rest length must be finite and non-negative, got " +
+    throw common::InputError(where, "rest length must be finite and non-negative, got " +
                                 std::to_string(rest_length));
   }
   point_i_.body = body_i;

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "dae/input_error.h"
+#include "common/input_error.h"
 
 namespace dae {
 
@@ -10,7 +10,7 @@ RevoluteJoint::RevoluteJoint(std::string name, int body_i, const Eigen::Vector2d
                              const Eigen::Vector2d& s_j)
     : Constraint(std::move(name)) {
   if (!s_i.allFinite() || !s_j.allFinite()) {
-    throw InputError("joint '" + this->name() + "'", "attachment points must be finite");
+    throw common::InputError("joint '" + this->name() + "'", "attachment points must be finite");
   }
   point_i_.body = body_i;
   point_i_.s = s_i;

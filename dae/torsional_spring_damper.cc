@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "dae/body.h"
-#include "dae/input_error.h"
+#include "common/input_error.h"
 
 namespace dae {
 
@@ -15,14 +15,14 @@ TorsionalSpringDamper::TorsionalSpringDamper(std::string name, int body_i, int b
       damping_(damping) {
   const std::string where = "force '" + this->name() + "'";
   if (!std::isfinite(stiffness) || stiffness < 0.0) {
-    throw InputError(where, "stiffness must be finite and non-negative, got " +
+    throw common::InputError(where, "stiffness must be finite and non-negative, got " +
                                 std::to_string(stiffness));
   }
   if (!std::isfinite(damping) || damping < 0.0) {
-    throw InputError(where, "damping must be finite and non-negative, got " +
+    throw common::InputError(where, "damping must be finite and non-negative, got " +
                                 std::to_string(damping));
   }
-  if (!std::isfinite(rest_angle)) throw InputError(where, "rest angle must be finite");
+  if (!std::isfinite(rest_angle)) throw common::InputError(where, "rest angle must be finite");
   std::vector<double> signs;
   if (body_i != kGround) {
     bodies_.push_back(body_i);

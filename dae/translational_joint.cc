@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "dae/input_error.h"
+#include "common/input_error.h"
 
 namespace dae {
 
@@ -12,10 +12,10 @@ TranslationalJoint::TranslationalJoint(std::string name, int body_i, const Eigen
     : Constraint(std::move(name)), angle_offset_(angle_offset) {
   const std::string where = "joint '" + this->name() + "'";
   if (!s_i.allFinite() || !s_j.allFinite() || !d_i.allFinite() || !std::isfinite(angle_offset)) {
-    throw InputError(where, "points, axis and angle offset must be finite");
+    throw common::InputError(where, "points, axis and angle offset must be finite");
   }
   const double length = d_i.norm();
-  if (!(length > 0.0)) throw InputError(where, "axis direction must be non-zero");
+  if (!(length > 0.0)) throw common::InputError(where, "axis direction must be non-zero");
   normal_i_ = Eigen::Vector2d(-d_i.y(), d_i.x()) / length;
   point_i_.body = body_i;
   point_i_.s = s_i;

@@ -1,5 +1,6 @@
-file(GLOB OCP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-if(OCP_SOURCES)
-  add_library(dmoc_ocp STATIC ${OCP_SOURCES})
-  target_link_libraries(dmoc_ocp PUBLIC dmoc_dae)
-endif()
+# The optimal control layer, grouped by role: problem/ (the problem, its cost terms and the
+# control basis), adjoint/ (the adjoint DAE and the gradient), objective/ (J(c) and dJ/dc for the
+# optimisers), minimizers/ (the optimisers and their line searches); solve.h at the top.
+file(GLOB_RECURSE OCP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_library(dmoc_ocp STATIC ${OCP_SOURCES})
+target_link_libraries(dmoc_ocp PUBLIC dmoc_dae)

@@ -9,7 +9,7 @@
 #include <Eigen/Core>
 
 #include "dae/trajectory.h"
-#include "ocp/adjoint_solver.h"
+#include "ocp/adjoint/adjoint_solver.h"
 
 namespace ocp {
 

@@ -6,10 +6,10 @@
 #include <cstdio>
 #include <memory>
 
-#include "dae/input_error.h"
-#include "ocp/lbfgsb.h"
-#include "ocp/minimize.h"
-#include "ocp/ocp_objective.h"
+#include "common/input_error.h"
+#include "ocp/minimizers/lbfgs.h"
+#include "ocp/minimizers/minimize.h"
+#include "ocp/objective/ocp_objective.h"
 
 namespace ocp {
 
@@ -162,7 +162,7 @@ void AddCounters(const SolverSummary& stage, SolverSummary* total) {
 void RunMinimizer(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
                   SolverSummary* summary, LbfgsPairs* pairs) {
   if (options.method == Method::kLbfgs) {
-    MinimizeLbfgsb(options, objective, c, summary, pairs);
+    MinimizeLbfgs(options, objective, c, summary, pairs);
   } else {
     Minimize(options, objective, c, summary);
   }
@@ -290,7 +290,7 @@ void Solve(const SolverOptions& options, const Problem& problem,
            const std::vector<double>& output_times, const Eigen::VectorXd& initial_coefficients,
            SolverSummary* summary, Solution* solution) {
   std::string error;
-  if (!options.IsValid(&error)) throw dae::InputError("solver options", error);
+  if (!options.IsValid(&error)) throw common::InputError("solver options", error);
   OcpObjective objective(problem, options.integrator);
   objective.set_thread_budget(options.thread_budget);
   Eigen::VectorXd c =
@@ -300,7 +300,7 @@ void Solve(const SolverOptions& options, const Problem& problem,
                           (initial_coefficients.size() != c.size() ||
                            initial_coefficients != problem.InitialCoefficients());
   if (c.size() != objective.num_parameters())
-    throw dae::InputError("initial coefficients",
+    throw common::InputError("initial coefficients",
                           "expected " + std::to_string(objective.num_parameters()) +
                               " values, got " + std::to_string(c.size()));
 

@@ -19,14 +19,14 @@
 // of the last stage run. Solution's integrator statistics and times cover all stages. The final
 // solution is always simulated on the requested problem at options.integrator.
 //
-// Invalid problems or options throw dae::InputError; everything that happens during the solve
+// Invalid problems or options throw common::InputError; everything that happens during the solve
 // is reported in *summary (termination type, message) and solution->ok / message.
 #pragma once
 
 #include <vector>
 
-#include "ocp/lbfgsb.h"
-#include "ocp/problem.h"
+#include "ocp/minimizers/lbfgs.h"
+#include "ocp/problem/problem.h"
 #include "ocp/solution.h"
 #include "ocp/solver_options.h"
 #include "ocp/solver_summary.h"

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "dae/integrator_options.h"
-#include "ocp/iteration_record.h"
+#include "ocp/minimizers/iteration_record.h"
 #include "ocp/thread_budget.h"
 
 namespace ocp {

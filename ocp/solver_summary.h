@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "ocp/iteration_record.h"
+#include "ocp/minimizers/iteration_record.h"
 #include "ocp/solver_options.h"
 
 namespace ocp {

@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "dae/input_error.h"
+#include "common/input_error.h"
 
 namespace ocp {
 
@@ -10,7 +10,7 @@ namespace {
 
 int Checked(int threads) {
   if (threads < 1)
-    throw dae::InputError("threads", "must be at least 1, got " + std::to_string(threads));
+    throw common::InputError("threads", "must be at least 1, got " + std::to_string(threads));
   return threads;
 }
 

@@ -11,7 +11,7 @@ namespace ocp {
 
 class ThreadBudget {
  public:
-  explicit ThreadBudget(int threads);  // threads >= 1, else dae::InputError
+  explicit ThreadBudget(int threads);  // threads >= 1, else common::InputError
   ThreadBudget(const ThreadBudget&) = delete;
   ThreadBudget& operator=(const ThreadBudget&) = delete;
 

@@ -8,8 +8,8 @@ function(dmoc_add_test name)
 endfunction()
 
 # Add a folder's tests only when the library they test exists (the tree grows folder by folder).
-set(_libs_dae dmoc_dae)
-set(_libs_ocp dmoc_ocp)
+set(_libs_dae dmoc_testing)
+set(_libs_ocp dmoc_testing)
 set(_libs_problems dmoc_problems)
 set(_libs_apps dmoc_app)
 foreach(dir dae ocp problems apps)

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "dae/catalogue_models.h"
+#include "testing/catalogue_models.h"
 #include "dae/forward_integrator.h"
 #include "problems/minimal/minimal_chain.h"
 #include "problems/minimal/minimal_pendulum.h"

@@ -20,10 +20,10 @@
 #include <string>
 #include <vector>
 
-#include "dae/catalogue_models.h"
+#include "testing/catalogue_models.h"
 #include "dae/augmented_solver.h"
 #include "dae/forward_integrator.h"
-#include "ocp/augmented_system.h"
+#include "ocp/adjoint/augmented_system.h"
 
 namespace {
 

@@ -22,8 +22,8 @@
 
 #include <valgrind/callgrind.h>
 
-#include "ocp/catalogue_problems.h"
-#include "ocp/ocp_objective.h"
+#include "testing/catalogue_problems.h"
+#include "ocp/objective/ocp_objective.h"
 #include "ocp/solve.h"
 
 namespace {

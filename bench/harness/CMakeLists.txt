@@ -9,7 +9,7 @@ endif()
 
 file(GLOB HARNESS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_executable(dmoc_bench ${HARNESS_SOURCES})
-target_link_libraries(dmoc_bench PRIVATE dmoc_app dmoc_ocp dmoc_problems nlohmann_json::nlohmann_json
+target_link_libraries(dmoc_bench PRIVATE dmoc_app dmoc_testing dmoc_problems nlohmann_json::nlohmann_json
                       CLI11::CLI11)
 target_compile_definitions(dmoc_bench PRIVATE
     DMOC_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

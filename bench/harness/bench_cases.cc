@@ -17,9 +17,9 @@
 #include "apps/outputs.h"
 #include "apps/solve_core.h"
 #include "bench/harness/statistics.h"
-#include "dae/input_error.h"
-#include "ocp/catalogue_problems.h"
-#include "ocp/ocp_objective.h"
+#include "common/input_error.h"
+#include "testing/catalogue_problems.h"
+#include "ocp/objective/ocp_objective.h"
 #include "ocp/solve.h"
 #include "ocp/solver_summary.h"
 #include "problems/reference/reference_problem.h"
@@ -279,16 +279,16 @@ Eigen::VectorXd CoefficientsFromCsv(const std::string& csv, const std::vector<st
   const int tcol = table.Column("t");
   const int bases = par.num_parameters() / par.nu();
   if (tcol < 0 || static_cast<int>(table.rows.size()) != static_cast<int>(nodes.size())) {
-    throw dae::InputError(csv, "expected a column t and one row per grid node (" +
+    throw common::InputError(csv, "expected a column t and one row per grid node (" +
                                    std::to_string(nodes.size()) + ")");
   }
   Eigen::VectorXd c(par.num_parameters());
   for (size_t i = 0; i < inputs.size(); ++i) {
     const int col = table.Column(inputs[i]);
-    if (col < 0) throw dae::InputError(csv, "no column '" + inputs[i] + "'");
+    if (col < 0) throw common::InputError(csv, "no column '" + inputs[i] + "'");
     for (int k = 0; k < bases; ++k) {
       if (std::abs(table.rows[k][tcol] - nodes[k]) > 1e-12) {
-        throw dae::InputError(csv, "row " + std::to_string(k + 1) + " is not at node t = " +
+        throw common::InputError(csv, "row " + std::to_string(k + 1) + " is not at node t = " +
                                        std::to_string(nodes[k]));
       }
       c[par.index(k, static_cast<int>(i))] = table.rows[k][col];
@@ -409,7 +409,7 @@ nlohmann::json RunCase(const CaseOptions& o) {
   } else if (o.kind == "baseline") {
     j = RunBaseline(o);
   } else {
-    throw dae::InputError("--case", "unknown kind '" + o.kind +
+    throw common::InputError("--case", "unknown kind '" + o.kind +
                                         "' (solve, reference, gradient, core, baseline)");
   }
   j["kind"] = o.kind;

@@ -54,7 +54,7 @@ std::string ProblemFile(const CaseOptions& options);
 std::string CatalogueId(const std::string& file_id);
 
 // Runs the case and returns its results as JSON ("ok": false with "error" on failure; invalid
-// input throws dae::InputError).
+// input throws common::InputError).
 nlohmann::json RunCase(const CaseOptions& options);
 
 // Whether this build has the collocation baseline (IPOPT found at configure time).

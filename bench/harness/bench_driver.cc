@@ -20,7 +20,7 @@
 #include "bench/harness/child_process.h"
 #include "bench/harness/machine_info.h"
 #include "bench/harness/statistics.h"
-#include "ocp/catalogue_problems.h"
+#include "testing/catalogue_problems.h"
 
 namespace bench {
 namespace {

@@ -17,7 +17,7 @@
 #include "bench/harness/bench_cases.h"
 #include "bench/harness/child_process.h"
 #include "bench/harness/machine_info.h"
-#include "ocp/catalogue_problems.h"
+#include "testing/catalogue_problems.h"
 
 namespace bench {
 namespace {

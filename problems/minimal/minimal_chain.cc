@@ -1,14 +1,14 @@
 #include "problems/minimal/minimal_chain.h"
 
-#include "dae/input_error.h"
+#include "common/input_error.h"
 
 namespace problems {
 
 MinimalChain::MinimalChain(int n, double m, double l, double g)
     : n_(n), m_(m), l_(l), g_(g), inertia_(m * l * l / 3.0) {
-  if (n < 1) throw dae::InputError("MinimalChain", "needs at least one link");
-  if (!(m > 0.0)) throw dae::InputError("MinimalChain", "link mass must be positive");
-  if (!(l > 0.0)) throw dae::InputError("MinimalChain", "link half-length must be positive");
+  if (n < 1) throw common::InputError("MinimalChain", "needs at least one link");
+  if (!(m > 0.0)) throw common::InputError("MinimalChain", "link mass must be positive");
+  if (!(l > 0.0)) throw common::InputError("MinimalChain", "link half-length must be positive");
   auto a = [&](int i, int k) { return k < i ? 2.0 * l : (k == i ? l : 0.0); };
   mu_.assign(n * n, 0.0);
   c_.assign(n, 0.0);

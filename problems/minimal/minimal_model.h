@@ -51,7 +51,7 @@ struct MinimalSolution {
 // Integrates x' = F(t, x, u(t)) from x(times[0]) = x0 with CVODE (Adams, Newton iteration with a
 // dense difference-quotient Jacobian), output interpolated at every entry of `times`
 // (nondecreasing). Integration failure is reported in MinimalSolution::ok, invalid input throws
-// dae::InputError.
+// common::InputError.
 MinimalSolution SimulateMinimal(const MinimalModel& m,
                                 const std::function<Eigen::VectorXd(double)>& u,
                                 const Eigen::VectorXd& x0, const std::vector<double>& times,

@@ -1,12 +1,12 @@
 #include "problems/minimal/minimal_pendulum.h"
 
-#include "dae/input_error.h"
+#include "common/input_error.h"
 
 namespace problems {
 
 MinimalPendulum::MinimalPendulum(double m, double l, double g) : m_(m), l_(l), g_(g) {
-  if (!(m > 0.0)) throw dae::InputError("MinimalPendulum", "mass must be positive");
-  if (!(l > 0.0)) throw dae::InputError("MinimalPendulum", "half-length must be positive");
+  if (!(m > 0.0)) throw common::InputError("MinimalPendulum", "mass must be positive");
+  if (!(l > 0.0)) throw common::InputError("MinimalPendulum", "half-length must be positive");
 }
 
 double MinimalPendulum::EnergyImpl(const double* x) const {

@@ -1,15 +1,15 @@
 #include "problems/minimal/minimal_sliding_masses.h"
 
-#include "dae/input_error.h"
+#include "common/input_error.h"
 
 namespace problems {
 
 MinimalSlidingMasses::MinimalSlidingMasses(double m1, double k1, double m2, double k2, double g)
     : m1_(m1), k1_(k1), m2_(m2), k2_(k2), g_(g) {
   if (!(m1 > 0.0) || !(m2 > 0.0))
-    throw dae::InputError("MinimalSlidingMasses", "masses must be positive");
+    throw common::InputError("MinimalSlidingMasses", "masses must be positive");
   if (!(k1 + k2 >= 0.0))
-    throw dae::InputError("MinimalSlidingMasses", "total spring stiffness must be non-negative");
+    throw common::InputError("MinimalSlidingMasses", "total spring stiffness must be non-negative");
 }
 
 double MinimalSlidingMasses::EnergyImpl(const double* x) const {

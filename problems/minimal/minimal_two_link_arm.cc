@@ -1,15 +1,15 @@
 #include "problems/minimal/minimal_two_link_arm.h"
 
-#include "dae/input_error.h"
+#include "common/input_error.h"
 
 namespace problems {
 
 MinimalTwoLinkArm::MinimalTwoLinkArm(double m1, double l1, double m2, double l2, double g)
     : m1_(m1), l1_(l1), m2_(m2), l2_(l2), g_(g) {
   if (!(m1 > 0.0) || !(m2 > 0.0))
-    throw dae::InputError("MinimalTwoLinkArm", "link masses must be positive");
+    throw common::InputError("MinimalTwoLinkArm", "link masses must be positive");
   if (!(l1 > 0.0) || !(l2 > 0.0))
-    throw dae::InputError("MinimalTwoLinkArm", "link half-lengths must be positive");
+    throw common::InputError("MinimalTwoLinkArm", "link half-lengths must be positive");
   a_ = m1 * l1 * l1 + 4.0 * m2 * l1 * l1 + m1 * l1 * l1 / 3.0;
   b_ = 2.0 * m2 * l1 * l2;
   c_ = m2 * l2 * l2 + m2 * l2 * l2 / 3.0;

@@ -8,7 +8,7 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
-#include "dae/input_error.h"
+#include "common/input_error.h"
 #include "problems/minimal/minimal_model.h"
 
 namespace problems {
@@ -38,16 +38,16 @@ MinimalSolution SimulateMinimal(const MinimalModel& m,
                                 double rtol, double atol) {
   const int n = m.nx();
   if (x0.size() != n)
-    throw dae::InputError("SimulateMinimal",
+    throw common::InputError("SimulateMinimal",
                           "x0 has size " + std::to_string(x0.size()) + ", model nx = " +
                               std::to_string(n));
-  if (times.empty()) throw dae::InputError("SimulateMinimal", "times is empty");
+  if (times.empty()) throw common::InputError("SimulateMinimal", "times is empty");
   for (size_t k = 1; k < times.size(); ++k)
     if (!(times[k] >= times[k - 1]))
-      throw dae::InputError("SimulateMinimal", "times must be nondecreasing (entry " +
+      throw common::InputError("SimulateMinimal", "times must be nondecreasing (entry " +
                                                    std::to_string(k) + ")");
   if (!(rtol > 0.0) || !(atol > 0.0))
-    throw dae::InputError("SimulateMinimal", "rtol and atol must be positive");
+    throw common::InputError("SimulateMinimal", "rtol and atol must be positive");
 
   MinimalSolution sol;
   sol.t = times;

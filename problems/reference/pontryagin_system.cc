@@ -6,7 +6,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
-#include "dae/input_error.h"
+#include "common/input_error.h"
 #include "problems/minimal/minimal_chain.h"
 #include "problems/minimal/minimal_pendulum.h"
 #include "problems/minimal/minimal_sliding_masses.h"
@@ -158,7 +158,7 @@ class ModelPontryagin : public PontryaginSystem {
 
 void CheckSize(const Eigen::VectorXd& v, int n, const std::string& name) {
   if (v.size() != n)
-    throw dae::InputError("PontryaginCost." + name,
+    throw common::InputError("PontryaginCost." + name,
                           "has size " + std::to_string(v.size()) + ", expected " +
                               std::to_string(n));
 }
@@ -176,7 +176,7 @@ std::unique_ptr<PontryaginSystem> MakeFor(const Model& m, const PontryaginCost& 
     if (nz <= 16) return std::make_unique<ModelPontryagin<Model, 16>>(m, cost);
     if (nz <= 24) return std::make_unique<ModelPontryagin<Model, 24>>(m, cost);
   }
-  throw dae::InputError("MakePontryaginSystem",
+  throw common::InputError("MakePontryaginSystem",
                         "model too large for the reference solver (nx + nu = " +
                             std::to_string(nz) + ", at most 24)");
 }
@@ -192,14 +192,14 @@ std::unique_ptr<PontryaginSystem> MakePontryaginSystem(const MinimalModel& model
   CheckSize(cost.v_weight, model.nq(), "v_weight");
   CheckSize(cost.v_target, model.nq(), "v_target");
   if (!(cost.control_weight.minCoeff() > 0.0))
-    throw dae::InputError("PontryaginCost.control_weight", "must be positive (u* from H_u = 0)");
+    throw common::InputError("PontryaginCost.control_weight", "must be positive (u* from H_u = 0)");
   if (cost.lambda_weight.size() > 0 && cost.lambda_weight.minCoeff() < 0.0)
-    throw dae::InputError("PontryaginCost.lambda_weight", "must be non-negative");
+    throw common::InputError("PontryaginCost.lambda_weight", "must be non-negative");
   if (auto* m = dynamic_cast<const MinimalPendulum*>(&model)) return MakeFor(*m, cost);
   if (auto* m = dynamic_cast<const MinimalTwoLinkArm*>(&model)) return MakeFor(*m, cost);
   if (auto* m = dynamic_cast<const MinimalChain*>(&model)) return MakeFor(*m, cost);
   if (auto* m = dynamic_cast<const MinimalSlidingMasses*>(&model)) return MakeFor(*m, cost);
-  throw dae::InputError("MakePontryaginSystem", "unsupported minimal model type");
+  throw common::InputError("MakePontryaginSystem", "unsupported minimal model type");
 }
 
 }  // namespace problems

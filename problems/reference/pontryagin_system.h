@@ -52,7 +52,7 @@ class PontryaginSystem {
 
 // Builds the system for a model from problems/minimal (MinimalPendulum, MinimalTwoLinkArm,
 // MinimalChain up to 8 links, MinimalSlidingMasses). The system keeps a copy of the model.
-// Throws dae::InputError on an unsupported model or badly sized cost data.
+// Throws common::InputError on an unsupported model or badly sized cost data.
 std::unique_ptr<PontryaginSystem> MakePontryaginSystem(const MinimalModel& model,
                                                        const PontryaginCost& cost);
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "dae/input_error.h"
+#include "common/input_error.h"
 #include "problems/minimal/minimal_chain.h"
 #include "problems/minimal/minimal_pendulum.h"
 #include "problems/minimal/minimal_sliding_masses.h"
@@ -47,7 +47,7 @@ ReferenceProblem ReferenceProblem::Catalogue(const std::string& id) {
       n = 0;
     }
     if (n < 1 || n > 8 || id != "CH-" + std::to_string(n))
-      throw dae::InputError("ReferenceProblem", "unknown catalogue id '" + id +
+      throw common::InputError("ReferenceProblem", "unknown catalogue id '" + id +
                                                     "' (CH-N needs 1 <= N <= 8)");
     p.family = ProblemFamily::kChain;
     p.ch.links = n;
@@ -57,7 +57,7 @@ ReferenceProblem ReferenceProblem::Catalogue(const std::string& id) {
     p.lambda_weight = 0.01;
     p.alpha = p.beta = 100.0;
   } else {
-    throw dae::InputError("ReferenceProblem", "unknown catalogue id '" + id + "'");
+    throw common::InputError("ReferenceProblem", "unknown catalogue id '" + id + "'");
   }
   return p;
 }
@@ -73,7 +73,7 @@ std::unique_ptr<MinimalModel> ReferenceProblem::MakeModel() const {
     case ProblemFamily::kChain:
       return std::make_unique<MinimalChain>(ch.links, ch.mass, ch.half_length, gravity);
   }
-  throw dae::InputError("ReferenceProblem " + id, "unknown family");
+  throw common::InputError("ReferenceProblem " + id, "unknown family");
 }
 
 PontryaginCost ReferenceProblem::MakeCost(const MinimalModel& model, double terminal_scale,
@@ -81,12 +81,12 @@ PontryaginCost ReferenceProblem::MakeCost(const MinimalModel& model, double term
   const std::string where = "ReferenceProblem " + id;
   const int nq = model.nq(), nl = model.nlambda(), n = model.nx() / 2;
   if (x0.size() != model.nx())
-    throw dae::InputError(where, "x0 has size " + std::to_string(x0.size()) + ", expected " +
+    throw common::InputError(where, "x0 has size " + std::to_string(x0.size()) + ", expected " +
                                      std::to_string(model.nx()));
-  if (!(control_weight > 0.0)) throw dae::InputError(where, "control_weight must be positive");
+  if (!(control_weight > 0.0)) throw common::InputError(where, "control_weight must be positive");
   if (!(lambda_weight >= 0.0) || !(alpha >= 0.0) || !(beta >= 0.0))
-    throw dae::InputError(where, "lambda_weight, alpha and beta must be non-negative");
-  if (!(tf > 0.0)) throw dae::InputError(where, "tf must be positive");
+    throw common::InputError(where, "lambda_weight, alpha and beta must be non-negative");
+  if (!(tf > 0.0)) throw common::InputError(where, "tf must be positive");
 
   PontryaginCost c;
   c.control_weight = Eigen::VectorXd::Constant(model.nu(), control_weight);
@@ -102,7 +102,7 @@ PontryaginCost ReferenceProblem::MakeCost(const MinimalModel& model, double term
   c.v_target = Eigen::VectorXd::Zero(nq);
   if (family != ProblemFamily::kSlidingMasses && (alpha > 0.0 || beta > 0.0)) {
     if (theta_target.size() != n)
-      throw dae::InputError(where, "theta_target has size " +
+      throw common::InputError(where, "theta_target has size " +
                                        std::to_string(theta_target.size()) + ", expected " +
                                        std::to_string(n));
     Eigen::VectorXd xd = Eigen::VectorXd::Zero(2 * n);

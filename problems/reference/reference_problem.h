@@ -42,12 +42,12 @@ struct ReferenceProblem {
   double alpha = 0.0, beta = 0.0;
   Eigen::VectorXd theta_target;  // one angle per link (PD, MP, CH); unused for SM
 
-  // The catalogue problem `id`; throws dae::InputError for an unknown id (CH-N: 1 <= N <= 8).
+  // The catalogue problem `id`; throws common::InputError for an unknown id (CH-N: 1 <= N <= 8).
   static ReferenceProblem Catalogue(const std::string& id);
 
   // The minimal model and the Pontryagin cost data of this problem, with the terminal weights
   // alpha, beta multiplied by terminal_scale and lambda_weight by lambda_scale (continuation).
-  // Throw dae::InputError on inconsistent data (sizes, non-positive control weight).
+  // Throw common::InputError on inconsistent data (sizes, non-positive control weight).
   std::unique_ptr<MinimalModel> MakeModel() const;
   PontryaginCost MakeCost(const MinimalModel& model, double terminal_scale = 1.0,
                           double lambda_scale = 1.0) const;

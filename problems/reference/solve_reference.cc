@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "dae/input_error.h"
+#include "common/input_error.h"
 
 namespace problems {
 namespace {
@@ -31,7 +31,7 @@ Eigen::MatrixXd StraightLineNodes(const ReferenceProblem& problem, int nx, int i
   const int n = nx / 2;
   Eigen::MatrixXd nodes = Eigen::MatrixXd::Zero(2 * nx, intervals);
   if (problem.theta_target.size() != n) {
-    throw dae::InputError("ReferenceProblem " + problem.id,
+    throw common::InputError("ReferenceProblem " + problem.id,
                           "a straight-line initial guess needs theta_target");
   }
   const Eigen::VectorXd c0 = problem.x0.head(n);
@@ -47,22 +47,22 @@ Eigen::MatrixXd StraightLineNodes(const ReferenceProblem& problem, int nx, int i
 
 void CheckOptions(const ReferenceOptions& o) {
   const ShootingOptions& s = o.shooting;
-  if (s.intervals < 1) throw dae::InputError("ReferenceOptions.shooting.intervals", "must be >= 1");
+  if (s.intervals < 1) throw common::InputError("ReferenceOptions.shooting.intervals", "must be >= 1");
   if (!(s.residual_tol > 0.0))
-    throw dae::InputError("ReferenceOptions.shooting.residual_tol", "must be positive");
+    throw common::InputError("ReferenceOptions.shooting.residual_tol", "must be positive");
   if (!(s.integrator.rtol > 0.0) || !(s.integrator.atol > 0.0))
-    throw dae::InputError("ReferenceOptions.shooting.integrator", "rtol and atol must be positive");
+    throw common::InputError("ReferenceOptions.shooting.integrator", "rtol and atol must be positive");
   double last = 0.0;
   for (double f : o.continuation) {
     if (!(f > last) || f > 1.0)
-      throw dae::InputError("ReferenceOptions.continuation", "scales must increase within (0, 1]");
+      throw common::InputError("ReferenceOptions.continuation", "scales must increase within (0, 1]");
     last = f;
   }
   if (!o.continuation.empty() && last != 1.0)
-    throw dae::InputError("ReferenceOptions.continuation", "the last scale must be 1");
+    throw common::InputError("ReferenceOptions.continuation", "the last scale must be 1");
   for (size_t k = 1; k < o.output_times.size(); ++k)
     if (!(o.output_times[k] >= o.output_times[k - 1]))
-      throw dae::InputError("ReferenceOptions.output_times", "must be nondecreasing");
+      throw common::InputError("ReferenceOptions.output_times", "must be nondecreasing");
 }
 
 }  // namespace
@@ -92,7 +92,7 @@ ReferenceSolution SolveReference(const ReferenceProblem& problem, const Referenc
                             (problem.alpha > 0.0 || problem.beta > 0.0);
   const bool warm = options.initial_nodes.size() > 0;
   if (warm && (options.initial_nodes.rows() != 2 * nx || options.initial_nodes.cols() != intervals))
-    throw dae::InputError("ReferenceOptions.initial_nodes",
+    throw common::InputError("ReferenceOptions.initial_nodes",
                           "must be 2 nx x shooting.intervals (" + std::to_string(2 * nx) + " x " +
                               std::to_string(intervals) + ")");
   std::vector<double> ladder = options.continuation;

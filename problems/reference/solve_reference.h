@@ -85,7 +85,7 @@ struct ReferenceSolution {
   std::string BriefReport() const;
 };
 
-// Throws dae::InputError on invalid problem data or options; non-convergence is a status (the
+// Throws common::InputError on invalid problem data or options; non-convergence is a status (the
 // fields then describe the last Newton iterate of the failed continuation step).
 ReferenceSolution SolveReference(const ReferenceProblem& problem,
                                  const ReferenceOptions& options = ReferenceOptions());

@@ -1,5 +1,5 @@
 // The problem-file layer without the binary: expressions, --set, and every catalogue file
-// against the same model built in code (dae/catalogue_models.h).
+// against the same model built in code (testing/catalogue_models.h).
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -10,10 +10,10 @@
 #include "apps/overrides.h"
 #include "apps/problem_file.h"
 #include "apps/suggest.h"
-#include "dae/catalogue_models.h"
+#include "testing/catalogue_models.h"
 #include "dae/consistent_state.h"
-#include "dae/input_error.h"
-#include "ocp/control_parameterization.h"
+#include "common/input_error.h"
+#include "ocp/problem/control_parameterization.h"
 
 namespace apps {
 namespace {
@@ -86,9 +86,9 @@ TEST(Overrides, ScalarsListsAndDottedKeys) {
   EXPECT_EQ(root["target"]["rod.y"].as<double>(), -3.0);
   EXPECT_EQ(root["target"]["rod.x"].as<double>(), 1.0);
   EXPECT_EQ(root["a"]["d"].size(), 3u);
-  EXPECT_THROW(ApplyOverride(root, "x.y=1", "f.yaml"), dae::InputError);
-  EXPECT_THROW(ApplyOverride(root, "a.c.5=1", "f.yaml"), dae::InputError);
-  EXPECT_THROW(ApplyOverride(root, "a.b.c=1", "f.yaml"), dae::InputError);
+  EXPECT_THROW(ApplyOverride(root, "x.y=1", "f.yaml"), common::InputError);
+  EXPECT_THROW(ApplyOverride(root, "a.c.5=1", "f.yaml"), common::InputError);
+  EXPECT_THROW(ApplyOverride(root, "a.b.c=1", "f.yaml"), common::InputError);
 }
 
 TEST(ProblemFile, SetOnAParameterPropagates) {
@@ -135,7 +135,7 @@ TEST(ProblemFile, SweepAndContinuationOptions) {
   try {
     ReadProblemFile(file, {"solver.mesh_continuation_interval=0"});
     ADD_FAILURE() << "a misspelt continuation key was accepted";
-  } catch (const dae::InputError& e) {
+  } catch (const common::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("mesh_continuation_intervals"), std::string::npos) << e.what();
   }
 }
@@ -146,7 +146,7 @@ TEST(ProblemFile, GaussNewtonInterval) {
   EXPECT_EQ(ReadProblemFile(file, {"solver.gauss_newton_interval=3"})
                 .solver.options.gauss_newton_interval,
             3);
-  EXPECT_THROW(ReadProblemFile(file, {"solver.gauss_newton_interval=-1"}), dae::InputError);
+  EXPECT_THROW(ReadProblemFile(file, {"solver.gauss_newton_interval=-1"}), common::InputError);
 }
 
 TEST(ProblemFile, CubicSplineGuessReproducesTheExpression) {
@@ -179,7 +179,7 @@ TEST(ProblemFile, IntegrationAcrossContinuousNodes) {
           .solver.options.integrator;
   EXPECT_FALSE(pd2b.restart_at_continuous_breakpoints);
   EXPECT_EQ(pd2b.checkpoint_steps, 1000);
-  EXPECT_THROW(ReadProblemFile(file, {"solver.integrator.checkpoint_steps=0"}), dae::InputError);
+  EXPECT_THROW(ReadProblemFile(file, {"solver.integrator.checkpoint_steps=0"}), common::InputError);
 }
 
 TEST(ProblemFile, JsonIsAcceptedToo) {
@@ -191,7 +191,7 @@ TEST(ProblemFile, JsonIsAcceptedToo) {
   EXPECT_NEAR(s.tf, 2.0, kExact);
 }
 
-// Each catalogue file builds the model dae/catalogue_models.h builds in code: same names, mass
+// Each catalogue file builds the model testing/catalogue_models.h builds in code: same names, mass
 // matrix, input matrix, initial configuration and initial multipliers.
 void ExpectSameModel(const std::string& id, const dae::DescriptorModel& expected) {
   SCOPED_TRACE(id);

@@ -1,5 +1,5 @@
 file(GLOB TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 foreach(src ${TESTS})
   get_filename_component(name ${src} NAME_WE)
-  dmoc_add_test(dae_${name} SOURCES ${src} LIBS dmoc_dae $<$<TARGET_EXISTS:dmoc_problems>:dmoc_problems>)
+  dmoc_add_test(dae_${name} SOURCES ${src} LIBS dmoc_testing $<$<TARGET_EXISTS:dmoc_problems>:dmoc_problems>)
 endforeach()

@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "dae/catalogue_models.h"
+#include "testing/catalogue_models.h"
 #include "dae/consistent_state.h"
 
 namespace dae {

@@ -11,7 +11,7 @@
 
 #include <cmath>
 
-#include "dae/catalogue_models.h"
+#include "testing/catalogue_models.h"
 #include "dae/forward_integrator.h"
 #include "tests/dae/forward_test_util.h"
 

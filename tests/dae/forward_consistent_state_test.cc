@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "dae/augmented_solver.h"
-#include "dae/catalogue_models.h"
+#include "testing/catalogue_models.h"
 #include "dae/consistent_state.h"
 #include "dae/forward_integrator.h"
 

@@ -1,4 +1,4 @@
-// Invalid input throws InputError naming the culprit (joint, body, option); numerical trouble
+// Invalid input throws common::InputError naming the culprit (joint, body, option); numerical trouble
 // inside a solve is a kFailure result with a message naming time and segment (CONVENTIONS).
 #include <cmath>
 #include <limits>
@@ -8,9 +8,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "dae/catalogue_models.h"
+#include "testing/catalogue_models.h"
 #include "dae/forward_integrator.h"
-#include "dae/input_error.h"
+#include "common/input_error.h"
 #include "tests/dae/forward_test_util.h"
 
 namespace dae {
@@ -23,15 +23,15 @@ constexpr double kTheta0 = -0.5236;
 
 DescriptorModel Pendulum() { return MakePendulum(10.0, 1.0, kTheta0, 1.0); }
 
-// Runs f, expects an InputError and returns its message.
+// Runs f, expects an common::InputError and returns its message.
 template <typename F>
 std::string InputErrorOf(F&& f) {
   try {
     f();
-  } catch (const InputError& e) {
+  } catch (const common::InputError& e) {
     return e.what();
   }
-  ADD_FAILURE() << "no InputError thrown";
+  ADD_FAILURE() << "no common::InputError thrown";
   return "";
 }
 

@@ -11,7 +11,7 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
-#include "dae/catalogue_models.h"
+#include "testing/catalogue_models.h"
 #include "dae/consistent_state.h"
 #include "dae/forward_integrator.h"
 #include "dae/idas_util.h"

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "dae/catalogue_models.h"
+#include "testing/catalogue_models.h"
 #include "dae/newton_matrix.h"
 
 // Heap allocations of this test binary (glibc: malloc interposed, so Eigen's allocations and

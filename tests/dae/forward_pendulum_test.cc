@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "dae/catalogue_models.h"
+#include "testing/catalogue_models.h"
 #include "dae/forward_integrator.h"
 #include "problems/minimal/minimal_pendulum.h"
 #include "tests/dae/forward_test_util.h"

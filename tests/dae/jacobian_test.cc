@@ -6,7 +6,7 @@
 #include <memory>
 #include <random>
 
-#include "dae/catalogue_models.h"
+#include "testing/catalogue_models.h"
 #include "dae/derivative_checker.h"
 #include "dae/linear_constraint.h"
 #include "dae/linear_damper.h"

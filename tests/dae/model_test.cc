@@ -7,8 +7,8 @@
 #include <functional>
 #include <memory>
 
-#include "dae/catalogue_models.h"
-#include "dae/input_error.h"
+#include "testing/catalogue_models.h"
+#include "common/input_error.h"
 #include "dae/linear_constraint.h"
 #include "dae/linear_damper.h"
 #include "dae/linear_spring.h"
@@ -56,13 +56,13 @@ std::unique_ptr<RevoluteJoint> Pin(const std::string& name, int body, double l =
                                          Eigen::Vector2d::Zero());
 }
 
-// Expects an InputError from f whose where() is `where` and whose message contains `text`.
+// Expects an common::InputError from f whose where() is `where` and whose message contains `text`.
 void ExpectInputError(const std::function<void()>& f, const std::string& where,
                       const std::string& text) {
   try {
     f();
-    ADD_FAILURE() << "no InputError (expected one for " << where << ")";
-  } catch (const InputError& e) {
+    ADD_FAILURE() << "no common::InputError (expected one for " << where << ")";
+  } catch (const common::InputError& e) {
     EXPECT_EQ(e.where(), where) << e.what();
     EXPECT_NE(std::string(e.what()).find(text), std::string::npos)
         << "message '" << e.what() << "' lacks '" << text << "'";
@@ -197,7 +197,7 @@ TEST(ModelTest, ChainGeometry) {
   ModelData d = model.CreateData();
   model.Calc(q, model.InitialVelocities(), Eigen::VectorXd::Zero(n), &d);
   EXPECT_LT(d.phi.norm(), kClosedForm);
-  EXPECT_THROW(MakeChain(0), InputError);
+  EXPECT_THROW(MakeChain(0), common::InputError);
 }
 
 // SM: Suh's equations with tie.f = -Suh's lambda, the guides carrying the weights.
@@ -294,8 +294,8 @@ TEST(ModelErrorTest, NonPositiveOrNaNMassOrInertia) {
   };
   try {
     finalize_with(-1.0, 1.0)();
-    ADD_FAILURE() << "no InputError";
-  } catch (const InputError& e) {
+    ADD_FAILURE() << "no common::InputError";
+  } catch (const common::InputError& e) {
     EXPECT_STREQ(e.what(), "body 'rod': mass must be positive, got -1");
   }
   ExpectInputError(finalize_with(0.0, 1.0), "body 'rod'", "mass must be positive");
@@ -464,11 +464,11 @@ TEST(ModelErrorTest, ElementParameters) {
 TEST(ModelErrorTest, UseBeforeAndAfterFinalize) {
   DescriptorModel model;
   model.AddBody(MakeBody("a"));
-  EXPECT_THROW(model.CreateData(), InputError);
-  EXPECT_THROW(model.mass_diagonal(), InputError);
+  EXPECT_THROW(model.CreateData(), common::InputError);
+  EXPECT_THROW(model.mass_diagonal(), common::InputError);
   model.Finalize();
-  EXPECT_THROW(model.AddBody(MakeBody("b")), InputError);
-  EXPECT_THROW(model.Finalize(), InputError);
+  EXPECT_THROW(model.AddBody(MakeBody("b")), common::InputError);
+  EXPECT_THROW(model.Finalize(), common::InputError);
   ModelData d = model.CreateData();
   ExpectInputError(
       [&] {

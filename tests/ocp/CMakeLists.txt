@@ -1,6 +1,6 @@
 file(GLOB TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 foreach(src ${TESTS})
   get_filename_component(name ${src} NAME_WE)
-  dmoc_add_test(ocp_${name} SOURCES ${src} LIBS dmoc_ocp $<$<TARGET_EXISTS:dmoc_problems>:dmoc_problems>
+  dmoc_add_test(ocp_${name} SOURCES ${src} LIBS dmoc_testing $<$<TARGET_EXISTS:dmoc_problems>:dmoc_problems>
                 $<$<TARGET_EXISTS:dmoc_app>:dmoc_app>)
 endforeach()

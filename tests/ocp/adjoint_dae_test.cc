@@ -1,5 +1,5 @@
-// The adjoint DAE (ocp/adjoint_dae.h) and its consistent terminal and breakpoint values
-// (ocp/terminal_conditions.h), checked at points of a real forward solution:
+// The adjoint DAE (ocp/adjoint/adjoint_dae.h) and its consistent terminal and breakpoint values
+// (ocp/adjoint/adjoint_projector.h), checked at points of a real forward solution:
 //  - the forward term table reproduces dae::ForwardNewtonMatrix exactly (no second Jacobian);
 //  - the backward Newton matrix is -(F_y - c F_y')^T and the derivative of the residual;
 //  - the projected values satisfy every adjoint constraint and the residual FB = 0;
@@ -12,10 +12,10 @@
 
 #include "dae/consistent_state.h"
 #include "dae/newton_matrix.h"
-#include "ocp/adjoint_dae.h"
-#include "ocp/catalogue_problems.h"
-#include "ocp/ocp_objective.h"
-#include "ocp/terminal_conditions.h"
+#include "ocp/adjoint/adjoint_dae.h"
+#include "testing/catalogue_problems.h"
+#include "ocp/objective/ocp_objective.h"
+#include "ocp/adjoint/adjoint_projector.h"
 #include "tests/ocp/random_vector.h"
 
 namespace ocp {

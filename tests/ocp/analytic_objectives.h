@@ -13,7 +13,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
-#include "ocp/objective.h"
+#include "ocp/objective/objective.h"
 
 namespace ocp_test {
 

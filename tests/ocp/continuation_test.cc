@@ -9,9 +9,9 @@
 
 #include <gtest/gtest.h>
 
-#include "dae/input_error.h"
-#include "ocp/catalogue_problems.h"
-#include "ocp/lbfgsb.h"
+#include "common/input_error.h"
+#include "testing/catalogue_problems.h"
+#include "ocp/minimizers/lbfgs.h"
 #include "ocp/solve.h"
 
 namespace ocp {
@@ -220,7 +220,7 @@ TEST(AccuracyContinuation, InvalidOptionsAreRejected) {
   const Problem problem = MakeCatalogueProblem("PD-2b", ControlKind::kPiecewiseLinear, 10);
   SolverSummary summary;
   Solution solution;
-  EXPECT_THROW(Solve(options, problem, &summary, &solution), dae::InputError);
+  EXPECT_THROW(Solve(options, problem, &summary, &solution), common::InputError);
 }
 
 }  // namespace

@@ -3,11 +3,11 @@
 
 #include <gtest/gtest.h>
 
-#include "dae/input_error.h"
-#include "ocp/catalogue_problems.h"
-#include "ocp/control_parameterization.h"
-#include "ocp/cost_terms.h"
-#include "ocp/problem.h"
+#include "common/input_error.h"
+#include "testing/catalogue_problems.h"
+#include "ocp/problem/control_parameterization.h"
+#include "ocp/problem/cost_terms.h"
+#include "ocp/problem/problem.h"
 #include "tests/ocp/random_vector.h"
 
 namespace ocp {
@@ -94,7 +94,7 @@ TEST(ControlKind, NamesRoundTrip) {
   EXPECT_STREQ(ControlKindName(ControlKind::kCubicSpline), "cubic_spline");
   EXPECT_FALSE(ParseControlKind("cubic", &k));
   EXPECT_THROW(ControlParameterization(ControlKind::kPiecewiseLinear, 1, 0.0, 1.0, 0),
-               dae::InputError);
+               common::InputError);
 }
 
 // Every cost gradient against central differences of the cost itself.
@@ -153,29 +153,29 @@ TEST(ProblemValidation, NamesTheCulprit) {
   bad.running_cost.push_back(RunningTerm{"oops", Variable::kMultiplier, {7}, Eigen::VectorXd::Ones(1), {}});
   try {
     bad.Validate();
-    FAIL() << "no InputError";
-  } catch (const dae::InputError& e) {
+    FAIL() << "no common::InputError";
+  } catch (const common::InputError& e) {
     EXPECT_EQ(e.where(), "cost term 'oops'");
   }
   bad = p;
   bad.running_cost[0].weights[0] = -1.0;
-  EXPECT_THROW(bad.Validate(), dae::InputError);
+  EXPECT_THROW(bad.Validate(), common::InputError);
   bad = p;
   bad.tf = 0.0;
-  EXPECT_THROW(bad.Validate(), dae::InputError);
+  EXPECT_THROW(bad.Validate(), common::InputError);
   bad = p;
   bad.control.lower = Eigen::VectorXd::Constant(1, 1.0);  // initial guess 0 outside [1, inf)
-  EXPECT_THROW(bad.Validate(), dae::InputError);
+  EXPECT_THROW(bad.Validate(), common::InputError);
   bad = p;
   bad.q0 = Eigen::VectorXd::Zero(2);
-  EXPECT_THROW(bad.Validate(), dae::InputError);
+  EXPECT_THROW(bad.Validate(), common::InputError);
   bad = p;
   bad.terminal_cost.push_back(TerminalTerm{"lam", Variable::kMultiplier, {0}, Eigen::VectorXd::Ones(1), {}});
-  EXPECT_THROW(bad.Validate(), dae::InputError);
-  EXPECT_THROW(ReactionSquares(*p.model, "hinge", 1.0), dae::InputError);
+  EXPECT_THROW(bad.Validate(), common::InputError);
+  EXPECT_THROW(ReactionSquares(*p.model, "hinge", 1.0), common::InputError);
   EXPECT_THROW(TerminalCoordinates(*p.model, {"rod.z"}, Eigen::VectorXd::Ones(1), Eigen::VectorXd()),
-               dae::InputError);
-  EXPECT_THROW(MakeCatalogueProblem("XY-1"), dae::InputError);
+               common::InputError);
+  EXPECT_THROW(MakeCatalogueProblem("XY-1"), common::InputError);
 }
 
 TEST(Catalogue, EveryProblemValidates) {

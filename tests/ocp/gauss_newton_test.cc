@@ -9,9 +9,9 @@
 
 #include <gtest/gtest.h>
 
-#include "ocp/catalogue_problems.h"
-#include "ocp/gauss_newton_preconditioner.h"
-#include "ocp/ocp_objective.h"
+#include "testing/catalogue_problems.h"
+#include "ocp/objective/gauss_newton_preconditioner.h"
+#include "ocp/objective/ocp_objective.h"
 #include "ocp/solve.h"
 #include "tests/ocp/random_vector.h"
 

@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
-#include "ocp/catalogue_problems.h"
-#include "ocp/gradient_check.h"
-#include "ocp/ocp_objective.h"
+#include "testing/catalogue_problems.h"
+#include "ocp/objective/gradient_check.h"
+#include "ocp/objective/ocp_objective.h"
 #include "tests/ocp/smooth_control.h"
 
 namespace ocp {

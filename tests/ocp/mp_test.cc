@@ -13,8 +13,8 @@
 
 #include <gtest/gtest.h>
 
-#include "ocp/catalogue_problems.h"
-#include "ocp/ocp_objective.h"
+#include "testing/catalogue_problems.h"
+#include "ocp/objective/ocp_objective.h"
 #include "ocp/solve.h"
 #include "problems/reference/solve_reference.h"
 

@@ -1,6 +1,6 @@
-// Truncated Newton with a trust region (ocp/newton_cg.h) on the analytic objectives, against L-BFGS on the same
+// Truncated Newton with a trust region (ocp/minimizers/newton_cg.h) on the analytic objectives, against L-BFGS on the same
 // problems: the evaluation counts (each one forward + one backward solve) are the measure.
-#include "ocp/newton_cg.h"
+#include "ocp/minimizers/newton_cg.h"
 
 #include <cmath>
 #include <cstdio>
@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "analytic_objectives.h"
-#include "ocp/minimize.h"
+#include "ocp/minimizers/minimize.h"
 
 namespace ocp_test {
 namespace {

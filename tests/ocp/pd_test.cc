@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "ocp/catalogue_problems.h"
+#include "testing/catalogue_problems.h"
 #include "ocp/solve.h"
 #include "problems/reference/solve_reference.h"
 

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "ocp/catalogue_problems.h"
+#include "testing/catalogue_problems.h"
 #include "ocp/solve.h"
 
 namespace ocp {

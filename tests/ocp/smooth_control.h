@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-#include "ocp/ocp_objective.h"
+#include "ocp/objective/ocp_objective.h"
 
 namespace ocp_test {
 

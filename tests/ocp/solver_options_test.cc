@@ -9,8 +9,8 @@
 #include <gtest/gtest.h>
 
 #include "analytic_objectives.h"
-#include "dae/input_error.h"
-#include "ocp/minimize.h"
+#include "common/input_error.h"
+#include "ocp/minimizers/minimize.h"
 #include "ocp/solver_summary.h"
 
 namespace ocp_test {
@@ -92,16 +92,16 @@ TEST(Minimize, InvalidInputThrowsInputError) {
   SolverOptions bad;
   bad.lbfgs_memory = 0;
   Eigen::VectorXd c = Eigen::VectorXd::Zero(lq.num_parameters());
-  EXPECT_THROW(ocp::Minimize(bad, &lq, &c, &summary), dae::InputError);
+  EXPECT_THROW(ocp::Minimize(bad, &lq, &c, &summary), common::InputError);
   Eigen::VectorXd wrong_size = Eigen::VectorXd::Zero(lq.num_parameters() + 1);
   try {
     ocp::Minimize(SolverOptions(), &lq, &wrong_size, &summary);
     FAIL() << "no throw";
-  } catch (const dae::InputError& e) {
+  } catch (const common::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("11 entries"), std::string::npos) << e.what();
   }
   lq.SetBounds(Eigen::VectorXd::Constant(10, 1.0), Eigen::VectorXd::Constant(10, -1.0));
-  EXPECT_THROW(ocp::Minimize(SolverOptions(), &lq, &c, &summary), dae::InputError);
+  EXPECT_THROW(ocp::Minimize(SolverOptions(), &lq, &c, &summary), common::InputError);
 }
 
 TEST(SolverSummary, IterationLineMatchesTheHeaderColumns) {

@@ -12,10 +12,10 @@
 
 #include <gtest/gtest.h>
 
-#include "ocp/catalogue_problems.h"
-#include "ocp/control_parameterization.h"
-#include "ocp/gradient_check.h"
-#include "ocp/ocp_objective.h"
+#include "testing/catalogue_problems.h"
+#include "ocp/problem/control_parameterization.h"
+#include "ocp/objective/gradient_check.h"
+#include "ocp/objective/ocp_objective.h"
 #include "ocp/solve.h"
 #include "problems/reference/solve_reference.h"
 #include "tests/ocp/random_vector.h"

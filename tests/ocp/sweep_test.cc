@@ -1,5 +1,5 @@
-// Suh's forward-backward sweep (ocp/sweep_solver.h) on the analytic objectives.
-#include "ocp/sweep_solver.h"
+// Suh's forward-backward sweep (ocp/minimizers/sweep.h) on the analytic objectives.
+#include "ocp/minimizers/sweep.h"
 
 #include <chrono>
 #include <cmath>
@@ -12,8 +12,8 @@
 #include <gtest/gtest.h>
 
 #include "analytic_objectives.h"
-#include "dae/input_error.h"
-#include "ocp/minimize.h"
+#include "common/input_error.h"
+#include "ocp/minimizers/minimize.h"
 
 namespace ocp_test {
 namespace {
@@ -354,7 +354,7 @@ TEST(Sweep, RejectsAnOutOfRangeAndersonMemory) {
   EXPECT_FALSE(options.IsValid(&error));
   EXPECT_NE(error.find("sweep_anderson_memory"), std::string::npos) << error;
   SolverSummary summary;
-  EXPECT_THROW(ocp::Minimize(options, &lq, &c, &summary), dae::InputError);
+  EXPECT_THROW(ocp::Minimize(options, &lq, &c, &summary), common::InputError);
 }
 
 TEST(Sweep, FailureAtTheInitialPointIsReported) {

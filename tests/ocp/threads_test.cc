@@ -4,9 +4,9 @@
 
 #include <gtest/gtest.h>
 
-#include "dae/input_error.h"
-#include "ocp/catalogue_problems.h"
-#include "ocp/ocp_objective.h"
+#include "common/input_error.h"
+#include "testing/catalogue_problems.h"
+#include "ocp/objective/ocp_objective.h"
 #include "ocp/solve.h"
 #include "ocp/thread_budget.h"
 #include "tests/ocp/random_vector.h"
@@ -29,7 +29,7 @@ TEST(ThreadBudget, LendsAtMostItsCapacity) {
   budget.Release();
   EXPECT_EQ(budget.free_threads(), 2);
   EXPECT_FALSE(ThreadBudget::Lease(nullptr).held());
-  EXPECT_THROW(ThreadBudget(0), dae::InputError);
+  EXPECT_THROW(ThreadBudget(0), common::InputError);
 }
 
 // With a budget the rows come in two halves on two recordings, the second on a helper

@@ -10,9 +10,9 @@
 
 #include <gtest/gtest.h>
 
-#include "ocp/catalogue_problems.h"
-#include "ocp/minimize.h"
-#include "ocp/ocp_objective.h"
+#include "testing/catalogue_problems.h"
+#include "ocp/minimizers/minimize.h"
+#include "ocp/objective/ocp_objective.h"
 #include "ocp/solve.h"
 
 namespace ocp {

@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "dae/input_error.h"
+#include "common/input_error.h"
 #include "problems/minimal/minimal_model.h"
 #include "problems/reference/pontryagin_system.h"
 #include "problems/reference/solve_reference.h"
@@ -398,14 +398,14 @@ TEST(ReferenceSolver, JIndependentOfTolerancesAndMesh) {
 }
 
 TEST(ReferenceSolver, InvalidInputThrows) {
-  EXPECT_THROW(ReferenceProblem::Catalogue("XX-1"), dae::InputError);
-  EXPECT_THROW(ReferenceProblem::Catalogue("CH-0"), dae::InputError);
+  EXPECT_THROW(ReferenceProblem::Catalogue("XX-1"), common::InputError);
+  EXPECT_THROW(ReferenceProblem::Catalogue("CH-0"), common::InputError);
   ReferenceProblem p = ReferenceProblem::Catalogue("PD-2b");
   p.x0 = Eigen::VectorXd::Zero(3);
-  EXPECT_THROW(SolveReference(p), dae::InputError);
+  EXPECT_THROW(SolveReference(p), common::InputError);
   ReferenceOptions o;
   o.continuation = {0.5, 0.2, 1.0};
-  EXPECT_THROW(SolveReference(ReferenceProblem::Catalogue("PD-2b"), o), dae::InputError);
+  EXPECT_THROW(SolveReference(ReferenceProblem::Catalogue("PD-2b"), o), common::InputError);
 }
 
 TEST(ReferenceSolver, NonConvergenceIsAStatus) {

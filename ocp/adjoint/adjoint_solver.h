@@ -1,0 +1,116 @@
+// The backward (adjoint) integration with IDAS and the exact gradient of J with respect to the
+// control coefficients (DESIGN.md 2.1 - 2.3):
+//
+//     dJ/dc_k = integral (g_u - a_v^T B) phi_k dt
+//
+// after a forward dae::ForwardIntegrator::Solve(..., record_for_adjoint = true). The forward
+// integration restarts at every control node by default, one IDAS memory per interval (with
+// IntegratorOptions::restart_at_continuous_breakpoints = false a segment spans several pieces
+// of a piecewise-linear control, GGL only, whose adjoint does not jump there; of a cubic-spline
+// control for GGL and index 3, since no du/dt jumps). For each segment
+// k = last..0 one backward problem lives on segment_memory(k) (IDACreateB once, then
+// IDAReInitB / IDAQuadReInitB on later evaluations):
+//   1. its final value at the segment end: at tf the consistent terminal conditions, at an
+//      interior node the re-projection of the right-limit value a(t_b+) (terminal_conditions.h);
+//   2. IDASolveB to the segment begin with the adjoint DAE of adjoint_dae.h (sparse KLU Newton
+//      matrix assembled from the forward blocks, transposed), algebraic parts out of the error
+//      test, tolerances like the forward's scaled by the adjoint's magnitude;
+//   3. the integral of -a_v^T B phi_k for the coefficients active on the segment (1 basis
+//      function per input for piecewise-constant controls, 2 for piecewise-linear, 4 for the
+//      cubic spline): 4-point
+//      Gauss-Legendre on every control piece (the integrand is smooth there), a_v from IDAS's
+//      dense output of the backward solution (IDASolveB to the points: interpolation only).
+//      With quadrature_error_control: IDAS's backward quadrature instead (fQB = -integrand
+//      from the segment end, so IDAGetQuadB returns +integral).
+// The part integral g_u phi_k dt is exact instead: the control terms are weighted squares,
+// g_u = W (u - u_target), so it is W (G c - u_target G 1) with the Gram matrix G. (Integrated
+// by IDAS, this polynomial with an absolute tolerance and a zero start at every node forced
+// 1e-6 steps at order 1 on SM-1a, where a = 0: 9e4 steps per segment.)
+// The first backward step after a restart is the fragile one: a failed segment is retried with
+// other first steps (AdjointResult::attempts). Numerical trouble is reported in AdjointResult,
+// never thrown.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "dae/control_function.h"
+#include "dae/forward_integrator.h"
+#include "dae/trajectory.h"
+#include "ocp/problem/control_parameterization.h"
+#include "ocp/problem/cost_terms.h"
+#include "ocp/adjoint/adjoint_projector.h"
+
+namespace ocp {
+
+struct AdjointOptions {
+  // Projections at tf and at the control nodes; kNone only to measure their effect.
+  AdjointProjection terminal = AdjointProjection::kConsistent;
+  AdjointProjection breakpoints = AdjointProjection::kConsistent;
+  // Backward tolerances; <= 0: those of the forward integrator. The absolute tolerances are
+  // multiplied by max(1, |a(tf)|_inf) so that they are relative to the adjoint's size.
+  double rtol = 0.0;
+  double atol = 0.0;
+  // Integrate the gradient with IDAS's backward quadrature, in its error test. Off by default
+  // (Gauss-Legendre per control piece from the dense output, 3, above): with an absolute
+  // tolerance from a zero start at every node the error test forced steps ~1e-6 at order 1
+  // (SM-1b: 4.6e4 steps per segment).
+  bool quadrature_error_control = false;
+};
+
+// The adjoint on an output grid (for solutions and plots), right limits at nodes.
+struct AdjointTrajectory {
+  std::vector<double> t;
+  Eigen::MatrixXd a;            // size() x nt, layout [a_q, a_v, a_lambda (, a_mu)]
+  Eigen::MatrixXd stationarity; // nu x nt: g_u - B^T a_v (zero at an unconstrained optimum)
+};
+
+struct AdjointResult {
+  bool ok = true;
+  std::string message;
+  dae::IntegratorStats stats;
+  // Largest residual of the adjoint constraints after the terminal / breakpoint projections.
+  double max_projection_residual = 0.0;
+  // Backward solves started (one per segment, more when a first step had to be retried).
+  int attempts = 0;
+  // !ok because the deadline (set_deadline) passed: message "time limit reached during the
+  // backward solve at t = ...".
+  bool time_limit = false;
+};
+
+class AdjointSolver {
+ public:
+  // forward, cost and parameterization must outlive the solver. forward's formulation decides
+  // the adjoint's.
+  AdjointSolver(dae::ForwardIntegrator* forward, const CostFunctional& cost,
+                const ControlParameterization& parameterization,
+                const AdjointOptions& options = AdjointOptions());
+  ~AdjointSolver();
+  AdjointSolver(const AdjointSolver&) = delete;
+  AdjointSolver& operator=(const AdjointSolver&) = delete;
+
+  // dJ/dc for the control u (the parameterisation with coefficients c) of the last forward
+  // solve, which must have been recorded for the adjoint and whose control object must still be
+  // alive. output_times (optional, increasing in [t0, tf]) fills *trajectory.
+  AdjointResult Solve(const ParameterizedControl& u, Eigen::VectorXd* gradient,
+                      const std::vector<double>& output_times = {},
+                      AdjointTrajectory* trajectory = nullptr);
+
+  // A wall-clock deadline, checked in the backward residual callback (the forward
+  // integrator's own deadline covers IDAS's re-integrations); time_point::max(): none.
+  void set_deadline(std::chrono::steady_clock::time_point deadline);
+
+  const AdjointOptions& options() const;
+  void set_options(const AdjointOptions& options);
+  AdjointDae& dae();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ocp

@@ -1,0 +1,408 @@
+#include "ocp/objective/ocp_objective.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+
+#include <Eigen/SVD>
+#include <thread>
+
+#include "common/input_error.h"
+#include "ocp/adjoint/augmented_system.h"
+
+namespace ocp {
+
+namespace {
+
+// Singular values of the constraint Jacobian below this fraction of the largest count as zero
+// (the tangent space's dimension); Phi_q of a valid model has full row rank, far above it.
+constexpr double kTangentRankRatio = 1e-10;
+
+const Problem& Validated(const Problem& p) {
+  p.Validate();
+  return p;
+}
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+}  // namespace
+
+// g = r / 2 as the forward quadrature, divided by a scale S ~ J. IDAS's quadrature error test
+// uses the forward atol as an absolute tolerance and the integral restarts from 0 at every
+// control node, so the error of J is about N atol S: with S = 1 an integral of size 1e3
+// (PD-2b) forces first steps so small that the higher-index components no longer converge;
+// with S fixed at the initial guess, J loses accuracy as it falls (SM-1c, J0 = 91 -> J* = 4.1:
+// 1e-7 relative at rtol 1e-9 instead of 1e-8). S(c) is a smooth estimate of the running cost
+// (RunningCostScale). A lambda-dependent cost is evaluated with the augmented-system
+// multipliers lambda(q, v, u) (augmented_system.h), the ones the adjoint uses: IDAS's lambda
+// after its first tiny steps is too rough for an error-controlled integral (index 3 fails to
+// start at rtol 1e-8..1e-10 without this, README "Adjoint").
+class OcpObjective::RunningIntegrand : public dae::QuadratureIntegrand {
+ public:
+  RunningIntegrand(const CostFunctional& cost, const dae::DescriptorModel& model)
+      : cost_(cost), augmented_(model) {}
+  int size() const override { return 1; }
+  void Eval(double, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+            const Eigen::VectorXd& lambda, const Eigen::VectorXd& u,
+            Eigen::VectorXd* out) const override {
+    out->resize(1);
+    if (use_augmented && cost_.depends_on_lambda()) {
+      augmented_.Solve(q, v, u, &lambda_, nullptr);
+      (*out)[0] = cost_.Running(q, v, lambda_, u) / scale;
+    } else {
+      (*out)[0] = cost_.Running(q, v, lambda, u) / scale;
+    }
+  }
+  double scale = 0.0;  // 0: not yet set
+  bool use_augmented = true;
+
+ private:
+  const CostFunctional& cost_;
+  mutable AugmentedSystem augmented_;
+  mutable Eigen::VectorXd lambda_;
+};
+
+OcpObjective::OcpObjective(const Problem& problem, const dae::IntegratorOptions& integrator,
+                           const AdjointOptions& adjoint)
+    : problem_(Validated(problem)), param_(problem_.MakeParameterization()),
+      cost_(problem_.MakeCost()), adjoint_options_(adjoint) {
+  integrand_ = std::make_unique<RunningIntegrand>(cost_, *problem_.model);
+  scale_system_ = std::make_unique<AugmentedSystem>(*problem_.model);
+  forward_ = std::make_unique<dae::ForwardIntegrator>(*problem_.model, integrator);
+  adjoint_ = std::make_unique<AdjointSolver>(forward_.get(), cost_, param_, adjoint);
+}
+
+OcpObjective::~OcpObjective() = default;
+
+int OcpObjective::num_parameters() const { return param_.num_parameters(); }
+
+Eigen::VectorXd OcpObjective::lower_bounds() const {
+  return param_.ExpandBounds(problem_.control.lower, -INFINITY);
+}
+
+Eigen::VectorXd OcpObjective::upper_bounds() const {
+  return param_.ExpandBounds(problem_.control.upper, INFINITY);
+}
+
+void OcpObjective::SetDeadline(std::chrono::steady_clock::time_point deadline) {
+  forward_->set_deadline(deadline);
+  adjoint_->set_deadline(deadline);
+  if (row_helper_) row_helper_->SetDeadline(deadline);
+}
+
+Eigen::VectorXd OcpObjective::ApplyInverseGram(const Eigen::VectorXd& b) const {
+  return param_.ApplyInverseGram(b);
+}
+
+// (tf - t0) times the mean over the control coefficients c_k of g at the initial state with
+// u = c_k: smooth in c, ~ the running cost, cheap (one augmented solve per coefficient). Floored
+// at 1e-8 of its first value (J -> 0 on SM-1a, b: the integral then needs no relative accuracy).
+double OcpObjective::RunningCostScale(const dae::ConsistentState& x0, const Eigen::VectorXd& c) {
+  const int nu = param_.nu(), nb = param_.num_basis();
+  double sum = 0.0;
+  Eigen::VectorXd lambda = x0.lambda;
+  for (int k = 0; k < nb; ++k) {
+    const Eigen::VectorXd u = c.segment(k * nu, nu);
+    if (cost_.depends_on_lambda()) scale_system_->Solve(x0.q, x0.v, u, &lambda, nullptr);
+    sum += cost_.Running(x0.q, x0.v, lambda, u);
+  }
+  double s = (problem_.tf - problem_.t0) * sum / nb;
+  // g = 0 at the initial state says nothing about g later (tracking terms, u = 0): then the
+  // first scale, or 1.
+  if (!(s > 0.0) || !std::isfinite(s)) s = first_scale_ > 0.0 ? first_scale_ : 1.0;
+  if (first_scale_ == 0.0) first_scale_ = s;
+  return std::max(s, 1e-8 * first_scale_);
+}
+
+bool OcpObjective::Evaluate(const Eigen::VectorXd& c, double* cost, Eigen::VectorXd* gradient,
+                            std::string* error) {
+  return Simulate(c, {}, nullptr, cost, gradient, nullptr, error);
+}
+
+bool OcpObjective::Simulate(const Eigen::VectorXd& c, const std::vector<double>& times,
+                            dae::Trajectory* trajectory, double* cost, Eigen::VectorXd* gradient,
+                            AdjointTrajectory* adjoint, std::string* error) {
+  if (c.size() != num_parameters())
+    throw common::InputError("control coefficients", "expected " +
+                                                      std::to_string(num_parameters()) +
+                                                      " values, got " + std::to_string(c.size()));
+  const auto start = std::chrono::steady_clock::now();
+  control_ = std::make_unique<ParameterizedControl>(param_, c);
+  dae::Trajectory local;
+  dae::Trajectory* traj = trajectory ? trajectory : &local;
+  ++counters_.forward_solves;
+  dae::IntegrationResult fr;
+  try {
+    const dae::ConsistentState x0 = forward_->MakeConsistent(
+        problem_.t0, problem_.InitialPositions(), problem_.InitialVelocities(), *control_,
+        problem_.held_q, problem_.held_v, problem_.max_initial_correction);
+    integrand_->scale = RunningCostScale(x0, c);
+    fr = forward_->Solve(x0, problem_.tf, *control_, times, integrand_.get(), traj,
+                         gradient != nullptr);
+  } catch (const common::InputError& e) {
+    // The initial state is the problem's, so this is an input error, but Evaluate must not
+    // throw for numerical trouble: report it.
+    if (error) *error = e.what();
+    return false;
+  }
+  forward_stats_.Add(traj->stats);
+  forward_seconds_ += Seconds(start);
+  if (fr.status != dae::IntegrationStatus::kSuccess) {
+    if (error) *error = fr.message;
+    return false;
+  }
+  const int last = forward_->num_segments() - 1;
+  const dae::ConsistentState& xf = forward_->segment_end_state(last);
+  terminal_cost_ = cost_.Terminal(xf.q, xf.v);
+  running_cost_ = traj->quadratures.empty() ? 0.0 : integrand_->scale * traj->quadratures[0];
+  *cost = terminal_cost_ + running_cost_;
+  if (!std::isfinite(*cost)) {
+    if (error) *error = "the cost is not finite";
+    return false;
+  }
+  if (!gradient) return true;
+
+  const auto bstart = std::chrono::steady_clock::now();
+  ++counters_.backward_solves;
+  last_adjoint_ = adjoint_->Solve(*control_, gradient, adjoint ? times : std::vector<double>(),
+                                  adjoint);
+  backward_stats_.Add(last_adjoint_.stats);
+  backward_seconds_ += Seconds(bstart);
+  if (!last_adjoint_.ok) {
+    if (error) *error = last_adjoint_.message;
+    return false;
+  }
+  if (!gradient->allFinite()) {
+    if (error) *error = "the gradient is not finite";
+    return false;
+  }
+  return true;
+}
+
+bool OcpObjective::GaussNewton(const Eigen::VectorXd& c, GaussNewtonModel* model,
+                               std::string* error) {
+  if (error) error->clear();
+  const int nu = param_.nu(), n = num_parameters();
+  // B: the control terms' weights per input; every input needs one (else B is singular).
+  Eigen::VectorXd input_weight = Eigen::VectorXd::Zero(nu);
+  for (const RunningTerm& t : cost_.running_terms()) {
+    if (t.variable != Variable::kControl) continue;
+    for (size_t i = 0; i < t.indices.size(); ++i) input_weight[t.indices[i]] += t.weights[i];
+  }
+  if (!(input_weight.minCoeff() > 0.0)) return false;
+  std::vector<TerminalResidual> residuals;
+  for (const TerminalTerm& t : cost_.terminal_terms())
+    for (size_t i = 0; i < t.indices.size(); ++i)
+      if (t.weights[i] > 0.0) residuals.push_back({t.variable, t.indices[i], std::sqrt(t.weights[i])});
+  if (residuals.empty()) return false;
+  model->control_weights.resize(n);
+  for (int k = 0; k < param_.num_basis(); ++k)
+    for (int j = 0; j < nu; ++j) model->control_weights[param_.index(k, j)] = input_weight[j];
+  model->R.resize(static_cast<int>(residuals.size()), n);
+
+  // With a thread budget the second half of the rows comes from a helper objective (its own
+  // integrators, its own recording at c), on a borrowed thread when one is free, else here
+  // after the first half. Always in two halves: an adjoint solve's rounding depends on the
+  // solver's history (CH-4: rows 6e-7 apart on a fresh solver), so the result must not depend
+  // on whether a thread was free (threads_test.cc). Without a budget, one recording as before.
+  const int rows = static_cast<int>(residuals.size());
+  GaussNewtonRows first, second;
+  if (!thread_budget_ || rows < 2) {
+    if (!SolveGaussNewtonRows(c, residuals, -1, &first, error)) return false;
+    model->R.setZero();
+    first.AddTo(&model->R);
+    return true;
+  }
+  if (!row_helper_) {
+    row_helper_ = std::make_unique<OcpObjective>(problem_, forward_->options(), adjoint_options_);
+    row_helper_->SetDeadline(forward_->deadline());
+  }
+  bool ok = false, helper_ok = false;
+  std::string helper_error;
+  auto helper_half = [&] {
+    try {  // an exception must not leave the helper thread
+      helper_ok = row_helper_->SolveGaussNewtonRows(c, residuals, 1, &second, &helper_error);
+    } catch (const std::exception& e) {
+      helper_error = std::string("Gauss-Newton model: ") + e.what();
+    }
+  };
+  {
+    ThreadBudget::Lease lease(thread_budget_);
+    if (lease.held()) {
+      std::thread helper(helper_half);
+      ok = SolveGaussNewtonRows(c, residuals, 0, &first, error);
+      helper.join();
+    } else {
+      ok = SolveGaussNewtonRows(c, residuals, 0, &first, error);
+      if (ok) helper_half();
+    }
+  }
+  TakeWorkOf(row_helper_.get());
+  if (ok && !helper_ok && error) *error = helper_error;
+  if (!ok || !helper_ok) return false;
+  // Both halves were recorded at the same c: the same end state, the same functionals.
+  model->R.setZero();
+  first.AddTo(&model->R);
+  second.AddTo(&model->R);
+  return true;
+}
+
+// The helper's counters, statistics and times become this objective's (and its own start over).
+void OcpObjective::TakeWorkOf(OcpObjective* helper) {
+  counters_.forward_solves += helper->counters_.forward_solves;
+  counters_.backward_solves += helper->counters_.backward_solves;
+  forward_stats_.Add(helper->forward_stats_);
+  backward_stats_.Add(helper->backward_stats_);
+  forward_seconds_ += helper->forward_seconds_;
+  backward_seconds_ += helper->backward_seconds_;
+  helper->counters_ = EvaluationCounters();
+  helper->forward_stats_ = helper->backward_stats_ = dae::IntegratorStats();
+  helper->forward_seconds_ = helper->backward_seconds_ = 0.0;
+}
+
+void OcpObjective::GaussNewtonRows::AddTo(Eigen::MatrixXd* R) const {
+  const int count = static_cast<int>(S.rows());
+  if (count == 0) return;
+  if (reduced) {
+    *R += M.middleCols(begin, count) * S;
+  } else {  // M diagonal: row k is residual k's
+    R->middleRows(begin, count) += M.diagonal().segment(begin, count).asDiagonal() * S;
+  }
+}
+
+// The functionals behind the rows, at the recorded end state xf. R = E X, X = d(q, v)(tf)/dc,
+// E the weighted selection of the residuals. X's columns lie in the tangent space of the
+// constraint manifold, {Phi_q dq = 0, (Phi_q v)_q dq + Phi_q dv = 0}, of dimension 2 (nq - m)
+// (the degrees of freedom; integration error aside): with an orthonormal basis T of it,
+// X = T T^T X and R = (E T) (T^T X), so d backward solves (one per column of T) give R where the
+// residuals outnumber the degrees of freedom (MP-3b: 12 residuals, d = 4). Otherwise (chains:
+// one angle and one rate per link, d = the residuals) one unit functional per residual.
+OcpObjective::RowFunctionals OcpObjective::GaussNewtonFunctionals(
+    const dae::ConsistentState& xf, const std::vector<TerminalResidual>& residuals) const {
+  const dae::DescriptorModel& dm = *problem_.model;
+  const int nq = dm.nq(), m = dm.nlambda(), nres = static_cast<int>(residuals.size());
+  RowFunctionals f;
+  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(nres, 2 * nq);
+  for (int r = 0; r < nres; ++r)
+    E(r, residuals[r].index + (residuals[r].variable == Variable::kCoordinate ? 0 : nq)) =
+        residuals[r].sqrt_weight;
+  const int dof = 2 * (nq - m);
+  if (m > 0 && dof < nres) {
+    dae::ModelData data = dm.CreateData();
+    const Eigen::VectorXd u = Eigen::VectorXd::Zero(dm.nu());  // the constraints ignore u
+    dm.CalcDerivatives(xf.q, xf.v, xf.lambda, u, &data);
+    Eigen::MatrixXd C = Eigen::MatrixXd::Zero(2 * m, 2 * nq);
+    C.block(0, 0, m, nq) = Eigen::MatrixXd(data.phi_q);
+    C.block(m, 0, m, nq) = Eigen::MatrixXd(data.phi_q_v_q);
+    C.block(m, nq, m, nq) = Eigen::MatrixXd(data.phi_q);
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(C, Eigen::ComputeFullV);
+    const Eigen::VectorXd& sv = svd.singularValues();
+    int rank = 0;
+    while (rank < sv.size() && sv[rank] > kTangentRankRatio * sv[0]) ++rank;
+    if (2 * nq - rank == dof) {  // full row rank, as Validate checked at t0
+      f.W = svd.matrixV().rightCols(dof);
+      f.M = E * f.W;
+      f.reduced = true;
+      return f;
+    }
+  }
+  f.M = Eigen::MatrixXd::Identity(nres, nres);
+  for (int r = 0; r < nres; ++r) f.M(r, r) = residuals[r].sqrt_weight;
+  return f;
+}
+
+bool OcpObjective::SolveGaussNewtonRows(const Eigen::VectorXd& c,
+                                        const std::vector<TerminalResidual>& residuals, int half,
+                                        GaussNewtonRows* out, std::string* error) {
+  // A fresh forward recording at c without the running-cost quadrature (see the header).
+  control_ = std::make_unique<ParameterizedControl>(param_, c);
+  {
+    const auto fstart = std::chrono::steady_clock::now();
+    ++counters_.forward_solves;
+    dae::Trajectory traj;
+    dae::IntegrationResult fr;
+    try {
+      const dae::ConsistentState x0 = forward_->MakeConsistent(
+          problem_.t0, problem_.InitialPositions(), problem_.InitialVelocities(), *control_,
+          problem_.held_q, problem_.held_v, problem_.max_initial_correction);
+      fr = forward_->Solve(x0, problem_.tf, *control_, {}, nullptr, &traj, true);
+    } catch (const common::InputError& e) {
+      if (error) *error = e.what();
+      return false;
+    }
+    forward_stats_.Add(traj.stats);
+    forward_seconds_ += Seconds(fstart);
+    if (fr.status != dae::IntegrationStatus::kSuccess) {
+      if (error) *error = "Gauss-Newton model: " + fr.message;
+      return false;
+    }
+  }
+
+  const dae::DescriptorModel& dm = *problem_.model;
+  const dae::ConsistentState& xf = forward_->segment_end_state(forward_->num_segments() - 1);
+  const RowFunctionals f = GaussNewtonFunctionals(xf, residuals);
+  const int count = static_cast<int>(f.M.cols()), split = (count + 1) / 2;
+  const int begin = half == 1 ? split : 0, end = half == 0 ? split : count;
+  out->M = f.M;
+  out->reduced = f.reduced;
+  out->begin = begin;
+  out->S.resize(end - begin, num_parameters());
+
+  // The adjoint solver reads the cost through a reference to cost_: swap in the functional,
+  // restore after. Unit functional h = x_k(tf): a square with target x_k(tf) - 1, so that
+  // h_x = 1 at the recorded end state; a tangent direction w: squares over all of q and v with
+  // targets x(tf) - w, so that h_x = w.
+  const CostFunctional saved = cost_;
+  struct Restore {
+    CostFunctional& cost;
+    const CostFunctional& saved;
+    ~Restore() { cost = saved; }
+  } restore{cost_, saved};
+  const int nq = dm.nq();
+  std::vector<int> all(nq);
+  for (int i = 0; i < nq; ++i) all[i] = i;
+  const auto bstart = std::chrono::steady_clock::now();
+  bool ok = true;
+  for (int k = begin; k < end && ok; ++k) {
+    std::vector<TerminalTerm> terms;
+    if (f.reduced) {
+      TerminalTerm on_q, on_v;
+      on_q.name = on_v.name = "Gauss-Newton direction " + std::to_string(k);
+      on_q.variable = Variable::kCoordinate;
+      on_v.variable = Variable::kVelocity;
+      on_q.indices = on_v.indices = all;
+      on_q.weights = on_v.weights = Eigen::VectorXd::Ones(nq);
+      on_q.targets = xf.q - f.W.col(k).head(nq);
+      on_v.targets = xf.v - f.W.col(k).tail(nq);
+      terms = {on_q, on_v};
+    } else {
+      const TerminalResidual& res = residuals[k];
+      TerminalTerm unit;
+      unit.name = "Gauss-Newton row " + std::to_string(k);
+      unit.variable = res.variable;
+      unit.indices = {res.index};
+      unit.weights = Eigen::VectorXd::Ones(1);
+      const double x = res.variable == Variable::kCoordinate ? xf.q[res.index] : xf.v[res.index];
+      unit.targets = Eigen::VectorXd::Constant(1, x - 1.0);
+      terms = {unit};
+    }
+    cost_ = CostFunctional({}, terms, dm.nq(), dm.nlambda(), dm.nu());
+    Eigen::VectorXd row;
+    ++counters_.backward_solves;
+    const AdjointResult ar = adjoint_->Solve(*control_, &row);
+    backward_stats_.Add(ar.stats);
+    if (!ar.ok || !row.allFinite()) {
+      if (error) *error = "Gauss-Newton model: " + (ar.ok ? std::string("row not finite") : ar.message);
+      ok = false;
+      break;
+    }
+    out->S.row(k - begin) = row.transpose();
+  }
+  backward_seconds_ += Seconds(bstart);
+  return ok;
+}
+
+}  // namespace ocp

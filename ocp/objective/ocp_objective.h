@@ -1,0 +1,141 @@
+// The optimal control problem as an ocp::Objective for the optimisers: c -> J(c), dJ/dc.
+//
+//     J(c) = h(q(tf), v(tf)) + integral_t0^tf g dt,   g = r / 2 (PROBLEMS.md),
+//
+// one forward IDAS solve (the running integral as an error-controlled quadrature) and, for the
+// gradient, one backward solve (adjoint_solver.h). The initial state is made consistent for
+// every evaluation (lambda(t0) depends on u(t0)); the projection of (q0, v0) does not depend on c.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "dae/forward_integrator.h"
+#include "dae/integrator_options.h"
+#include "dae/trajectory.h"
+#include "ocp/adjoint/adjoint_solver.h"
+#include "ocp/adjoint/augmented_system.h"
+#include "ocp/problem/control_parameterization.h"
+#include "ocp/problem/cost_terms.h"
+#include "ocp/objective/objective.h"
+#include "ocp/problem/problem.h"
+#include "ocp/thread_budget.h"
+
+namespace ocp {
+
+class OcpObjective : public Objective {
+ public:
+  // Validates the problem (throws common::InputError) and the options.
+  OcpObjective(const Problem& problem, const dae::IntegratorOptions& integrator,
+               const AdjointOptions& adjoint = AdjointOptions());
+  ~OcpObjective() override;
+
+  int num_parameters() const override;
+  Eigen::VectorXd lower_bounds() const override;
+  Eigen::VectorXd upper_bounds() const override;
+  bool Evaluate(const Eigen::VectorXd& c, double* cost, Eigen::VectorXd* gradient,
+                std::string* error) override;
+  Eigen::VectorXd ApplyInverseGram(const Eigen::VectorXd& b) const override;
+  // R by one backward solve per terminal residual, each the adjoint of h = x_k(tf) alone (its
+  // gradient is the row d x_k(tf) / dc), or, where the residuals outnumber the terminal degrees
+  // of freedom d (targets on every coordinate of a body: MP-3b 12 residuals, d = 4), one per
+  // direction of the constraint manifold's tangent space (GaussNewtonFunctionals in the .cc),
+  // all on one new forward recording at c made without the
+  // running-cost quadrature: IDAS re-solves a backward problem on a recording whose
+  // checkpoints carry an error-controlled quadrature only once; on the second pass its
+  // re-integration of the last checkpoint interval overran the interval's storage (a crash
+  // inside IDASolveB, found with valgrind; a recording without it serves any number of passes).
+  // With a thread budget (set_thread_budget) the rows come in two halves on two recordings, the
+  // second on a helper objective, on a borrowed thread when one is free (the .cc says why
+  // always two).
+  bool GaussNewton(const Eigen::VectorXd& c, GaussNewtonModel* model,
+                   std::string* error) override;
+  // Threads GaussNewton may borrow (ThreadBudget; not owned, may be null: none).
+  void set_thread_budget(ThreadBudget* budget) { thread_budget_ = budget; }
+  // To the forward integrator and the adjoint solver (their residual callbacks check it).
+  void SetDeadline(std::chrono::steady_clock::time_point deadline) override;
+  const EvaluationCounters& counters() const override { return counters_; }
+
+  // Evaluate with outputs: the forward solution on `times` (and, when adjoint is non-null, the
+  // adjoint and the stationarity residual there; needs gradient non-null too).
+  bool Simulate(const Eigen::VectorXd& c, const std::vector<double>& times,
+                dae::Trajectory* trajectory, double* cost, Eigen::VectorXd* gradient,
+                AdjointTrajectory* adjoint, std::string* error);
+
+  const Problem& problem() const { return problem_; }
+  const ControlParameterization& parameterization() const { return param_; }
+  const CostFunctional& cost() const { return cost_; }
+  dae::ForwardIntegrator& integrator() { return *forward_; }
+  AdjointSolver& adjoint_solver() { return *adjoint_; }
+
+  // Of the last successful evaluation.
+  double terminal_cost() const { return terminal_cost_; }
+  double running_cost() const { return running_cost_; }
+  const AdjointResult& last_adjoint_result() const { return last_adjoint_; }
+  // Accumulated over all evaluations.
+  const dae::IntegratorStats& forward_stats() const { return forward_stats_; }
+  const dae::IntegratorStats& backward_stats() const { return backward_stats_; }
+  double forward_seconds() const { return forward_seconds_; }
+  double backward_seconds() const { return backward_seconds_; }
+
+  // The running-cost scale taken at the first evaluation (0 before it), which floors every later
+  // scale. A continuation stage hands it to the next stage's fresh objective, so a stage that
+  // starts at a zero optimum (J ~ 0: SM-1a/b) keeps the problem's scale instead of taking ~1e-24
+  // there and resolving the rounding noise of lambda^2 (SM-1b took 26 s instead of 0.3).
+  double first_running_cost_scale() const { return first_scale_; }
+  void set_first_running_cost_scale(double scale) { first_scale_ = scale; }
+
+ private:
+  class RunningIntegrand;
+  double RunningCostScale(const dae::ConsistentState& x0, const Eigen::VectorXd& c);
+  struct TerminalResidual {  // r = sqrt_weight (x_index(tf) - target)
+    Variable variable;
+    int index;
+    double sqrt_weight;
+  };
+  // The rows' functionals h_k(x(tf)) = W_k . (q, v)(tf) and R = M S, S_k = dh_k / dc.
+  struct RowFunctionals {
+    Eigen::MatrixXd W;     // reduced: 2 nq x count, the tangent basis; else empty
+    Eigen::MatrixXd M;     // residuals x count
+    bool reduced = false;  // false: unit functionals, one per residual, M = diag(sqrt_weight)
+  };
+  struct GaussNewtonRows {
+    Eigen::MatrixXd M;  // of all functionals
+    Eigen::MatrixXd S;  // the gradients of this half's functionals, begin, begin + 1, ...
+    int begin = 0;
+    bool reduced = false;
+    void AddTo(Eigen::MatrixXd* R) const;  // R += M(:, begin ..) S
+  };
+  void TakeWorkOf(OcpObjective* helper);
+  RowFunctionals GaussNewtonFunctionals(const dae::ConsistentState& xf,
+                                        const std::vector<TerminalResidual>& residuals) const;
+  // On a new forward recording at c, the gradients of the functionals: all (half -1), the
+  // first (0) or the second half (1).
+  bool SolveGaussNewtonRows(const Eigen::VectorXd& c, const std::vector<TerminalResidual>& residuals,
+                            int half, GaussNewtonRows* out, std::string* error);
+
+  Problem problem_;
+  ControlParameterization param_;
+  CostFunctional cost_;
+  AdjointOptions adjoint_options_;
+  ThreadBudget* thread_budget_ = nullptr;
+  std::unique_ptr<OcpObjective> row_helper_;  // the rows on a borrowed thread
+  std::unique_ptr<RunningIntegrand> integrand_;
+  std::unique_ptr<AugmentedSystem> scale_system_;
+  double first_scale_ = 0.0;
+  std::unique_ptr<dae::ForwardIntegrator> forward_;
+  std::unique_ptr<AdjointSolver> adjoint_;
+  // The control of the last forward solve: IDAS re-integrates the forward problem between
+  // checkpoints during the backward solve, so it must stay alive until then.
+  std::unique_ptr<ParameterizedControl> control_;
+  EvaluationCounters counters_;
+  double terminal_cost_ = 0.0, running_cost_ = 0.0;
+  AdjointResult last_adjoint_;
+  dae::IntegratorStats forward_stats_, backward_stats_;
+  double forward_seconds_ = 0.0, backward_seconds_ = 0.0;
+};
+
+}  // namespace ocp

@@ -138,81 +138,183 @@ class Mapper {
     return out;
   }
 
+  // The file's force elements, inputs and joints beyond what the family has are elements the
+  // reference would silently leave out: each is refused by name.
+  void ExpectNoForces() const {
+    if (!s_.forces.empty()) {
+      Fail(s_.forces[0].path, "the reference model has no force elements (springs, dampers, "
+                              "torsional elements); it cannot represent this one");
+    }
+  }
+  void ExpectJoints(size_t n) const {
+    if (s_.joints.size() > n) {
+      Fail(s_.joints[n].path, fmt::format("the reference model has {} joints; it cannot "
+                                          "represent this one", n));
+    }
+    Expect(s_.joints.size() == n, "joints",
+           fmt::format("needs {} joints, the file has {}", n, s_.joints.size()));
+  }
+  // One input per entry of `bodies`, in order, each of `kind` on that body with no reaction body
+  // (the reference's torques are absolute: u_i acts on link i and on nothing else).
+  void ExpectInputs(dae::InputKind kind, const std::vector<std::string>& bodies) const {
+    const char* const kind_name = kind == dae::InputKind::kTorque ? "torque" : "force_x";
+    if (s_.inputs.size() > bodies.size()) {
+      Fail(s_.inputs[bodies.size()].path,
+           fmt::format("the reference model has {} input{}; it cannot represent this one",
+                       bodies.size(), bodies.size() == 1 ? "" : "s"));
+    }
+    Expect(s_.inputs.size() == bodies.size(), "inputs",
+           fmt::format("needs {} inputs, the file has {}", bodies.size(), s_.inputs.size()));
+    for (size_t i = 0; i < bodies.size(); ++i) {
+      const InputSpec& in = s_.inputs[i];
+      Expect(in.kind == kind, in.path + ".type",
+             fmt::format("must be '{}' (the reference model's input {} is a {} on '{}')",
+                         kind_name, i + 1, kind_name, bodies[i]));
+      Expect(in.body == bodies[i], in.path + ".body",
+             "must be '" + bodies[i] + "' (the reference model's input " +
+                 std::to_string(i + 1) + " acts on it)");
+      Expect(in.reaction_body.empty(), in.path + ".reaction_body",
+             "the reference model's inputs act on one body each (absolute, no reaction body); "
+             "it cannot represent '" + in.reaction_body + "'");
+    }
+  }
+
+  void ExpectGuide(size_t k, const std::string& mass) const {
+    const JointSpec& j = s_.joints[k];
+    Expect(j.type == JointType::kTranslational && j.body == "ground" && j.other == mass &&
+               j.point.isZero() && j.other_point.isZero() && j.axis.y() == 0.0 &&
+               j.axis.x() != 0.0,
+           j.path, "must be a translational guide of '" + mass +
+                       "' along the ground's x axis through the origin");
+  }
+  void ExpectTie() const {
+    const JointSpec& j = s_.joints[2];
+    const std::string x1 = s_.bodies[0].name + ".x", x2 = s_.bodies[1].name + ".x";
+    Expect(j.type == JointType::kLinear && j.terms.size() == 2 && j.constant == 0.0 &&
+               j.terms[0].coefficient != 0.0 &&
+               ((j.terms[0].coordinate == x1 && j.terms[1].coordinate == x2) ||
+                (j.terms[0].coordinate == x2 && j.terms[1].coordinate == x1)) &&
+               j.terms[1].coefficient == -j.terms[0].coefficient,
+           j.path, "must be the linear tie " + x1 + " - " + x2 + " = 0");
+  }
+  void ExpectGroundSpring(size_t k, const std::string& mass) const {
+    Expect(k < s_.forces.size(), "forces", "needs two zero-length springs");
+    const ForceSpec& f = s_.forces[k];
+    Expect(f.type == ForceType::kSpring, f.path + ".type", "must be a spring");
+    Expect(f.body == mass && f.other == "ground" && f.point.isZero() && f.other_point.isZero(),
+           f.path, "must join the centre of '" + mass + "' to the ground origin");
+    Expect(f.rest_length == 0.0, f.path + ".rest_length", "must be 0");
+  }
+
+  problems::ReferenceProblem SlidingMasses() const {
+    ExpectBodies(2);
+    ExpectJoints(3);
+    ExpectGuide(0, s_.bodies[0].name);
+    ExpectGuide(1, s_.bodies[1].name);
+    ExpectTie();
+    ExpectGroundSpring(0, s_.bodies[0].name);
+    ExpectGroundSpring(1, s_.bodies[1].name);
+    if (s_.forces.size() > 2) {
+      Fail(s_.forces[2].path, "the reference model has two springs; it cannot represent this "
+                              "force element");
+    }
+    ExpectInputs(dae::InputKind::kForceX, {s_.bodies[0].name});
+    problems::ReferenceProblem r = problems::ReferenceProblem::Catalogue("SM-1a");
+    r.sm.m1 = s_.bodies[0].mass;
+    r.sm.m2 = s_.bodies[1].mass;
+    r.sm.k1 = s_.forces[0].stiffness;
+    r.sm.k2 = s_.forces[1].stiffness;
+    r.x0 = Eigen::Vector2d(s_.bodies[0].position.x(), s_.bodies[0].velocity.x());
+    ReadCost(&r, {s_.joints[2].name}, {});
+    return r;
+  }
+
+  problems::ReferenceProblem Pendulum() const {
+    ExpectBodies(1);
+    ExpectJoints(1);
+    ExpectNoForces();
+    const std::string rod = s_.bodies[0].name;
+    ExpectInputs(dae::InputKind::kTorque, {rod});
+    const JointSpec& pin = Joint(0, rod, "ground");
+    problems::ReferenceProblem r = problems::ReferenceProblem::Catalogue("PD-2a");
+    r.pd.mass = s_.bodies[0].mass;
+    r.pd.half_length = HalfLength(pin, pin.point, "point", -1.0);
+    ExpectRod(s_.bodies[0], r.pd.half_length);
+    r.x0 = Eigen::Vector2d(s_.bodies[0].angle, s_.bodies[0].angular_velocity);
+    ReadCost(&r, s_.JointNames(), s_.CoordinateNames());
+    ReadTargets(&r, {rod + ".theta"});
+    return r;
+  }
+
+  problems::ReferenceProblem Manipulator() const {
+    ExpectBodies(2);
+    ExpectJoints(2);
+    ExpectNoForces();
+    const std::string l1 = s_.bodies[0].name, l2 = s_.bodies[1].name;
+    ExpectInputs(dae::InputKind::kTorque, {l1, l2});
+    const JointSpec& shoulder = Joint(0, l1, "ground");
+    const JointSpec& elbow = Joint(1, l1, l2);
+    problems::ReferenceProblem r = problems::ReferenceProblem::Catalogue("MP-3a");
+    r.mp.m1 = s_.bodies[0].mass;
+    r.mp.m2 = s_.bodies[1].mass;
+    r.mp.l1 = HalfLength(shoulder, shoulder.point, "point", -1.0);
+    Expect(Close(HalfLength(elbow, elbow.point, "point", 1.0), r.mp.l1), elbow.path + ".point",
+           "must be (l1, 0) with the shoulder's l1");
+    r.mp.l2 = HalfLength(elbow, elbow.other_point, "other_point", -1.0);
+    ExpectRod(s_.bodies[0], r.mp.l1);
+    ExpectRod(s_.bodies[1], r.mp.l2);
+    r.x0 = Eigen::Vector4d(s_.bodies[0].angle, s_.bodies[1].angle,
+                           s_.bodies[0].angular_velocity, s_.bodies[1].angular_velocity);
+    ReadCost(&r, s_.JointNames(), s_.CoordinateNames());
+    ReadTargets(&r, {l1 + ".theta", l2 + ".theta"});
+    return r;
+  }
+
+  problems::ReferenceProblem Chain() const {
+    const int n = static_cast<int>(s_.bodies.size());
+    Expect(n >= 1, "bodies", "needs at least one link");
+    ExpectJoints(static_cast<size_t>(n));
+    ExpectNoForces();
+    ExpectInputs(dae::InputKind::kTorque, s_.BodyNames());
+    problems::ReferenceProblem r =
+        problems::ReferenceProblem::Catalogue("CH-" + std::to_string(std::min(n, 8)));
+    r.ch.links = n;
+    r.ch.mass = s_.bodies[0].mass;
+    const JointSpec& first = Joint(0, s_.bodies[0].name, "ground");
+    r.ch.half_length = HalfLength(first, first.point, "point", -1.0);
+    r.x0 = Eigen::VectorXd::Zero(2 * n);
+    std::vector<std::string> angles;
+    for (int k = 0; k < n; ++k) {
+      const BodySpec& b = s_.bodies[k];
+      Expect(Close(b.mass, r.ch.mass), b.path + ".mass", "every link must have the same mass");
+      ExpectRod(b, r.ch.half_length);
+      if (k > 0) {
+        const JointSpec& j = Joint(k, s_.bodies[k - 1].name, b.name);
+        Expect(Close(HalfLength(j, j.point, "point", 1.0), r.ch.half_length) &&
+                   Close(HalfLength(j, j.other_point, "other_point", -1.0), r.ch.half_length),
+               j.path, "every link must have the same half-length");
+      }
+      r.x0[k] = b.angle;
+      r.x0[n + k] = b.angular_velocity;
+      angles.push_back(b.name + ".theta");
+    }
+    ReadCost(&r, s_.JointNames(), angles);
+    ReadTargets(&r, angles);
+    return r;
+  }
+
   problems::ReferenceProblem Build() const {
     Expect(s_.gravity.x() == 0.0, "gravity", "must point along -y");
     const std::string& family = s_.reference_model;
     problems::ReferenceProblem r;
-    const std::vector<std::string> all_joints = s_.JointNames();
     if (family == "sliding_masses") {
-      ExpectBodies(2);
-      Expect(s_.forces.size() == 2 && s_.forces[0].type == ForceType::kSpring &&
-                 s_.forces[1].type == ForceType::kSpring && s_.forces[0].rest_length == 0 &&
-                 s_.forces[1].rest_length == 0,
-             "forces", "needs two zero-length springs");
-      Expect(s_.joints.size() == 3 && s_.joints[2].type == JointType::kLinear, "joints",
-             "needs two guides and a linear tie, in that order");
-      r = problems::ReferenceProblem::Catalogue("SM-1a");
-      r.sm.m1 = s_.bodies[0].mass;
-      r.sm.m2 = s_.bodies[1].mass;
-      r.sm.k1 = s_.forces[0].stiffness;
-      r.sm.k2 = s_.forces[1].stiffness;
-      r.x0 = Eigen::Vector2d(s_.bodies[0].position.x(), s_.bodies[0].velocity.x());
-      ReadCost(&r, {s_.joints[2].name}, {});
+      r = SlidingMasses();
     } else if (family == "pendulum") {
-      ExpectBodies(1);
-      const std::string rod = s_.bodies[0].name;
-      const JointSpec& pin = Joint(0, rod, "ground");
-      r = problems::ReferenceProblem::Catalogue("PD-2a");
-      r.pd.mass = s_.bodies[0].mass;
-      r.pd.half_length = HalfLength(pin, pin.point, "point", -1.0);
-      ExpectRod(s_.bodies[0], r.pd.half_length);
-      r.x0 = Eigen::Vector2d(s_.bodies[0].angle, s_.bodies[0].angular_velocity);
-      const std::vector<std::string> q = s_.CoordinateNames();
-      ReadCost(&r, all_joints, q);
-      ReadTargets(&r, {rod + ".theta"});
+      r = Pendulum();
     } else if (family == "manipulator") {
-      ExpectBodies(2);
-      const std::string l1 = s_.bodies[0].name, l2 = s_.bodies[1].name;
-      const JointSpec& shoulder = Joint(0, l1, "ground");
-      const JointSpec& elbow = Joint(1, l1, l2);
-      r = problems::ReferenceProblem::Catalogue("MP-3a");
-      r.mp.m1 = s_.bodies[0].mass;
-      r.mp.m2 = s_.bodies[1].mass;
-      r.mp.l1 = HalfLength(shoulder, shoulder.point, "point", -1.0);
-      Expect(Close(HalfLength(elbow, elbow.point, "point", 1.0), r.mp.l1), elbow.path + ".point",
-             "must be (l1, 0) with the shoulder's l1");
-      r.mp.l2 = HalfLength(elbow, elbow.other_point, "other_point", -1.0);
-      ExpectRod(s_.bodies[0], r.mp.l1);
-      ExpectRod(s_.bodies[1], r.mp.l2);
-      r.x0 = Eigen::Vector4d(s_.bodies[0].angle, s_.bodies[1].angle,
-                             s_.bodies[0].angular_velocity, s_.bodies[1].angular_velocity);
-      ReadCost(&r, all_joints, s_.CoordinateNames());
-      ReadTargets(&r, {l1 + ".theta", l2 + ".theta"});
+      r = Manipulator();
     } else if (family == "chain") {
-      const int n = static_cast<int>(s_.bodies.size());
-      r = problems::ReferenceProblem::Catalogue("CH-" + std::to_string(std::min(n, 8)));
-      r.ch.links = n;
-      r.ch.mass = s_.bodies[0].mass;
-      const JointSpec& first = Joint(0, s_.bodies[0].name, "ground");
-      r.ch.half_length = HalfLength(first, first.point, "point", -1.0);
-      r.x0 = Eigen::VectorXd::Zero(2 * n);
-      std::vector<std::string> angles;
-      for (int k = 0; k < n; ++k) {
-        const BodySpec& b = s_.bodies[k];
-        Expect(Close(b.mass, r.ch.mass), b.path + ".mass", "every link must have the same mass");
-        ExpectRod(b, r.ch.half_length);
-        if (k > 0) {
-          const JointSpec& j = Joint(k, s_.bodies[k - 1].name, b.name);
-          Expect(Close(HalfLength(j, j.point, "point", 1.0), r.ch.half_length) &&
-                     Close(HalfLength(j, j.other_point, "other_point", -1.0), r.ch.half_length),
-                 j.path, "every link must have the same half-length");
-        }
-        r.x0[k] = b.angle;
-        r.x0[n + k] = b.angular_velocity;
-        angles.push_back(b.name + ".theta");
-      }
-      ReadCost(&r, all_joints, angles);
-      ReadTargets(&r, angles);
+      r = Chain();
     } else {
       Fail("reference.model", "unknown model; known: 'sliding_masses', 'pendulum', "
                               "'manipulator', 'chain'");

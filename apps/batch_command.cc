@@ -4,10 +4,15 @@
 //   DIR/jobs/<id>/       outputs of job <id> (summary.json, trajectory.csv)
 //   DIR/jobs/<id>.json   the job's result row; written atomically as the job's last act, so it
 //                        exists exactly when the job is finished (ok or failed)
-//   DIR/results.csv      one row per finished job, rebuilt atomically from the rows while the
-//                        batch runs (at most once a second) and at the end
-// A re-run skips the jobs whose row exists and matches the manifest's job (same file, command
-// and overrides): a batch killed half-way resumes where it stopped, and no job is listed twice.
+//   DIR/results.csv      one row per finished job, rewritten atomically (temporary + rename)
+//                        at the start and after every finished job, before that job's row: so
+//                        at any moment, a kill included, it lists every job that has a row
+// A re-run skips the jobs whose row exists, did not fail, and matches the manifest's job by
+// content (JobKey: file, command, overrides, a hash of the problem as resolved after the
+// overrides, the dmoc version): a batch killed half-way resumes where it stopped, a job whose
+// problem file changed runs again, and no job is listed twice. A failed job (status "failed":
+// the file did not load, an integration or the optimiser failed, an output could not be
+// written) is retried on every re-run; "not_converged" is a result and is kept.
 // Jobs start largest first (EstimatedWork), so that the longest one does not start last and
 // leave the other threads idle at the end (longest-processing-time scheduling); results.csv
 // stays in manifest order. A job that finds a thread idle (the others have run out of jobs)
@@ -18,6 +23,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <map>
 #include <mutex>
@@ -25,11 +31,14 @@
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "apps/batch_manifest.h"
 #include "apps/commands.h"
 #include "apps/loaded_problem.h"
 #include "apps/outputs.h"
+#include "apps/overrides.h"
+#include "apps/problem_file.h"
 #include "apps/run_outputs.h"
 #include "apps/solve_core.h"
 #include "common/input_error.h"
@@ -40,15 +49,49 @@ namespace {
 
 std::string JobName(int id) { return fmt::format("{:04d}", id); }
 
+#ifndef DMOC_VERSION
+#error "DMOC_VERSION must be defined (apps/CMakeLists.txt)"
+#endif
+
+// 64-bit FNV-1a: a change detector for the resolved problem, not a cryptographic hash.
+std::string Fnv1a64(const std::string& text) {
+  uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return fmt::format("{:016x}", h);
+}
+
+// The problem file as the job runs it: loaded, overridden and emitted again, so that a change
+// of any value (in the file or in what it is given) changes the text, and a change of comments
+// or layout does not. A file that does not load is keyed by its error (the job will fail).
+std::string ResolvedProblemText(const BatchJob& job) {
+  try {
+    YAML::Node root = LoadYamlFile(job.file);
+    for (const std::string& o : job.overrides) ApplyOverride(root, o, job.file);
+    YAML::Emitter e;
+    e << root;
+    return e.c_str();
+  } catch (const std::exception& e) {
+    return std::string("error: ") + e.what();
+  }
+}
+
+// What a finished row must match for the job to be skipped on a re-run.
 nlohmann::json JobKey(const BatchJob& job) {
-  return {{"file", job.file}, {"command", job.command}, {"overrides", job.overrides}};
+  return {{"file", job.file},
+          {"command", job.command},
+          {"overrides", job.overrides},
+          {"problem_hash", Fnv1a64(ResolvedProblemText(job))},
+          {"dmoc_version", DMOC_VERSION}};
 }
 
 // Runs one job; never throws (a failing job is a row with its message).
-nlohmann::json RunOneJob(const BatchJob& job, const std::string& job_dir,
-                         ocp::ThreadBudget* threads) {
+nlohmann::json RunOneJob(const BatchJob& job, const nlohmann::json& key,
+                         const std::string& job_dir, ocp::ThreadBudget* threads) {
   const auto start = std::chrono::steady_clock::now();
-  nlohmann::json row = JobKey(job);
+  nlohmann::json row = key;
   row["job"] = job.id;
   row["status"] = "failed";
   row["J"] = nullptr;
@@ -118,16 +161,16 @@ std::string ResultsCsv(const std::map<int, nlohmann::json>& rows) {
   return out;
 }
 
-// The row of a finished job, if there is one for this very job.
-bool ReadFinishedRow(const std::string& path, const BatchJob& job, nlohmann::json* row) {
+// The row of a finished job that a re-run keeps: one for this very job (`key`) that did not fail.
+bool ReadFinishedRow(const std::string& path, const nlohmann::json& key, nlohmann::json* row) {
   if (::access(path.c_str(), R_OK) != 0) return false;
   try {
     *row = nlohmann::json::parse(ReadWholeFile(path));
-    const nlohmann::json key = JobKey(job);
     for (auto it = key.begin(); it != key.end(); ++it) {
       if (!row->contains(it.key()) || (*row)[it.key()] != it.value()) return false;
     }
-    return row->contains("status") && row->contains("wall_seconds");
+    return row->contains("status") && row->contains("wall_seconds") &&
+           (*row)["status"] != "failed";
   } catch (const std::exception&) {
     return false;  // unreadable: run the job again
   }
@@ -179,10 +222,12 @@ int RunBatch(const BatchOptions& options) {
   MakeDirectories(jobs_dir);
 
   std::map<int, nlohmann::json> rows;
+  std::map<int, nlohmann::json> keys;
   std::vector<const BatchJob*> todo;
   for (const BatchJob& job : jobs) {
     nlohmann::json row;
-    if (ReadFinishedRow(jobs_dir + "/" + JobName(job.id) + ".json", job, &row)) {
+    keys[job.id] = JobKey(job);
+    if (ReadFinishedRow(jobs_dir + "/" + JobName(job.id) + ".json", keys[job.id], &row)) {
       rows[job.id] = row;
     } else {
       todo.push_back(&job);
@@ -191,6 +236,8 @@ int RunBatch(const BatchOptions& options) {
   }
   RemoveStaleTemporaries(jobs_dir);
   RemoveStaleTemporaries(options.out);
+  // The rows of a previous run that no longer match (stale, failed) leave results.csv now.
+  WriteFileAtomically(options.out + "/results.csv", ResultsCsv(rows));
   {
     std::map<const BatchJob*, double> work;
     for (const BatchJob* job : todo) work[job] = EstimatedWork(*job);
@@ -211,7 +258,6 @@ int RunBatch(const BatchOptions& options) {
   int failed = failed_before;
   const auto start = std::chrono::steady_clock::now();
   const bool tty = ::isatty(STDERR_FILENO);
-  double last_results_write = 0.0;
   // Each worker holds a thread of the budget while it runs; one that has run out of jobs
   // returns it, and a job still running borrows it for its Gauss-Newton rows.
   ocp::ThreadBudget budget(options.jobs);
@@ -222,14 +268,17 @@ int RunBatch(const BatchOptions& options) {
       if (k >= todo.size()) return;
       const BatchJob& job = *todo[k];
       const std::string name = JobName(job.id);
-      const nlohmann::json row = RunOneJob(job, jobs_dir + "/" + name, &budget);
+      const nlohmann::json row = RunOneJob(job, keys.at(job.id), jobs_dir + "/" + name, &budget);
       std::lock_guard<std::mutex> lock(mutex);
+      rows[job.id] = row;
+      // results.csv first: a kill between the two writes leaves a job listed whose row is
+      // missing (it runs again next time), never a row that results.csv does not list.
       try {
+        WriteFileAtomically(options.out + "/results.csv", ResultsCsv(rows));
         WriteFileAtomically(jobs_dir + "/" + name + ".json", row.dump() + "\n");
       } catch (const common::InputError& e) {
         fmt::print(stderr, "\nerror: {}\n", e.what());  // the job will run again next time
       }
-      rows[job.id] = row;
       ++done_now;
       if (row["status"] != "ok") {
         ++failed;
@@ -238,16 +287,6 @@ int RunBatch(const BatchOptions& options) {
       }
       const double elapsed =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      // results.csv is rebuilt from all rows: at most once a second, so that a long batch does
-      // not spend its time rewriting it (the rows themselves are written after every job).
-      if (elapsed - last_results_write >= 1.0) {
-        last_results_write = elapsed;
-        try {
-          WriteFileAtomically(options.out + "/results.csv", ResultsCsv(rows));
-        } catch (const common::InputError& e) {
-          fmt::print(stderr, "\nerror: {}\n", e.what());
-        }
-      }
       const double left = elapsed / done_now * (todo.size() - done_now);
       fmt::print(stderr, "{}batch: {}/{} done, {} failed, elapsed {}, about {} left{}",
                  tty ? "\r\033[K" : "", skipped + done_now, total, failed, Duration(elapsed),

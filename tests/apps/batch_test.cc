@@ -182,5 +182,116 @@ TEST(Batch, LargestJobsStartFirst) {
   EXPECT_LT(csv.find("sm-1c.yaml"), csv.find("ch-4.yaml")) << csv;
 }
 
+// The J column of results.csv for job `id` (empty when the row or the value is missing).
+std::string ResultJ(const std::string& csv_path, int id) {
+  std::istringstream in(ReadFile(csv_path));
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::string cell;
+    std::istringstream s(line);
+    while (std::getline(s, cell, ',')) cells.push_back(cell);
+    if (cells.size() >= 6 && std::stoi(cells[0]) == id) return cells[5];
+  }
+  return "";
+}
+
+// The re-run keys on the problem's content: after the file changed, the job runs again and
+// results.csv has the new J (it used to skip every job and keep the old J). A change of a
+// comment only is no change.
+TEST(Batch, AChangedProblemFileRunsAgain) {
+  const std::string dir = MakeTempDir();
+  const std::string original = ReadFile(std::string(DMOC_SOURCE_DIR) + "/problems/pd-2a.yaml");
+  WriteFile(dir + "/p.yaml", original);
+  WriteFile(dir + "/jobs.txt", "p.yaml --command simulate --set control.intervals=4 "
+                               "--set control.initial_guess.u=1\n");
+  const std::string batch = "batch '" + dir + "/jobs.txt' --jobs 1 --out '" + dir + "/out'";
+  const RunResult first = RunDmoc(batch);
+  ASSERT_EQ(first.exit_code, 0) << first.out << first.err;
+  const std::string j_before = ResultJ(dir + "/out/results.csv", 1);
+  // PD-2a's J = 1/2 int u^2 dt over [0, 1] with u = 1.
+  EXPECT_NEAR(std::stod(j_before), 0.5, 1e-9);
+
+  WriteFile(dir + "/p.yaml", original + "# a comment\n");
+  const RunResult same = RunDmoc(batch);
+  ASSERT_EQ(same.exit_code, 0) << same.out << same.err;
+  EXPECT_NE(same.out.find("1 already finished (skipped)"), std::string::npos) << same.out;
+
+  const size_t at = original.find("tf: 1}");
+  ASSERT_NE(at, std::string::npos);
+  std::string changed = original;
+  changed.replace(at, 6, "tf: 2}");
+  WriteFile(dir + "/p.yaml", changed);
+  const RunResult again = RunDmoc(batch);
+  ASSERT_EQ(again.exit_code, 0) << again.out << again.err;
+  EXPECT_EQ(again.out.find("already finished"), std::string::npos) << again.out;
+  EXPECT_NEAR(std::stod(ResultJ(dir + "/out/results.csv", 1)), 1.0, 1e-9);  // over [0, 2]
+}
+
+// A failed job is retried on a re-run: here its file was missing the first time.
+TEST(Batch, AFailedJobIsRetriedOnAReRun) {
+  const std::string dir = MakeTempDir();
+  WriteFile(dir + "/jobs.txt", "p.yaml --command simulate --set control.intervals=4\n");
+  const std::string batch = "batch '" + dir + "/jobs.txt' --jobs 1 --out '" + dir + "/out'";
+  const RunResult first = RunDmoc(batch);
+  EXPECT_EQ(first.exit_code, 1) << first.out << first.err;
+  std::string header;
+  EXPECT_EQ(ReadResults(dir + "/out/results.csv", &header).find(1)->second, "failed");
+
+  WriteFile(dir + "/p.yaml", ReadFile(std::string(DMOC_SOURCE_DIR) + "/problems/pd-2a.yaml"));
+  const RunResult again = RunDmoc(batch);
+  EXPECT_EQ(again.exit_code, 0) << again.out << again.err;
+  EXPECT_EQ(again.out.find("already finished"), std::string::npos) << again.out;
+  const auto rows = ReadResults(dir + "/out/results.csv", &header);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows.find(1)->second, "ok");
+}
+
+// results.csv is rewritten after every finished job (it used to be at most once a second, and
+// after a SIGKILL listed 2 of 4 finished jobs): killed at any moment, it lists every job that has
+// its row, and at most one more per thread (finished, its row not yet written).
+TEST(Batch, ResultsListEveryFinishedJobWhenKilled) {
+  const std::string dir = MakeTempDir();
+  ASSERT_EQ(::symlink((std::string(DMOC_SOURCE_DIR) + "/problems").c_str(),
+                      (dir + "/problems").c_str()), 0);
+  WriteFile(dir + "/grid.yaml", kGridManifest);
+  const std::string out = dir + "/out";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::freopen("/dev/null", "w", stdout);
+    ::freopen("/dev/null", "w", stderr);
+    ::execl(DMOC_BINARY, DMOC_BINARY, "batch", (dir + "/grid.yaml").c_str(), "--jobs", "2",
+            "--out", out.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  int status = 0;
+  bool exited = false;
+  while (CountRows(out + "/jobs") < kGridJobs / 3 && std::chrono::steady_clock::now() < deadline) {
+    if (::waitpid(pid, &status, WNOHANG) == pid) {
+      exited = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ASSERT_FALSE(exited) << "the batch ended before it could be killed";
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  std::string header;
+  const std::multimap<int, std::string> listed = ReadResults(out + "/results.csv", &header);
+  int with_row = 0;
+  for (int id = 1; id <= kGridJobs; ++id) {
+    char name[16];
+    std::snprintf(name, sizeof name, "/%04d.json", id);
+    if (ReadFile(out + "/jobs" + name).empty()) continue;
+    ++with_row;
+    EXPECT_EQ(listed.count(id), 1u) << "job " << id << " has its row but is not in results.csv";
+  }
+  EXPECT_GE(with_row, kGridJobs / 3);
+  EXPECT_LE(static_cast<int>(listed.size()), with_row + 2);
+}
+
 }  // namespace
 }  // namespace apps_test

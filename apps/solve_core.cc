@@ -58,9 +58,18 @@ SolveOutcome SolveLoaded(const LoadedProblem& p, bool log, ocp::ThreadBudget* th
   info.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   info.threads = threads ? threads->capacity() : 1;
-  if (!summary.IsSolutionUsable()) {
+  // A time limit that expired inside the first evaluation leaves no accepted point, but the
+  // final solve of ocp::Solve (run after the limit is lifted) has simulated the initial guess:
+  // those are the outputs, marked not converged (TIME_LIMIT). Any other failure there leaves
+  // nothing to write.
+  const bool time_limit_at_start =
+      summary.termination_type == ocp::TerminationType::kTimeLimit && !summary.IsSolutionUsable();
+  if (!summary.IsSolutionUsable() && !time_limit_at_start) {
     out.error = "the optimiser failed (" + info.stop_reason + "): " + summary.message;
     return out;
+  }
+  if (time_limit_at_start) {
+    info.message += "; the outputs are those of the initial guess, simulated after the limit";
   }
   if (!solution.ok) {
     out.error = "the final solve of the optimal control failed: " + solution.message;

@@ -4,8 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 
+#include "common/deadline.h"
 #include "common/input_error.h"
 #include "ocp/minimizers/lbfgs.h"
 #include "ocp/minimizers/minimize.h"
@@ -96,7 +98,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
+  return std::chrono::duration<double>(common::Now() - start).count();
 }
 
 // The records of the stages as one log: iterations, cumulative solve counts and times continue
@@ -190,7 +192,7 @@ void AddWork(const OcpObjective& objective, Solution* work) {
 void MinimizeInStages(const SolverOptions& options, const std::vector<Stage>& stages,
                       OcpObjective* objective, Eigen::VectorXd* c, SolverSummary* summary,
                       Solution* work) {
-  const Clock::time_point start = Clock::now();
+  const Clock::time_point start = common::Now();
   *summary = SolverSummary();
   StageLog log(options, summary);
   LbfgsPairs pairs;
@@ -209,6 +211,13 @@ void MinimizeInStages(const SolverOptions& options, const std::vector<Stage>& st
     stage_options.max_evaluations =
         options.max_evaluations - static_cast<int>(summary->num_evaluations);
     stage_options.time_limit_seconds = options.time_limit_seconds - SecondsSince(start);
+    // The first stage always runs, with at least the smallest positive limit: a limit used up
+    // before it started cuts off its first evaluation and ends as kTimeLimit, not as invalid
+    // options (a non-positive time_limit_seconds).
+    if (i == 0) {
+      stage_options.time_limit_seconds =
+          std::max(stage_options.time_limit_seconds, std::numeric_limits<double>::min());
+    }
     if (i > 0) {
       if (last.termination_type == TerminationType::kTimeLimit ||
           stage_options.max_evaluations < 1 || !(stage_options.time_limit_seconds > 0.0))

@@ -42,6 +42,8 @@ struct SolverSummary {
   std::vector<IterationRecord> iterations;
   int num_iterations = 0;  // accepted steps
 
+  // Costs and norms of the first and the last accepted point; NaN when no point was evaluated
+  // (IsSolutionUsable() false), never a value that was not computed.
   double initial_cost = 0.0;
   double final_cost = 0.0;
   double initial_gradient_norm = 0.0;  // ||G^-1 g_F||_G, see IterationRecord

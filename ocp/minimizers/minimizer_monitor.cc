@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "common/deadline.h"
 #include "common/input_error.h"
 
 namespace ocp {
@@ -31,7 +32,7 @@ MinimizerMonitor::MinimizerMonitor(const SolverOptions& options, Objective* obje
       summary_(summary),
       box_(objective->lower_bounds(), objective->upper_bounds()),
       counters_at_start_(objective->counters()),
-      start_(std::chrono::steady_clock::now()) {
+      start_(common::Now()) {
   *summary_ = SolverSummary();
   summary_->method = options.method;
   summary_->num_parameters = objective->num_parameters();
@@ -53,12 +54,12 @@ MinimizerMonitor::~MinimizerMonitor() {
 }
 
 double MinimizerMonitor::Seconds() const {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  return std::chrono::duration<double>(common::Now() - start_).count();
 }
 
 bool MinimizerMonitor::Evaluate(const Eigen::VectorXd& c, double* cost, Eigen::VectorXd* gradient,
                                 std::string* error) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = common::Now();
   ++summary_->num_evaluations;
   if (gradient) ++summary_->num_gradient_evaluations;
   std::string message;
@@ -80,17 +81,17 @@ bool MinimizerMonitor::Evaluate(const Eigen::VectorXd& c, double* cost, Eigen::V
     if (error) *error = message;
   }
   summary_->evaluation_time_seconds +=
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::chrono::duration<double>(common::Now() - t0).count();
   return ok;
 }
 
 bool MinimizerMonitor::ObjectiveHessianVectorProduct(const Eigen::VectorXd& c,
                                                      const Eigen::VectorXd& d,
                                                      Eigen::VectorXd* Hd) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = common::Now();
   const bool ok = objective_->HessianVectorProduct(c, d, Hd) && Hd->allFinite();
   summary_->evaluation_time_seconds +=
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::chrono::duration<double>(common::Now() - t0).count();
   if (ok) ++summary_->num_hessian_vector_products;
   return ok;
 }
@@ -223,14 +224,24 @@ bool MinimizerMonitor::StopAfterStep(const IterationRecord& record) {
 void MinimizerMonitor::Finish(TerminationType type, const std::string& message) {
   const bool failure =
       type == TerminationType::kEvaluationFailure || type == TerminationType::kLineSearchFailure;
+  const bool evaluated = !summary_->iterations.empty();
   if (failure && !deadline_message_.empty()) {
     type = TerminationType::kTimeLimit;
     summary_->message = "time limit " + Sci(options_.time_limit_seconds) + " s: " +
-                        deadline_message_ + "; the last accepted point is returned";
+                        deadline_message_ +
+                        (evaluated ? "; the last accepted point is returned"
+                                   : "; no point was evaluated: the initial point is returned "
+                                     "unevaluated");
   } else {
     summary_->message = message;
   }
   summary_->termination_type = type;
+  // No point evaluated: no cost or gradient norm to report, and none is made up.
+  if (!evaluated) {
+    summary_->initial_cost = summary_->final_cost = std::nan("");
+    summary_->initial_gradient_norm = summary_->final_gradient_norm = std::nan("");
+    summary_->final_relative_gradient_norm = std::nan("");
+  }
   if (has_deadline_) {
     objective_->SetDeadline(std::chrono::steady_clock::time_point::max());
     has_deadline_ = false;

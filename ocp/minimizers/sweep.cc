@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "common/deadline.h"
 #include "ocp/minimizers/minimizer_monitor.h"
 
 namespace ocp {
@@ -103,7 +104,7 @@ class AndersonHistory {
 void MinimizeSweep(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
                    SolverSummary* summary) {
   MinimizerMonitor monitor(options, objective, c, summary);
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = common::Now();
   const BoxConstraints& box = monitor.box();
   Eigen::VectorXd x = *c, g;
   double f = 0.0;
@@ -152,7 +153,7 @@ void MinimizeSweep(const SolverOptions& options, Objective* objective, Eigen::Ve
         return true;
       }
       const double seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          std::chrono::duration<double>(common::Now() - start).count();
       if (!(seconds > options.time_limit_seconds)) return false;
       monitor.Finish(TerminationType::kTimeLimit,
                      "time limit " + std::to_string(options.time_limit_seconds) +

@@ -303,5 +303,40 @@ TEST(Commands, OptimiserWhoseEvaluationsFailLeavesNoOutputs) {
   EXPECT_TRUE(ReadFile(dir + "/out/summary.json").empty());
 }
 
+// A time limit that expires inside the first evaluation (1 ns: before the first residual) used
+// to write nothing while the message said the last accepted point was returned. The outputs are
+// now the initial guess's, simulated, marked not converged with stop_reason TIME_LIMIT, and J
+// is the simulated one (the same as `simulate` gives).
+TEST(Commands, ATimeLimitInsideTheFirstEvaluationWritesTheInitialGuess) {
+  const std::string dir = MakeTempDir();
+  std::string text = ReadFile(std::string(DMOC_SOURCE_DIR) + "/problems/pd-2b.yaml");
+  const size_t at = text.find("  method: lbfgs\n");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at, "  time_limit: 1e-9\n");
+  WriteFile(dir + "/pd-2b.yaml", text);
+  const RunResult solve = RunDmoc("solve '" + dir + "/pd-2b.yaml' --quiet --set "
+                                  "control.intervals=10 --out '" + dir + "/solve'");
+  EXPECT_EQ(solve.exit_code, 1) << solve.out << solve.err;
+  EXPECT_EQ(CountLines(solve.err), 1) << solve.err;
+  EXPECT_NE(solve.err.find("did not converge (TIME_LIMIT)"), std::string::npos) << solve.err;
+  const nlohmann::json s = Summary(dir + "/solve");
+  EXPECT_FALSE(s["converged"].get<bool>());
+  EXPECT_EQ(s["stop_reason"], "TIME_LIMIT");
+  EXPECT_NE(s["message"].get<std::string>().find("no point was evaluated"), std::string::npos)
+      << s["message"];
+  EXPECT_EQ(s["iterations"].get<int>(), 0);
+  const RunResult sim = RunDmoc("simulate '" + dir + "/pd-2b.yaml' --set control.intervals=10 "
+                                "--out '" + dir + "/sim'");
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  const double j = Summary(dir + "/sim")["J"].get<double>();
+  ASSERT_TRUE(s["J"].is_number()) << s["J"];
+  EXPECT_GT(j, 0.0);
+  // The same control integrated by two paths (the solve's objective, simulate's control
+  // function) at the file's rtol 1e-9: equal to the integration error (2.5e-9 relative here).
+  EXPECT_NEAR(s["J"].get<double>(), j, 1e-7 * j);
+  EXPECT_EQ(CountRows(ReadFile(dir + "/solve/trajectory.csv")),
+            CountRows(ReadFile(dir + "/sim/trajectory.csv")));
+}
+
 }  // namespace
 }  // namespace apps_test

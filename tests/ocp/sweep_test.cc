@@ -1,17 +1,18 @@
 // Suh's forward-backward sweep (ocp/minimizers/sweep.h) on the analytic objectives.
 #include "ocp/minimizers/sweep.h"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
-#include <thread>
 
 #include <Eigen/Eigenvalues>
 
 #include <gtest/gtest.h>
 
 #include "analytic_objectives.h"
+#include "common/deadline.h"
 #include "common/input_error.h"
 #include "ocp/minimizers/minimize.h"
 
@@ -298,6 +299,15 @@ TEST(Sweep, GivesUpAfterTheAllowedHalvings) {
 
 // Every evaluation takes `seconds`; one that ends past the deadline (Objective::SetDeadline)
 // fails the way OcpObjective's does.
+// A manual clock (common::ScopedClock): time moves only when an evaluation "takes" its seconds,
+// so the time limit is reached after a fixed number of evaluations on any machine.
+std::atomic<long> g_manual_clock_ns{0};
+common::TimePoint ManualNow() {
+  return common::TimePoint(std::chrono::nanoseconds(g_manual_clock_ns.load()));
+}
+
+// An evaluation that takes `seconds` of the manual clock and honours the deadline as the OCP
+// objective does (a cut-off evaluation fails with the forward solve's message).
 class DeadlineObjective : public ocp::Objective {
  public:
   DeadlineObjective(ocp::Objective* inner, double seconds) : inner_(inner), seconds_(seconds) {}
@@ -313,8 +323,8 @@ class DeadlineObjective : public ocp::Objective {
   }
   bool Evaluate(const Eigen::VectorXd& c, double* cost, Eigen::VectorXd* gradient,
                 std::string* error) override {
-    std::this_thread::sleep_for(std::chrono::duration<double>(seconds_));
-    if (std::chrono::steady_clock::now() > deadline_) {
+    g_manual_clock_ns += static_cast<long>(seconds_ * 1e9);
+    if (common::Now() > deadline_) {
       *error = "time limit reached during the forward solve";
       return false;
     }
@@ -331,6 +341,8 @@ TEST(Sweep, StopsAtTheTimeLimitInsideAnIteration) {
   // ~360 evaluations of 2 ms needed, 0.1 s allowed: the trial cut off by the deadline ends the
   // solve (kTimeLimit, last accepted point) instead of being retried with halved omegas.
   SmoothingQuadratic quadratic(50, 0.01);
+  g_manual_clock_ns = 0;
+  const common::ScopedClock clock(&ManualNow);
   DeadlineObjective slow(&quadratic, 0.002);
   SolverOptions options = SweepOptions(1e-7);
   options.time_limit_seconds = 0.1;

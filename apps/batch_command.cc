@@ -219,7 +219,7 @@ int RunBatch(const BatchOptions& options) {
   if (options.jobs < 1) throw common::InputError("--jobs", "must be at least 1");
   if (options.out.empty()) throw common::InputError("--out", "an output directory is required");
   const std::string jobs_dir = options.out + "/jobs";
-  MakeDirectories(jobs_dir);
+  PrepareOutputDirectory(jobs_dir);
 
   std::map<int, nlohmann::json> rows;
   std::map<int, nlohmann::json> keys;

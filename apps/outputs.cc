@@ -42,6 +42,20 @@ void MakeDirectories(const std::string& dir) {
   }
 }
 
+void PrepareOutputDirectory(const std::string& dir) {
+  MakeDirectories(dir);
+  std::string probe = (dir.empty() ? std::string(".") : dir) + "/.dmoc-write-test.XXXXXX";
+  std::vector<char> name(probe.begin(), probe.end());
+  name.push_back('\0');
+  const int fd = ::mkstemp(name.data());
+  if (fd < 0) {
+    throw common::InputError(dir, std::string("cannot write in the directory: ") +
+                                   std::strerror(errno));
+  }
+  ::close(fd);
+  ::unlink(name.data());
+}
+
 void WriteFileAtomically(const std::string& path, const std::string& content) {
   const size_t slash = path.find_last_of('/');
   const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash);

@@ -19,6 +19,11 @@ namespace apps {
 // Creates the directory (and parents). Throws common::InputError(dir, ...) if that fails.
 void MakeDirectories(const std::string& dir);
 
+// MakeDirectories, then proves that a file can be created in `dir` (creates and removes an
+// empty temporary). The commands call it before any solve, so that an unusable --out is an
+// input error (exit 2) at once, not after minutes of work. Throws common::InputError(dir, ...).
+void PrepareOutputDirectory(const std::string& dir);
+
 // Writes `content` to `path` atomically (temporary file in the same directory, rename).
 // Throws common::InputError(path, ...) on failure, leaving no temporary file behind.
 void WriteFileAtomically(const std::string& path, const std::string& content);

@@ -5,6 +5,7 @@
 
 #include "apps/commands.h"
 #include "apps/model_builder.h"
+#include "apps/outputs.h"
 #include "apps/reference_builder.h"
 #include "apps/run_outputs.h"
 #include "common/input_error.h"
@@ -16,6 +17,8 @@ namespace apps {
 int RunReference(const RunOptions& options) {
   const LoadedProblem p = LoadProblem(options.file, options.overrides);
   const problems::ReferenceProblem rp = BuildReferenceProblem(p);
+  const std::string dir = OutputDirectory(options.out, p, "-reference");
+  PrepareOutputDirectory(dir);  // before the reference solve (minutes on the chains)
   problems::ReferenceOptions ro;
   ro.output_times = OutputTimes(p);
   ro.verbose = !options.quiet;
@@ -57,7 +60,6 @@ int RunReference(const RunOptions& options) {
   info.message = ref.BriefReport();
   info.iterations = ref.newton_iterations;
   info.wall_seconds = ref.wall_seconds;
-  const std::string dir = OutputDirectory(options.out, p, "-reference");
   const std::vector<std::string> files = WriteRunOutputs(dir, p, sim, info, options.plot);
   fmt::print("{}: reference J = {:.12g} (running {:.8g}, terminal {:.8g}), {} Newton "
              "iterations, {:.2f} s\n  {}\n",

@@ -42,7 +42,9 @@ std::vector<std::string> WriteRunOutputs(const std::string& dir, const LoadedPro
                                          const SimulationResult& sim, const RunInfo& info,
                                          bool plot);
 
-// out/<problem name> (plus a suffix such as "-reference") when `out` is empty.
+// `out`, or when it is empty the command's default: out/<problem name> plus `suffix`, which
+// the commands choose so that they never share a directory (solve: none, simulate:
+// "-simulate", reference: "-reference").
 std::string OutputDirectory(const std::string& out, const LoadedProblem& p,
                             const std::string& suffix = "");
 

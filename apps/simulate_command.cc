@@ -3,12 +3,16 @@
 
 #include "apps/commands.h"
 #include "apps/loaded_problem.h"
+#include "apps/outputs.h"
 #include "apps/run_outputs.h"
 
 namespace apps {
 
 int RunSimulate(const RunOptions& options) {
   const LoadedProblem p = LoadProblem(options.file, options.overrides);
+  // Its own default directory: a simulation never overwrites the solve's outputs.
+  const std::string dir = OutputDirectory(options.out, p, "-simulate");
+  PrepareOutputDirectory(dir);
   // --controls: a CSV, interpolated linearly, or a solve's summary.json, whose coefficients
   // replay that solve's control exactly (the cubic spline's samples do not determine it).
   const auto control =
@@ -30,7 +34,6 @@ int RunSimulate(const RunOptions& options) {
                                                 options.controls;
   info.forward_solves = 1;
   info.wall_seconds = sim.wall_seconds;
-  const std::string dir = OutputDirectory(options.out, p);
   const std::vector<std::string> files = WriteRunOutputs(dir, p, sim, info, options.plot);
   fmt::print("{}: simulated [{}, {}] in {:.3f} s ({} steps): J = {:.10g} (running {:.6g}, "
              "terminal {:.6g}), max constraint violation {:.2g}\n",

@@ -5,12 +5,15 @@
 #include <fmt/format.h>
 
 #include "apps/commands.h"
+#include "apps/outputs.h"
 #include "apps/solve_core.h"
 
 namespace apps {
 
 int RunSolve(const RunOptions& options) {
   const LoadedProblem p = LoadProblem(options.file, options.overrides);
+  const std::string dir = OutputDirectory(options.out, p);
+  PrepareOutputDirectory(dir);  // an unusable --out is found before the solve, not after
   if (!options.quiet) {
     const auto count = [](long n, const char* what) {
       return fmt::format("{} {}{}", n, what, n == 1 ? "" : "s");
@@ -31,7 +34,6 @@ int RunSolve(const RunOptions& options) {
     fmt::print(stderr, "error: {}: {}\n", p.spec.file, out.error);
     return kExitNumericalFailure;
   }
-  const std::string dir = OutputDirectory(options.out, p);
   const std::vector<std::string> files =
       WriteRunOutputs(dir, p, out.simulation, out.info, options.plot);
   const RunInfo& i = out.info;

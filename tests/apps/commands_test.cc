@@ -338,5 +338,35 @@ TEST(Commands, ATimeLimitInsideTheFirstEvaluationWritesTheInitialGuess) {
             CountRows(ReadFile(dir + "/sim/trajectory.csv")));
 }
 
+// An --out that cannot be written is exit 2 naming it before any work (it used to be found
+// after the solve, minutes lost on the chains): nothing of the solve is printed.
+TEST(Commands, AnUnwritableOutIsRefusedBeforeTheSolve) {
+  const std::string dir = MakeTempDir();
+  WriteFile(dir + "/file", "not a directory\n");
+  const std::string out = dir + "/file/sub";
+  for (const char* command : {"solve", "reference", "simulate"}) {
+    const RunResult r = RunDmoc(std::string(command) + " problems/pd-2b.yaml --set "
+                                "control.intervals=10 --out '" + out + "'");
+    EXPECT_EQ(r.exit_code, 2) << command << "\n" << r.out << r.err;
+    EXPECT_EQ(CountLines(r.err), 1) << command << "\n" << r.err;
+    EXPECT_NE(r.err.find(out + ": cannot create the directory"), std::string::npos)
+        << command << "\n" << r.err;
+    EXPECT_EQ(r.out, "") << command;
+  }
+}
+
+// solve and simulate have their own default directories (out/<name> and out/<name>-simulate;
+// reference out/<name>-reference): a simulation no longer overwrites the solve's outputs.
+TEST(Commands, SolveAndSimulateDoNotShareTheDefaultDirectory) {
+  const std::string dir = MakeTempDir();
+  const std::string file = std::string(DMOC_SOURCE_DIR) + "/problems/sm-1c.yaml";
+  const RunResult solve = RunDmoc("solve '" + file + "' --quiet --set control.intervals=10", dir);
+  ASSERT_EQ(solve.exit_code, 0) << solve.err;
+  const RunResult sim = RunDmoc("simulate '" + file + "' --set control.intervals=10", dir);
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  EXPECT_EQ(Summary(dir + "/out/sm-1c")["command"], "solve");
+  EXPECT_EQ(Summary(dir + "/out/sm-1c-simulate")["command"], "simulate");
+}
+
 }  // namespace
 }  // namespace apps_test

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "apps/overrides.h"
+#include "apps/repeat_expansion.h"
 #include "apps/spec_node.h"
 #include "apps/suggest.h"
 #include "common/input_error.h"
@@ -714,9 +715,7 @@ ProblemSpec ParseProblem(const YAML::Node& root, const std::string& file) {
 }
 
 ProblemSpec ReadProblemFile(const std::string& file, const std::vector<std::string>& overrides) {
-  YAML::Node root = LoadYamlFile(file);
-  for (const std::string& o : overrides) ApplyOverride(root, o, file);
-  return ParseProblem(root, file);
+  return ExpandAndParse(LoadYamlFile(file), file, overrides, ParseProblem);
 }
 
 }  // namespace apps

@@ -13,7 +13,8 @@
 
 namespace apps {
 
-// Loads `file`, applies the `--set` overrides in order (overrides.h), parses.
+// Loads `file`, applies the `--set` overrides (overrides.h) and expands the repeated entries
+// (repeat_expansion.h: parameter overrides before the expansion, the others after), parses.
 ProblemSpec ReadProblemFile(const std::string& file, const std::vector<std::string>& overrides);
 
 // Loads a YAML file; throws common::InputError for a missing file or a syntax error (with line and

@@ -1,10 +1,12 @@
-# CH-8: chain of 8 uniform links hanging from a ground pin, an absolute torque on every link
+# CH-8: chain of N = 8 uniform links hanging from a ground pin, an absolute torque on every link
 # (scaling benchmark, shared/PROBLEMS.md). joint1 holds link1 to the ground (joint1.fx/fy: force
 # of the ground on link1); joint<k> joins link<k-1> to link<k> (force of link<k> on link<k-1>).
-# Generated: the same pattern for every N.
+# Every link, joint and input is one repeated entry (apps/PROBLEM_FORMAT.md "Repeated entries"):
+# --set parameters.N=... gives the chain of any length.
 name: ch-8
-description: "Pendulum chain of 8 links, cost sum u^2 + 0.01 sum |joint forces|^2, links to -pi/2 at rest"
+description: "Pendulum chain of $N links, cost sum u^2 + 0.01 sum |joint forces|^2, links to -pi/2 at rest"
 parameters:
+  N: 8             # number of links
   m: 1             # link mass
   l: 0.25          # half-length
   theta0: -pi/2 + 0.3   # initial angle of every link
@@ -13,35 +15,16 @@ parameters:
   beta: 100
 gravity: [0, -9.81]
 bodies:
-  link1: {mass: m, inertia: m*l^2/3, angle: theta0, position: [1*l*cos(theta0), 1*l*sin(theta0)]}
-  link2: {mass: m, inertia: m*l^2/3, angle: theta0, position: [3*l*cos(theta0), 3*l*sin(theta0)]}
-  link3: {mass: m, inertia: m*l^2/3, angle: theta0, position: [5*l*cos(theta0), 5*l*sin(theta0)]}
-  link4: {mass: m, inertia: m*l^2/3, angle: theta0, position: [7*l*cos(theta0), 7*l*sin(theta0)]}
-  link5: {mass: m, inertia: m*l^2/3, angle: theta0, position: [9*l*cos(theta0), 9*l*sin(theta0)]}
-  link6: {mass: m, inertia: m*l^2/3, angle: theta0, position: [11*l*cos(theta0), 11*l*sin(theta0)]}
-  link7: {mass: m, inertia: m*l^2/3, angle: theta0, position: [13*l*cos(theta0), 13*l*sin(theta0)]}
-  link8: {mass: m, inertia: m*l^2/3, angle: theta0, position: [15*l*cos(theta0), 15*l*sin(theta0)]}
+  link$i for i in 1..N:
+    {mass: m, inertia: m*l^2/3, angle: theta0, position: [$(2*i-1)*l*cos(theta0), $(2*i-1)*l*sin(theta0)]}
 joints:
   joint1: {type: revolute, body: link1, point: [-l, 0], other: ground, other_point: [0, 0]}
-  joint2: {type: revolute, body: link1, point: [l, 0], other: link2, other_point: [-l, 0]}
-  joint3: {type: revolute, body: link2, point: [l, 0], other: link3, other_point: [-l, 0]}
-  joint4: {type: revolute, body: link3, point: [l, 0], other: link4, other_point: [-l, 0]}
-  joint5: {type: revolute, body: link4, point: [l, 0], other: link5, other_point: [-l, 0]}
-  joint6: {type: revolute, body: link5, point: [l, 0], other: link6, other_point: [-l, 0]}
-  joint7: {type: revolute, body: link6, point: [l, 0], other: link7, other_point: [-l, 0]}
-  joint8: {type: revolute, body: link7, point: [l, 0], other: link8, other_point: [-l, 0]}
+  joint$i for i in 2..N:
+    {type: revolute, body: link$(i-1), point: [l, 0], other: link$i, other_point: [-l, 0]}
 inputs:
-  u1: {type: torque, body: link1}
-  u2: {type: torque, body: link2}
-  u3: {type: torque, body: link3}
-  u4: {type: torque, body: link4}
-  u5: {type: torque, body: link5}
-  u6: {type: torque, body: link6}
-  u7: {type: torque, body: link7}
-  u8: {type: torque, body: link8}
+  u$i for i in 1..N: {type: torque, body: link$i}
 initial_state:
-  hold: [link1.theta, link2.theta, link3.theta, link4.theta, link5.theta, link6.theta, link7.theta, link8.theta,
-         link1.omega, link2.omega, link3.omega, link4.omega, link5.omega, link6.omega, link7.omega, link8.omega]
+  hold: [link$i.theta for i in 1..N, link$i.omega for i in 1..N]
 horizon: {t0: 0, tf: 1}
 control:
   parameterization: cubic_spline   # on 20 intervals; why: the solver comment below
@@ -53,11 +36,11 @@ cost:
     - {type: reaction, joints: all, weight: 0.01}
   terminal:
     - type: position
-      coordinates: [link1.theta, link2.theta, link3.theta, link4.theta, link5.theta, link6.theta, link7.theta, link8.theta]
+      coordinates: [link$i.theta for i in 1..N]
       target: theta_d
       weight: alpha
     - type: velocity
-      velocities: [link1.omega, link2.omega, link3.omega, link4.omega, link5.omega, link6.omega, link7.omega, link8.omega]
+      velocities: [link$i.omega for i in 1..N]
       target: 0
       weight: beta
 # Control: a cubic spline on 20 intervals (N + 3 = 23 coefficients per torque), integrated

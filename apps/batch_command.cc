@@ -118,7 +118,7 @@ nlohmann::json RunOneJob(const BatchJob& job, const nlohmann::json& key,
       error = out.error;
     }
     if (error.empty()) {
-      WriteRunOutputs(job_dir, p, sim, info, false);
+      WriteRunOutputs(job_dir, p, sim, info, FigureOptions{});
       row["J"] = sim.cost;
       row["iterations"] = info.iterations;
       row["converged"] = info.converged;

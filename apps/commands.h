@@ -17,6 +17,8 @@ struct RunOptions {
   std::vector<std::string> overrides;  // --set PATH=VALUE, in order
   std::string out;                     // output directory; empty: out/<problem name>
   bool plot = false;
+  std::string plot_format;               // --format: png (when empty), pdf, svg
+  std::vector<std::string> plot_columns;  // --columns: one figure of these instead of the four
   bool quiet = false;                  // no iteration log
   std::string controls;                // simulate: a control CSV instead of the initial guess
   std::string init;                    // solve: start from this summary.json's control
@@ -28,10 +30,11 @@ int RunCheck(const RunOptions& options);
 int RunSimulate(const RunOptions& options);
 int RunSolve(const RunOptions& options);
 int RunReference(const RunOptions& options);
-// With plot, overlays A (solid) and B (dashed), PNGs in DIR_A: the named columns, or the first
-// dozen when plot_columns is empty.
+// With plot, one figure per column in DIR_A (compare_<column>.<format>): A (solid) over B
+// (dashed), and A - B below; the named columns, or the first dozen when plot_columns is empty.
 int RunCompare(const std::string& dir_a, const std::string& dir_b, bool plot,
-               const std::vector<std::string>& plot_columns = {});
+               const std::vector<std::string>& plot_columns = {},
+               const std::string& plot_format = "");
 
 struct BatchOptions {
   std::string manifest;

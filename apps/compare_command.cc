@@ -4,6 +4,7 @@
 // interpolated onto A's times when the grids differ.
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -37,17 +38,79 @@ double Interpolate(const CsvTable& b, int tcol, int c, double t) {
   return (1 - s) * rows[k - 1][c] + s * rows[k][c];
 }
 
+// The unit of every column A's summary.json names (written since column_units exists; older
+// outputs get axes without units).
+std::map<std::string, std::string> ColumnUnits(const nlohmann::json& summary) {
+  std::map<std::string, std::string> units;
+  const auto columns = summary.find("columns"), unit = summary.find("column_units");
+  if (columns == summary.end() || unit == summary.end() || !columns->is_array() ||
+      !unit->is_array() || columns->size() != unit->size()) {
+    return units;
+  }
+  for (size_t k = 0; k < columns->size(); ++k) {
+    if ((*columns)[k].is_string() && (*unit)[k].is_string()) units[(*columns)[k]] = (*unit)[k];
+  }
+  return units;
+}
+
+// One figure per shared column (the named ones, or the first dozen): A over B, and A - B.
+void WriteComparisonFigures(const CsvTable& a, const CsvTable& b, const nlohmann::json& summary_a,
+                            const std::string& dir_a, const std::string& dir_b, bool same_grid,
+                            const std::vector<std::string>& columns, ImageFormat format) {
+  const int ta = a.Column("t"), tb = b.Column("t");
+  const std::map<std::string, std::string> units = ColumnUnits(summary_a);
+  if (units.empty()) {
+    fmt::print("  note: {}/summary.json has no column_units (an older dmoc): axes without units\n",
+               dir_a);
+  }
+  int written = 0;
+  for (size_t c = 0; c < a.columns.size() && (written < 12 || !columns.empty()); ++c) {
+    const std::string& name = a.columns[c];
+    const int cb = b.Column(name);
+    if (static_cast<int>(c) == ta || cb < 0) continue;
+    if (!columns.empty() && std::find(columns.begin(), columns.end(), name) == columns.end()) {
+      continue;
+    }
+    PlotSeries pa{"A " + dir_a, {}, {}, false}, pb{"B " + dir_b, {}, {}, true};
+    std::vector<double> difference;
+    for (size_t k = 0; k < a.rows.size(); ++k) {
+      const double t = a.rows[k][ta];
+      pa.x.push_back(t);
+      pa.y.push_back(a.rows[k][c]);
+      const double vb = same_grid ? b.rows[k][cb] : Interpolate(b, tb, cb, t);
+      difference.push_back(a.rows[k][c] - vb);
+    }
+    for (const auto& r : b.rows) pb.x.push_back(r[tb]), pb.y.push_back(r[cb]);
+    const auto unit = units.find(name);
+    const Figure f = ComparisonFigure(name, unit == units.end() ? "" : unit->second, pa, pb,
+                                      difference);
+    const std::string path = dir_a + "/compare_" + name + "." + ImageExtension(format);
+    WriteFigure(f, path, format);
+    fmt::print("  wrote {}\n", path);
+    ++written;
+  }
+}
+
 }  // namespace
 
 int RunCompare(const std::string& dir_a, const std::string& dir_b, bool plot,
-               const std::vector<std::string>& plot_columns) {
+               const std::vector<std::string>& plot_columns, const std::string& plot_format) {
   const nlohmann::json sa = ReadSummary(dir_a), sb = ReadSummary(dir_b);
   const CsvTable a = ReadCsv(dir_a + "/trajectory.csv"), b = ReadCsv(dir_b + "/trajectory.csv");
+  if (!plot && !plot_format.empty()) throw common::InputError("--format", "needs --plot");
+  if (!plot && !plot_columns.empty()) throw common::InputError("--columns", "needs --plot");
+  const ImageFormat format = ParseImageFormat(plot_format.empty() ? "png" : plot_format);
   const int ta = a.Column("t"), tb = b.Column("t");
   if (ta < 0) throw common::InputError(dir_a + "/trajectory.csv", "no column 't'");
   if (tb < 0) throw common::InputError(dir_b + "/trajectory.csv", "no column 't'");
   if (a.rows.empty() || b.rows.empty()) {
     throw common::InputError(a.rows.empty() ? dir_a : dir_b, "trajectory.csv has no rows");
+  }
+  for (const std::string& name : plot_columns) {
+    if (a.Column(name) < 0 || b.Column(name) < 0 || name == "t") {
+      throw common::InputError("compare --columns", "no column '" + name + "' in both " + dir_a +
+                                                        " and " + dir_b);
+    }
   }
 
   fmt::print("A: {} ({} of {})\nB: {} ({} of {})\n", dir_a, sa.value("command", "?"),
@@ -97,40 +160,7 @@ int RunCompare(const std::string& dir_a, const std::string& dir_b, bool plot,
   if (!only_a.empty()) fmt::print("only in A:{}\n", list(only_a));
   if (!only_b.empty()) fmt::print("only in B:{}\n", list(only_b));
 
-  if (plot) {
-    // One figure per shared column group would be many files for a chain: one figure per
-    // shared column, A solid and B dashed, for the first dozen columns.
-    for (const std::string& name : plot_columns) {
-      if (a.Column(name) < 0 || b.Column(name) < 0) {
-        fmt::print(stderr, "error: compare --columns: no column '{}' in both {} and {}\n", name,
-                   dir_a, dir_b);
-        return kExitInputError;
-      }
-    }
-    int written = 0;
-    for (size_t c = 0; c < a.columns.size() && (written < 12 || !plot_columns.empty()); ++c) {
-      const int cb = b.Column(a.columns[c]);
-      if (static_cast<int>(c) == ta || cb < 0) continue;
-      if (!plot_columns.empty() && std::find(plot_columns.begin(), plot_columns.end(),
-                                             a.columns[c]) == plot_columns.end())
-        continue;
-      Figure f;
-      f.title = a.columns[c] + ": A solid, B dashed";
-      f.x_label = "t";
-      f.y_label = a.columns[c];
-      PlotSeries pa, pb;
-      pa.label = "A " + dir_a;
-      pb.label = "B " + dir_b;
-      pb.dashed = true;
-      for (const auto& r : a.rows) pa.x.push_back(r[ta]), pa.y.push_back(r[c]);
-      for (const auto& r : b.rows) pb.x.push_back(r[tb]), pb.y.push_back(r[cb]);
-      f.series = {pa, pb};
-      const std::string path = dir_a + "/compare_" + a.columns[c] + ".png";
-      WritePng(f, path);
-      fmt::print("  wrote {}\n", path);
-      ++written;
-    }
-  }
+  if (plot) WriteComparisonFigures(a, b, sa, dir_a, dir_b, same_grid, plot_columns, format);
   return kExitOk;
 }
 

@@ -25,7 +25,12 @@ int main(int argc, char** argv) {
         ->allow_extra_args(false);
     if (outputs) {
       sub->add_option("--out", run.out, "output directory (default out/<problem name>)");
-      sub->add_flag("--plot", run.plot, "also write PNG figures");
+      sub->add_flag("--plot", run.plot,
+                    "also write figures: controls, coordinates, velocities, reactions");
+      sub->add_option("--format", run.plot_format, "with --plot: png (default), pdf or svg");
+      sub->add_option("--columns", run.plot_columns,
+                      "with --plot: one figure 'columns' of these trajectory columns instead")
+          ->delimiter(',');
     }
   };
   CLI::App* check = app.add_subcommand("check", "validate a problem file and its model");
@@ -60,10 +65,14 @@ int main(int argc, char** argv) {
   CLI::App* compare = app.add_subcommand("compare", "differences between two output directories");
   compare->add_option("DIR_A", dir_a, "first run's output directory")->required();
   compare->add_option("DIR_B", dir_b, "second run's output directory")->required();
-  compare->add_flag("--plot", compare_plot, "overlay A and B, PNGs written into DIR_A");
+  compare->add_flag("--plot", compare_plot,
+                    "overlay A and B with their difference below, figures written into DIR_A");
   std::vector<std::string> compare_columns;
-  compare->add_option("--columns", compare_columns, "with --plot: the columns to plot (default: the first dozen)")
+  compare->add_option("--columns", compare_columns,
+                      "with --plot: the columns to plot (default: the first dozen)")
       ->delimiter(',');
+  std::string compare_format;
+  compare->add_option("--format", compare_format, "with --plot: png (default), pdf or svg");
 
   apps::BatchOptions batch;
   CLI::App* batch_cmd = app.add_subcommand("batch", "run many jobs in parallel, resumably");
@@ -78,7 +87,8 @@ int main(int argc, char** argv) {
     if (simulate->parsed()) return apps::RunSimulate(run);
     if (solve->parsed()) return apps::RunSolve(run);
     if (reference->parsed()) return apps::RunReference(run);
-    if (compare->parsed()) return apps::RunCompare(dir_a, dir_b, compare_plot, compare_columns);
+    if (compare->parsed()) return apps::RunCompare(dir_a, dir_b, compare_plot, compare_columns,
+                                                   compare_format);
     if (batch_cmd->parsed()) return apps::RunBatch(batch);
   } catch (const common::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -16,6 +16,8 @@ namespace apps {
 
 int RunReference(const RunOptions& options) {
   const LoadedProblem p = LoadProblem(options.file, options.overrides);
+  const FigureOptions figures =
+      MakeFigureOptions(options.plot, options.plot_format, options.plot_columns, *p.model);
   const problems::ReferenceProblem rp = BuildReferenceProblem(p);
   const std::string dir = OutputDirectory(options.out, p, "-reference");
   PrepareOutputDirectory(dir);  // before the reference solve (minutes on the chains)
@@ -60,7 +62,7 @@ int RunReference(const RunOptions& options) {
   info.message = ref.BriefReport();
   info.iterations = ref.newton_iterations;
   info.wall_seconds = ref.wall_seconds;
-  const std::vector<std::string> files = WriteRunOutputs(dir, p, sim, info, options.plot);
+  const std::vector<std::string> files = WriteRunOutputs(dir, p, sim, info, figures);
   fmt::print("{}: reference J = {:.12g} (running {:.8g}, terminal {:.8g}), {} Newton "
              "iterations, {:.2f} s\n  {}\n",
              p.spec.name, ref.J, ref.J_running, ref.J_terminal, ref.newton_iterations,

@@ -61,20 +61,24 @@ nlohmann::json MakeSummary(const LoadedProblem& p, const SimulationResult& sim,
   }
   j["multiplier_convention"] = kMultiplierConvention;
   j["columns"] = TrajectoryColumns(*p.model);
+  std::vector<std::string> units;  // one per column: what compare --plot labels its axes with
+  for (const ColumnKind& kind : TrajectoryColumnKinds(*p.model)) units.push_back(kind.unit);
+  j["column_units"] = units;
   return j;
 }
 
 std::vector<std::string> WriteRunOutputs(const std::string& dir, const LoadedProblem& p,
                                          const SimulationResult& sim, const RunInfo& info,
-                                         bool plot) {
+                                         const FigureOptions& figures) {
   MakeDirectories(dir);
   std::vector<std::string> written;
   WriteFileAtomically(dir + "/trajectory.csv", TrajectoryCsv(*p.model, sim.trajectory));
   written.push_back(dir + "/trajectory.csv");
   WriteFileAtomically(dir + "/summary.json", MakeSummary(p, sim, info).dump(2) + "\n");
   written.push_back(dir + "/summary.json");
-  if (plot) {
-    for (const std::string& f : WriteTrajectoryPlots(dir, *p.model, sim.trajectory, p.spec.name)) {
+  if (figures.enabled) {
+    for (const std::string& f :
+         WriteTrajectoryPlots(dir, *p.model, sim.trajectory, p.spec.name, figures)) {
       written.push_back(f);
     }
   }

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/loaded_problem.h"
+#include "apps/plot.h"
 
 namespace apps {
 
@@ -36,11 +37,11 @@ struct RunInfo {
 nlohmann::json MakeSummary(const LoadedProblem& p, const SimulationResult& sim,
                            const RunInfo& info);
 
-// Creates `dir`, writes trajectory.csv and summary.json, and the PNG figures when `plot`.
-// Returns the list of files written (for the final message).
+// Creates `dir`, writes trajectory.csv and summary.json, and the figures when
+// figures.enabled. Returns the list of files written (for the final message).
 std::vector<std::string> WriteRunOutputs(const std::string& dir, const LoadedProblem& p,
                                          const SimulationResult& sim, const RunInfo& info,
-                                         bool plot);
+                                         const FigureOptions& figures);
 
 // `out`, or when it is empty the command's default: out/<problem name> plus `suffix`, which
 // the commands choose so that they never share a directory (solve: none, simulate:

@@ -10,6 +10,8 @@ namespace apps {
 
 int RunSimulate(const RunOptions& options) {
   const LoadedProblem p = LoadProblem(options.file, options.overrides);
+  const FigureOptions figures =
+      MakeFigureOptions(options.plot, options.plot_format, options.plot_columns, *p.model);
   // Its own default directory: a simulation never overwrites the solve's outputs.
   const std::string dir = OutputDirectory(options.out, p, "-simulate");
   PrepareOutputDirectory(dir);
@@ -34,7 +36,7 @@ int RunSimulate(const RunOptions& options) {
                                                 options.controls;
   info.forward_solves = 1;
   info.wall_seconds = sim.wall_seconds;
-  const std::vector<std::string> files = WriteRunOutputs(dir, p, sim, info, options.plot);
+  const std::vector<std::string> files = WriteRunOutputs(dir, p, sim, info, figures);
   fmt::print("{}: simulated [{}, {}] in {:.3f} s ({} steps): J = {:.10g} (running {:.6g}, "
              "terminal {:.6g}), max constraint violation {:.2g}\n",
              p.spec.name, p.spec.t0, p.spec.tf, sim.wall_seconds, sim.trajectory.stats.steps,

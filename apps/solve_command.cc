@@ -12,6 +12,8 @@ namespace apps {
 
 int RunSolve(const RunOptions& options) {
   const LoadedProblem p = LoadProblem(options.file, options.overrides);
+  const FigureOptions figures =
+      MakeFigureOptions(options.plot, options.plot_format, options.plot_columns, *p.model);
   const std::string dir = OutputDirectory(options.out, p);
   PrepareOutputDirectory(dir);  // an unusable --out is found before the solve, not after
   if (!options.quiet) {
@@ -35,7 +37,7 @@ int RunSolve(const RunOptions& options) {
     return kExitNumericalFailure;
   }
   const std::vector<std::string> files =
-      WriteRunOutputs(dir, p, out.simulation, out.info, options.plot);
+      WriteRunOutputs(dir, p, out.simulation, out.info, figures);
   const RunInfo& i = out.info;
   fmt::print("{}: {} after {} iterations ({} forward, {} backward solves, {:.2f} s)\n",
              p.spec.name, i.stop_reason, i.iterations, i.forward_solves, i.backward_solves,

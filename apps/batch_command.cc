@@ -39,6 +39,7 @@
 #include "apps/outputs.h"
 #include "apps/overrides.h"
 #include "apps/problem_file.h"
+#include "apps/repeat_expansion.h"
 #include "apps/run_outputs.h"
 #include "apps/solve_core.h"
 #include "common/input_error.h"
@@ -68,8 +69,9 @@ std::string Fnv1a64(const std::string& text) {
 // or layout does not. A file that does not load is keyed by its error (the job will fail).
 std::string ResolvedProblemText(const BatchJob& job) {
   try {
-    YAML::Node root = LoadYamlFile(job.file);
-    for (const std::string& o : job.overrides) ApplyOverride(root, o, job.file);
+    // Resolved as the reader resolves it (repeats expanded, overrides of generated entries).
+    const YAML::Node root =
+        ResolveProblemTree(LoadYamlFile(job.file), job.file, job.overrides).tree;
     YAML::Emitter e;
     e << root;
     return e.c_str();

@@ -431,9 +431,8 @@ std::string RepeatExpansion::WrittenWhere(const std::string& where) const {
   return prefix + best->head + " (" + best->bindings + ")" + (tail.empty() ? "" : ": " + tail);
 }
 
-ProblemSpec ExpandAndParse(
-    YAML::Node root, const std::string& file, const std::vector<std::string>& overrides,
-    const std::function<ProblemSpec(const YAML::Node&, const std::string&)>& parse) {
+ResolvedProblemTree ResolveProblemTree(YAML::Node root, const std::string& file,
+                                       const std::vector<std::string>& overrides) {
   std::vector<std::string> later;
   for (const std::string& o : overrides) {
     if (IsParameterOverride(o)) {
@@ -442,13 +441,20 @@ ProblemSpec ExpandAndParse(
       later.push_back(o);
     }
   }
-  const RepeatExpansion expansion(root, file);
-  YAML::Node tree = expansion.tree();
-  for (const std::string& o : later) ApplyOverride(tree, o, file);
+  ResolvedProblemTree resolved{RepeatExpansion(root, file), YAML::Node()};
+  resolved.tree = resolved.expansion.tree();
+  for (const std::string& o : later) ApplyOverride(resolved.tree, o, file);
+  return resolved;
+}
+
+ProblemSpec ExpandAndParse(
+    YAML::Node root, const std::string& file, const std::vector<std::string>& overrides,
+    const std::function<ProblemSpec(const YAML::Node&, const std::string&)>& parse) {
+  const ResolvedProblemTree resolved = ResolveProblemTree(std::move(root), file, overrides);
   try {
-    return parse(tree, file);
+    return parse(resolved.tree, file);
   } catch (const common::InputError& e) {
-    const std::string where = expansion.WrittenWhere(e.where());
+    const std::string where = resolved.expansion.WrittenWhere(e.where());
     if (where == e.where()) throw;
     throw common::InputError(where, e.problem());
   }

@@ -48,11 +48,18 @@ class RepeatExpansion {
   std::vector<Origin> origins_;
 };
 
-// Reads a loaded problem tree with repeats: the `--set` overrides of parameters are applied
-// before the expansion (so that `--set parameters.N=8` changes the ranges), the others after it
-// (so that `--set bodies.link3.mass=2` may name a generated entry), each group in the given
-// order; then `parse` reads the expanded tree, and an common::InputError it throws about a
-// generated entry is rethrown naming the template and its indices.
+// The tree a problem file is read from: the `--set` overrides of parameters applied before the
+// expansion (so that `--set parameters.N=8` changes the ranges), the others after it (so that
+// `--set bodies.link3.mass=2` may name a generated entry), each group in the given order.
+struct ResolvedProblemTree {
+  RepeatExpansion expansion;
+  YAML::Node tree;  // expanded, every override applied
+};
+ResolvedProblemTree ResolveProblemTree(YAML::Node root, const std::string& file,
+                                       const std::vector<std::string>& overrides);
+
+// Resolves the tree, then `parse` reads it; an common::InputError it throws about a generated
+// entry is rethrown naming the template and its indices.
 ProblemSpec ExpandAndParse(
     YAML::Node root, const std::string& file, const std::vector<std::string>& overrides,
     const std::function<ProblemSpec(const YAML::Node&, const std::string&)>& parse);

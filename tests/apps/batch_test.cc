@@ -229,6 +229,30 @@ TEST(Batch, AChangedProblemFileRunsAgain) {
   EXPECT_NEAR(std::stod(ResultJ(dir + "/out/results.csv", 1)), 1.0, 1e-9);  // over [0, 2]
 }
 
+// The same with repeated entries and an override of a generated entry (bodies.link2 exists
+// only after the expansion): the key is the expanded problem's, so a change of the template's
+// parameters still runs the job again.
+TEST(Batch, AChangedRepeatedFileRunsAgain) {
+  const std::string dir = MakeTempDir();
+  const std::string original = ReadFile(std::string(DMOC_SOURCE_DIR) + "/problems/ch-2.yaml");
+  WriteFile(dir + "/c.yaml", original);
+  WriteFile(dir + "/jobs.txt", "c.yaml --command simulate --set control.intervals=4 "
+                               "--set bodies.link2.mass=2\n");
+  const std::string batch = "batch '" + dir + "/jobs.txt' --jobs 1 --out '" + dir + "/out'";
+  const RunResult first = RunDmoc(batch);
+  ASSERT_EQ(first.exit_code, 0) << first.out << first.err;
+  const std::string j_before = ResultJ(dir + "/out/results.csv", 1);
+  const size_t at = original.find("l: 0.25");
+  ASSERT_NE(at, std::string::npos);
+  std::string changed = original;
+  changed.replace(at, 7, "l: 0.30");
+  WriteFile(dir + "/c.yaml", changed);
+  const RunResult again = RunDmoc(batch);
+  ASSERT_EQ(again.exit_code, 0) << again.out << again.err;
+  EXPECT_EQ(again.out.find("already finished"), std::string::npos) << again.out;
+  EXPECT_NE(ResultJ(dir + "/out/results.csv", 1), j_before);
+}
+
 // A failed job is retried on a re-run: here its file was missing the first time.
 TEST(Batch, AFailedJobIsRetriedOnAReRun) {
   const std::string dir = MakeTempDir();

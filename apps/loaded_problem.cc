@@ -11,34 +11,13 @@
 #include "apps/problem_builder.h"
 #include "apps/problem_file.h"
 #include "common/input_error.h"
+#include "ocp/objective/cost_evaluation.h"
 #include "ocp/problem/cost_terms.h"
 
 namespace apps {
 namespace {
 
-// g = r / 2, the integrand of J, for the forward integrator's quadrature, divided by a scale:
-// IDAS tests the quadrature's error against the forward atol, absolutely, so an integral of
-// size 1e3 (PD-2b's reaction forces) would force steps so small that the integration fails.
-// The scale |g(t0)| (tf - t0) makes the test relative (as ocp::OcpObjective does).
-class RunningCostIntegrand : public dae::QuadratureIntegrand {
- public:
-  RunningCostIntegrand(const ocp::CostFunctional& cost, double scale)
-      : cost_(cost), scale_(scale) {}
-  int size() const override { return 1; }
-  void Eval(double, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-            const Eigen::VectorXd& lambda, const Eigen::VectorXd& u,
-            Eigen::VectorXd* out) const override {
-    out->resize(1);
-    (*out)[0] = cost_.Running(q, v, lambda, u) / scale_;
-  }
-  double scale() const { return scale_; }
-
- private:
-  const ocp::CostFunctional& cost_;
-  double scale_;
-};
-
-class TabulatedControl : public dae::ControlFunction {
+class TabulatedControl : public ocp::CostControl {
  public:
   TabulatedControl(std::vector<double> t, Eigen::MatrixXd u, double t0, double tf)
       : t_(std::move(t)), u_(std::move(u)) {
@@ -74,6 +53,8 @@ class TabulatedControl : public dae::ControlFunction {
     *u = (1.0 - s) * a + s * b;
     if (u_dot) *u_dot = (b - a) / h;
   }
+  // The table's samples.
+  Eigen::MatrixXd RepresentativeInputs() const override { return u_; }
 
  private:
   std::vector<double> t_;
@@ -109,7 +90,7 @@ std::vector<double> OutputTimes(const LoadedProblem& p) {
   return t;
 }
 
-std::unique_ptr<dae::ControlFunction> InitialGuessControl(const LoadedProblem& p) {
+std::unique_ptr<ocp::CostControl> InitialGuessControl(const LoadedProblem& p) {
   return CoefficientControl(p, p.problem.InitialCoefficients());
 }
 
@@ -150,10 +131,10 @@ Eigen::VectorXd CoefficientsFromSummary(const LoadedProblem& p, const std::strin
   return Eigen::Map<const Eigen::VectorXd>(c.data(), static_cast<Eigen::Index>(c.size()));
 }
 
-std::unique_ptr<dae::ControlFunction> CoefficientControl(const LoadedProblem& p,
+std::unique_ptr<ocp::CostControl> CoefficientControl(const LoadedProblem& p,
                                                          const Eigen::VectorXd& c) {
   // ParameterizedControl keeps a reference to its parameterisation: own both.
-  struct Owning : dae::ControlFunction {
+  struct Owning : ocp::CostControl {
     Owning(ocp::ControlParameterization par, Eigen::VectorXd c)
         : parameterization(std::move(par)), control(parameterization, std::move(c)) {}
     int nu() const override { return control.nu(); }
@@ -162,13 +143,16 @@ std::unique_ptr<dae::ControlFunction> CoefficientControl(const LoadedProblem& p,
     void Eval(double t, int s, Eigen::VectorXd* u, Eigen::VectorXd* u_dot) const override {
       control.Eval(t, s, u, u_dot);
     }
+    Eigen::MatrixXd RepresentativeInputs() const override {
+      return control.RepresentativeInputs();
+    }
     ocp::ControlParameterization parameterization;
     ocp::ParameterizedControl control;
   };
   return std::make_unique<Owning>(p.problem.MakeParameterization(), c);
 }
 
-std::unique_ptr<dae::ControlFunction> TabulatedControlFromCsv(const LoadedProblem& p,
+std::unique_ptr<ocp::CostControl> TabulatedControlFromCsv(const LoadedProblem& p,
                                                               const std::string& csv) {
   const CsvTable table = ReadCsv(csv);
   const int tcol = table.Column("t");
@@ -194,36 +178,24 @@ std::unique_ptr<dae::ControlFunction> TabulatedControlFromCsv(const LoadedProble
   return std::make_unique<TabulatedControl>(std::move(t), std::move(u), p.spec.t0, p.spec.tf);
 }
 
-SimulationResult Simulate(const LoadedProblem& p, const dae::ControlFunction& u) {
+SimulationResult Simulate(const LoadedProblem& p, const ocp::CostControl& u) {
   const auto start = std::chrono::steady_clock::now();
   SimulationResult r;
-  dae::ForwardIntegrator integrator(*p.model, p.spec.solver.options.integrator);
-  r.initial = WithFile(p.spec.file, [&]() {
-    return integrator.MakeConsistent(p.spec.t0, p.problem.InitialPositions(),
-                                     p.problem.InitialVelocities(), u, p.problem.held_q,
-                                     p.problem.held_v, p.spec.initial_state.max_correction);
+  const ocp::CostEvaluation e = WithFile(p.spec.file, [&]() {
+    return ocp::EvaluateCost(p.problem, p.spec.solver.options.integrator, u, OutputTimes(p),
+                             &r.trajectory);
   });
-  const ocp::CostFunctional cost = p.problem.MakeCost();
-  Eigen::VectorXd u0;
-  u.Eval(p.spec.t0, 0, &u0, nullptr);
-  const double g0 = cost.Running(r.initial.q, r.initial.v, r.initial.lambda, u0);
-  const RunningCostIntegrand integrand(cost, std::max(1.0, std::abs(g0) * (p.spec.tf - p.spec.t0)));
-  const dae::IntegrationResult result = integrator.Solve(r.initial, p.spec.tf, u, OutputTimes(p),
-                                                         &integrand, &r.trajectory);
-  r.ok = result.status == dae::IntegrationStatus::kSuccess;
-  r.message = result.message;
-  if (r.ok) {
-    const dae::Trajectory& tr = r.trajectory;
-    const Eigen::Index last = static_cast<Eigen::Index>(tr.t.size()) - 1;
-    r.running_cost = tr.quadratures.empty() ? 0.0 : integrand.scale() * tr.quadratures[0];
-    r.terminal_cost = cost.Terminal(tr.q.col(last), tr.v.col(last));
-    r.cost = r.running_cost + r.terminal_cost;
-    r.max_constraint_violation = std::max(tr.phi_norm.size() ? tr.phi_norm.maxCoeff() : 0.0,
-                                          tr.phi_dot_norm.size() ? tr.phi_dot_norm.maxCoeff() : 0.0);
-    if (!std::isfinite(r.cost)) {
-      r.ok = false;
-      r.message = "the cost is not finite (J = " + std::to_string(r.cost) + ")";
-    }
+  // An initial state the constraints cannot absorb is the file's fault (exit 2), not a failed
+  // simulation.
+  if (!e.integrated) throw common::InputError(p.spec.file, e.message);
+  r.ok = e.ok;
+  r.message = e.message;
+  r.initial = e.initial;
+  if (e.evaluated) {
+    r.running_cost = e.running_cost;
+    r.terminal_cost = e.terminal_cost;
+    r.cost = e.cost;
+    r.max_constraint_violation = r.trajectory.MaxConstraintViolation();
   }
   r.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

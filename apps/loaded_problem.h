@@ -11,6 +11,7 @@
 #include "dae/descriptor_model.h"
 #include "dae/forward_integrator.h"
 #include "dae/trajectory.h"
+#include "ocp/problem/cost_control.h"
 #include "ocp/problem/problem.h"
 
 namespace apps {
@@ -43,15 +44,17 @@ struct SimulationResult {
   double wall_seconds = 0.0;
 };
 
-// Makes the initial state consistent (common::InputError if it cannot be), integrates with the file's
-// integrator options and evaluates J along the way (the running cost as an IDAS quadrature).
-SimulationResult Simulate(const LoadedProblem& p, const dae::ControlFunction& u);
+// J of the control u by the one rule of ocp::EvaluateCost (ocp/objective/cost_evaluation.h),
+// with the file's integrator options, sampled on OutputTimes(p): the J a solve reports for the
+// same control. Throws common::InputError naming the file when the initial state cannot be made
+// consistent; a failed integration is !ok with the message.
+SimulationResult Simulate(const LoadedProblem& p, const ocp::CostControl& u);
 
 // The file's initial guess as a control function.
-std::unique_ptr<dae::ControlFunction> InitialGuessControl(const LoadedProblem& p);
+std::unique_ptr<ocp::CostControl> InitialGuessControl(const LoadedProblem& p);
 
 // The control of the file's parameterisation with coefficients c (size num_parameters).
-std::unique_ptr<dae::ControlFunction> CoefficientControl(const LoadedProblem& p,
+std::unique_ptr<ocp::CostControl> CoefficientControl(const LoadedProblem& p,
                                                          const Eigen::VectorXd& c);
 
 // The coefficients a solve wrote into its summary.json ("control.coefficients"): exact for
@@ -67,7 +70,7 @@ bool IsJsonPath(const std::string& path);
 // ignored, so a trajectory.csv of an earlier run works): linear interpolation in t, constant
 // beyond the first and last rows, breakpoints at the interior sample times. Throws common::InputError
 // naming the file when a column is missing or t is not increasing.
-std::unique_ptr<dae::ControlFunction> TabulatedControlFromCsv(const LoadedProblem& p,
+std::unique_ptr<ocp::CostControl> TabulatedControlFromCsv(const LoadedProblem& p,
                                                               const std::string& csv);
 
 }  // namespace apps

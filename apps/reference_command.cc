@@ -47,13 +47,12 @@ int RunReference(const RunOptions& options) {
   sim.terminal_cost = ref.J_terminal;
   // How well the reference's descriptor quantities satisfy the descriptor constraints.
   dae::ModelData data = p.model->CreateData();
+  sim.trajectory.phi_norm = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(ref.t.size()));
   for (size_t k = 0; k < ref.t.size(); ++k) {
     p.model->Calc(ref.q.col(k), ref.v.col(k), ref.u.col(k), &data);
-    if (data.phi.size()) {
-      sim.max_constraint_violation =
-          std::max(sim.max_constraint_violation, data.phi.cwiseAbs().maxCoeff());
-    }
+    if (data.phi.size()) sim.trajectory.phi_norm[k] = data.phi.cwiseAbs().maxCoeff();
   }
+  sim.max_constraint_violation = sim.trajectory.MaxConstraintViolation();
   sim.wall_seconds = ref.wall_seconds;
   RunInfo info;
   info.command = "reference";

@@ -19,13 +19,7 @@ SolveOutcome SolveLoaded(const LoadedProblem& p, bool log, ocp::ThreadBudget* th
   SolveOutcome out;
   ocp::SolverOptions options = p.spec.solver.options;
   options.thread_budget = threads;
-  if (log) {
-    std::fputs((ocp::FormatIterationHeader() + "\n").c_str(), stdout);
-    options.iteration_callback = [](const ocp::IterationRecord& r) {
-      std::fputs((ocp::FormatIterationLine(r) + "\n").c_str(), stdout);
-      std::fflush(stdout);
-    };
-  }
+  if (log) options.iteration_callback = ocp::PrintIterationLine;
   // An initial state the constraints cannot absorb within initial_state.max_correction is the
   // file's fault (exit 2, like simulate), not an optimiser failure: check it before iterating.
   const Eigen::VectorXd start_c = initial.size() ? initial : p.problem.InitialCoefficients();
@@ -81,9 +75,7 @@ SolveOutcome SolveLoaded(const LoadedProblem& p, bool log, ocp::ThreadBudget* th
   sim.cost = solution.cost;
   sim.running_cost = solution.running_cost;
   sim.terminal_cost = solution.terminal_cost;
-  const dae::Trajectory& tr = solution.trajectory;
-  sim.max_constraint_violation = std::max(tr.phi_norm.size() ? tr.phi_norm.maxCoeff() : 0.0,
-                                          tr.phi_dot_norm.size() ? tr.phi_dot_norm.maxCoeff() : 0.0);
+  sim.max_constraint_violation = solution.trajectory.MaxConstraintViolation();
   sim.wall_seconds = info.wall_seconds;
   // A solve that stopped without converging but left a usable point has complete outputs; the
   // caller reports the non-convergence.

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <string>
 
+#include "common/format_number.h"
 #include "common/input_error.h"
 
 namespace dae {
@@ -14,11 +15,8 @@ namespace {
 
 const char* kWhere = "initial state";
 
-std::string Format(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.3g", x);
-  return buf;
-}
+// Sizes of corrections in messages: three significant digits.
+std::string Format(double x) { return common::FormatShort(x, 3); }
 
 std::vector<int> FreeIndices(int n, const std::vector<int>& held, const char* what) {
   std::vector<char> is_held(n, 0);
@@ -155,6 +153,97 @@ void SolveAugmentedSystem(const DescriptorModel& model, const Eigen::VectorXd& q
   *a = minv.cwiseProduct(data->f + g.transpose() * *lambda);
 }
 
+namespace {
+
+// 1. Positions: q0 projected onto Phi = 0, changing only the free coordinates. e = q - q0 on the
+// free set; each step solves G_F d = G_F e - Phi for the total correction d of minimal M-norm,
+// with a backtracking safeguard on |Phi|. Throws common::InputError when it cannot.
+Eigen::VectorXd ProjectPositions(const DescriptorModel& model, const Eigen::VectorXd& q0,
+                                 const Eigen::VectorXd& v0, const Eigen::VectorXd& u,
+                                 const std::vector<int>& free_q, const Eigen::VectorXd& minv,
+                                 const ConsistencyOptions& options, ModelData* data_ptr) {
+  ModelData& data = *data_ptr;
+  const int nq = model.nq();
+  const Eigen::VectorXd zero_l = Eigen::VectorXd::Zero(model.nlambda());
+  Eigen::VectorXd q = q0;
+  const double tol = options.position_tolerance * std::max(1.0, q0.lpNorm<Eigen::Infinity>());
+  model.CalcDerivatives(q, v0, zero_l, u, &data);
+  double res = data.phi.lpNorm<Eigen::Infinity>();
+  int it = 0;
+  // Phi converges quadratically, the stationarity (the tangential part of the step) linearly:
+  // iterate until both the residual and the step are small. Once feasible, full steps are
+  // taken (they move along the manifold, |Phi| grows only to second order and is restored by
+  // the next step); before, backtracking on |Phi|.
+  const double step_tol = 1e-12 * std::max(1.0, q0.lpNorm<Eigen::Infinity>());
+  Eigen::VectorXd feasible;  // last iterate with |Phi| <= tol
+  if (res <= tol) feasible = q;
+  for (; it < options.max_iterations; ++it) {
+    Eigen::VectorXd e_full = Eigen::VectorXd::Zero(nq), e(free_q.size());
+    for (size_t j = 0; j < free_q.size(); ++j) {
+      e[j] = q[free_q[j]] - q0[free_q[j]];
+      e_full[free_q[j]] = e[j];
+    }
+    const Eigen::VectorXd b = data.phi_q * e_full - data.phi;  // G_F e - Phi
+    const Eigen::VectorXd step =
+        MinNormCorrection(model, data.phi_q, minv, free_q, b, "with the held coordinates") - e;
+    if (res <= tol && step.lpNorm<Eigen::Infinity>() <= step_tol) break;
+    double alpha = 1.0;
+    Eigen::VectorXd trial = q;
+    for (int half = 0; half < 30; ++half, alpha *= 0.5) {
+      trial = q;
+      for (size_t j = 0; j < free_q.size(); ++j) trial[free_q[j]] += alpha * step[j];
+      model.Calc(trial, v0, u, &data);
+      if (!data.phi.allFinite()) continue;
+      if (res <= tol || data.phi.lpNorm<Eigen::Infinity>() < res) break;
+    }
+    q = trial;
+    model.CalcDerivatives(q, v0, zero_l, u, &data);
+    const double new_res = data.phi.lpNorm<Eigen::Infinity>();
+    if (res > tol && !(new_res < res)) {  // no progress, not even with a tiny step
+      res = new_res;
+      ++it;
+      break;
+    }
+    res = new_res;
+    if (res <= tol) feasible = q;
+  }
+  if (res > tol && feasible.size() > 0) {  // stopped by the iteration limit after a tangential step
+    q = feasible;
+    model.CalcDerivatives(q, v0, zero_l, u, &data);
+    res = data.phi.lpNorm<Eigen::Infinity>();
+  }
+  if (!(res <= tol)) {
+    int row = 0;
+    data.phi.cwiseAbs().maxCoeff(&row);
+    throw common::InputError(kWhere, "cannot satisfy " + JointOfRow(model, row) + " (|Phi| = " +
+                                 Format(res) + " after " + std::to_string(it) + " iterations)");
+  }
+  return q;
+}
+
+// 2. Velocities: one linear projection of v0 onto Phi_q v = 0 at q, changing only the free
+// velocities. Throws common::InputError when the change exceeds max_correction.
+Eigen::VectorXd ProjectVelocities(const DescriptorModel& model, const Eigen::VectorXd& q,
+                                  const Eigen::VectorXd& v0, const Eigen::VectorXd& u,
+                                  const std::vector<int>& free_v, const Eigen::VectorXd& minv,
+                                  const ConsistencyOptions& options, ModelData* data) {
+  Eigen::VectorXd v = v0;
+  model.CalcDerivatives(q, v0, Eigen::VectorXd::Zero(model.nlambda()), u, data);
+  const Eigen::VectorXd d = MinNormCorrection(model, data->phi_q, minv, free_v,
+                                              -(data->phi_q * v0), "with the held velocities");
+  for (size_t j = 0; j < free_v.size(); ++j) v[free_v[j]] += d[j];
+  int i = 0;
+  const double change = (v - v0).cwiseAbs().maxCoeff(&i);
+  if (change > options.max_correction)
+    throw common::InputError(kWhere,
+                     BodyOfCoordinate(model, i, true) + " must change its velocity by " +
+                         Format(change) + " to satisfy the velocity constraints (more than " +
+                         Format(options.max_correction) + "): the initial state is inconsistent");
+  return v;
+}
+
+}  // namespace
+
 ConsistentState ProjectToConsistentState(const DescriptorModel& model, double t,
                                          const Eigen::VectorXd& q0, const Eigen::VectorXd& v0,
                                          const Eigen::VectorXd& u, const std::vector<int>& held_q,
@@ -171,70 +260,12 @@ ConsistentState ProjectToConsistentState(const DescriptorModel& model, double t,
   if (!q0.allFinite() || !v0.allFinite()) throw common::InputError(kWhere, "q or v is not finite");
   ModelData data = model.CreateData();
   const Eigen::VectorXd minv = model.mass_diagonal().cwiseInverse();
-  const Eigen::VectorXd zero_l = Eigen::VectorXd::Zero(nl);
   const std::vector<int> free_q = FreeIndices(nq, held_q, "coordinate");
   const std::vector<int> free_v = FreeIndices(nq, held_v, "velocity");
 
   ConsistentState x;
   x.t = t;
-  x.q = q0;
-  if (nl > 0) {
-    // 1. Positions. e = q - q0 on the free set; each step solves G_F d = G_F e - Phi for the
-    // total correction d of minimal M-norm, with a backtracking safeguard on |Phi|.
-    const double tol = options.position_tolerance * std::max(1.0, q0.lpNorm<Eigen::Infinity>());
-    model.CalcDerivatives(x.q, v0, zero_l, u, &data);
-    double res = data.phi.lpNorm<Eigen::Infinity>();
-    int it = 0;
-    // Phi converges quadratically, the stationarity (the tangential part of the step) linearly:
-    // iterate until both the residual and the step are small. Once feasible, full steps are
-    // taken (they move along the manifold, |Phi| grows only to second order and is restored by
-    // the next step); before, backtracking on |Phi|.
-    const double step_tol = 1e-12 * std::max(1.0, q0.lpNorm<Eigen::Infinity>());
-    Eigen::VectorXd feasible;  // last iterate with |Phi| <= tol
-    if (res <= tol) feasible = x.q;
-    for (; it < options.max_iterations; ++it) {
-      Eigen::VectorXd e_full = Eigen::VectorXd::Zero(nq), e(free_q.size());
-      for (size_t j = 0; j < free_q.size(); ++j) {
-        e[j] = x.q[free_q[j]] - q0[free_q[j]];
-        e_full[free_q[j]] = e[j];
-      }
-      const Eigen::VectorXd b = data.phi_q * e_full - data.phi;  // G_F e - Phi
-      const Eigen::VectorXd step =
-          MinNormCorrection(model, data.phi_q, minv, free_q, b, "with the held coordinates") - e;
-      if (res <= tol && step.lpNorm<Eigen::Infinity>() <= step_tol) break;
-      double alpha = 1.0;
-      Eigen::VectorXd trial = x.q;
-      for (int half = 0; half < 30; ++half, alpha *= 0.5) {
-        trial = x.q;
-        for (size_t j = 0; j < free_q.size(); ++j) trial[free_q[j]] += alpha * step[j];
-        model.Calc(trial, v0, u, &data);
-        if (!data.phi.allFinite()) continue;
-        if (res <= tol || data.phi.lpNorm<Eigen::Infinity>() < res) break;
-      }
-      x.q = trial;
-      model.CalcDerivatives(x.q, v0, zero_l, u, &data);
-      const double new_res = data.phi.lpNorm<Eigen::Infinity>();
-      if (res > tol && !(new_res < res)) {  // no progress, not even with a tiny step
-        res = new_res;
-        ++it;
-        break;
-      }
-      res = new_res;
-      if (res <= tol) feasible = x.q;
-    }
-    if (res > tol &&
-        feasible.size() > 0) {  // stopped by the iteration limit after a tangential step
-      x.q = feasible;
-      model.CalcDerivatives(x.q, v0, zero_l, u, &data);
-      res = data.phi.lpNorm<Eigen::Infinity>();
-    }
-    if (!(res <= tol)) {
-      int row = 0;
-      data.phi.cwiseAbs().maxCoeff(&row);
-      throw common::InputError(kWhere, "cannot satisfy " + JointOfRow(model, row) + " (|Phi| = " +
-                                   Format(res) + " after " + std::to_string(it) + " iterations)");
-    }
-  }
+  x.q = nl > 0 ? ProjectPositions(model, q0, v0, u, free_q, minv, options, &data) : q0;
   {
     int i = 0;
     const double move = (x.q - q0).cwiseAbs().maxCoeff(&i);
@@ -244,22 +275,7 @@ ConsistentState ProjectToConsistentState(const DescriptorModel& model, double t,
                                    Format(options.max_correction) +
                                    "): the initial state is inconsistent");
   }
-
-  // 2. Velocities: one linear projection onto Phi_q v = 0.
-  x.v = v0;
-  if (nl > 0) {
-    model.CalcDerivatives(x.q, v0, zero_l, u, &data);
-    const Eigen::VectorXd d = MinNormCorrection(model, data.phi_q, minv, free_v,
-                                                -(data.phi_q * v0), "with the held velocities");
-    for (size_t j = 0; j < free_v.size(); ++j) x.v[free_v[j]] += d[j];
-    int i = 0;
-    const double change = (x.v - v0).cwiseAbs().maxCoeff(&i);
-    if (change > options.max_correction)
-      throw common::InputError(kWhere,
-                       BodyOfCoordinate(model, i, true) + " must change its velocity by " +
-                           Format(change) + " to satisfy the velocity constraints (more than " +
-                           Format(options.max_correction) + "): the initial state is inconsistent");
-  }
+  x.v = nl > 0 ? ProjectVelocities(model, x.q, v0, u, free_v, minv, options, &data) : v0;
 
   // 3. Accelerations and multipliers.
   SolveAugmentedSystem(model, x.q, x.v, u, &data, &x.a, &x.lambda);

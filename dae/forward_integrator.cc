@@ -5,7 +5,6 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -15,8 +14,10 @@
 
 #include "dae/augmented_solver.h"
 #include "dae/consistent_state.h"
+#include "common/format_number.h"
 #include "common/deadline.h"
 #include "dae/idas_util.h"
+#include "dae/klu_adapter.h"
 #include "common/input_error.h"
 #include "dae/newton_matrix.h"
 
@@ -29,32 +30,6 @@ namespace {
 // 0.01 passes CH-2..64 and the accuracy tests.
 constexpr double kMuPositionScale = 0.01;
 
-std::string Num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.6g", x);
-  return buf;
-}
-
-// The KLU setup while recording for the adjoint: a fresh numeric factorization (klu_factor,
-// partial pivoting) at every Newton-matrix update, on the symbolic analysis of the first one
-// (the pattern never changes). The factors are then a function of the matrix alone, as IDAS's
-// re-integration between adjoint checkpoints needs (klu_refactor reuses the pivots of the last
-// klu_factor: a history the re-integration does not share, so it took other steps and overran
-// its per-checkpoint storage: segfault in IDASolveB). SUNLinSol_KLUReInit before every setup
-// did the same but re-ran the symbolic analysis (COLAMD) each time: 14 % of a PD-2b gradient.
-// SUNDIALS' own setup, for the first factorization; atomic: integrators on several threads (batch
-// jobs, a solve's Gauss-Newton helper) set it, to the same value.
-std::atomic<int (*)(SUNLinearSolver, SUNMatrix)> g_klu_setup{nullptr};
-
-int FreshKluSetup(SUNLinearSolver ls, SUNMatrix a) {
-  auto* c = static_cast<SUNLinearSolverContent_KLU>(ls->content);
-  if (c->first_factorize || !c->symbolic) return g_klu_setup.load()(ls, a);
-  if (c->numeric) sun_klu_free_numeric(&c->numeric, &c->common);
-  c->numeric = sun_klu_factor(SM_INDEXPTRS_S(a), SM_INDEXVALS_S(a), SM_DATA_S(a), c->symbolic,
-                              &c->common);
-  c->last_flag = c->numeric ? SUNLS_SUCCESS : SUNLS_PACKAGE_FAIL_UNREC;
-  return c->last_flag;
-}
 
 }  // namespace
 
@@ -75,6 +50,7 @@ struct ForwardIntegrator::Impl {
     bool recording = false;  // the last Solve recorded this segment for the adjoint
     double t_begin = 0.0, t_end = 0.0;
     double h0 = 0.0;  // initial step of the current run
+    double t_reached = 0.0;  // where IDAS returned last in the current run
     // Control piece (ControlFunction::Eval's segment) at t_begin; on a segment with stops,
     // first_piece on [t_begin, stops[0]), first_piece + j after stops[j - 1] (PieceAt).
     int control_segment = 0;
@@ -114,9 +90,51 @@ struct ForwardIntegrator::Impl {
   std::vector<double> quad_start;  // the integrals up to the begin of the segment being set up
   Eigen::VectorXd jq, jv, jl, qq, qv, ql;  // Jacobian / quadrature workspaces
   Eigen::VectorXd sample_lambda;
+  Eigen::VectorXd sample_q, sample_v, sample_l;  // the state at an output time
+
+  // The segments of one Solve: segment k is [bounds[k], bounds[k + 1]], crossing the
+  // continuous breakpoints stops[k] without a restart.
+  struct SegmentPlan {
+    std::vector<double> bounds;
+    std::vector<std::vector<double>> stops;
+    std::vector<double> breakpoints;  // all of u's
+    double eps = 0.0;                 // time tolerance of the horizon
+    int size() const { return static_cast<int>(bounds.size()) - 1; }
+    // The control piece at t: the number of breakpoints <= t (the right piece at a breakpoint).
+    int PieceAt(double t) const {
+      return static_cast<int>(std::upper_bound(breakpoints.begin(), breakpoints.end(), t + eps) -
+                              breakpoints.begin());
+    }
+  };
+  struct SegmentError {  // where and why a segment's integration failed
+    double t = 0.0;
+    std::string what;
+  };
+
+  // The phases of Solve, in order.
+  void CheckSolveInputs(const ConsistentState& x0, double tf, const ControlFunction& u,
+                        const std::vector<double>& output_times,
+                        const QuadratureIntegrand* quadrature) const;
+  SegmentPlan SplitSegments(const ControlFunction& u, double t0, double tf) const;
+  void BeginSolve(const ControlFunction& u, const QuadratureIntegrand* integrand, double t0,
+                  double tf, const std::vector<double>& output_times, Trajectory* out);
+  Segment* StartSegment(const SegmentPlan& plan, int k, bool record,
+                        const std::vector<double>& integrals, ConsistentState* state,
+                        std::string* error);
+  void RestartAtBreakpoint(const Segment& s, ConsistentState* state);
+  bool IntegrateSegment(Segment* s, bool last, double eps, bool record,
+                        const std::vector<double>& output_times, int* next_out, Trajectory* out,
+                        SegmentError* error);
+  int Advance(Segment* s, double tout, bool record);
+  bool AccumulateQuadratures(Segment* s, Trajectory* out, SegmentError* error);
+  SegmentError IdaFailure(const Segment& s, int flag, const char* call) const;
+  IntegrationResult Failure(const SegmentPlan& plan, int k, double t, const std::string& what) const;
 
   Segment* GetSegment(int k, std::string* error);
   std::string InitSegment(Segment* s, const ConsistentState& x0, bool record);
+  std::string CreateIdaProblem(Segment* s, double t0);
+  std::string InitQuadrature(Segment* s);
+  std::string InitRecording(Segment* s);
   void EstimateRates(const Segment& s, const ConsistentState& x, Eigen::VectorXd* a_dot,
                      Eigen::VectorXd* lambda_dot);
   double InitialStep(const Segment& s, const ConsistentState& x,
@@ -174,7 +192,7 @@ int ForwardIntegrator::Impl::Residual(double t, N_Vector yy, N_Vector yp, N_Vect
   auto* s = static_cast<Impl::Segment*>(user_data);
   Impl& m = *s->owner;
   if (m.deadline.PassedAt(t)) {
-    m.callback_error = "time limit reached during the forward solve at t = " + Num(t);
+    m.callback_error = "time limit reached during the forward solve at t = " + common::FormatShort(t);
     return -1;
   }
   try {
@@ -183,11 +201,11 @@ int ForwardIntegrator::Impl::Residual(double t, N_Vector yy, N_Vector yp, N_Vect
     // Non-finite values come from the model or the control, not from a too-large step (a
     // recoverable return would let IDAS creep towards the bad time with ever smaller steps).
     if (AsEigen(rr).allFinite()) return 0;
-    m.callback_error = "the residual is not finite at t = " + Num(t) + " (control u = " +
-                       Num(m.u.size() ? m.u[0] : 0.0) + (m.u.size() > 1 ? ", ..." : "") + ")";
+    m.callback_error = "the residual is not finite at t = " + common::FormatShort(t) + " (control u = " +
+                       common::FormatShort(m.u.size() ? m.u[0] : 0.0) + (m.u.size() > 1 ? ", ..." : "") + ")";
     return -1;
   } catch (const std::exception& e) {
-    m.callback_error = std::string("residual at t = ") + Num(t) + ": " + e.what();
+    m.callback_error = std::string("residual at t = ") + common::FormatShort(t) + ": " + e.what();
     return -1;
   }
 }
@@ -212,17 +230,12 @@ int ForwardIntegrator::Impl::Jacobian(double t, double c_j, N_Vector yy, N_Vecto
       m.callback_error = error;
       return -1;
     }
-    // A fresh KLU factorization at every Newton-matrix update: klu_refactor reuses the pivot
-    // order of the last full factorization, which depends on the history of the solver object,
-    // so IDAS's re-integration from an adjoint checkpoint did not reproduce the recorded steps
-    // bit for bit, took more steps than the checkpoint interval holds and overran IDAS's data
-    // array (segfault in IDASolveB, MP-3b with > checkpoint_steps steps per segment).
-    // [change by "adjoint"]
-    // Only when recording (FreshKluSetup, installed by InitSegment): it changes the rounding of
-    // index-3 multipliers (forward_arm_test).
+    // The factorization of J: while recording, a fresh one at every update (klu_adapter.h);
+    // otherwise SUNDIALS' refactorization, which rounds the index-3 multipliers differently
+    // (forward_arm_test).
     return 0;
   } catch (const std::exception& e) {
-    m.callback_error = std::string("Jacobian at t = ") + Num(t) + ": " + e.what();
+    m.callback_error = std::string("Jacobian at t = ") + common::FormatShort(t) + ": " + e.what();
     return -1;
   }
 }
@@ -246,10 +259,10 @@ int ForwardIntegrator::Impl::QuadratureRhs(double t, N_Vector yy, N_Vector, N_Ve
     }
     AsEigen(rq) = m.quad_out;
     if (m.quad_out.allFinite()) return 0;
-    m.callback_error = "the quadrature integrand is not finite at t = " + Num(t);
+    m.callback_error = "the quadrature integrand is not finite at t = " + common::FormatShort(t);
     return -1;
   } catch (const std::exception& e) {
-    m.callback_error = std::string("quadrature at t = ") + Num(t) + ": " + e.what();
+    m.callback_error = std::string("quadrature at t = ") + common::FormatShort(t) + ": " + e.what();
     return -1;
   }
 }
@@ -275,12 +288,14 @@ ForwardIntegrator::Impl::Segment* ForwardIntegrator::Impl::GetSegment(int k, std
   return segments[k].get();
 }
 
+// (Re)starts segment s's IDAS problem at the consistent state x0: y = [q, v, lambda, mu = 0],
+// y' = [v, a, lambda', 0] (lambda', which does not enter the residual, only IDAS's predictor,
+// and a' from a difference of the augmented system), the first step, the stop time, the
+// quadrature and, with record, the adjoint checkpoints.
 std::string ForwardIntegrator::Impl::InitSegment(Segment* s, const ConsistentState& x0,
                                                  bool record) {
   s->recording = record;
   void* mem = s->mem.get();
-  // y = [q, v, lambda, mu = 0], y' = [v, a, lambda', 0]. lambda' (which does not enter the
-  // residual, only IDAS's predictor) and a' come from a difference of the augmented system.
   Eigen::VectorXd a_dot, lambda_dot;
   EstimateRates(*s, x0, &a_dot, &lambda_dot);
   auto y = AsEigen(s->y.get()), yp = AsEigen(s->yp.get());
@@ -294,91 +309,112 @@ std::string ForwardIntegrator::Impl::InitSegment(Segment* s, const ConsistentSta
   yp.segment(2 * nq, nl) = lambda_dot;
 
   std::string err;
-  const bool first = !s->ls;
-  if (first) {
-    s->log.Attach(mem);
-    if (!(err = IdaCheck(IDAInit(mem, &Impl::Residual, x0.t, s->y.get(), s->yp.get()), "IDAInit",
-                         &s->log))
-             .empty())
-      return err;
-    // Differential (1) or algebraic (0); algebraic parts are left out of the error test.
-    auto id = AsEigen(s->id.get());
-    id.setZero();
-    id.segment(0, nq).setOnes();
-    if (VelocitiesInErrorTest()) id.segment(nq, nq).setOnes();
-    auto atol = AsEigen(s->atol.get());
-    atol.segment(0, nq).setConstant(options.atol);
-    atol.segment(nq, nq).setConstant(options.atol * options.velocity_atol_factor);
-    atol.segment(2 * nq, n - 2 * nq).setConstant(options.atol * options.multiplier_atol_factor);
-    // The weights are computed by ErrorWeights (atol vector, optional step scaling).
-    if (!(err = IdaCheck(IDAWFtolerances(mem, &Impl::ErrorWeights), "IDAWFtolerances", &s->log))
-             .empty())
-      return err;
-    IDASetUserData(mem, s);
-    IDASetId(mem, s->id.get());
-    IDASetSuppressAlg(mem, SUNTRUE);
-    IDASetMaxOrd(mem, options.max_order);
-    s->a.reset(SUNSparseMatrix(n, n, newton->nnz(), CSC_MAT, ctx.get()));
-    s->ls.reset(SUNLinSol_KLU(s->y.get(), s->a.get(), ctx.get()));
-    if (!s->a || !s->ls) return "creating the sparse matrix / KLU solver failed";
-    if (!(err = IdaCheck(IDASetLinearSolver(mem, s->ls.get(), s->a.get()), "IDASetLinearSolver",
-                         &s->log))
-             .empty())
-      return err;
-    IDASetJacFn(mem, &Impl::Jacobian);
-    if (!g_klu_setup.load()) g_klu_setup.store(s->ls->ops->setup);
-  } else {
-    if (!(err = IdaCheck(IDAReInit(mem, x0.t, s->y.get(), s->yp.get()), "IDAReInit", &s->log))
-             .empty())
-      return err;
+  if (!s->ls) {
+    if (!(err = CreateIdaProblem(s, x0.t)).empty()) return err;
+  } else if (!(err = IdaCheck(IDAReInit(mem, x0.t, s->y.get(), s->yp.get()), "IDAReInit",
+                              &s->log))
+                  .empty()) {
+    return err;
   }
-  // The KLU object's ops are its own: the fresh-factorization setup only while recording.
-  s->ls->ops->setup = record ? &FreshKluSetup : g_klu_setup.load();
+  // A fresh factorization at every setup only while recording (klu_adapter.h says why).
+  SetKluFreshFactorization(s->ls.get(), record);
   s->h0 = options.initial_step > 0.0 ? options.initial_step : InitialStep(*s, x0, a_dot);
   IDASetInitStep(mem, s->h0);
   IDASetStopTime(mem, s->t_end);
+  if (!(err = InitQuadrature(s)).empty()) return err;
+  if (record) return InitRecording(s);
+  return "";
+}
 
+// The first use of a segment's IDAS memory: IDAInit at y, y', the error-test set and weights,
+// the sparse Newton matrix with KLU.
+std::string ForwardIntegrator::Impl::CreateIdaProblem(Segment* s, double t0) {
+  void* mem = s->mem.get();
+  std::string err;
+  s->log.Attach(mem);
+  if (!(err = IdaCheck(IDAInit(mem, &Impl::Residual, t0, s->y.get(), s->yp.get()), "IDAInit",
+                       &s->log))
+           .empty())
+    return err;
+  // Differential (1) or algebraic (0); algebraic parts are left out of the error test.
+  auto id = AsEigen(s->id.get());
+  id.setZero();
+  id.segment(0, nq).setOnes();
+  if (VelocitiesInErrorTest()) id.segment(nq, nq).setOnes();
+  auto atol = AsEigen(s->atol.get());
+  atol.segment(0, nq).setConstant(options.atol);
+  atol.segment(nq, nq).setConstant(options.atol * options.velocity_atol_factor);
+  atol.segment(2 * nq, n - 2 * nq).setConstant(options.atol * options.multiplier_atol_factor);
+  // The weights are computed by ErrorWeights (atol vector, optional step scaling).
+  if (!(err = IdaCheck(IDAWFtolerances(mem, &Impl::ErrorWeights), "IDAWFtolerances", &s->log))
+           .empty())
+    return err;
+  IDASetUserData(mem, s);
+  IDASetId(mem, s->id.get());
+  IDASetSuppressAlg(mem, SUNTRUE);
+  IDASetMaxOrd(mem, options.max_order);
+  s->a.reset(SUNSparseMatrix(n, n, newton->nnz(), CSC_MAT, ctx.get()));
+  s->ls.reset(SUNLinSol_KLU(s->y.get(), s->a.get(), ctx.get()));
+  if (!s->a || !s->ls) return "creating the sparse matrix / KLU solver failed";
+  if (!(err = IdaCheck(IDASetLinearSolver(mem, s->ls.get(), s->a.get()), "IDASetLinearSolver",
+                       &s->log))
+           .empty())
+    return err;
+  IDASetJacFn(mem, &Impl::Jacobian);
+  return "";
+}
+
+// The quadrature of the segment (none without an integrand), started from 0 or, with
+// IntegratorOptions::quadrature_across_segments, from its value at the segment's begin
+// (quad_start).
+std::string ForwardIntegrator::Impl::InitQuadrature(Segment* s) {
+  void* mem = s->mem.get();
   const int nquad = quadrature ? quadrature->size() : 0;
-  if (nquad > 0) {
-    // IntegratorOptions::quadrature_across_segments: each segment continues the integral from
-    // its value at the segment's begin (quad_start) instead of from 0.
-    const bool create = s->num_quadratures != nquad;
-    if (create) {
-      if (s->num_quadratures > 0) IDAQuadFree(mem);
-      s->yq = MakeNVector(nquad, ctx.get());
+  if (nquad == 0) {
+    if (s->num_quadratures > 0) {
+      IDAQuadFree(mem);
+      s->num_quadratures = -1;
     }
-    auto yq = AsEigen(s->yq.get());
-    for (int i = 0; i < nquad; ++i)
-      yq[i] = options.quadrature_across_segments && i < static_cast<int>(quad_start.size())
-                  ? quad_start[i]
-                  : 0.0;
-    if (create) {
-      if (!(err = IdaCheck(IDAQuadInit(mem, &Impl::QuadratureRhs, s->yq.get()), "IDAQuadInit",
-                           &s->log))
-               .empty())
-        return err;
-      s->num_quadratures = nquad;
-    } else {
-      if (!(err = IdaCheck(IDAQuadReInit(mem, s->yq.get()), "IDAQuadReInit", &s->log)).empty())
-        return err;
-    }
-    IDASetQuadErrCon(mem, SUNTRUE);
-    IDAQuadSStolerances(mem, options.rtol, options.atol);
-  } else if (s->num_quadratures > 0) {
-    IDAQuadFree(mem);
-    s->num_quadratures = -1;
+    return "";
   }
-
-  if (record) {
-    if (!s->adjoint_initialized) {
-      if (!(err = IdaCheck(IDAAdjInit(mem, options.checkpoint_steps, IDA_HERMITE), "IDAAdjInit",
-                           &s->log))
-               .empty())
-        return err;
-      s->adjoint_initialized = true;
-    } else if (!(err = IdaCheck(IDAAdjReInit(mem), "IDAAdjReInit", &s->log)).empty()) {
+  std::string err;
+  const bool create = s->num_quadratures != nquad;
+  if (create) {
+    if (s->num_quadratures > 0) IDAQuadFree(mem);
+    s->yq = MakeNVector(nquad, ctx.get());
+  }
+  auto yq = AsEigen(s->yq.get());
+  for (int i = 0; i < nquad; ++i)
+    yq[i] = options.quadrature_across_segments && i < static_cast<int>(quad_start.size())
+                ? quad_start[i]
+                : 0.0;
+  if (create) {
+    if (!(err = IdaCheck(IDAQuadInit(mem, &Impl::QuadratureRhs, s->yq.get()), "IDAQuadInit",
+                         &s->log))
+             .empty())
       return err;
-    }
+    s->num_quadratures = nquad;
+  } else {
+    if (!(err = IdaCheck(IDAQuadReInit(mem, s->yq.get()), "IDAQuadReInit", &s->log)).empty())
+      return err;
+  }
+  IDASetQuadErrCon(mem, SUNTRUE);
+  IDAQuadSStolerances(mem, options.rtol, options.atol);
+  return "";
+}
+
+// The adjoint checkpoints of the segment (IDAAdjInit once, IDAAdjReInit after).
+std::string ForwardIntegrator::Impl::InitRecording(Segment* s) {
+  void* mem = s->mem.get();
+  std::string err;
+  if (!s->adjoint_initialized) {
+    if (!(err = IdaCheck(IDAAdjInit(mem, options.checkpoint_steps, IDA_HERMITE), "IDAAdjInit",
+                         &s->log))
+             .empty())
+      return err;
+    s->adjoint_initialized = true;
+  } else if (!(err = IdaCheck(IDAAdjReInit(mem), "IDAAdjReInit", &s->log)).empty()) {
+    return err;
   }
   return "";
 }
@@ -525,224 +561,284 @@ ConsistentState ForwardIntegrator::MakeConsistent(
   return ProjectToConsistentState(m.model, t, q0, v0, uv, held_q, held_v, co);
 }
 
+// ---- the phases of Solve ---------------------------------------------------------------------
+
+void ForwardIntegrator::Impl::CheckSolveInputs(const ConsistentState& x0, double tf,
+                                               const ControlFunction& u,
+                                               const std::vector<double>& output_times,
+                                               const QuadratureIntegrand* quadrature) const {
+  if (u.nu() != nu)
+    throw common::InputError(
+        "control", "has " + std::to_string(u.nu()) + " inputs, the model " + std::to_string(nu));
+  if (x0.q.size() != nq || x0.v.size() != nq || x0.a.size() != nq || x0.lambda.size() != nl)
+    throw common::InputError("initial state", "q, v, a must have " + std::to_string(nq) +
+                                          " entries and lambda " + std::to_string(nl) +
+                                          " (use MakeConsistent)");
+  const double t0 = x0.t;
+  if (!(tf > t0))
+    throw common::InputError("time horizon", "tf = " + common::FormatShort(tf) + " must exceed t0 = " + common::FormatShort(t0));
+  const double eps = 1e-12 * std::max({1.0, std::abs(t0), std::abs(tf)});
+  for (size_t j = 0; j < output_times.size(); ++j) {
+    const double t = output_times[j];
+    if (!(t >= t0 - eps && t <= tf + eps))
+      throw common::InputError("output times",
+                       "t = " + common::FormatShort(t) + " outside [" + common::FormatShort(t0) + ", " + common::FormatShort(tf) + "]");
+    if (j > 0 && t < output_times[j - 1])
+      throw common::InputError("output times", "must be non-decreasing (t[" + std::to_string(j) + "] = " +
+                                           common::FormatShort(t) + " < " + common::FormatShort(output_times[j - 1]) + ")");
+  }
+  if (quadrature && quadrature->size() < 0) throw common::InputError("quadrature", "negative size");
+}
+
+// Restarts at the jumps of u (and, by default, at every breakpoint); the continuous
+// breakpoints crossed without a restart are the segments' stops.
+ForwardIntegrator::Impl::SegmentPlan ForwardIntegrator::Impl::SplitSegments(
+    const ControlFunction& u, double t0, double tf) const {
+  SegmentPlan plan;
+  plan.eps = 1e-12 * std::max({1.0, std::abs(t0), std::abs(tf)});
+  plan.breakpoints = u.Breakpoints();
+  plan.bounds = {t0};
+  plan.stops.resize(1);
+  for (size_t i = 0; i < plan.breakpoints.size(); ++i) {
+    const double b = plan.breakpoints[i];
+    const double last = plan.stops.back().empty() ? plan.bounds.back() : plan.stops.back().back();
+    if (!(b > t0 + plan.eps && b < tf - plan.eps && b > last + plan.eps)) continue;
+    if (!options.restart_at_continuous_breakpoints && u.IsContinuousAt(static_cast<int>(i))) {
+      plan.stops.back().push_back(b);
+    } else {
+      plan.bounds.push_back(b);
+      plan.stops.emplace_back();
+    }
+  }
+  plan.bounds.push_back(tf);
+  return plan;
+}
+
+// The solve's state and the output arrays (NaN until sampled).
+void ForwardIntegrator::Impl::BeginSolve(const ControlFunction& u,
+                                         const QuadratureIntegrand* integrand, double t0,
+                                         double tf, const std::vector<double>& output_times,
+                                         Trajectory* out) {
+  control = &u;
+  quadrature = integrand && integrand->size() > 0 ? integrand : nullptr;
+  callback_error.clear();
+  deadline.Reset();
+  num_segments = 0;
+  horizon = tf - t0;
+  const int nt = static_cast<int>(output_times.size());
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  out->t = output_times;
+  out->u.setConstant(nu, nt, kNaN);
+  out->q.setConstant(nq, nt, kNaN);
+  out->v.setConstant(nq, nt, kNaN);
+  out->lambda.setConstant(nl, nt, kNaN);
+  out->phi_norm.setConstant(nt, kNaN);
+  out->phi_dot_norm.setConstant(nt, kNaN);
+  out->quadratures.assign(quadrature ? quadrature->size() : 0, 0.0);
+  out->stats = IntegratorStats();
+}
+
+IntegrationResult ForwardIntegrator::Impl::Failure(const SegmentPlan& plan, int k, double t,
+                                                   const std::string& what) const {
+  IntegrationResult result;
+  const int nseg = plan.size();
+  if (deadline.hit()) {
+    result.status = IntegrationStatus::kTimeLimit;
+    result.message = "time limit reached during the forward solve at t = " +
+                     common::FormatShort(deadline.t()) + " (segment " + std::to_string(k + 1) +
+                     " of " + std::to_string(nseg) + ")";
+    return result;
+  }
+  result.status = IntegrationStatus::kFailure;
+  result.message = "forward integration failed at t = " + common::FormatShort(t) +
+                   " in segment " + std::to_string(k + 1) + " of " + std::to_string(nseg) +
+                   " [" + common::FormatShort(plan.bounds[k]) + ", " +
+                   common::FormatShort(plan.bounds[k + 1]) + "]: " + what;
+  if (!callback_error.empty()) result.message += " (" + callback_error + ")";
+  return result;
+}
+
+// The right limit at the breakpoint where segment s begins: q, v continuous, a and lambda from
+// the new segment's u. q, v are consistent up to the integration error: a few Gauss-Newton
+// steps on the prepared augmented system; the full projection (with its diagnostics) if they
+// fail. s.begin_state holds the left limit.
+void ForwardIntegrator::Impl::RestartAtBreakpoint(const Segment& s, ConsistentState* state) {
+  Eigen::VectorXd uk;
+  control->Eval(s.t_begin, s.control_segment, &uk, nullptr);
+  ConsistencyOptions co;
+  co.max_correction = std::numeric_limits<double>::infinity();
+  state->t = s.t_begin;
+  const double tol = co.position_tolerance * std::max(1.0, state->q.lpNorm<Eigen::Infinity>());
+  if (!augmented->Project(tol, co.max_iterations, uk, &state->q, &state->v, &state->lambda,
+                          &state->a))
+    *state = ProjectToConsistentState(model, s.t_begin, s.begin_state.q, s.begin_state.v, uk, {},
+                                      {}, co);
+}
+
+// Segment k of the plan, ready to integrate from *state (made the right limit at its begin for
+// k > 0). Returns the segment, or null with *error.
+ForwardIntegrator::Impl::Segment* ForwardIntegrator::Impl::StartSegment(
+    const SegmentPlan& plan, int k, bool record, const std::vector<double>& integrals,
+    ConsistentState* state, std::string* error) {
+  Segment* s = GetSegment(k, error);
+  if (!s) return nullptr;
+  num_segments = k + 1;
+  s->t_begin = plan.bounds[k];
+  s->t_end = plan.bounds[k + 1];
+  s->stops = plan.stops[k];
+  s->first_piece = plan.PieceAt(s->t_begin);
+  s->control_segment = s->first_piece;
+  if (k > 0) {
+    s->begin_state = *state;  // the left limit, kept for the fallback
+    try {
+      RestartAtBreakpoint(*s, state);
+    } catch (const std::exception& e) {
+      *error = std::string("restart at the breakpoint: ") + e.what();
+      return nullptr;
+    }
+  }
+  s->begin_state = *state;
+  s->log.Clear();
+  quad_start = integrals;
+  if (!(*error = InitSegment(s, *state, record)).empty()) return nullptr;
+  s->t_reached = s->t_begin;
+  return s;
+}
+
+// One IDAS call towards tout (IDA_NORMAL; the stop time keeps it inside the segment), with what
+// is left of max_steps for the segment.
+int ForwardIntegrator::Impl::Advance(Segment* s, double tout, bool record) {
+  void* mem = s->mem.get();
+  long steps = 0;
+  IDAGetNumSteps(mem, &steps);
+  IDASetMaxNumSteps(mem, std::max(1L, options.max_steps - steps));
+  if (record) {
+    int ncheck = 0;
+    return IDASolveF(mem, tout, &s->t_reached, s->y.get(), s->yp.get(), IDA_NORMAL, &ncheck);
+  }
+  return IDASolve(mem, tout, &s->t_reached, s->y.get(), s->yp.get(), IDA_NORMAL);
+}
+
+// What a failed IDAS call on s said, at the time IDAS reached.
+ForwardIntegrator::Impl::SegmentError ForwardIntegrator::Impl::IdaFailure(const Segment& s,
+                                                                          int flag,
+                                                                          const char* call) const {
+  void* mem = s.mem.get();
+  SegmentError e;
+  e.t = s.t_reached;
+  IDAGetCurrentTime(mem, &e.t);
+  e.what = std::string(call) + " returned " + IdaFlagName(flag);
+  if (!s.log.last().empty()) e.what += ": " + s.log.last();
+  long steps = 0;
+  IDAGetNumSteps(mem, &steps);
+  if (flag == IDA_TOO_MUCH_WORK && steps >= options.max_steps)
+    e.what += " (max_steps = " + std::to_string(options.max_steps) + " per segment)";
+  return e;
+}
+
+// Integrates segment s from its begin state to its end, sampling the outputs on it from
+// *next_out on: [t_begin, t_end) with the right limit at t_begin, and t_end too on the last
+// segment. Continuous breakpoints inside the segment are crossed without stopping there: IDAS's
+// re-integration between adjoint checkpoints must reproduce the forward steps, and it knows no
+// stops but the segment end (with stops at the nodes it took other steps and overran its
+// per-checkpoint storage). The callbacks take the piece of u from t (Segment::PieceAt).
+bool ForwardIntegrator::Impl::IntegrateSegment(Segment* s, bool last, double eps, bool record,
+                                               const std::vector<double>& output_times,
+                                               int* next_out, Trajectory* out,
+                                               SegmentError* error) {
+  void* mem = s->mem.get();
+  const char* solve_call = record ? "IDASolveF" : "IDASolve";
+  const int nt = static_cast<int>(output_times.size());
+  bool stepped = false;
+  for (; *next_out < nt; ++*next_out) {
+    const double t = output_times[*next_out];
+    if (!(last ? t <= s->t_end + eps : t < s->t_end - eps)) break;
+    if (t <= s->t_begin + eps && !stepped) {
+      Sample(*s, s->t_begin, s->begin_state.q, s->begin_state.v, s->begin_state.lambda,
+             *next_out, out);
+      continue;
+    }
+    const double tout = std::min(std::max(t, s->t_begin), s->t_end);
+    if (tout > s->t_reached || !stepped) {
+      const int flag = Advance(s, tout, record);
+      if (flag < 0) {
+        *error = IdaFailure(*s, flag, solve_call);
+        return false;
+      }
+      stepped = true;
+    } else if (IDAGetDky(mem, tout, 0, s->y.get()) < 0) {
+      // Already integrated past tout (duplicate output time): interpolated, or failed.
+      *error = IdaFailure(*s, -1, "IDAGetDky");
+      return false;
+    }
+    Unpack(s->y.get(), &sample_q, &sample_v, &sample_l);
+    Sample(*s, t, sample_q, sample_v, sample_l, *next_out, out);
+  }
+  // Up to the segment end (IDASetStopTime: exactly, not overshooting the breakpoint).
+  if (!stepped || s->t_reached < s->t_end) {
+    const int flag = Advance(s, s->t_end, record);
+    if (flag < 0) {
+      *error = IdaFailure(*s, flag, solve_call);
+      return false;
+    }
+  }
+  s->end_state.t = s->t_end;
+  Unpack(s->y.get(), &s->end_state.q, &s->end_state.v, &s->end_state.lambda);
+  s->end_state.a = AsEigen(s->yp.get()).segment(nq, nq);
+  return true;
+}
+
+// The integrals up to the end of segment s into out->quadratures, read at t_end explicitly:
+// after IDASolveF returned at an output time just before the segment end, the call that
+// reaches the stop time can leave IDAGetQuad's time at that output time (MP-3b, N = 25, rtol
+// 1e-8: segment 0.6-0.64 summed to 0.635, J off by 0.4 %).
+bool ForwardIntegrator::Impl::AccumulateQuadratures(Segment* s, Trajectory* out,
+                                                    SegmentError* error) {
+  const int nquad = static_cast<int>(out->quadratures.size());
+  if (nquad == 0) return true;
+  if (IDAGetQuadDky(s->mem.get(), s->t_end, 0, s->yq.get()) < 0) {
+    *error = IdaFailure(*s, -1, "IDAGetQuadDky");
+    return false;
+  }
+  auto yq = AsEigen(s->yq.get());
+  const bool total = options.quadrature_across_segments;  // yq is the running total
+  for (int i = 0; i < nquad; ++i) out->quadratures[i] = yq[i] + (total ? 0.0 : quad_start[i]);
+  return true;
+}
+
 IntegrationResult ForwardIntegrator::Solve(const ConsistentState& x0, double tf,
                                            const ControlFunction& u,
                                            const std::vector<double>& output_times,
                                            const QuadratureIntegrand* quadrature, Trajectory* out,
                                            bool record_for_adjoint) {
   Impl& m = *impl_;
-  // ---- input checks (common::InputError) ----
-  if (u.nu() != m.nu)
-    throw common::InputError(
-        "control", "has " + std::to_string(u.nu()) + " inputs, the model " + std::to_string(m.nu));
-  if (x0.q.size() != m.nq || x0.v.size() != m.nq || x0.a.size() != m.nq || x0.lambda.size() != m.nl)
-    throw common::InputError("initial state", "q, v, a must have " + std::to_string(m.nq) +
-                                          " entries and lambda " + std::to_string(m.nl) +
-                                          " (use MakeConsistent)");
-  const double t0 = x0.t;
-  if (!(tf > t0))
-    throw common::InputError("time horizon", "tf = " + Num(tf) + " must exceed t0 = " + Num(t0));
-  const double eps = 1e-12 * std::max({1.0, std::abs(t0), std::abs(tf)});
-  for (size_t j = 0; j < output_times.size(); ++j) {
-    const double t = output_times[j];
-    if (!(t >= t0 - eps && t <= tf + eps))
-      throw common::InputError("output times",
-                       "t = " + Num(t) + " outside [" + Num(t0) + ", " + Num(tf) + "]");
-    if (j > 0 && t < output_times[j - 1])
-      throw common::InputError("output times", "must be non-decreasing (t[" + std::to_string(j) + "] = " +
-                                           Num(t) + " < " + Num(output_times[j - 1]) + ")");
-  }
-  if (quadrature && quadrature->size() < 0) throw common::InputError("quadrature", "negative size");
-
-  // ---- segments: restarts at the jumps of u (and, by default, at every breakpoint) ----
-  const std::vector<double> all_bps = u.Breakpoints();
-  std::vector<double> bounds = {t0};
-  std::vector<std::vector<double>> stops(1);  // continuous breakpoints inside each segment
-  for (size_t i = 0; i < all_bps.size(); ++i) {
-    const double b = all_bps[i];
-    const double last = stops.back().empty() ? bounds.back() : stops.back().back();
-    if (!(b > t0 + eps && b < tf - eps && b > last + eps)) continue;
-    if (!m.options.restart_at_continuous_breakpoints && u.IsContinuousAt(static_cast<int>(i))) {
-      stops.back().push_back(b);
-    } else {
-      bounds.push_back(b);
-      stops.emplace_back();
-    }
-  }
-  bounds.push_back(tf);
-  const int nseg = static_cast<int>(bounds.size()) - 1;
-  // Control piece at t: the number of breakpoints <= t (the right piece at a breakpoint).
-  auto piece_at = [&](double t) {
-    return static_cast<int>(std::upper_bound(all_bps.begin(), all_bps.end(), t + eps) -
-                            all_bps.begin());
-  };
-
-  m.control = &u;
-  m.quadrature = quadrature && quadrature->size() > 0 ? quadrature : nullptr;
-  m.callback_error.clear();
-  m.deadline.Reset();
-  m.num_segments = 0;
-  m.horizon = tf - t0;
-
-  const int nt = static_cast<int>(output_times.size());
-  out->t = output_times;
-  out->u.setConstant(m.nu, nt, std::numeric_limits<double>::quiet_NaN());
-  out->q.setConstant(m.nq, nt, std::numeric_limits<double>::quiet_NaN());
-  out->v.setConstant(m.nq, nt, std::numeric_limits<double>::quiet_NaN());
-  out->lambda.setConstant(m.nl, nt, std::numeric_limits<double>::quiet_NaN());
-  out->phi_norm.setConstant(nt, std::numeric_limits<double>::quiet_NaN());
-  out->phi_dot_norm.setConstant(nt, std::numeric_limits<double>::quiet_NaN());
-  const int nquad = m.quadrature ? m.quadrature->size() : 0;
-  out->quadratures.assign(nquad, 0.0);
-  out->stats = IntegratorStats();
-
-  IntegrationResult result;
-  auto fail = [&](int k, double t, const std::string& what) {
-    if (m.deadline.hit()) {
-      result.status = IntegrationStatus::kTimeLimit;
-      result.message = "time limit reached during the forward solve at t = " +
-                       Num(m.deadline.t()) + " (segment " + std::to_string(k + 1) + " of " +
-                       std::to_string(nseg) + ")";
-      return result;
-    }
-    result.status = IntegrationStatus::kFailure;
-    result.message = "forward integration failed at t = " + Num(t) + " in segment " +
-                     std::to_string(k + 1) + " of " + std::to_string(nseg) + " [" + Num(bounds[k]) +
-                     ", " + Num(bounds[k + 1]) + "]: " + what;
-    if (!m.callback_error.empty()) result.message += " (" + m.callback_error + ")";
-    return result;
-  };
-
+  m.CheckSolveInputs(x0, tf, u, output_times, quadrature);  // common::InputError
+  const Impl::SegmentPlan plan = m.SplitSegments(u, x0.t, tf);
+  const int nseg = plan.size();
+  m.BeginSolve(u, quadrature, x0.t, tf, output_times, out);
   ConsistentState state = x0;
   int next_out = 0;
-  Eigen::VectorXd q, v, lambda;
   int k = 0;
   // User code (control, quadrature) may throw outside the IDAS callbacks too (sampling, restart):
   // that is a failed solve, reported, not an exception.
   try {
     for (; k < nseg; ++k) {
-      std::string error;
-      Impl::Segment* s = m.GetSegment(k, &error);
-      if (!s) return fail(k, bounds[k], error);
-      m.num_segments = k + 1;
-      s->t_begin = bounds[k];
-      s->t_end = bounds[k + 1];
-      s->stops = stops[k];
-      s->first_piece = piece_at(s->t_begin);
-      s->control_segment = s->first_piece;
-      if (k > 0) {
-        s->begin_state = state;  // the left limit, kept for the fallback below
-        // Right limit at the breakpoint: q, v continuous, a and lambda from the new segment's u.
-        try {
-          Eigen::VectorXd uk;
-          u.Eval(s->t_begin, s->control_segment, &uk, nullptr);
-          ConsistencyOptions co;
-          co.max_correction = std::numeric_limits<double>::infinity();
-          // q, v are consistent up to the integration error: a few Gauss-Newton steps on the
-          // prepared augmented system; the full projection (with its diagnostics) if they fail.
-          state.t = s->t_begin;
-          const double tol =
-              co.position_tolerance * std::max(1.0, state.q.lpNorm<Eigen::Infinity>());
-          if (!m.augmented->Project(tol, co.max_iterations, uk, &state.q, &state.v, &state.lambda,
-                                    &state.a))
-            state = ProjectToConsistentState(m.model, s->t_begin, s->begin_state.q,
-                                             s->begin_state.v, uk, {}, {}, co);
-        } catch (const std::exception& e) {
-          return fail(k, s->t_begin, std::string("restart at the breakpoint: ") + e.what());
-        }
-      }
-      s->begin_state = state;
-      s->log.Clear();
-      m.quad_start = out->quadratures;
-      if (!(error = m.InitSegment(s, state, record_for_adjoint)).empty())
-        return fail(k, s->t_begin, error);
-      void* mem = s->mem.get();
-
-      const bool last = k + 1 == nseg;
-      double tret = s->t_begin;
-      auto advance = [&](double tout) -> int {
-        long steps = 0;
-        IDAGetNumSteps(mem, &steps);
-        IDASetMaxNumSteps(mem, std::max(1L, m.options.max_steps - steps));
-        if (record_for_adjoint) {
-          int ncheck = 0;
-          return IDASolveF(mem, tout, &tret, s->y.get(), s->yp.get(), IDA_NORMAL, &ncheck);
-        }
-        return IDASolve(mem, tout, &tret, s->y.get(), s->yp.get(), IDA_NORMAL);
-      };
-      auto ida_fail = [&](int flag, const char* call) {
-        double tcur = tret;
-        IDAGetCurrentTime(mem, &tcur);
-        std::string what = std::string(call) + " returned " + IdaFlagName(flag);
-        if (!s->log.last().empty()) what += ": " + s->log.last();
-        long steps = 0;
-        IDAGetNumSteps(mem, &steps);
-        if (flag == IDA_TOO_MUCH_WORK && steps >= m.options.max_steps)
-          what += " (max_steps = " + std::to_string(m.options.max_steps) + " per segment)";
-        return fail(k, tcur, what);
-      };
-
-      // Outputs on this segment: [t_begin, t_end) with the right limit at t_begin, and t_end too
-      // on the last segment. Continuous breakpoints inside the segment are crossed without
-      // stopping there: IDAS's re-integration between adjoint checkpoints must reproduce the
-      // forward steps, and it knows no stops but the segment end (with stops at the nodes it
-      // took other steps and overran its per-checkpoint storage). The callbacks take the piece
-      // of u from t (Segment::PieceAt).
-      bool stepped = false;
-      for (; next_out < nt; ++next_out) {
-        const double t = output_times[next_out];
-        if (!(last ? t <= s->t_end + eps : t < s->t_end - eps)) break;
-        if (t <= s->t_begin + eps && !stepped) {
-          m.Sample(*s, s->t_begin, state.q, state.v, state.lambda, next_out, out);
-          continue;
-        }
-        const double tout = std::min(std::max(t, s->t_begin), s->t_end);
-        if (tout > tret || !stepped) {
-          const int flag = advance(tout);
-          if (flag < 0) return ida_fail(flag, record_for_adjoint ? "IDASolveF" : "IDASolve");
-          stepped = true;
-        } else {
-          // Already integrated past tout (duplicate output time): interpolate.
-          if (IDAGetDky(mem, tout, 0, s->y.get()) < 0) return ida_fail(-1, "IDAGetDky");
-        }
-        m.Unpack(s->y.get(), &q, &v, &lambda);
-        m.Sample(*s, t, q, v, lambda, next_out, out);
-      }
-      // Up to the segment end (IDASetStopTime: exactly, not overshooting the breakpoint).
-      if (!stepped || tret < s->t_end) {
-        const int flag = advance(s->t_end);
-        if (flag < 0) return ida_fail(flag, record_for_adjoint ? "IDASolveF" : "IDASolve");
-      }
-      s->end_state.t = s->t_end;
-      m.Unpack(s->y.get(), &s->end_state.q, &s->end_state.v, &s->end_state.lambda);
-      s->end_state.a = AsEigen(s->yp.get()).segment(m.nq, m.nq);
+      std::string start_error;
+      Impl::Segment* s =
+          m.StartSegment(plan, k, record_for_adjoint, out->quadratures, &state, &start_error);
+      if (!s) return m.Failure(plan, k, plan.bounds[k], start_error);
+      Impl::SegmentError error;
+      if (!m.IntegrateSegment(s, k + 1 == nseg, plan.eps, record_for_adjoint, output_times,
+                              &next_out, out, &error) ||
+          !m.AccumulateQuadratures(s, out, &error))
+        return m.Failure(plan, k, error.t, error.what);
       state = s->end_state;
-
-      if (nquad > 0) {
-        // At t_end explicitly: after IDASolveF returned at an output time just before the
-        // segment end, the call that reaches the stop time can leave IDAGetQuad's time at that
-        // output time (MP-3b, N = 25, rtol 1e-8: segment 0.6-0.64 summed to 0.635, J off by
-        // 0.4 %). [change by "adjoint"]
-        if (IDAGetQuadDky(mem, s->t_end, 0, s->yq.get()) < 0) return ida_fail(-1, "IDAGetQuadDky");
-        auto yq = AsEigen(s->yq.get());
-        const bool total = m.options.quadrature_across_segments;  // yq is the running total
-        for (int i = 0; i < nquad; ++i)
-          out->quadratures[i] = yq[i] + (total ? 0.0 : m.quad_start[i]);
-      }
-      IntegratorStats st;
-      IDAGetNumSteps(mem, &st.steps);
-      IDAGetNumResEvals(mem, &st.residual_evals);
-      IDAGetNumJacEvals(mem, &st.jacobian_evals);
-      IDAGetNumLinSolvSetups(mem, &st.factorizations);
-      IDAGetNumNonlinSolvIters(mem, &st.nonlinear_iters);
-      IDAGetNumErrTestFails(mem, &st.error_test_fails);
-      IDAGetNumNonlinSolvConvFails(mem, &st.nonlinear_conv_fails);
-      out->stats.Add(st);
+      out->stats.Add(CollectStats(s->mem.get()));
     }
   } catch (const std::exception& e) {
-    return fail(std::min(k, nseg - 1), k < nseg ? bounds[k] : tf, e.what());
+    return m.Failure(plan, std::min(k, nseg - 1), k < nseg ? plan.bounds[k] : tf, e.what());
   }
-  return result;
+  return IntegrationResult();
 }
 
 }  // namespace dae

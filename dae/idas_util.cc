@@ -42,6 +42,18 @@ void IdaErrorLog::Handler(int error_code, const char* module, const char* functi
   self->last_ = std::string(function ? function : "") + ": " + (msg ? msg : "");
 }
 
+IntegratorStats CollectStats(void* ida_mem) {
+  IntegratorStats st;
+  IDAGetNumSteps(ida_mem, &st.steps);
+  IDAGetNumResEvals(ida_mem, &st.residual_evals);
+  IDAGetNumJacEvals(ida_mem, &st.jacobian_evals);
+  IDAGetNumLinSolvSetups(ida_mem, &st.factorizations);
+  IDAGetNumNonlinSolvIters(ida_mem, &st.nonlinear_iters);
+  IDAGetNumErrTestFails(ida_mem, &st.error_test_fails);
+  IDAGetNumNonlinSolvConvFails(ida_mem, &st.nonlinear_conv_fails);
+  return st;
+}
+
 std::string IdaCheck(int flag, const char* call, const IdaErrorLog* log) {
   if (flag >= 0) return "";
   std::string s = std::string(call) + " failed: " + IdaFlagName(flag);

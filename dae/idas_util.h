@@ -14,6 +14,8 @@
 #include <string>
 #include <type_traits>
 
+#include "dae/trajectory.h"
+
 namespace dae {
 
 // One SUNContext (SUNDIALS 6 requires one per object family; cheap, one per integrator).
@@ -78,5 +80,9 @@ class IdaErrorLog {
 
 // Returns "" when flag >= 0, else "<call> failed: <IDA flag name>[: <IDAS's message>]".
 std::string IdaCheck(int flag, const char* call, const IdaErrorLog* log = nullptr);
+
+// The work counters of an IDAS memory (a forward one, or the backward one of an adjoint
+// problem: IDAGetAdjIDABmem) since its last (re)initialisation.
+IntegratorStats CollectStats(void* ida_mem);
 
 }  // namespace dae

@@ -1,5 +1,7 @@
 #include "dae/trajectory.h"
 
+#include <algorithm>
+
 namespace dae {
 
 void IntegratorStats::Add(const IntegratorStats& o) {
@@ -10,6 +12,11 @@ void IntegratorStats::Add(const IntegratorStats& o) {
   nonlinear_iters += o.nonlinear_iters;
   error_test_fails += o.error_test_fails;
   nonlinear_conv_fails += o.nonlinear_conv_fails;
+}
+
+double Trajectory::MaxConstraintViolation() const {
+  return std::max(phi_norm.size() ? phi_norm.maxCoeff() : 0.0,
+                  phi_dot_norm.size() ? phi_dot_norm.maxCoeff() : 0.0);
 }
 
 }  // namespace dae

@@ -29,6 +29,8 @@ struct Trajectory {
   Eigen::VectorXd phi_dot_norm; // max |Phi_q v| at each output time
   std::vector<double> quadratures;  // integrals of the QuadratureIntegrand over [t0, tf]
   IntegratorStats stats;
+  // The largest |Phi| and |Phi_q v| over the output grid (0 where neither was sampled).
+  double MaxConstraintViolation() const;
 };
 
 }  // namespace dae

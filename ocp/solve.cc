@@ -130,11 +130,7 @@ class StageLog {
     record.evaluations += pending_evaluations_;
     pending_evaluations_ = 0;
     total_->iterations.push_back(record);
-    if (options_.log_to_stdout) {
-      if (record.iteration == 0) std::printf("%s\n", FormatIterationHeader().c_str());
-      std::printf("%s\n", FormatIterationLine(record).c_str());
-      std::fflush(stdout);
-    }
+    if (options_.log_to_stdout) PrintIterationLine(record);
     if (options_.iteration_callback) options_.iteration_callback(record);
   }
 

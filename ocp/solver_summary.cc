@@ -69,6 +69,12 @@ std::string FormatIterationLine(const IterationRecord& r) {
                 r.step_size, r.forward_solves, r.backward_solves, r.cumulative_time_seconds);
 }
 
+void PrintIterationLine(const IterationRecord& record) {
+  if (record.iteration == 0) std::printf("%s\n", FormatIterationHeader().c_str());
+  std::printf("%s\n", FormatIterationLine(record).c_str());
+  std::fflush(stdout);
+}
+
 bool SolverSummary::IsSolutionUsable() const {
   // Only a failed evaluation of the initial point leaves no accepted point behind.
   return !iterations.empty();

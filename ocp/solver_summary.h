@@ -77,5 +77,8 @@ struct SolverSummary {
 //   iter      cost      cost_change  |gradient|   |step|     alpha    fwd    bwd    time
 std::string FormatIterationHeader();
 std::string FormatIterationLine(const IterationRecord& record);
+// The iteration log as a solve prints it: the line of `record` on stdout, the header before it
+// at iteration 0; flushed (a long solve is watched as it runs).
+void PrintIterationLine(const IterationRecord& record);
 
 }  // namespace ocp

@@ -1,17 +1,17 @@
-// Cost of one forward simulation as ocp::Solve runs it: the catalogue models (PD-2b, MP-3b,
-// CH-N), a piecewise-linear control on a uniform grid, the running cost u^2 + w |lambda|^2 as an
-// error-controlled quadrature, the problem files' tolerances (GGL, rtol 1e-9, atol 1e-11).
+// Cost of one forward simulation as ocp::Solve runs it: the catalogue problems (PD-2b, MP-3b,
+// CH-N of testing/catalogue_problems.h), a piecewise-linear control on a uniform grid, J by the
+// one rule of ocp/objective/cost_evaluation.h (the running cost as an error-controlled
+// quadrature), the problem files' tolerances (GGL, rtol 1e-9, atol 1e-11).
 // Prints wall time per solve (best of several), steps, residual and Jacobian evaluations.
 //
 //   forward_cost [--case NAME] [--control zero|swing] [--intervals N] [--repeat R]
-//                [--rtol X] [--atol X] [--merge] [--record]
-//                [--quadrature augmented|dae-augmented|idas|none]
+//                [--rtol X] [--atol X] [--merge] [--record] [--quadrature cost|none]
 //                [--max-order K] [--no-step-scaling] [--multiplier-atol-factor X]
 //                [--velocity-atol-factor X] [--formulation ggl|index3]
 //                [--quadrature-across-segments]
 // NAME: pd-2b, mp-3b, ch-N (default: all of pd-2b mp-3b ch-2 .. ch-64). --merge integrates
 // across the continuous breakpoints of the control (restart_at_continuous_breakpoints = false).
-// Under callgrind use --repeat 1.
+// --quadrature none: the integrator alone, without the cost. Under callgrind use --repeat 1.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -20,114 +20,29 @@
 #include <string>
 #include <vector>
 
-#include "testing/catalogue_models.h"
-#include "dae/augmented_solver.h"
 #include "dae/forward_integrator.h"
-#include "ocp/adjoint/augmented_system.h"
+#include "ocp/objective/cost_evaluation.h"
+#include "testing/catalogue_problems.h"
 
 namespace {
 
-// u on [t_k, t_k+1] linear between the node values c_k, c_k+1 (columns of c).
-class PiecewiseLinear : public dae::ControlFunction {
- public:
-  PiecewiseLinear(double t0, double tf, Eigen::MatrixXd c)
-      : t0_(t0), h_((tf - t0) / (c.cols() - 1)), c_(std::move(c)) {}
-  int nu() const override { return static_cast<int>(c_.rows()); }
-  std::vector<double> Breakpoints() const override {
-    std::vector<double> b;
-    for (Eigen::Index k = 1; k + 1 < c_.cols(); ++k) b.push_back(t0_ + h_ * k);
-    return b;
-  }
-  bool IsContinuousAt(int) const override { return true; }
-  void Eval(double t, int segment, Eigen::VectorXd* u, Eigen::VectorXd* u_dot) const override {
-    // segment = interval index when restarting at every node; with merged segments the
-    // interval is found from t (the right one at a node, the integrator only asks there for
-    // the right limit).
-    int k = static_cast<int>(std::floor((t - t0_) / h_));
-    k = std::max(0, std::min<int>(k, static_cast<int>(c_.cols()) - 2));
-    (void)segment;
-    const double s = (t - (t0_ + h_ * k)) / h_;
-    *u = (1.0 - s) * c_.col(k) + s * c_.col(k + 1);
-    if (u_dot) *u_dot = (c_.col(k + 1) - c_.col(k)) / h_;
-  }
-
- private:
-  double t0_, h_;
-  Eigen::MatrixXd c_;
-};
-
-// g = (|u|^2 + w |lambda|^2) / 2 divided by a scale S ~ J, with lambda from ocp::'s sparse
-// augmented system at (q, v, u) (as ocp::OcpObjective integrates it) or IDAS's lambda
-// (--quadrature idas).
-class RunningCost : public dae::QuadratureIntegrand {
- public:
-  // kind: "augmented" (ocp::AugmentedSystem), "dae-augmented" (dae::AugmentedSolver), "idas".
-  RunningCost(const dae::DescriptorModel& model, double lambda_weight, const std::string& kind)
-      : augmented_system_(model), solver_(model), w_(lambda_weight), kind_(kind) {}
-  int size() const override { return 1; }
-  void Eval(double, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-            const Eigen::VectorXd& lambda, const Eigen::VectorXd& u,
-            Eigen::VectorXd* out) const override {
-    out->resize(1);
-    const Eigen::VectorXd* l = &lambda;
-    if (kind_ == "augmented") {
-      augmented_system_.Solve(q, v, u, &lambda_, nullptr);
-      l = &lambda_;
-    } else if (kind_ == "dae-augmented") {
-      solver_.Solve(q, v, u, &lambda_, nullptr);
-      l = &lambda_;
-    }
-    (*out)[0] = 0.5 * (u.squaredNorm() + w_ * l->squaredNorm()) / scale;
-  }
-  double scale = 1.0;
-
- private:
-  mutable ocp::AugmentedSystem augmented_system_;
-  mutable dae::AugmentedSolver solver_;
-  mutable Eigen::VectorXd lambda_;
-  double w_;
-  std::string kind_;
-};
-
-struct Case {
-  std::string name;
-  dae::DescriptorModel model;
-  double lambda_weight;
-  std::vector<int> held_q, held_v;  // the thetas and omegas, as the problem files hold them
-};
-
-Case MakeCase(const std::string& name) {
-  Case c;
-  c.name = name;
-  if (name == "pd-2b") {
-    c.model = dae::MakePendulum(10, 1, -0.5236, 1);
-    c.lambda_weight = 1.0;
-  } else if (name == "mp-3b") {
-    c.model = dae::MakeTwoLinkArm(1, 0.5, 1, 0.5, -M_PI / 3, -M_PI / 6);
-    c.lambda_weight = 0.1;
-  } else if (name.rfind("ch-", 0) == 0) {
-    c.model = dae::MakeChain(std::atoi(name.c_str() + 3));
-    c.lambda_weight = 0.01;
-  } else {
-    std::fprintf(stderr, "unknown case %s\n", name.c_str());
-    std::exit(2);
-  }
-  for (int b = 0; b < c.model.num_bodies(); ++b) {
-    c.held_q.push_back(3 * b + 2);
-    c.held_v.push_back(3 * b + 2);
-  }
-  return c;
+std::string CatalogueId(const std::string& name) {
+  if (name == "pd-2b") return "PD-2b";
+  if (name == "mp-3b") return "MP-3b";
+  if (name.rfind("ch-", 0) == 0) return "CH-" + name.substr(3);
+  std::fprintf(stderr, "unknown case %s\n", name.c_str());
+  std::exit(2);
 }
 
-// Node values: zero (the files' initial guess) or a swing u_j(t) = A sin(2 pi t + j) whose slope
-// jumps at every node.
-Eigen::MatrixXd NodeValues(const std::string& control, int nu, int intervals) {
-  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(nu, intervals + 1);
+// Node values (the coefficients of the piecewise-linear control): zero (the files' initial
+// guess) or a swing u_j(t) = A sin(2 pi t + j) whose slope jumps at every node.
+Eigen::VectorXd NodeValues(const std::string& control, int nu, int intervals) {
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(nu * (intervals + 1));
   if (control == "swing") {
     const double amplitude = nu == 1 ? 20.0 : 2.0;
     for (int k = 0; k <= intervals; ++k)
       for (int j = 0; j < nu; ++j)
-        c(j, k) = amplitude * std::sin(2 * M_PI * k / intervals + j);
+        c[k * nu + j] = amplitude * std::sin(2 * M_PI * k / intervals + j);
   }
   return c;
 }
@@ -140,7 +55,7 @@ int main(int argc, char** argv) {
   int intervals = 100, repeat = 5;
   dae::IntegratorOptions options;  // defaults: GGL, rtol 1e-9, atol 1e-11
   bool record = false;
-  std::string quadrature = "augmented";
+  std::string quadrature = "cost";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -171,49 +86,59 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  if (quadrature != "cost" && quadrature != "none") {
+    std::fprintf(stderr, "--quadrature: cost or none, got %s\n", quadrature.c_str());
+    return 2;
+  }
   if (names.empty()) names = {"pd-2b", "mp-3b", "ch-2", "ch-4", "ch-8", "ch-16", "ch-32", "ch-64"};
 
   std::printf("| case | control | segments | ms per solve | steps | residuals | Jacobians | "
               "Newton iters | conv fails | err fails | J running |\n"
               "|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& name : names) {
-    Case c = MakeCase(name);
-    PiecewiseLinear u(0.0, 1.0, NodeValues(control, c.model.nu(), intervals));
-    RunningCost cost(c.model, c.lambda_weight, quadrature);
-    std::vector<double> ts;
-    for (int k = 0; k <= intervals; ++k) ts.push_back(static_cast<double>(k) / intervals);
-    Eigen::VectorXd u0;
-    u.Eval(0.0, 0, &u0, nullptr);
+    const ocp::Problem problem =
+        ocp::MakeCatalogueProblem(CatalogueId(name), ocp::ControlKind::kPiecewiseLinear, intervals);
+    const ocp::ControlParameterization parameterization = problem.MakeParameterization();
+    const ocp::ParameterizedControl u(parameterization,
+                                      NodeValues(control, problem.model->nu(), intervals));
+    const ocp::CostFunctional cost = problem.MakeCost();
+    const std::vector<double> ts = parameterization.nodes();
     double best = 1e300;
     dae::Trajectory tr;
-    dae::IntegrationResult result;
+    std::string failure;
+    double running = 0.0;
     int segments = 0;
     for (int r = 0; r < repeat; ++r) {
       const auto start = std::chrono::steady_clock::now();
-      dae::ForwardIntegrator integrator(c.model, options);
-      const auto x0 = integrator.MakeConsistent(0.0, c.model.InitialPositions(),
-                                                c.model.InitialVelocities(), u, c.held_q, c.held_v);
-      Eigen::VectorXd g0;
-      cost.scale = 1.0;
-      cost.Eval(0.0, x0.q, x0.v, x0.lambda, u0, &g0);
-      cost.scale = std::max(1.0, std::abs(g0[0]));
-      result = integrator.Solve(x0, 1.0, u, ts, quadrature == "none" ? nullptr : &cost, &tr,
-                                record);
+      dae::ForwardIntegrator integrator(*problem.model, options);
+      if (quadrature == "none") {
+        const auto x0 = integrator.MakeConsistent(problem.t0, problem.InitialPositions(),
+                                                  problem.InitialVelocities(), u, problem.held_q,
+                                                  problem.held_v);
+        const dae::IntegrationResult result =
+            integrator.Solve(x0, problem.tf, u, ts, nullptr, &tr, record);
+        failure = result.status == dae::IntegrationStatus::kSuccess ? "" : result.message;
+      } else {
+        ocp::CostEvaluator evaluator(problem, cost, &integrator);
+        const ocp::CostEvaluation e = evaluator.Evaluate(u, ts, &tr, record);
+        failure = e.ok ? "" : e.message;
+        running = e.running_cost;
+      }
       const double ms =
           1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       best = std::min(best, ms);
       segments = integrator.num_segments();
     }
-    if (result.status != dae::IntegrationStatus::kSuccess) {
+    if (!failure.empty()) {
       std::printf("| %s | %s | %d | failed: %s | | | | | | | |\n", name.c_str(), control.c_str(),
-                  segments, result.message.c_str());
+                  segments, failure.c_str());
       continue;
     }
     const auto& s = tr.stats;
     std::printf("| %s | %s | %d | %.2f | %ld | %ld | %ld | %ld | %ld | %ld | %.10g |\n",
                 name.c_str(), control.c_str(), segments, best, s.steps, s.residual_evals,
                 s.jacobian_evals, s.nonlinear_iters, s.nonlinear_conv_fails, s.error_test_fails,
-                tr.quadratures.empty() ? 0.0 : cost.scale * tr.quadratures[0]);
+                running);
     std::fflush(stdout);
   }
   return 0;

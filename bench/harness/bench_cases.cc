@@ -232,7 +232,7 @@ Json RunSolve(const CaseOptions& o) {
     j["max_constraint_violation"] = outcome.simulation.max_constraint_violation;
   }
   // ONE forward simulation, as `dmoc simulate` runs it on the file's initial guess.
-  const std::unique_ptr<dae::ControlFunction> guess = apps::InitialGuessControl(p);
+  const std::unique_ptr<ocp::CostControl> guess = apps::InitialGuessControl(p);
   apps::SimulationResult sim;
   const Timings forward = TimeRepeated(o, [&]() { sim = apps::Simulate(p, *guess); });
   j["simulation_ok"] = sim.ok;

@@ -10,6 +10,7 @@
 #include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
+#include "common/format_number.h"
 #include "common/deadline.h"
 #include "dae/idas_util.h"
 #include "common/input_error.h"
@@ -17,15 +18,14 @@
 namespace ocp {
 
 namespace {
-std::string Num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.6g", x);
-  return buf;
-}
-}  // namespace
-
-namespace {
 constexpr int kAttempts = 3;  // first-step strategies per backward segment
+
+// 4-point Gauss-Legendre on [-1, 1]: exact for degree 7.
+constexpr double kGaussX[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
+                               0.8611363115940526};
+constexpr double kGaussW[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
+                               0.3478548451374538};
+
 }  // namespace
 
 struct AdjointSolver::Impl {
@@ -59,6 +59,7 @@ struct AdjointSolver::Impl {
     dae::IdaErrorLog log;  // of the backward IDAS memory
     double h0 = 0.0;       // initial step of the current backward solve
     int quad_size = -1;    // size of the backward quadrature IDAS holds (-1: none)
+    Eigen::VectorXd gauss_sum;  // the gradient integral of the current backward solve (Gauss)
     // The gradient integral by Gauss-Legendre on every backward step from IDAS's dense output,
     // unless AdjointOptions::quadrature_error_control asks for IDAS's quadrature.
     bool gauss() const { return !owner->options.quadrature_error_control; }
@@ -76,9 +77,47 @@ struct AdjointSolver::Impl {
   Eigen::VectorXd u, quad_r;
   common::Deadline deadline;
 
+  // The outputs a backward segment [tb, te] records: (tb, te), plus te on the last segment
+  // (tb, the right limit, after the segment's solve).
+  struct OutputWindow {
+    double tb, te;
+    bool last;
+    double eps;
+    bool Holds(double t) const { return t >= tb - eps && !(!last && t >= te - eps); }
+  };
+
+  // The phases of Solve, in order.
+  void BeginSolve(const dae::ControlFunction& u);
+  std::string CheckRecording(double eps, int* segment) const;
+  void BeginOutputs(const std::vector<double>& output_times, AdjointTrajectory* trajectory);
+  void SetUpSegment(Segment* s);
+  std::string ProjectAdjointStart(const Segment& s, bool last_segment,
+                                  const Eigen::VectorXd& a_plus, ProjectedAdjoint* start,
+                                  double* scale, AdjointResult* result);
+  std::string IntegrateBackward(Segment* s, const ProjectedAdjoint& start, double scale,
+                                const OutputWindow& window,
+                                const std::vector<double>& output_times,
+                                AdjointTrajectory* trajectory, int* next_out,
+                                AdjointResult* result);
+  std::string StepBackward(Segment* s, const OutputWindow& window,
+                           const std::vector<double>& output_times,
+                           AdjointTrajectory* trajectory, int* next_out);
+  void GaussStep(Segment* s, void* bmem, double lo, double hi);
+  std::string SolveBackwardToOutputs(Segment* s, const OutputWindow& window,
+                                     const std::vector<double>& output_times,
+                                     AdjointTrajectory* trajectory, int* next_out, bool* retry);
+  std::string AccumulateGradient(Segment* s, Eigen::VectorXd* gradient, Eigen::VectorXd* a_plus);
+  void RecordOutput(AdjointTrajectory* trajectory, int col, const Eigen::VectorXd& a, double t,
+                    int piece);
+  AdjointResult Failure(AdjointResult* result, int k, const std::string& what) const;
+
   // attempt 0, 1, 2: the preferred first step, the other strategy, a thousand times smaller.
   std::string Prepare(Segment* s, const ProjectedAdjoint& start, double t_end, double scale,
                       int attempt);
+  std::string CreateBackwardProblem(Segment* s, void* mem, const ProjectedAdjoint& start,
+                                    double t_end);
+  std::string ReinitBackwardProblem(Segment* s, const ProjectedAdjoint& start, double t_end);
+  void SetFirstStep(Segment* s, double t_end, int attempt);
   // The forward point (blocks, augmented lambda, cost gradient) at t, evaluated once: IDAS calls
   // the residual for every Newton iteration and the Jacobian at the same t with the same
   // interpolated forward solution.
@@ -153,7 +192,7 @@ int AdjointSolver::Impl::Residual(double t, N_Vector yy, N_Vector, N_Vector yB, 
     m.adjoint.Residual(N_VGetArrayPointer(yB), N_VGetArrayPointer(ypB), N_VGetArrayPointer(rrB));
     return dae::AsEigen(rrB).allFinite() ? 0 : 1;
   } catch (const std::exception& e) {
-    m.callback_error = std::string("adjoint residual at t = ") + Num(t) + ": " + e.what();
+    m.callback_error = std::string("adjoint residual at t = ") + common::FormatShort(t) + ": " + e.what();
     return -1;
   }
 }
@@ -172,7 +211,7 @@ int AdjointSolver::Impl::Jacobian(double t, double cj, N_Vector yy, N_Vector, N_
     }
     return 0;
   } catch (const std::exception& e) {
-    m.callback_error = std::string("adjoint Jacobian at t = ") + Num(t) + ": " + e.what();
+    m.callback_error = std::string("adjoint Jacobian at t = ") + common::FormatShort(t) + ": " + e.what();
     return -1;
   }
 }
@@ -197,107 +236,143 @@ int AdjointSolver::Impl::QuadratureRhs(double t, N_Vector yy, N_Vector, N_Vector
     for (int i = 0; i < m.param.num_active(); ++i) out.segment((local + i) * nu, nu) = -phi[i] * r;
     return out.allFinite() ? 0 : 1;
   } catch (const std::exception& e) {
-    m.callback_error = std::string("gradient quadrature at t = ") + Num(t) + ": " + e.what();
+    m.callback_error = std::string("gradient quadrature at t = ") + common::FormatShort(t) + ": " + e.what();
     return -1;
   }
 }
 
 // ---- set-up of one backward problem ----------------------------------------------------------
 
+// Segment s's backward problem, ready to start from `start` at t_end with the first-step
+// strategy `attempt`: created on first use of the forward memory, re-initialised after.
 std::string AdjointSolver::Impl::Prepare(Segment* s, const ProjectedAdjoint& start, double t_end,
                                          double scale, int attempt) {
   void* mem = forward->segment_memory(s->k);
-  const int n = adjoint.size(), nq = adjoint.nq();
-  const int nquad = s->nquad;
   const dae::IntegratorOptions& fo = forward->options();
   const double rtol = options.rtol > 0.0 ? options.rtol : fo.rtol;
   const double atol = (options.atol > 0.0 ? options.atol : fo.atol) * scale;
-  std::string err;
-  auto check = [&](int flag, const char* call) {
-    err = dae::IdaCheck(flag, call);
-    return err.empty();
-  };
-
-  if (s->mem != mem || s->which < 0) {
-    // First use on this forward memory.
-    // The forward's context: the backward problem lives inside the forward IDAS memory.
-    SUNContext c = forward->sun_context();
-    s->mem = mem;
-    s->yB = dae::MakeNVector(n, c);
-    s->ypB = dae::MakeNVector(n, c);
-    s->idB = dae::MakeNVector(n, c);
-    s->atolB = dae::MakeNVector(n, c);
-    s->dky = dae::MakeNVector(n, c);
-    s->qB = dae::MakeNVector(nquad, c);
-    dae::AsEigen(s->yB.get()) = start.a;
-    dae::AsEigen(s->ypB.get()) = start.a_dot;
-    if (!check(IDACreateB(mem, &s->which), "IDACreateB")) return err;
-    if (!check(IDAInitB(mem, s->which, &Impl::Residual, t_end, s->yB.get(), s->ypB.get()),
-               "IDAInitB"))
-      return err;
-    s->log.Attach(IDAGetAdjIDABmem(mem, s->which));
-    if (!check(IDASetUserDataB(mem, s->which, s), "IDASetUserDataB")) return err;
-    s->A.reset(SUNSparseMatrix(n, n, adjoint.nnz(), CSC_MAT, c));
-    s->ls.reset(SUNLinSol_KLU(s->yB.get(), s->A.get(), c));
-    if (!s->A || !s->ls) return "creating the backward sparse matrix / KLU solver failed";
-    if (!check(IDASetLinearSolverB(mem, s->which, s->ls.get(), s->A.get()), "IDASetLinearSolverB"))
-      return err;
-    if (!check(IDASetJacFnB(mem, s->which, &Impl::Jacobian), "IDASetJacFnB")) return err;
-    // Differential parts in the error test: a_v always (it carries the position-level adjoint
-    // constraint G a_v = g_lambda); a_q for GGL (G a_q = 0 is index 2 as well) but not for index
-    // 3, where a_q is one level up, like the forward velocities.
-    auto id = dae::AsEigen(s->idB.get());
-    id.setZero();
-    const bool aq_in_test = adjoint.ggl() || fo.scale_weights_by_step;
-    if (aq_in_test) id.segment(0, nq).setOnes();
-    id.segment(nq, nq).setOnes();
-    if (!check(IDASetIdB(mem, s->which, s->idB.get()), "IDASetIdB")) return err;
-    if (!check(IDASetSuppressAlgB(mem, s->which, SUNTRUE), "IDASetSuppressAlgB")) return err;
-    IDASetMaxOrdB(mem, s->which, fo.max_order);
-    dae::AsEigen(s->qB.get()).setZero();
-    if (!s->gauss()) {
-      if (!check(IDAQuadInitB(mem, s->which, &Impl::QuadratureRhs, s->qB.get()), "IDAQuadInitB"))
-        return err;
-      s->quad_size = nquad;
-    }
-  } else {
-    dae::AsEigen(s->yB.get()) = start.a;
-    dae::AsEigen(s->ypB.get()) = start.a_dot;
-    if (!check(IDAReInitB(mem, s->which, t_end, s->yB.get(), s->ypB.get()), "IDAReInitB"))
-      return err;
-    const int wanted = s->gauss() ? -1 : nquad;
-    if (s->quad_size != wanted) {
-      // The segment spans a different number of control pieces than last time: a quadrature of
-      // the new size (IDAQuadInitB again after freeing the old one), or none (Gauss).
-      if (s->quad_size > 0) IDAQuadFree(IDAGetAdjIDABmem(mem, s->which));
-      s->quad_size = -1;
-      s->qB = dae::MakeNVector(nquad, forward->sun_context());
-      dae::AsEigen(s->qB.get()).setZero();
-      if (wanted > 0) {
-        if (!check(IDAQuadInitB(mem, s->which, &Impl::QuadratureRhs, s->qB.get()),
-                   "IDAQuadInitB"))
-          return err;
-        s->quad_size = nquad;
-      }
-    }
-    dae::AsEigen(s->qB.get()).setZero();
-    if (s->quad_size > 0 &&
-        !check(IDAQuadReInitB(mem, s->which, s->qB.get()), "IDAQuadReInitB"))
-      return err;
-  }
+  std::string err = s->mem != mem || s->which < 0 ? CreateBackwardProblem(s, mem, start, t_end)
+                                                  : ReinitBackwardProblem(s, start, t_end);
+  if (!err.empty()) return err;
+  const int n = adjoint.size(), nq = adjoint.nq();
   auto at = dae::AsEigen(s->atolB.get());
   at.segment(0, nq).setConstant(atol * (adjoint.ggl() ? 1.0 : fo.velocity_atol_factor));
   at.segment(nq, nq).setConstant(atol);
   at.segment(2 * nq, n - 2 * nq).setConstant(atol * fo.multiplier_atol_factor);
   this->rtol = rtol;
   horizon = param.tf() - param.t0();
-  if (!check(IDAWFtolerances(IDAGetAdjIDABmem(mem, s->which), &Impl::ErrorWeights),
-             "IDAWFtolerances (backward)"))
+  if (!(err = dae::IdaCheck(IDAWFtolerances(IDAGetAdjIDABmem(mem, s->which), &Impl::ErrorWeights),
+                            "IDAWFtolerances (backward)"))
+           .empty())
     return err;
-  // First step. GGL: the forward's step at the segment end, the time scale of the solution
-  // there (IDAS's own estimate from |a'| alone takes ~10 % more steps). Index 3: IDAS's
-  // estimate; the forward's step was too large for a backward start at order 1 in 3 of 6
-  // PD-2b runs (error-test failures down to hmin at the first node).
+  SetFirstStep(s, t_end, attempt);
+  IDASetMaxNumStepsB(mem, s->which, fo.max_steps);
+  if (s->quad_size > 0) {
+    IDASetQuadErrConB(mem, s->which, options.quadrature_error_control ? SUNTRUE : SUNFALSE);
+    if (!(err = dae::IdaCheck(IDAQuadSStolerancesB(mem, s->which, rtol, atol),
+                              "IDAQuadSStolerancesB"))
+             .empty())
+      return err;
+  }
+  return "";
+}
+
+// The first use of the forward memory mem: the backward problem inside it (the forward's
+// context), its KLU solver and Jacobian, the error-test set, the quadrature (without Gauss).
+std::string AdjointSolver::Impl::CreateBackwardProblem(Segment* s, void* mem,
+                                                       const ProjectedAdjoint& start,
+                                                       double t_end) {
+  const int n = adjoint.size(), nq = adjoint.nq();
+  const dae::IntegratorOptions& fo = forward->options();
+  std::string err;
+  auto check = [&](int flag, const char* call) {
+    err = dae::IdaCheck(flag, call);
+    return err.empty();
+  };
+  SUNContext c = forward->sun_context();
+  s->mem = mem;
+  s->yB = dae::MakeNVector(n, c);
+  s->ypB = dae::MakeNVector(n, c);
+  s->idB = dae::MakeNVector(n, c);
+  s->atolB = dae::MakeNVector(n, c);
+  s->dky = dae::MakeNVector(n, c);
+  s->qB = dae::MakeNVector(s->nquad, c);
+  dae::AsEigen(s->yB.get()) = start.a;
+  dae::AsEigen(s->ypB.get()) = start.a_dot;
+  if (!check(IDACreateB(mem, &s->which), "IDACreateB")) return err;
+  if (!check(IDAInitB(mem, s->which, &Impl::Residual, t_end, s->yB.get(), s->ypB.get()),
+             "IDAInitB"))
+    return err;
+  s->log.Attach(IDAGetAdjIDABmem(mem, s->which));
+  if (!check(IDASetUserDataB(mem, s->which, s), "IDASetUserDataB")) return err;
+  s->A.reset(SUNSparseMatrix(n, n, adjoint.nnz(), CSC_MAT, c));
+  s->ls.reset(SUNLinSol_KLU(s->yB.get(), s->A.get(), c));
+  if (!s->A || !s->ls) return "creating the backward sparse matrix / KLU solver failed";
+  if (!check(IDASetLinearSolverB(mem, s->which, s->ls.get(), s->A.get()), "IDASetLinearSolverB"))
+    return err;
+  if (!check(IDASetJacFnB(mem, s->which, &Impl::Jacobian), "IDASetJacFnB")) return err;
+  // Differential parts in the error test: a_v always (it carries the position-level adjoint
+  // constraint G a_v = g_lambda); a_q for GGL (G a_q = 0 is index 2 as well) but not for index
+  // 3, where a_q is one level up, like the forward velocities.
+  auto id = dae::AsEigen(s->idB.get());
+  id.setZero();
+  const bool aq_in_test = adjoint.ggl() || fo.scale_weights_by_step;
+  if (aq_in_test) id.segment(0, nq).setOnes();
+  id.segment(nq, nq).setOnes();
+  if (!check(IDASetIdB(mem, s->which, s->idB.get()), "IDASetIdB")) return err;
+  if (!check(IDASetSuppressAlgB(mem, s->which, SUNTRUE), "IDASetSuppressAlgB")) return err;
+  IDASetMaxOrdB(mem, s->which, fo.max_order);
+  dae::AsEigen(s->qB.get()).setZero();
+  if (!s->gauss()) {
+    if (!check(IDAQuadInitB(mem, s->which, &Impl::QuadratureRhs, s->qB.get()), "IDAQuadInitB"))
+      return err;
+    s->quad_size = s->nquad;
+  }
+  return "";
+}
+
+// A later solve on the same forward memory: IDAReInitB at `start`, the quadrature resized when
+// the segment spans a different number of control pieces than last time, and restarted at 0.
+std::string AdjointSolver::Impl::ReinitBackwardProblem(Segment* s, const ProjectedAdjoint& start,
+                                                       double t_end) {
+  void* mem = s->mem;
+  const int nquad = s->nquad;
+  std::string err;
+  auto check = [&](int flag, const char* call) {
+    err = dae::IdaCheck(flag, call);
+    return err.empty();
+  };
+  dae::AsEigen(s->yB.get()) = start.a;
+  dae::AsEigen(s->ypB.get()) = start.a_dot;
+  if (!check(IDAReInitB(mem, s->which, t_end, s->yB.get(), s->ypB.get()), "IDAReInitB"))
+    return err;
+  const int wanted = s->gauss() ? -1 : nquad;
+  if (s->quad_size != wanted) {
+    // A quadrature of the new size (IDAQuadInitB again after freeing the old one), or none
+    // (Gauss).
+    if (s->quad_size > 0) IDAQuadFree(IDAGetAdjIDABmem(mem, s->which));
+    s->quad_size = -1;
+    s->qB = dae::MakeNVector(nquad, forward->sun_context());
+    dae::AsEigen(s->qB.get()).setZero();
+    if (wanted > 0) {
+      if (!check(IDAQuadInitB(mem, s->which, &Impl::QuadratureRhs, s->qB.get()), "IDAQuadInitB"))
+        return err;
+      s->quad_size = nquad;
+    }
+  }
+  dae::AsEigen(s->qB.get()).setZero();
+  if (s->quad_size > 0 && !check(IDAQuadReInitB(mem, s->which, s->qB.get()), "IDAQuadReInitB"))
+    return err;
+  return "";
+}
+
+// First step. GGL: the forward's step at the segment end, the time scale of the solution there
+// (IDAS's own estimate from |a'| alone takes ~10 % more steps). Index 3: IDAS's estimate; the
+// forward's step was too large for a backward start at order 1 in 3 of 6 PD-2b runs
+// (error-test failures down to hmin at the first node). attempt 1 takes the other strategy,
+// attempt 2 a thousand times smaller.
+void AdjointSolver::Impl::SetFirstStep(Segment* s, double t_end, int attempt) {
+  void* mem = s->mem;
   double h_forward = 0.0;
   IDAGetLastStep(mem, &h_forward);
   const double length = t_end - forward->segment_begin(s->k);
@@ -312,13 +387,6 @@ std::string AdjointSolver::Impl::Prepare(Segment* s, const ProjectedAdjoint& sta
   IDASetInitStepB(mem, s->which, -h0);  // backward: towards smaller t; 0: IDAS's estimate
   // The step-scaled weights need a step before the first one: a small one when IDAS chooses.
   s->h0 = h0 > 0.0 ? h0 : 1e-8 * horizon;
-  IDASetMaxNumStepsB(mem, s->which, fo.max_steps);
-  if (s->quad_size > 0) {
-    IDASetQuadErrConB(mem, s->which, options.quadrature_error_control ? SUNTRUE : SUNFALSE);
-    if (!check(IDAQuadSStolerancesB(mem, s->which, rtol, atol), "IDAQuadSStolerancesB"))
-      return err;
-  }
-  return "";
 }
 
 // ---- AdjointSolver ---------------------------------------------------------------------------
@@ -367,49 +435,42 @@ Eigen::VectorXd ControlTermsGradient(const CostFunctional& cost,
 
 }  // namespace
 
-namespace {
 
-// 4-point Gauss-Legendre on [-1, 1]: exact for degree 7.
-constexpr double kGaussX[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
-                               0.8611363115940526};
-constexpr double kGaussW[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
-                               0.3478548451374538};
+// ---- the phases of Solve ---------------------------------------------------------------------
 
-}  // namespace
+void AdjointSolver::Impl::BeginSolve(const dae::ControlFunction& u) {
+  control = &u;
+  cache_valid = false;
+  callback_error.clear();
+  deadline.Reset();
+}
 
-AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorXd* gradient,
-                                   const std::vector<double>& output_times,
-                                   AdjointTrajectory* trajectory) {
-  Impl& m = *impl_;
-  AdjointResult result;
-  m.control = &u;
-  m.cache_valid = false;
-  m.callback_error.clear();
-  dae::ForwardIntegrator& fwd = *m.forward;
+// *result as failed in segment k (0-based) because of `what`; a copy to return.
+AdjointResult AdjointSolver::Impl::Failure(AdjointResult* result, int k,
+                                           const std::string& what) const {
+  const int nseg = forward->num_segments();
+  result->ok = false;
+  // The deadline, seen here or by the forward integrator's re-integration between checkpoints.
+  if (deadline.hit() || deadline.Passed()) {
+    result->time_limit = true;
+    const double t = deadline.hit() ? deadline.t() : (k < nseg ? forward->segment_end(k) : 0.0);
+    result->message = "time limit reached during the backward solve at t = " +
+                      common::FormatShort(t) + " (segment " + std::to_string(k + 1) + " of " +
+                      std::to_string(nseg) + ")";
+    return *result;
+  }
+  result->message = "adjoint integration failed in segment " + std::to_string(k + 1) + " of " +
+                    std::to_string(nseg) + ": " + what;
+  if (!callback_error.empty()) result->message += " (" + callback_error + ")";
+  return *result;
+}
+
+// Whether the recorded forward solution is one of this parameterisation's controls, on
+// segments the adjoint can integrate: "" or what is wrong, with the segment in *segment.
+std::string AdjointSolver::Impl::CheckRecording(double eps, int* segment) const {
+  const dae::ForwardIntegrator& fwd = *forward;
   const int nseg = fwd.num_segments();
-  const int nq = m.adjoint.nq(), nu = m.param.nu(), n = m.adjoint.size();
-  *gradient = ControlTermsGradient(m.cost, m.param, u.coefficients());
-  m.deadline.Reset();
-  auto fwd_segment_time = [&](int k) { return k < nseg ? fwd.segment_end(k) : 0.0; };
-  auto fail = [&](int k, const std::string& what) {
-    result.ok = false;
-    // The deadline, seen here or by the forward integrator's re-integration between checkpoints.
-    if (m.deadline.hit() || m.deadline.Passed()) {
-      result.time_limit = true;
-      result.message = "time limit reached during the backward solve at t = " +
-                       Num(m.deadline.hit() ? m.deadline.t() : fwd_segment_time(k)) + " (segment " +
-                       std::to_string(k + 1) + " of " + std::to_string(nseg) + ")";
-      return result;
-    }
-    result.message = "adjoint integration failed in segment " + std::to_string(k + 1) + " of " +
-                     std::to_string(nseg) + ": " + what;
-    if (!m.callback_error.empty()) result.message += " (" + m.callback_error + ")";
-    return result;
-  };
-  if (nseg < 1) return fail(0, "no recorded forward solution");
-
   const double t0 = fwd.segment_begin(0), tf = fwd.segment_end(nseg - 1);
-  const double eps = 1e-12 * std::max({1.0, std::abs(t0), std::abs(tf)});
   int pieces = 0;
   for (int k = 0; k < nseg; ++k) {
     if (fwd.segment_breakpoints(k).empty()) {
@@ -418,216 +479,276 @@ AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorX
     }
     pieces += 1 + static_cast<int>(fwd.segment_breakpoints(k).size());
     // Index 3: a_q jumps where lambda' does, i.e. where du/dt does; the cubic spline is C2.
-    if (!m.adjoint.ggl() && m.param.kind() != ControlKind::kCubicSpline)
-      return fail(k, "index 3 needs a restart at every control node "
-                     "(IntegratorOptions::restart_at_continuous_breakpoints): its adjoint jumps "
-                     "there (a_q, with lambda')");
+    if (!adjoint.ggl() && param.kind() != ControlKind::kCubicSpline) {
+      *segment = k;
+      return "index 3 needs a restart at every control node "
+             "(IntegratorOptions::restart_at_continuous_breakpoints): its adjoint jumps "
+             "there (a_q, with lambda')";
+    }
   }
-  if (m.param.intervals() != pieces || std::abs(m.param.t0() - t0) > eps ||
-      std::abs(m.param.tf() - tf) > eps)
-    return fail(0, "the forward solution has " + std::to_string(pieces) +
-                       " control pieces on [" + Num(t0) + ", " + Num(tf) +
-                       "], the parameterisation " + std::to_string(m.param.intervals()) +
-                       " intervals on [" + Num(m.param.t0()) + ", " + Num(m.param.tf()) + "]");
+  if (param.intervals() != pieces || std::abs(param.t0() - t0) > eps ||
+      std::abs(param.tf() - tf) > eps) {
+    *segment = 0;
+    return "the forward solution has " + std::to_string(pieces) + " control pieces on [" +
+           common::FormatShort(t0) + ", " + common::FormatShort(tf) + "], the parameterisation " +
+           std::to_string(param.intervals()) + " intervals on [" +
+           common::FormatShort(param.t0()) + ", " + common::FormatShort(param.tf()) + "]";
+  }
+  return "";
+}
 
+// The output arrays (NaN until visited) and one backward problem per forward segment.
+void AdjointSolver::Impl::BeginOutputs(const std::vector<double>& output_times,
+                                       AdjointTrajectory* trajectory) {
   const int nt = static_cast<int>(output_times.size());
   if (trajectory) {
     trajectory->t = output_times;
-    trajectory->a.setConstant(n, nt, NAN);
-    trajectory->stationarity.setConstant(nu, nt, NAN);
+    trajectory->a.setConstant(adjoint.size(), nt, NAN);
+    trajectory->stationarity.setConstant(param.nu(), nt, NAN);
   }
-  auto record = [&](int col, const Eigen::VectorXd& a, double t, int cseg) {
-    Eigen::VectorXd uu, gu;
-    u.Eval(t, cseg, &uu, nullptr);
-    const Eigen::VectorXd z = Eigen::VectorXd::Zero(nq);
-    m.cost.RunningGradient(z, z, Eigen::VectorXd::Zero(m.adjoint.nlambda()), uu, nullptr,
-                           nullptr, nullptr, &gu);
-    trajectory->a.col(col) = a;
-    trajectory->stationarity.col(col) =
-        gu - m.adjoint.model().input_matrix().transpose() * a.segment(nq, nq);
-  };
-  int next_out = nt - 1;  // outputs are visited backward
-
-  while (static_cast<int>(m.segments.size()) < nseg) {
-    auto s = std::make_unique<Impl::Segment>();
-    s->owner = &m;
-    s->k = static_cast<int>(m.segments.size());
-    m.segments.push_back(std::move(s));
+  while (static_cast<int>(segments.size()) < forward->num_segments()) {
+    auto s = std::make_unique<Segment>();
+    s->owner = this;
+    s->k = static_cast<int>(segments.size());
+    segments.push_back(std::move(s));
   }
+}
 
+// Output column col: the adjoint a at t and the stationarity residual g_u - B^T a_v there.
+void AdjointSolver::Impl::RecordOutput(AdjointTrajectory* trajectory, int col,
+                                       const Eigen::VectorXd& a, double t, int piece) {
+  const int nq = adjoint.nq();
+  Eigen::VectorXd uu, gu;
+  control->Eval(t, piece, &uu, nullptr);
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(nq);
+  cost.RunningGradient(z, z, Eigen::VectorXd::Zero(adjoint.nlambda()), uu, nullptr, nullptr,
+                       nullptr, &gu);
+  trajectory->a.col(col) = a;
+  trajectory->stationarity.col(col) =
+      gu - adjoint.model().input_matrix().transpose() * a.segment(nq, nq);
+}
+
+// Segment k's control pieces and the basis functions its gradient integral covers.
+void AdjointSolver::Impl::SetUpSegment(Segment* s) {
+  s->first_piece = forward->segment_first_control_piece(s->k);
+  s->breakpoints = forward->segment_breakpoints(s->k);
+  s->first_basis = param.first_basis(s->first_piece);
+  s->nquad =
+      (param.first_basis(s->last_piece()) + param.num_active() - s->first_basis) * param.nu();
+  s->gauss_sum.resize(s->gauss() ? s->nquad : 0);
+}
+
+// The adjoint at the end te of segment s, consistent with the adjoint constraints: from the
+// terminal cost on the last segment (which also fixes the tolerance scale *scale), else from
+// the adjoint a_plus at the begin of the segment after it (the breakpoint conditions).
+std::string AdjointSolver::Impl::ProjectAdjointStart(const Segment& s, bool last_segment,
+                                                     const Eigen::VectorXd& a_plus,
+                                                     ProjectedAdjoint* start, double* scale,
+                                                     AdjointResult* result) {
+  const dae::ConsistentState& xe = forward->segment_end_state(s.k);
+  ForwardPoint x;
+  x.t = forward->segment_end(s.k);
+  x.q = xe.q;
+  x.v = xe.v;
+  x.lambda = xe.lambda;
+  control->Eval(x.t, s.last_piece(), &x.u, &x.u_dot);
+  try {
+    if (last_segment) {
+      Eigen::VectorXd h_q, h_v;
+      cost.TerminalGradient(x.q, x.v, &h_q, &h_v);
+      projector.Terminal(x, h_q, h_v, options.terminal, start);
+      *scale = std::max(1.0, start->a.segment(0, 2 * adjoint.nq()).lpNorm<Eigen::Infinity>());
+    } else {
+      projector.Breakpoint(x, a_plus, options.breakpoints, start);
+    }
+  } catch (const std::exception& e) {
+    return std::string("projection of the adjoint: ") + e.what();
+  }
+  if (!start->a.allFinite()) return "the projected adjoint is not finite";
+  result->max_projection_residual = std::max(
+      {result->max_projection_residual, start->position_residual, start->velocity_residual});
+  cache_valid = false;  // the projection moved the AdjointDae's forward point
+  return "";
+}
+
+// Integrates segment s backward from `start` at its end to its begin, with up to kAttempts
+// first steps (Prepare: IDAS's first backward step after a restart is the fragile one, index 3
+// especially), recording the outputs in (tb, te] from *next_out down. Returns "" or what failed.
+std::string AdjointSolver::Impl::IntegrateBackward(Segment* s, const ProjectedAdjoint& start,
+                                                   double scale, const OutputWindow& window,
+                                                   const std::vector<double>& output_times,
+                                                   AdjointTrajectory* trajectory, int* next_out,
+                                                   AdjointResult* result) {
+  const int first_out = *next_out;
+  std::string what;
+  for (int attempt = 0; attempt < kAttempts; ++attempt) {
+    *next_out = first_out;
+    s->gauss_sum.setZero();
+    const std::string err = Prepare(s, start, window.te, scale, attempt);
+    if (!err.empty()) return err;
+    current = s;
+    s->log.Clear();
+    what.clear();
+    ++result->attempts;
+    for (; trajectory && *next_out >= 0; --*next_out) {
+      const double t = output_times[*next_out];
+      if (!window.Holds(t) || t < window.te - window.eps) break;
+      RecordOutput(trajectory, *next_out, start.a, window.te, s->last_piece());
+    }
+    if (s->gauss()) {
+      what = StepBackward(s, window, output_times, trajectory, next_out);
+    } else {
+      bool retry = true;
+      what = SolveBackwardToOutputs(s, window, output_times, trajectory, next_out, &retry);
+      if (!retry) return what;
+    }
+    current = nullptr;
+    if (what.empty() || deadline.hit()) break;
+    if (!s->log.last().empty()) what += ": " + s->log.last();
+  }
+  return what;
+}
+
+// One backward step at a time (the same steps as IDA_NORMAL), the gradient integral of each
+// step by GaussStep; IDASolveB stops exactly at tb, the first checkpoint of the segment's
+// forward memory.
+std::string AdjointSolver::Impl::StepBackward(Segment* s, const OutputWindow& window,
+                                              const std::vector<double>& output_times,
+                                              AdjointTrajectory* trajectory, int* next_out) {
+  void* mem = s->mem;
+  void* bmem = IDAGetAdjIDABmem(mem, s->which);
+  const double tb = window.tb, eps = window.eps;
+  double t_prev = window.te;
+  while (t_prev > tb + eps) {
+    if (deadline.PassedAt(t_prev)) return "deadline";
+    const int flag = IDASolveB(mem, tb, IDA_ONE_STEP);
+    if (flag < 0) return std::string("IDASolveB returned ") + dae::IdaFlagName(flag);
+    double tn = t_prev;
+    IDAGetCurrentTime(bmem, &tn);
+    if (tn < tb) tn = tb;
+    GaussStep(s, bmem, tn, t_prev);
+    for (; trajectory && *next_out >= 0; --*next_out) {
+      const double t = output_times[*next_out];
+      if (!window.Holds(t) || t <= tb + eps || t < tn) break;
+      IDAGetDky(bmem, t, 0, s->dky.get());
+      RecordOutput(trajectory, *next_out, dae::AsEigen(s->dky.get()), t, s->PieceAt(t));
+    }
+    t_prev = tn;
+  }
+  return "";
+}
+
+// The gradient integral on the backward step [lo, hi] (AdjointSolver header, 3): 4-point
+// Gauss-Legendre on its parts between control nodes, a_v from the step's interpolation
+// polynomial (IDAGetDky), so that the integrand -B^T a_v phi_k is smooth on every part and the
+// rule as accurate as IDAS's dense output. IDAS's quadrature (not error-controlled, see
+// AdjointOptions) integrated it with the adjoint's steps, which across continuous nodes
+// straddle the kinks of phi_k (PD-2b, swing, merged segments: 1.7e-3 of max |dJ/dc|), and from
+// a zero start at order 1 at every restart (3.7e-6 with restarts). Against rtol 1e-11: 4.5e-8
+// either way.
+void AdjointSolver::Impl::GaussStep(Segment* s, void* bmem, double lo, double hi) {
+  const int nq = adjoint.nq(), nu = param.nu();
+  const auto& bps = s->breakpoints;
+  double upper = hi;
+  while (upper > lo) {
+    const auto it = std::lower_bound(bps.begin(), bps.end(), upper);  // first >= upper
+    double lower = lo;
+    if (it != bps.begin() && *(it - 1) > lo) lower = *(it - 1);
+    const double mid = 0.5 * (lower + upper), half = 0.5 * (upper - lower);
+    const int piece = s->PieceAt(mid);
+    const int local = param.first_basis(piece) - s->first_basis;
+    for (int i = 0; i < 4; ++i) {
+      const double t = mid + half * kGaussX[i];
+      IDAGetDky(bmem, t, 0, s->dky.get());
+      const Eigen::Map<const Eigen::VectorXd> a_v(N_VGetArrayPointer(s->dky.get()) + nq, nq);
+      quad_r.noalias() = -(adjoint.model().input_matrix().transpose() * a_v);
+      double phi[kMaxActiveBasis];
+      param.BasisValues(t, piece, phi);
+      for (int j = 0; j < param.num_active(); ++j)
+        s->gauss_sum.segment((local + j) * nu, nu) += (half * kGaussW[i] * phi[j]) * quad_r;
+    }
+    upper = lower;
+  }
+}
+
+// With IDAS's quadrature (AdjointOptions::quadrature_error_control): IDA_NORMAL to every output
+// time in (tb, te), then to tb. *retry false: a failure another first step cannot mend.
+std::string AdjointSolver::Impl::SolveBackwardToOutputs(Segment* s, const OutputWindow& window,
+                                                        const std::vector<double>& output_times,
+                                                        AdjointTrajectory* trajectory,
+                                                        int* next_out, bool* retry) {
+  void* mem = s->mem;
+  for (; trajectory && *next_out >= 0; --*next_out) {
+    const double t = output_times[*next_out];
+    if (!window.Holds(t) || t <= window.tb + window.eps) break;  // tb: after the segment's solve
+    const int flag = IDASolveB(mem, t, IDA_NORMAL);
+    if (flag < 0) return std::string("IDASolveB to an output time returned ") + dae::IdaFlagName(flag);
+    double tret = 0.0;
+    if (IDAGetB(mem, s->which, &tret, s->yB.get(), s->ypB.get()) < 0) {
+      *retry = false;
+      return "IDAGetB";
+    }
+    RecordOutput(trajectory, *next_out, dae::AsEigen(s->yB.get()), t, s->PieceAt(t));
+  }
+  const int flag = IDASolveB(mem, window.tb, IDA_NORMAL);
+  if (flag < 0) return std::string("IDASolveB returned ") + dae::IdaFlagName(flag);
+  return "";
+}
+
+// The adjoint reached at the segment's begin (*a_plus, for the breakpoint conditions there) and
+// the segment's part of the gradient integral added to *gradient.
+std::string AdjointSolver::Impl::AccumulateGradient(Segment* s, Eigen::VectorXd* gradient,
+                                                    Eigen::VectorXd* a_plus) {
+  double tret = 0.0;
+  if (IDAGetB(s->mem, s->which, &tret, s->yB.get(), s->ypB.get()) < 0) return "IDAGetB";
+  *a_plus = dae::AsEigen(s->yB.get());
+  if (s->gauss()) {
+    gradient->segment(param.index(s->first_basis, 0), s->nquad) += s->gauss_sum;
+  } else {
+    if (IDAGetQuadB(s->mem, s->which, &tret, s->qB.get()) < 0) return "IDAGetQuadB";
+    gradient->segment(param.index(s->first_basis, 0), s->nquad) += dae::AsEigen(s->qB.get());
+  }
+  return "";
+}
+
+AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorXd* gradient,
+                                   const std::vector<double>& output_times,
+                                   AdjointTrajectory* trajectory) {
+  Impl& m = *impl_;
+  AdjointResult result;
+  m.BeginSolve(u);
+  const dae::ForwardIntegrator& fwd = *m.forward;
+  const int nseg = fwd.num_segments();
+  *gradient = ControlTermsGradient(m.cost, m.param, u.coefficients());
+  if (nseg < 1) return m.Failure(&result, 0, "no recorded forward solution");
+  const double t0 = fwd.segment_begin(0), tf = fwd.segment_end(nseg - 1);
+  const double eps = 1e-12 * std::max({1.0, std::abs(t0), std::abs(tf)});
+  int bad_segment = 0;
+  const std::string mismatch = m.CheckRecording(eps, &bad_segment);
+  if (!mismatch.empty()) return m.Failure(&result, bad_segment, mismatch);
+  m.BeginOutputs(output_times, trajectory);
+
+  int next_out = static_cast<int>(output_times.size()) - 1;  // outputs are visited backward
   Eigen::VectorXd a_plus;
   double scale = 1.0;
   ProjectedAdjoint start;
   for (int k = nseg - 1; k >= 0; --k) {
     Impl::Segment* s = m.segments[k].get();
-    const double tb = fwd.segment_begin(k), te = fwd.segment_end(k);
-    s->first_piece = fwd.segment_first_control_piece(k);
-    s->breakpoints = fwd.segment_breakpoints(k);
-    s->first_basis = m.param.first_basis(s->first_piece);
-    s->nquad = (m.param.first_basis(s->last_piece()) + m.param.num_active() - s->first_basis) * nu;
-    const dae::ConsistentState& xe = fwd.segment_end_state(k);
-    ForwardPoint x;
-    x.t = te;
-    x.q = xe.q;
-    x.v = xe.v;
-    x.lambda = xe.lambda;
-    u.Eval(te, s->last_piece(), &x.u, &x.u_dot);
-    try {
-      if (k == nseg - 1) {
-        Eigen::VectorXd h_q, h_v;
-        m.cost.TerminalGradient(x.q, x.v, &h_q, &h_v);
-        m.projector.Terminal(x, h_q, h_v, m.options.terminal, &start);
-        scale = std::max(1.0, start.a.segment(0, 2 * nq).lpNorm<Eigen::Infinity>());
-      } else {
-        m.projector.Breakpoint(x, a_plus, m.options.breakpoints, &start);
-      }
-    } catch (const std::exception& e) {
-      return fail(k, std::string("projection of the adjoint: ") + e.what());
-    }
-    if (!start.a.allFinite()) return fail(k, "the projected adjoint is not finite");
-    result.max_projection_residual =
-        std::max({result.max_projection_residual, start.position_residual,
-                  start.velocity_residual});
-
-    m.cache_valid = false;  // the projection moved the AdjointDae's forward point
-    // Up to three attempts with different first steps (Prepare): IDAS's first backward step
-    // after a restart is the fragile one (index 3 especially).
-    const int first_out = next_out;
-    std::string what;
-    void* mem = nullptr;
-    // The gradient integral step by step (AdjointSolver header, 3): after every backward step
-    // [tn, t_prev], 4-point Gauss-Legendre on its parts between control nodes, a_v from the
-    // step's interpolation polynomial (IDAGetDky), so that the integrand -B^T a_v phi_k is
-    // smooth on every part and the rule as accurate as IDAS's dense output. IDAS's quadrature
-    // (not error-controlled, see AdjointOptions) integrated it with the adjoint's steps, which
-    // across continuous nodes straddle the kinks of phi_k (PD-2b, swing, merged segments:
-    // 1.7e-3 of max |dJ/dc|), and from a zero start at order 1 at every restart (3.7e-6 with
-    // restarts). Against rtol 1e-11: 4.5e-8 either way.
-    Eigen::VectorXd gauss_sum(s->gauss() ? s->nquad : 0);
-    auto gauss_step = [&](void* bmem, double lo, double hi) {
-      // The parts of [lo, hi] between the segment's continuous breakpoints.
-      const auto& bps = s->breakpoints;
-      double upper = hi;
-      while (upper > lo) {
-        const auto it = std::lower_bound(bps.begin(), bps.end(), upper);  // first >= upper
-        double lower = lo;
-        if (it != bps.begin() && *(it - 1) > lo) lower = *(it - 1);
-        const double mid = 0.5 * (lower + upper), half = 0.5 * (upper - lower);
-        const int piece = s->PieceAt(mid);
-        const int local = m.param.first_basis(piece) - s->first_basis;
-        for (int i = 0; i < 4; ++i) {
-          const double t = mid + half * kGaussX[i];
-          IDAGetDky(bmem, t, 0, s->dky.get());
-          const Eigen::Map<const Eigen::VectorXd> a_v(N_VGetArrayPointer(s->dky.get()) + nq, nq);
-          m.quad_r.noalias() = -(m.adjoint.model().input_matrix().transpose() * a_v);
-          double phi[kMaxActiveBasis];
-          m.param.BasisValues(t, piece, phi);
-          for (int j = 0; j < m.param.num_active(); ++j)
-            gauss_sum.segment((local + j) * nu, nu) += (half * kGaussW[i] * phi[j]) * m.quad_r;
-        }
-        upper = lower;
-      }
-    };
-    for (int attempt = 0; attempt < kAttempts; ++attempt) {
-      next_out = first_out;
-      gauss_sum.setZero();
-      const std::string err = m.Prepare(s, start, te, scale, attempt);
-      if (!err.empty()) return fail(k, err);
-      mem = s->mem;
-      Impl::current = s;
-      s->log.Clear();
-      what.clear();
-      ++result.attempts;
-
-      // Outputs on this segment, latest first: (tb, te), plus te on the last segment and tb
-      // (the right limit) on every segment.
-      auto output_in_segment = [&](double t) {
-        return t >= tb - eps && !(k < nseg - 1 && t >= te - eps);
-      };
-      for (; trajectory && next_out >= 0; --next_out) {
-        const double t = output_times[next_out];
-        if (!output_in_segment(t) || t < te - eps) break;
-        record(next_out, start.a, te, s->last_piece());
-      }
-      if (s->gauss()) {
-        // One backward step at a time (the same steps as IDA_NORMAL); IDASolveB stops exactly
-        // at tb, the first checkpoint of the segment's forward memory.
-        void* bmem = IDAGetAdjIDABmem(mem, s->which);
-        double t_prev = te;
-        while (t_prev > tb + eps) {
-          if (m.deadline.PassedAt(t_prev)) {
-            what = "deadline";
-            break;
-          }
-          const int flag = IDASolveB(mem, tb, IDA_ONE_STEP);
-          if (flag < 0) {
-            what = std::string("IDASolveB returned ") + dae::IdaFlagName(flag);
-            break;
-          }
-          double tn = t_prev;
-          IDAGetCurrentTime(bmem, &tn);
-          if (tn < tb) tn = tb;
-          gauss_step(bmem, tn, t_prev);
-          for (; trajectory && next_out >= 0; --next_out) {
-            const double t = output_times[next_out];
-            if (!output_in_segment(t) || t <= tb + eps || t < tn) break;
-            IDAGetDky(bmem, t, 0, s->dky.get());
-            record(next_out, dae::AsEigen(s->dky.get()), t, s->PieceAt(t));
-          }
-          t_prev = tn;
-        }
-      } else {
-        for (; trajectory && next_out >= 0; --next_out) {
-          const double t = output_times[next_out];
-          if (!output_in_segment(t) || t <= tb + eps) break;  // tb: after the segment's solve
-          const int flag = IDASolveB(mem, t, IDA_NORMAL);
-          if (flag < 0) {
-            what = std::string("IDASolveB to an output time returned ") + dae::IdaFlagName(flag);
-            break;
-          }
-          double tret = 0.0;
-          if (IDAGetB(mem, s->which, &tret, s->yB.get(), s->ypB.get()) < 0)
-            return fail(k, "IDAGetB");
-          record(next_out, dae::AsEigen(s->yB.get()), t, s->PieceAt(t));
-        }
-        if (what.empty()) {
-          const int flag = IDASolveB(mem, tb, IDA_NORMAL);
-          if (flag < 0) what = std::string("IDASolveB returned ") + dae::IdaFlagName(flag);
-        }
-      }
-      Impl::current = nullptr;
-      if (what.empty() || m.deadline.hit()) break;
-      if (!s->log.last().empty()) what += ": " + s->log.last();
-    }
-    if (!what.empty()) return fail(k, what);
-    double tret = 0.0;
-    if (IDAGetB(mem, s->which, &tret, s->yB.get(), s->ypB.get()) < 0) return fail(k, "IDAGetB");
-    a_plus = dae::AsEigen(s->yB.get());
-    if (s->gauss()) {
-      gradient->segment(m.param.index(s->first_basis, 0), s->nquad) += gauss_sum;
-    } else {
-      if (IDAGetQuadB(mem, s->which, &tret, s->qB.get()) < 0) return fail(k, "IDAGetQuadB");
-      gradient->segment(m.param.index(s->first_basis, 0), s->nquad) += dae::AsEigen(s->qB.get());
-    }
-
+    m.SetUpSegment(s);
+    // Outputs on this segment, latest first: (tb, te), plus te on the last segment and tb (the
+    // right limit) on every segment.
+    const Impl::OutputWindow window{fwd.segment_begin(k), fwd.segment_end(k), k == nseg - 1, eps};
+    std::string error = m.ProjectAdjointStart(*s, window.last, a_plus, &start, &scale, &result);
+    if (error.empty())
+      error = m.IntegrateBackward(s, start, scale, window, output_times, trajectory, &next_out,
+                                  &result);
+    if (error.empty()) error = m.AccumulateGradient(s, gradient, &a_plus);
+    if (!error.empty()) return m.Failure(&result, k, error);
     for (; trajectory && next_out >= 0; --next_out) {
-      const double t = output_times[next_out];
-      if (t < tb - eps) break;
-      record(next_out, a_plus, tb, s->first_piece);
+      if (output_times[next_out] < window.tb - eps) break;
+      m.RecordOutput(trajectory, next_out, a_plus, window.tb, s->first_piece);
     }
-
-    void* bmem = IDAGetAdjIDABmem(mem, s->which);
-    if (bmem) {
-      dae::IntegratorStats st;
-      IDAGetNumSteps(bmem, &st.steps);
-      IDAGetNumResEvals(bmem, &st.residual_evals);
-      IDAGetNumJacEvals(bmem, &st.jacobian_evals);
-      IDAGetNumLinSolvSetups(bmem, &st.factorizations);
-      IDAGetNumNonlinSolvIters(bmem, &st.nonlinear_iters);
-      IDAGetNumErrTestFails(bmem, &st.error_test_fails);
-      IDAGetNumNonlinSolvConvFails(bmem, &st.nonlinear_conv_fails);
-      result.stats.Add(st);
-    }
+    if (void* bmem = IDAGetAdjIDABmem(s->mem, s->which)) result.stats.Add(dae::CollectStats(bmem));
   }
   return result;
 }

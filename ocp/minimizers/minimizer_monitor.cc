@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/deadline.h"
+#include "common/format_number.h"
 #include "common/input_error.h"
 
 namespace ocp {
@@ -131,47 +132,36 @@ void MinimizerMonitor::Record(IterationRecord record) {
   summary_->iterations.push_back(record);
   if (record.iteration == 0) reference_gradient_norm_ = record.gradient_norm;
 
-  if (options_.log_to_stdout) {
-    if (record.iteration == 0) std::printf("%s\n", FormatIterationHeader().c_str());
-    std::printf("%s\n", FormatIterationLine(record).c_str());
-    std::fflush(stdout);
-  }
+  if (options_.log_to_stdout) PrintIterationLine(record);
   if (options_.iteration_callback) options_.iteration_callback(record);
 }
 
-namespace {
-std::string Sci(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.3e", x);
-  return buffer;
-}
-}  // namespace
 
 bool MinimizerMonitor::StopBeforeIteration(double cost, double gradient_norm) {
   const double relative = Relative(gradient_norm, cost);
   if (relative <= options_.gradient_tolerance) {
-    Finish(TerminationType::kConverged, "relative stationarity norm " + Sci(relative) +
+    Finish(TerminationType::kConverged, "relative stationarity norm " + common::FormatScientific(relative) +
                                             " <= gradient_tolerance " +
-                                            Sci(options_.gradient_tolerance));
+                                            common::FormatScientific(options_.gradient_tolerance));
     return true;
   }
   if (summary_->num_iterations >= options_.max_iterations) {
     Finish(TerminationType::kNoConvergence,
            "max_iterations " + std::to_string(options_.max_iterations) +
-               " reached; relative stationarity norm " + Sci(relative));
+               " reached; relative stationarity norm " + common::FormatScientific(relative));
     return true;
   }
   if (!EvaluationsLeft()) {
     Finish(TerminationType::kNoConvergence,
            "max_evaluations " + std::to_string(options_.max_evaluations) +
-               " reached; relative stationarity norm " + Sci(relative));
+               " reached; relative stationarity norm " + common::FormatScientific(relative));
     return true;
   }
   const double seconds = Seconds();
   if (seconds > options_.time_limit_seconds) {
     Finish(TerminationType::kTimeLimit,
-           "time limit " + Sci(options_.time_limit_seconds) + " s exceeded after " +
-               Sci(seconds) + " s" +
+           "time limit " + common::FormatScientific(options_.time_limit_seconds) + " s exceeded after " +
+               common::FormatScientific(seconds) + " s" +
                (deadline_message_.empty() ? "" : " (" + deadline_message_ + ")"));
     return true;
   }
@@ -181,23 +171,23 @@ bool MinimizerMonitor::StopBeforeIteration(double cost, double gradient_norm) {
 bool MinimizerMonitor::StopAfterStep(const IterationRecord& record) {
   const double relative = Relative(record.gradient_norm, record.cost);
   if (relative <= options_.gradient_tolerance) {
-    Finish(TerminationType::kConverged, "relative stationarity norm " + Sci(relative) +
+    Finish(TerminationType::kConverged, "relative stationarity norm " + common::FormatScientific(relative) +
                                             " <= gradient_tolerance " +
-                                            Sci(options_.gradient_tolerance));
+                                            common::FormatScientific(options_.gradient_tolerance));
     return true;
   }
   const double relative_change =
       std::abs(record.cost_change) / std::max(1.0, std::abs(record.cost));
   if (relative_change <= options_.cost_tolerance && record.step_norm > 0.0) {
-    Finish(TerminationType::kConverged, "relative cost change " + Sci(relative_change) +
+    Finish(TerminationType::kConverged, "relative cost change " + common::FormatScientific(relative_change) +
                                             " <= cost_tolerance " +
-                                            Sci(options_.cost_tolerance) +
-                                            " (relative stationarity norm " + Sci(relative) + ")");
+                                            common::FormatScientific(options_.cost_tolerance) +
+                                            " (relative stationarity norm " + common::FormatScientific(relative) + ")");
     return true;
   }
   if (record.step_norm == 0.0) {
     Finish(TerminationType::kNoProgress,
-           "the accepted step did not change c; relative stationarity norm " + Sci(relative) +
+           "the accepted step did not change c; relative stationarity norm " + common::FormatScientific(relative) +
                " (J and its gradient are no more accurate than this)");
     return true;
   }
@@ -213,9 +203,9 @@ bool MinimizerMonitor::StopAfterStep(const IterationRecord& record) {
   if (rises_ >= kMaxRises) {
     Finish(TerminationType::kNoProgress,
            std::to_string(kMaxRises) + " steps raised J within its noise (" +
-               Sci(options_.line_search_cost_noise) +
+               common::FormatScientific(options_.line_search_cost_noise) +
                " relative) since the stationarity norm last halved; relative stationarity norm " +
-               Sci(relative) + ": J and its gradient are no more accurate than this");
+               common::FormatScientific(relative) + ": J and its gradient are no more accurate than this");
     return true;
   }
   return false;
@@ -227,7 +217,7 @@ void MinimizerMonitor::Finish(TerminationType type, const std::string& message) 
   const bool evaluated = !summary_->iterations.empty();
   if (failure && !deadline_message_.empty()) {
     type = TerminationType::kTimeLimit;
-    summary_->message = "time limit " + Sci(options_.time_limit_seconds) + " s: " +
+    summary_->message = "time limit " + common::FormatScientific(options_.time_limit_seconds) + " s: " +
                         deadline_message_ +
                         (evaluated ? "; the last accepted point is returned"
                                    : "; no point was evaluated: the initial point is returned "

@@ -9,7 +9,6 @@
 #include <thread>
 
 #include "common/input_error.h"
-#include "ocp/adjoint/augmented_system.h"
 
 namespace ocp {
 
@@ -30,48 +29,12 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 
 }  // namespace
 
-// g = r / 2 as the forward quadrature, divided by a scale S ~ J. IDAS's quadrature error test
-// uses the forward atol as an absolute tolerance and the integral restarts from 0 at every
-// control node, so the error of J is about N atol S: with S = 1 an integral of size 1e3
-// (PD-2b) forces first steps so small that the higher-index components no longer converge;
-// with S fixed at the initial guess, J loses accuracy as it falls (SM-1c, J0 = 91 -> J* = 4.1:
-// 1e-7 relative at rtol 1e-9 instead of 1e-8). S(c) is a smooth estimate of the running cost
-// (RunningCostScale). A lambda-dependent cost is evaluated with the augmented-system
-// multipliers lambda(q, v, u) (augmented_system.h), the ones the adjoint uses: IDAS's lambda
-// after its first tiny steps is too rough for an error-controlled integral (index 3 fails to
-// start at rtol 1e-8..1e-10 without this, README "Adjoint").
-class OcpObjective::RunningIntegrand : public dae::QuadratureIntegrand {
- public:
-  RunningIntegrand(const CostFunctional& cost, const dae::DescriptorModel& model)
-      : cost_(cost), augmented_(model) {}
-  int size() const override { return 1; }
-  void Eval(double, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-            const Eigen::VectorXd& lambda, const Eigen::VectorXd& u,
-            Eigen::VectorXd* out) const override {
-    out->resize(1);
-    if (use_augmented && cost_.depends_on_lambda()) {
-      augmented_.Solve(q, v, u, &lambda_, nullptr);
-      (*out)[0] = cost_.Running(q, v, lambda_, u) / scale;
-    } else {
-      (*out)[0] = cost_.Running(q, v, lambda, u) / scale;
-    }
-  }
-  double scale = 0.0;  // 0: not yet set
-  bool use_augmented = true;
-
- private:
-  const CostFunctional& cost_;
-  mutable AugmentedSystem augmented_;
-  mutable Eigen::VectorXd lambda_;
-};
-
 OcpObjective::OcpObjective(const Problem& problem, const dae::IntegratorOptions& integrator,
                            const AdjointOptions& adjoint)
     : problem_(Validated(problem)), param_(problem_.MakeParameterization()),
       cost_(problem_.MakeCost()), adjoint_options_(adjoint) {
-  integrand_ = std::make_unique<RunningIntegrand>(cost_, *problem_.model);
-  scale_system_ = std::make_unique<AugmentedSystem>(*problem_.model);
   forward_ = std::make_unique<dae::ForwardIntegrator>(*problem_.model, integrator);
+  evaluator_ = std::make_unique<CostEvaluator>(problem_, cost_, forward_.get());
   adjoint_ = std::make_unique<AdjointSolver>(forward_.get(), cost_, param_, adjoint);
 }
 
@@ -97,26 +60,6 @@ Eigen::VectorXd OcpObjective::ApplyInverseGram(const Eigen::VectorXd& b) const {
   return param_.ApplyInverseGram(b);
 }
 
-// (tf - t0) times the mean over the control coefficients c_k of g at the initial state with
-// u = c_k: smooth in c, ~ the running cost, cheap (one augmented solve per coefficient). Floored
-// at 1e-8 of its first value (J -> 0 on SM-1a, b: the integral then needs no relative accuracy).
-double OcpObjective::RunningCostScale(const dae::ConsistentState& x0, const Eigen::VectorXd& c) {
-  const int nu = param_.nu(), nb = param_.num_basis();
-  double sum = 0.0;
-  Eigen::VectorXd lambda = x0.lambda;
-  for (int k = 0; k < nb; ++k) {
-    const Eigen::VectorXd u = c.segment(k * nu, nu);
-    if (cost_.depends_on_lambda()) scale_system_->Solve(x0.q, x0.v, u, &lambda, nullptr);
-    sum += cost_.Running(x0.q, x0.v, lambda, u);
-  }
-  double s = (problem_.tf - problem_.t0) * sum / nb;
-  // g = 0 at the initial state says nothing about g later (tracking terms, u = 0): then the
-  // first scale, or 1.
-  if (!(s > 0.0) || !std::isfinite(s)) s = first_scale_ > 0.0 ? first_scale_ : 1.0;
-  if (first_scale_ == 0.0) first_scale_ = s;
-  return std::max(s, 1e-8 * first_scale_);
-}
-
 bool OcpObjective::Evaluate(const Eigen::VectorXd& c, double* cost, Eigen::VectorXd* gradient,
                             std::string* error) {
   return Simulate(c, {}, nullptr, cost, gradient, nullptr, error);
@@ -134,33 +77,20 @@ bool OcpObjective::Simulate(const Eigen::VectorXd& c, const std::vector<double>&
   dae::Trajectory local;
   dae::Trajectory* traj = trajectory ? trajectory : &local;
   ++counters_.forward_solves;
-  dae::IntegrationResult fr;
-  try {
-    const dae::ConsistentState x0 = forward_->MakeConsistent(
-        problem_.t0, problem_.InitialPositions(), problem_.InitialVelocities(), *control_,
-        problem_.held_q, problem_.held_v, problem_.max_initial_correction);
-    integrand_->scale = RunningCostScale(x0, c);
-    fr = forward_->Solve(x0, problem_.tf, *control_, times, integrand_.get(), traj,
-                         gradient != nullptr);
-  } catch (const common::InputError& e) {
-    // The initial state is the problem's, so this is an input error, but Evaluate must not
-    // throw for numerical trouble: report it.
-    if (error) *error = e.what();
+  const CostEvaluation e = evaluator_->Evaluate(*control_, times, traj, gradient != nullptr);
+  if (!e.integrated) {
+    if (error) *error = e.message;
     return false;
   }
   forward_stats_.Add(traj->stats);
   forward_seconds_ += Seconds(start);
-  if (fr.status != dae::IntegrationStatus::kSuccess) {
-    if (error) *error = fr.message;
-    return false;
+  if (e.evaluated) {
+    terminal_cost_ = e.terminal_cost;
+    running_cost_ = e.running_cost;
+    *cost = e.cost;
   }
-  const int last = forward_->num_segments() - 1;
-  const dae::ConsistentState& xf = forward_->segment_end_state(last);
-  terminal_cost_ = cost_.Terminal(xf.q, xf.v);
-  running_cost_ = traj->quadratures.empty() ? 0.0 : integrand_->scale * traj->quadratures[0];
-  *cost = terminal_cost_ + running_cost_;
-  if (!std::isfinite(*cost)) {
-    if (error) *error = "the cost is not finite";
+  if (!e.ok) {
+    if (error) *error = e.message;
     return false;
   }
   if (!gradient) return true;
@@ -314,33 +244,66 @@ OcpObjective::RowFunctionals OcpObjective::GaussNewtonFunctionals(
   return f;
 }
 
+// A fresh forward recording at c without the running-cost quadrature (see the header).
+bool OcpObjective::RecordWithoutCost(const Eigen::VectorXd& c, std::string* error) {
+  control_ = std::make_unique<ParameterizedControl>(param_, c);
+  const auto fstart = std::chrono::steady_clock::now();
+  ++counters_.forward_solves;
+  dae::Trajectory traj;
+  dae::IntegrationResult fr;
+  try {
+    const dae::ConsistentState x0 = forward_->MakeConsistent(
+        problem_.t0, problem_.InitialPositions(), problem_.InitialVelocities(), *control_,
+        problem_.held_q, problem_.held_v, problem_.max_initial_correction);
+    fr = forward_->Solve(x0, problem_.tf, *control_, {}, nullptr, &traj, true);
+  } catch (const common::InputError& e) {
+    if (error) *error = e.what();
+    return false;
+  }
+  forward_stats_.Add(traj.stats);
+  forward_seconds_ += Seconds(fstart);
+  if (fr.status != dae::IntegrationStatus::kSuccess) {
+    if (error) *error = "Gauss-Newton model: " + fr.message;
+    return false;
+  }
+  return true;
+}
+
+// The terminal functional of row k, at the recorded end state xf. Unit functional h = x_k(tf):
+// a square with target x_k(tf) - 1, so that h_x = 1 at xf; a tangent direction w: squares over
+// all of q and v with targets x(tf) - w, so that h_x = w.
+std::vector<TerminalTerm> OcpObjective::RowFunctional(
+    const RowFunctionals& f, const std::vector<TerminalResidual>& residuals,
+    const dae::ConsistentState& xf, int k) const {
+  const int nq = problem_.model->nq();
+  if (f.reduced) {
+    std::vector<int> all(nq);
+    for (int i = 0; i < nq; ++i) all[i] = i;
+    TerminalTerm on_q, on_v;
+    on_q.name = on_v.name = "Gauss-Newton direction " + std::to_string(k);
+    on_q.variable = Variable::kCoordinate;
+    on_v.variable = Variable::kVelocity;
+    on_q.indices = on_v.indices = all;
+    on_q.weights = on_v.weights = Eigen::VectorXd::Ones(nq);
+    on_q.targets = xf.q - f.W.col(k).head(nq);
+    on_v.targets = xf.v - f.W.col(k).tail(nq);
+    return {on_q, on_v};
+  }
+  const TerminalResidual& res = residuals[k];
+  TerminalTerm unit;
+  unit.name = "Gauss-Newton row " + std::to_string(k);
+  unit.variable = res.variable;
+  unit.indices = {res.index};
+  unit.weights = Eigen::VectorXd::Ones(1);
+  const double x = res.variable == Variable::kCoordinate ? xf.q[res.index] : xf.v[res.index];
+  unit.targets = Eigen::VectorXd::Constant(1, x - 1.0);
+  return {unit};
+}
+
 bool OcpObjective::SolveGaussNewtonRows(const Eigen::VectorXd& c,
                                         const std::vector<TerminalResidual>& residuals, int half,
                                         GaussNewtonRows* out, std::string* error) {
-  // A fresh forward recording at c without the running-cost quadrature (see the header).
-  control_ = std::make_unique<ParameterizedControl>(param_, c);
-  {
-    const auto fstart = std::chrono::steady_clock::now();
-    ++counters_.forward_solves;
-    dae::Trajectory traj;
-    dae::IntegrationResult fr;
-    try {
-      const dae::ConsistentState x0 = forward_->MakeConsistent(
-          problem_.t0, problem_.InitialPositions(), problem_.InitialVelocities(), *control_,
-          problem_.held_q, problem_.held_v, problem_.max_initial_correction);
-      fr = forward_->Solve(x0, problem_.tf, *control_, {}, nullptr, &traj, true);
-    } catch (const common::InputError& e) {
-      if (error) *error = e.what();
-      return false;
-    }
-    forward_stats_.Add(traj.stats);
-    forward_seconds_ += Seconds(fstart);
-    if (fr.status != dae::IntegrationStatus::kSuccess) {
-      if (error) *error = "Gauss-Newton model: " + fr.message;
-      return false;
-    }
-  }
-
+  if (!RecordWithoutCost(c, error)) return false;
   const dae::DescriptorModel& dm = *problem_.model;
   const dae::ConsistentState& xf = forward_->segment_end_state(forward_->num_segments() - 1);
   const RowFunctionals f = GaussNewtonFunctionals(xf, residuals);
@@ -352,44 +315,17 @@ bool OcpObjective::SolveGaussNewtonRows(const Eigen::VectorXd& c,
   out->S.resize(end - begin, num_parameters());
 
   // The adjoint solver reads the cost through a reference to cost_: swap in the functional,
-  // restore after. Unit functional h = x_k(tf): a square with target x_k(tf) - 1, so that
-  // h_x = 1 at the recorded end state; a tangent direction w: squares over all of q and v with
-  // targets x(tf) - w, so that h_x = w.
+  // restore after.
   const CostFunctional saved = cost_;
   struct Restore {
     CostFunctional& cost;
     const CostFunctional& saved;
     ~Restore() { cost = saved; }
   } restore{cost_, saved};
-  const int nq = dm.nq();
-  std::vector<int> all(nq);
-  for (int i = 0; i < nq; ++i) all[i] = i;
   const auto bstart = std::chrono::steady_clock::now();
   bool ok = true;
   for (int k = begin; k < end && ok; ++k) {
-    std::vector<TerminalTerm> terms;
-    if (f.reduced) {
-      TerminalTerm on_q, on_v;
-      on_q.name = on_v.name = "Gauss-Newton direction " + std::to_string(k);
-      on_q.variable = Variable::kCoordinate;
-      on_v.variable = Variable::kVelocity;
-      on_q.indices = on_v.indices = all;
-      on_q.weights = on_v.weights = Eigen::VectorXd::Ones(nq);
-      on_q.targets = xf.q - f.W.col(k).head(nq);
-      on_v.targets = xf.v - f.W.col(k).tail(nq);
-      terms = {on_q, on_v};
-    } else {
-      const TerminalResidual& res = residuals[k];
-      TerminalTerm unit;
-      unit.name = "Gauss-Newton row " + std::to_string(k);
-      unit.variable = res.variable;
-      unit.indices = {res.index};
-      unit.weights = Eigen::VectorXd::Ones(1);
-      const double x = res.variable == Variable::kCoordinate ? xf.q[res.index] : xf.v[res.index];
-      unit.targets = Eigen::VectorXd::Constant(1, x - 1.0);
-      terms = {unit};
-    }
-    cost_ = CostFunctional({}, terms, dm.nq(), dm.nlambda(), dm.nu());
+    cost_ = CostFunctional({}, RowFunctional(f, residuals, xf, k), dm.nq(), dm.nlambda(), dm.nu());
     Eigen::VectorXd row;
     ++counters_.backward_solves;
     const AdjointResult ar = adjoint_->Solve(*control_, &row);

@@ -1,9 +1,9 @@
 // The optimal control problem as an ocp::Objective for the optimisers: c -> J(c), dJ/dc.
 //
-//     J(c) = h(q(tf), v(tf)) + integral_t0^tf g dt,   g = r / 2 (PROBLEMS.md),
+//     J(c) = h(q(tf), v(tf)) + 1/2 integral_t0^tf r dt
 //
-// one forward IDAS solve (the running integral as an error-controlled quadrature) and, for the
-// gradient, one backward solve (adjoint_solver.h). The initial state is made consistent for
+// one forward IDAS solve evaluating J by the rule of cost_evaluation.h and, for the gradient,
+// one backward solve (adjoint_solver.h). The initial state is made consistent for
 // every evaluation (lambda(t0) depends on u(t0)); the projection of (q0, v0) does not depend on c.
 #pragma once
 
@@ -17,7 +17,7 @@
 #include "dae/integrator_options.h"
 #include "dae/trajectory.h"
 #include "ocp/adjoint/adjoint_solver.h"
-#include "ocp/adjoint/augmented_system.h"
+#include "ocp/objective/cost_evaluation.h"
 #include "ocp/problem/control_parameterization.h"
 #include "ocp/problem/cost_terms.h"
 #include "ocp/objective/objective.h"
@@ -85,12 +85,12 @@ class OcpObjective : public Objective {
   // scale. A continuation stage hands it to the next stage's fresh objective, so a stage that
   // starts at a zero optimum (J ~ 0: SM-1a/b) keeps the problem's scale instead of taking ~1e-24
   // there and resolving the rounding noise of lambda^2 (SM-1b took 26 s instead of 0.3).
-  double first_running_cost_scale() const { return first_scale_; }
-  void set_first_running_cost_scale(double scale) { first_scale_ = scale; }
+  double first_running_cost_scale() const { return evaluator_->running_quadrature().first_scale(); }
+  void set_first_running_cost_scale(double scale) {
+    evaluator_->running_quadrature().set_first_scale(scale);
+  }
 
  private:
-  class RunningIntegrand;
-  double RunningCostScale(const dae::ConsistentState& x0, const Eigen::VectorXd& c);
   struct TerminalResidual {  // r = sqrt_weight (x_index(tf) - target)
     Variable variable;
     int index;
@@ -112,6 +112,10 @@ class OcpObjective : public Objective {
   void TakeWorkOf(OcpObjective* helper);
   RowFunctionals GaussNewtonFunctionals(const dae::ConsistentState& xf,
                                         const std::vector<TerminalResidual>& residuals) const;
+  bool RecordWithoutCost(const Eigen::VectorXd& c, std::string* error);
+  std::vector<TerminalTerm> RowFunctional(const RowFunctionals& f,
+                                          const std::vector<TerminalResidual>& residuals,
+                                          const dae::ConsistentState& xf, int k) const;
   // On a new forward recording at c, the gradients of the functionals: all (half -1), the
   // first (0) or the second half (1).
   bool SolveGaussNewtonRows(const Eigen::VectorXd& c, const std::vector<TerminalResidual>& residuals,
@@ -123,10 +127,8 @@ class OcpObjective : public Objective {
   AdjointOptions adjoint_options_;
   ThreadBudget* thread_budget_ = nullptr;
   std::unique_ptr<OcpObjective> row_helper_;  // the rows on a borrowed thread
-  std::unique_ptr<RunningIntegrand> integrand_;
-  std::unique_ptr<AugmentedSystem> scale_system_;
-  double first_scale_ = 0.0;
   std::unique_ptr<dae::ForwardIntegrator> forward_;
+  std::unique_ptr<CostEvaluator> evaluator_;  // J on forward_
   std::unique_ptr<AdjointSolver> adjoint_;
   // The control of the last forward solve: IDAS re-integrates the forward problem between
   // checkpoints during the backward solve, so it must stay alive until then.

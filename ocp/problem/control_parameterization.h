@@ -27,6 +27,7 @@
 #include <Eigen/Core>
 
 #include "dae/control_function.h"
+#include "ocp/problem/cost_control.h"
 
 namespace ocp {
 
@@ -118,7 +119,7 @@ class ControlParameterization {
 };
 
 // The parameterised control as a dae::ControlFunction for the integrators. Holds a copy of c.
-class ParameterizedControl : public dae::ControlFunction {
+class ParameterizedControl : public CostControl {
  public:
   ParameterizedControl(const ControlParameterization& p, Eigen::VectorXd c)
       : p_(p), c_(std::move(c)) {}
@@ -131,6 +132,10 @@ class ParameterizedControl : public dae::ControlFunction {
     p_.Eval(c_, t, segment, u, u_dot);
   }
   const Eigen::VectorXd& coefficients() const { return c_; }
+  // The coefficient blocks: column k is c_k (c[k * nu .. k * nu + nu - 1]).
+  Eigen::MatrixXd RepresentativeInputs() const override {
+    return Eigen::Map<const Eigen::MatrixXd>(c_.data(), p_.nu(), p_.num_basis());
+  }
 
  private:
   const ControlParameterization& p_;

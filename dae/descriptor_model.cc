@@ -146,6 +146,8 @@ void DescriptorModel::SetGravity(const Eigen::Vector2d& g) {
   impl_->gravity = g;
 }
 
+// long: one check after another, each throwing common::InputError with the culprit's name;
+// read top to bottom as the list of what a valid model is.
 void DescriptorModel::Impl::Validate() const {
   if (bodies.empty()) throw common::InputError("model", "at least one body is needed");
   const int nb = static_cast<int>(bodies.size());

@@ -182,6 +182,28 @@ void AddWork(const OcpObjective& objective, Solution* work) {
   work->backward_seconds += objective.backward_seconds();
 }
 
+// The message of a solve in stages that stopped in its last stage `last`: a stage runs with what
+// is left of the time limit and of the iteration and evaluation budgets, so its own message
+// quotes those remainders; lead with the solve's.
+std::string StagedMessage(const SolverOptions& options, const SolverSummary& last,
+                          size_t num_stages, const char* current_what, double seconds,
+                          const SolverSummary& summary) {
+  if (last.termination_type == TerminationType::kTimeLimit && num_stages > 1) {
+    char text[160];
+    std::snprintf(text, sizeof text, "time limit %.3e s exceeded after %.3e s, in the %s stage: ",
+                  options.time_limit_seconds, seconds, current_what);
+    return text + last.message;
+  }
+  if (last.termination_type == TerminationType::kNoConvergence && num_stages > 1) {
+    return "max_iterations " + std::to_string(options.max_iterations) +
+           " / max_evaluations " + std::to_string(options.max_evaluations) +
+           " of the solve used up (" + std::to_string(summary.num_iterations) +
+           " iterations, " + std::to_string(summary.num_evaluations) + " evaluations), in the " +
+           current_what + " stage: " + last.message;
+  }
+  return last.message;
+}
+
 // Minimises stage by stage; the last stage is the requested problem and options, on
 // *objective. *c is on the last stage's grid on return (and expected on the first's on entry).
 // *work receives the integration work of the other stages' objectives.
@@ -266,23 +288,8 @@ void MinimizeInStages(const SolverOptions& options, const std::vector<Stage>& st
   if (current != stages.back().problem)
     *c = ProlongCoefficients(*current, *c, *stages.back().problem);
   summary->termination_type = last.termination_type;
-  summary->message = last.message;
-  // A stage runs with what is left of the time limit, so its own message quotes that remainder
-  // and the stage's time: lead with the solve's limit and time.
-  if (last.termination_type == TerminationType::kTimeLimit && stages.size() > 1) {
-    char text[160];
-    std::snprintf(text, sizeof text, "time limit %.3e s exceeded after %.3e s, in the %s stage: ",
-                  options.time_limit_seconds, SecondsSince(start), current_what);
-    summary->message = text + last.message;
-  }
-  // Likewise the iteration and evaluation budgets: a stage gets what is left of them.
-  if (last.termination_type == TerminationType::kNoConvergence && stages.size() > 1) {
-    summary->message = "max_iterations " + std::to_string(options.max_iterations) +
-                       " / max_evaluations " + std::to_string(options.max_evaluations) +
-                       " of the solve used up (" + std::to_string(summary->num_iterations) +
-                       " iterations, " + std::to_string(summary->num_evaluations) +
-                       " evaluations), in the " + current_what + " stage: " + last.message;
-  }
+  summary->message = StagedMessage(options, last, stages.size(), current_what,
+                                   SecondsSince(start), *summary);
   summary->final_cost = last.final_cost;
   summary->final_gradient_norm = last.final_gradient_norm;
   summary->final_relative_gradient_norm = last.final_relative_gradient_norm;

@@ -111,6 +111,8 @@ void MinimizeLbfgs(const SolverOptions& options, Objective* objective, Eigen::Ve
   MinimizeLbfgs(options, objective, c, summary, nullptr);
 }
 
+// long: one loop of L-BFGS (direction from the memory, line search, pair update, Gauss-Newton
+// refresh, stopping tests) on one shared iterate and memory.
 void MinimizeLbfgs(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
                     SolverSummary* summary, LbfgsPairs* pairs) {
   MinimizerMonitor monitor(options, objective, c, summary);

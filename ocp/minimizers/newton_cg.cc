@@ -125,6 +125,9 @@ constexpr double kInitialRadiusFactor = 10.0;
 
 }  // namespace
 
+// long: one loop of the trust-region Newton-CG method (model step by Steihaug CG, ratio test,
+// radius update, acceptance, stopping tests); every part reads and updates the same iterate,
+// radius and model, so split phases would pass most of that state back and forth.
 void MinimizeNewtonCg(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
                       SolverSummary* summary) {
   MinimizerMonitor monitor(options, objective, c, summary);

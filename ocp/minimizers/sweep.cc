@@ -101,6 +101,9 @@ class AndersonHistory {
 
 }  // namespace
 
+// long: one loop of the sweep (step, acceleration of the history, safeguard, acceptance,
+// stopping tests) on one shared iterate and history; split phases would pass that state back
+// and forth.
 void MinimizeSweep(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
                    SolverSummary* summary) {
   MinimizerMonitor monitor(options, objective, c, summary);

@@ -40,6 +40,9 @@ constexpr double kRelativeBracketWidth = 1e-12;
 
 }  // namespace
 
+// long: the bracketing phase and the zoom phase of the strong-Wolfe search share the trial
+// points, the bracket and the evaluation counter (the lambdas below); kept together so that the
+// bracket's invariants can be read in one place.
 LineSearchResult WolfeLineSearch(const LineSearchFunction& phi, double value0, double derivative0,
                                  double initial_step, const WolfeLineSearchOptions& options) {
   LineSearchResult result;

@@ -51,6 +51,8 @@ double LogLogSlope(const std::vector<double>& x, const std::vector<double>& y) {
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
+// long: the report is built in the order it is printed (the adjoint gradient, the central
+// differences per component, the Taylor test); each part appends to the same log.
 GradientCheckReport CheckGradient(Objective* objective, const Eigen::VectorXd& c,
                                   const GradientCheckOptions& options) {
   GradientCheckReport r;

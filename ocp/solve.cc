@@ -182,6 +182,28 @@ void AddWork(const OcpObjective& objective, Solution* work) {
   work->backward_seconds += objective.backward_seconds();
 }
 
+// A stage's options: its own, with what is left of the solve's budgets, its records going to
+// the solve's log.
+SolverOptions StageOptions(const SolverOptions& options, const Stage& stage,
+                           const SolverSummary& summary, double seconds, bool first_stage,
+                           StageLog* log) {
+  SolverOptions stage_options = stage.options;
+  stage_options.log_to_stdout = false;
+  stage_options.iteration_callback = [log](const IterationRecord& r) { log->Add(r); };
+  stage_options.max_iterations = std::max(0, options.max_iterations - summary.num_iterations);
+  stage_options.max_evaluations =
+      options.max_evaluations - static_cast<int>(summary.num_evaluations);
+  stage_options.time_limit_seconds = options.time_limit_seconds - seconds;
+  // The first stage always runs, with at least the smallest positive limit: a limit used up
+  // before it started cuts off its first evaluation and ends as kTimeLimit, not as invalid
+  // options (a non-positive time_limit_seconds).
+  if (first_stage) {
+    stage_options.time_limit_seconds =
+        std::max(stage_options.time_limit_seconds, std::numeric_limits<double>::min());
+  }
+  return stage_options;
+}
+
 // The message of a solve in stages that stopped in its last stage `last`: a stage runs with what
 // is left of the time limit and of the iteration and evaluation budgets, so its own message
 // quotes those remainders; lead with the solve's.
@@ -222,20 +244,8 @@ void MinimizeInStages(const SolverOptions& options, const std::vector<Stage>& st
     const Stage& stage = stages[i];
     const bool final_stage = i + 1 == stages.size();
 
-    SolverOptions stage_options = stage.options;
-    stage_options.log_to_stdout = false;
-    stage_options.iteration_callback = [&log](const IterationRecord& r) { log.Add(r); };
-    stage_options.max_iterations = std::max(0, options.max_iterations - summary->num_iterations);
-    stage_options.max_evaluations =
-        options.max_evaluations - static_cast<int>(summary->num_evaluations);
-    stage_options.time_limit_seconds = options.time_limit_seconds - SecondsSince(start);
-    // The first stage always runs, with at least the smallest positive limit: a limit used up
-    // before it started cuts off its first evaluation and ends as kTimeLimit, not as invalid
-    // options (a non-positive time_limit_seconds).
-    if (i == 0) {
-      stage_options.time_limit_seconds =
-          std::max(stage_options.time_limit_seconds, std::numeric_limits<double>::min());
-    }
+    SolverOptions stage_options =
+        StageOptions(options, stage, *summary, SecondsSince(start), i == 0, &log);
     if (i > 0) {
       if (last.termination_type == TerminationType::kTimeLimit ||
           stage_options.max_evaluations < 1 || !(stage_options.time_limit_seconds > 0.0))

@@ -30,7 +30,7 @@ set(DMOC_SUNDIALS_LIBS
     SUNDIALS::sunlinsolklu_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
 
 enable_testing()
-foreach(dir common dae ocp testing problems apps bench)
+foreach(dir common dae ocp design testing problems apps bench)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

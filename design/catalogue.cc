@@ -162,6 +162,8 @@ DesignProblem Ds5Problem(int grid_points) {
   p.start = Eigen::Vector3d(0.30, 0.0, 0.0);
   p.lower = Eigen::Vector3d(0.0, -0.1, -0.1);
   p.upper = Eigen::Vector3d(2.0, 0.1, 0.1);
+  // The RMS forces change ~1000 times faster per metre of counterweight offset than per kilogram.
+  p.scale = Eigen::Vector3d(1.0, 1e-3, 1e-3);
   const Ds5Forces unbalanced = Ds5RmsForces(Eigen::Vector3d::Zero(), grid_points);
   auto rms = [](const auto& i, const auto&) { return sqrt(i / (2 * M_PI)); };
   auto f1 = [](const auto& x) { return x.JointForce("O2").squaredNorm(); };

@@ -39,6 +39,7 @@ struct MinimizerOptions {
   double active_fraction = 0.1;
   double initial_step = 0.1;           // first step bound (scaled)
   double max_step = 1.0;
+  double cost_fraction = 0.0;          // > 0: predicted cost decrease at most this fraction of |psi_0|
   bool verbose = std::getenv("DMOC_GP_VERBOSE") != nullptr;
 };
 
@@ -59,6 +60,7 @@ struct MinimizerSummary {
   Eigen::VectorXd multipliers;   // one per constraint (0 for inactive ones)
   std::vector<ActiveConstraint> active;  // constraints (and bounds: "bound b1") with multipliers
   double max_violation = 0.0;
+  double projected_gradient = 0.0;  // |grad psi_0 + N mu| (scaled) at the end (gradient projection)
   int iterations = 0;
   int analyses = 0;
   int adjoint_solves = 0;

@@ -29,6 +29,9 @@ struct DesignProblem {
   Eigen::VectorXd start, lower, upper;  // +-infinity: unbounded
   Functional cost = Functional::Design("none", [](const auto& b) { return b[0] * 0.0; });
   std::vector<DesignConstraint> constraints;
+  // Typical sizes of the design variables for the gradient projection's metric W = diag(1/scale^2)
+  // (empty: all 1).
+  Eigen::VectorXd scale;
 
   int num_variables() const { return static_cast<int>(start.size()); }
   // Throws common::InputError naming the culprit: sizes, a start outside its bounds, a grid-point

@@ -77,6 +77,21 @@ class GradientProjection {
   std::vector<WorkingRow> WorkingSet(const Iterate& x, Eigen::VectorXd* g0);
   // Drops inequalities with negative multipliers that are not violated; returns the multipliers.
   Eigen::VectorXd Multipliers(std::vector<WorkingRow>* rows, const Eigen::VectorXd& g0);
+  // -N (N^T N)^+ psi_A(trial), unscaled: the correction of the working rows at a trial point.
+  Eigen::VectorXd SecondOrderCorrection(const std::vector<WorkingRow>& rows,
+                                        const Eigen::MatrixXd& N, const Iterate& trial) const {
+    Eigen::VectorXd values(rows.size());
+    for (size_t r = 0; r < rows.size(); ++r) {
+      const WorkingRow& w = rows[r];
+      if (w.constraint >= 0)
+        values[r] = trial.c[w.constraint];
+      else
+        values[r] = w.upper ? trial.b[w.variable] - upper_[w.variable]
+                            : lower_[w.variable] - trial.b[w.variable];
+    }
+    return Eigen::VectorXd(-N.transpose().completeOrthogonalDecomposition().solve(values))
+        .cwiseProduct(scale_);
+  }
   Eigen::VectorXd Clamp(const Eigen::VectorXd& b) const {
     return b.cwiseMax(lower_).cwiseMin(upper_);
   }
@@ -158,7 +173,7 @@ MinimizerSummary GradientProjection::Run() {
     s.b = x.b;
     return s;
   }
-  double penalty = 1.0, delta = o_.initial_step;
+  double penalty = 1.0, delta = o_.initial_step, fraction = o_.cost_fraction;
   std::vector<WorkingRow> rows;
   Eigen::VectorXd mu;
   for (s.iterations = 0;; ++s.iterations) {
@@ -175,6 +190,7 @@ MinimizerSummary GradientProjection::Run() {
     if (o_.verbose)
       fmt::print("gp {:4d} cost {:.10g} viol {:.3g} |Pg| {:.3g} active {} delta {:.3g}\n",
                  s.iterations, x.cost, x.violation, projected.norm(), rows.size(), delta);
+    s.projected_gradient = projected.norm();
     if (x.violation <= o_.constraint_tolerance &&
         projected.norm() <= o_.optimality_tolerance * (1.0 + g0.norm())) {
       s.converged = true;
@@ -191,27 +207,45 @@ MinimizerSummary GradientProjection::Run() {
     // variables) gives no direction: the step is the constraint correction alone.
     const double pg2 =
         projected.norm() > 1e-13 * (1.0 + g0.norm()) ? projected.squaredNorm() : 0.0;
+    // Step length: the bound delta on |s P grad psi_0| and, with cost_fraction > 0, a predicted
+    // cost decrease s |P grad psi_0|^2 of at most that fraction of |psi_0| (Haug & Arora's rule).
     double step = pg2 > 0.0 ? delta / std::sqrt(pg2) : 0.0;
+    if (pg2 > 0.0 && fraction > 0.0 && x.cost != 0.0)
+      step = std::min(step, fraction * std::abs(x.cost) / pg2);
     Eigen::VectorXd db = -step * projected + correction;
     if (db.norm() > o_.max_step) db *= o_.max_step / db.norm();
     bool accepted = false, full = true;
     Iterate trial;
-    for (int cut = 0; cut < 50; ++cut) {
+    auto acceptable = [&](const Iterate& t) {
+      const double decrease = step * pg2 + penalty * x.violation;
+      return t.cost + penalty * t.violation <= merit - 1e-4 * decrease;
+    };
+    for (int cut = 0; cut < 50 && !accepted; ++cut) {
       const Eigen::VectorXd b_trial = Clamp(x.b + db.cwiseProduct(scale_));
       if (EvaluateAt(b_trial, &trial, &why)) {
-        const double decrease = step * pg2 + penalty * x.violation;
         if (o_.verbose)
           fmt::print("   trial cost {:.10g} viol {:.3g} merit {:.10g} vs {:.10g} |db| {:.3g}\n",
                      trial.cost, trial.violation, trial.cost + penalty * trial.violation, merit,
                      db.norm());
-        if (trial.cost + penalty * trial.violation <= merit - 1e-4 * decrease) {
-          accepted = true;
-          break;
+        accepted = acceptable(trial);
+        // Second-order correction: the step along the tangent space leaves the curved active
+        // constraints; correct them once more at the trial point with the same N (one analysis,
+        // no gradients) before cutting the step.
+        if (!accepted && !rows.empty()) {
+          Iterate corrected;
+          if (EvaluateAt(Clamp(trial.b + SecondOrderCorrection(rows, N, trial)), &corrected,
+                         &why) &&
+              acceptable(corrected)) {
+            trial = corrected;
+            accepted = true;
+          }
         }
       }
-      db *= 0.5;
-      step *= 0.5;
-      full = false;
+      if (!accepted) {
+        db *= 0.5;
+        step *= 0.5;
+        full = false;
+      }
     }
     if (!accepted) {
       s.stop_reason = "no decrease of the merit function along the step (cut 50 times)";
@@ -220,8 +254,11 @@ MinimizerSummary GradientProjection::Run() {
     }
     const double db_norm = (trial.b - x.b).cwiseQuotient(scale_).norm();
     delta = full ? std::min(o_.max_step, 2.0 * delta) : std::max(step * std::sqrt(pg2), 1e-12);
+    if (x.cost != 0.0)
+      fraction = full ? std::min(o_.cost_fraction, 2.0 * fraction)
+                      : std::max(step * pg2 / std::abs(x.cost), 1e-12);
     x = trial;
-    if (db_norm <= o_.step_tolerance * (1.0 + x.b.cwiseQuotient(scale_).norm()) &&
+    if (full && db_norm <= o_.step_tolerance * (1.0 + x.b.cwiseQuotient(scale_).norm()) &&
         x.violation <= o_.constraint_tolerance) {
       s.converged = true;
       s.stop_reason = "step and constraint violation below tolerance";
@@ -229,6 +266,8 @@ MinimizerSummary GradientProjection::Run() {
       Eigen::VectorXd g;
       rows = WorkingSet(x, &g);
       mu = Multipliers(&rows, g);
+      s.projected_gradient =
+          rows.empty() ? g.norm() : (g + Columns(rows, n_) * mu).norm();
       break;
     }
   }

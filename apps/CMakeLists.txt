@@ -6,7 +6,7 @@ add_library(dmoc_app STATIC ${APP_SOURCES})
 target_include_directories(dmoc_app PUBLIC ${PROJECT_SOURCE_DIR})
 # The version a batch row records: a re-run reruns the jobs another version finished.
 target_compile_definitions(dmoc_app PRIVATE DMOC_VERSION="${PROJECT_VERSION}")
-target_link_libraries(dmoc_app PUBLIC dmoc_dae yaml-cpp nlohmann_json::nlohmann_json CLI11::CLI11
+target_link_libraries(dmoc_app PUBLIC dmoc_dae dmoc_design yaml-cpp nlohmann_json::nlohmann_json CLI11::CLI11
                       fmt::fmt PkgConfig::CAIRO Threads::Threads)
 foreach(lib dmoc_ocp dmoc_problems)
   if(TARGET ${lib})

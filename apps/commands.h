@@ -36,6 +36,17 @@ int RunCompare(const std::string& dir_a, const std::string& dir_b, bool plot,
                const std::vector<std::string>& plot_columns = {},
                const std::string& plot_format = "");
 
+// dmoc design FILE (a design file, docs/mechanism-design.md).
+struct DesignRunOptions {
+  std::string file;
+  std::vector<std::string> overrides;
+  std::string out;  // default out/<design name>
+  std::string method = "gradient_projection";  // or "ipopt"
+  int max_iterations = 3000;
+  bool quiet = false;
+};
+int RunDesign(const DesignRunOptions& options);
+
 struct BatchOptions {
   std::string manifest;
   int jobs = 1;

@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "apps/suggest.h"
+#include "design/dual.h"
 
 namespace apps {
 namespace {
@@ -15,14 +16,17 @@ const std::vector<std::string> kFunctions = {"sqrt", "sin",  "cos", "tan",
 bool IsNameStart(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
 bool IsNameChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
 
+// T: double, or design::Dual for exact derivatives (design files). Scope: ExpressionScope or
+// DualExpressionScope.
+template <class T, class Scope>
 class Parser {
  public:
-  Parser(const std::string& text, const ExpressionScope& scope) : s_(text), scope_(scope) {}
+  Parser(const std::string& text, const Scope& scope) : s_(text), scope_(scope) {}
 
-  double Parse() {
+  T Parse() {
     SkipSpace();
     if (AtEnd()) Fail(pos_, "empty expression");
-    const double value = Expr();
+    const T value = Expr();
     SkipSpace();
     if (!AtEnd()) Fail(pos_, std::string("unexpected '") + s_[pos_] + "'");
     return value;
@@ -51,8 +55,8 @@ class Parser {
     }
   }
 
-  double Expr() {
-    double value = Term();
+  T Expr() {
+    T value = Term();
     for (;;) {
       if (Accept('+')) {
         value += Term();
@@ -63,8 +67,8 @@ class Parser {
       }
     }
   }
-  double Term() {
-    double value = Unary();
+  T Term() {
+    T value = Unary();
     for (;;) {
       if (Accept('*')) {
         value *= Unary();
@@ -75,23 +79,24 @@ class Parser {
       }
     }
   }
-  double Unary() {
+  T Unary() {
     if (Accept('-')) return -Unary();
     if (Accept('+')) return Unary();
     return Power();
   }
-  double Power() {
-    const double base = Primary();
-    if (Accept('^')) return std::pow(base, Unary());
+  T Power() {
+    const T base = Primary();
+    using std::pow;
+    if (Accept('^')) return pow(base, Unary());
     return base;
   }
-  double Primary() {
+  T Primary() {
     SkipSpace();
     if (AtEnd()) Fail(pos_, "expression ends too early");
     const char c = s_[pos_];
     if (c == '(') {
       ++pos_;
-      const double value = Expr();
+      const T value = Expr();
       Expect(')');
       return value;
     }
@@ -99,7 +104,7 @@ class Parser {
     if (IsNameStart(c)) return NameOrCall();
     Fail(pos_, std::string("unexpected '") + c + "'");
   }
-  double Number() {
+  T Number() {
     const size_t start = pos_;
     while (!AtEnd() && (std::isdigit(static_cast<unsigned char>(s_[pos_])) || s_[pos_] == '.')) {
       ++pos_;
@@ -121,22 +126,26 @@ class Parser {
     if (!AtEnd() && IsNameStart(s_[pos_])) {
       Fail(pos_, "missing operator between '" + piece + "' and '" + s_[pos_] + "'");
     }
-    return value;
+    return T(value);
   }
-  double NameOrCall() {
+  T NameOrCall() {
     const size_t start = pos_;
-    while (!AtEnd() && IsNameChar(s_[pos_])) ++pos_;
+    // Dotted names ("P.y") when the scope allows them: a '.' followed by a name character.
+    while (!AtEnd() && (IsNameChar(s_[pos_]) ||
+                        (DottedNames() && s_[pos_] == '.' && pos_ + 1 < s_.size() &&
+                         IsNameStart(s_[pos_ + 1]))))
+      ++pos_;
     const std::string name = s_.substr(start, pos_ - start);
     SkipSpace();
     if (!AtEnd() && s_[pos_] == '(') {
       ++pos_;
-      std::vector<double> args{Expr()};
+      std::vector<T> args{Expr()};
       while (Accept(',')) args.push_back(Expr());
       Expect(')');
       return Call(name, args, start);
     }
-    if (name == "pi") return M_PI;
-    double value = 0.0;
+    if (name == "pi") return T(M_PI);
+    T value = T(0.0);
     if (scope_.resolve && scope_.resolve(name, &value)) return value;
     for (const std::string& f : kFunctions) {
       if (f == name) Fail(start, "function '" + name + "' needs arguments in parentheses");
@@ -145,7 +154,14 @@ class Parser {
     known.push_back("pi");
     Fail(start, "unknown name '" + name + "'" + DidYouMean(name, known));
   }
-  double Call(const std::string& name, const std::vector<double>& a, size_t at) const {
+  T Call(const std::string& name, const std::vector<T>& a, size_t at) const {
+    using std::atan2;
+    using std::cos;
+    using std::exp;
+    using std::log;
+    using std::sin;
+    using std::sqrt;
+    using std::tan;
     const size_t want = name == "atan2" ? 2 : 1;
     bool known = false;
     for (const std::string& f : kFunctions) known = known || f == name;
@@ -154,25 +170,33 @@ class Parser {
       Fail(at, "function '" + name + "' takes " + std::to_string(want) + " argument" +
                    (want == 1 ? "" : "s") + ", got " + std::to_string(a.size()));
     }
-    if (name == "sqrt") return std::sqrt(a[0]);
-    if (name == "sin") return std::sin(a[0]);
-    if (name == "cos") return std::cos(a[0]);
-    if (name == "tan") return std::tan(a[0]);
-    if (name == "exp") return std::exp(a[0]);
-    if (name == "log") return std::log(a[0]);
-    if (name == "abs") return std::fabs(a[0]);
-    return std::atan2(a[0], a[1]);
+    if (name == "sqrt") return sqrt(a[0]);
+    if (name == "sin") return sin(a[0]);
+    if (name == "cos") return cos(a[0]);
+    if (name == "tan") return tan(a[0]);
+    if (name == "exp") return exp(a[0]);
+    if (name == "log") return log(a[0]);
+    if (name == "abs") return Abs(a[0]);
+    return atan2(a[0], a[1]);
   }
 
+  static double Abs(double x) { return std::fabs(x); }
+  static design::Dual Abs(const design::Dual& x) { return design::abs(x); }
+  bool DottedNames() const { return scope_.dotted_names; }
+
   const std::string& s_;
-  const ExpressionScope& scope_;
+  const Scope& scope_;
   size_t pos_ = 0;
 };
 
 }  // namespace
 
 double EvaluateExpression(const std::string& text, const ExpressionScope& scope) {
-  return Parser(text, scope).Parse();
+  return Parser<double, ExpressionScope>(text, scope).Parse();
+}
+
+design::Dual EvaluateExpression(const std::string& text, const DualExpressionScope& scope) {
+  return Parser<design::Dual, DualExpressionScope>(text, scope).Parse();
 }
 
 bool IsValidParameterName(const std::string& text) {

@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "design/dual.h"
+
 namespace apps {
 
 // A syntax or evaluation error at a 1-based character position of the expression text.
@@ -35,12 +37,22 @@ class ExpressionError : public std::runtime_error {
 struct ExpressionScope {
   std::function<bool(const std::string& name, double* value)> resolve;
   std::function<std::vector<std::string>()> names;
+  bool dotted_names = false;  // "P.y" is one name (design files' state quantities)
+};
+
+// The same over dual numbers: names resolve to values with derivatives (design files
+// differentiate the mechanism data and functionals with respect to the design this way).
+struct DualExpressionScope {
+  std::function<bool(const std::string& name, design::Dual* value)> resolve;
+  std::function<std::vector<std::string>()> names;
+  bool dotted_names = false;
 };
 
 // Evaluates `text`. Throws ExpressionError on a syntax error, an unknown name or function, a
 // wrong number of function arguments. The result may be non-finite (log(-1), 1/0): callers
 // decide whether that is allowed.
 double EvaluateExpression(const std::string& text, const ExpressionScope& scope);
+design::Dual EvaluateExpression(const std::string& text, const DualExpressionScope& scope);
 
 // True when `text` is an identifier usable as a parameter name ([A-Za-z_][A-Za-z0-9_]*) and not
 // a function name or pi.

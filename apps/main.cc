@@ -74,6 +74,18 @@ int main(int argc, char** argv) {
   std::string compare_format;
   compare->add_option("--format", compare_format, "with --plot: png (default), pdf or svg");
 
+  apps::DesignRunOptions design_run;
+  CLI::App* design = app.add_subcommand("design", "solve a mechanism design problem (a design file)");
+  design->add_option("FILE", design_run.file, "design file (YAML, top-level key design:)")->required();
+  design->add_option("--set", design_run.overrides, "override a value of the file by its dotted path")
+      ->take_all()
+      ->allow_extra_args(false);
+  design->add_option("--out", design_run.out, "output directory (default out/<design name>)");
+  design->add_option("--method", design_run.method, "gradient_projection (default) or ipopt");
+  design->add_option("--max-iterations", design_run.max_iterations, "iteration limit (default 3000)")
+      ->check(CLI::PositiveNumber);
+  design->add_flag("--quiet", design_run.quiet, "no report");
+
   apps::BatchOptions batch;
   CLI::App* batch_cmd = app.add_subcommand("batch", "run many jobs in parallel, resumably");
   batch_cmd->add_option("MANIFEST", batch.manifest, "job list (one per line, or YAML)")
@@ -90,6 +102,7 @@ int main(int argc, char** argv) {
     if (compare->parsed()) return apps::RunCompare(dir_a, dir_b, compare_plot, compare_columns,
                                                    compare_format);
     if (batch_cmd->parsed()) return apps::RunBatch(batch);
+    if (design->parsed()) return apps::RunDesign(design_run);
   } catch (const common::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return apps::kExitInputError;

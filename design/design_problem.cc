@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "common/input_error.h"
 
 namespace design {
@@ -54,13 +56,12 @@ void DesignProblem::Check() const {
       static_cast<int>(variable_names.size()) != n)
     throw common::InputError(id + ": design", "bounds and names must have one entry per variable");
   for (int k = 0; k < n; ++k) {
-    const std::string where = id + ": design." + variable_names[k];
+    const std::string where = id + ": design.variables." + variable_names[k];
     if (!std::isfinite(start[k])) throw common::InputError(where, "start must be finite");
     if (!(lower[k] <= upper[k])) throw common::InputError(where, "lower bound above upper bound");
     if (start[k] < lower[k] || start[k] > upper[k])
-      throw common::InputError(where, "start " + std::to_string(start[k]) +
-                                          " outside its bounds [" + std::to_string(lower[k]) +
-                                          ", " + std::to_string(upper[k]) + "]");
+      throw common::InputError(where, fmt::format("start {:g} outside its bounds [{:g}, {:g}]",
+                                                  start[k], lower[k], upper[k]));
   }
   if (cost.kind() == FunctionalKind::kGridPoint)
     throw common::InputError(id + ": cost '" + cost.name() + "'",
@@ -74,7 +75,7 @@ void DesignProblem::Check() const {
     for (size_t c = 0; !used && c < constraints.size(); ++c)
       used = FunctionalDepends(constraints[c].functional, e, k);
     if (!used)
-      throw common::InputError(id + ": design." + variable_names[k],
+      throw common::InputError(id + ": design.variables." + variable_names[k],
                                "nothing depends on this design variable");
   }
 }

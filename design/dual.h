@@ -44,16 +44,38 @@ inline Dual operator/(double a, const Dual& b) { return Dual(a) / b; }
 
 // The double versions beside the Dual ones, so that templated code may call sin, cos, sqrt,
 // atan2 unqualified for both scalars.
+using std::abs;
 using std::atan2;
 using std::cos;
+using std::exp;
+using std::log;
+using std::pow;
 using std::sin;
 using std::sqrt;
+using std::tan;
 
 inline Dual sin(const Dual& a) { return {std::sin(a.v), std::cos(a.v) * a.d}; }
 inline Dual cos(const Dual& a) { return {std::cos(a.v), -std::sin(a.v) * a.d}; }
 inline Dual sqrt(const Dual& a) {
   const double r = std::sqrt(a.v);
   return {r, a.d / (2.0 * r)};
+}
+inline Dual tan(const Dual& a) {
+  const double t = std::tan(a.v);
+  return {t, (1.0 + t * t) * a.d};
+}
+inline Dual exp(const Dual& a) {
+  const double e = std::exp(a.v);
+  return {e, e * a.d};
+}
+inline Dual log(const Dual& a) { return {std::log(a.v), a.d / a.v}; }
+inline Dual abs(const Dual& a) { return a.v < 0.0 ? -a : a; }
+// x^y; the derivative in y needs x > 0 (it is skipped when y carries none).
+inline Dual pow(const Dual& x, const Dual& y) {
+  const double p = std::pow(x.v, y.v);
+  double d = x.d == 0.0 ? 0.0 : y.v * std::pow(x.v, y.v - 1.0) * x.d;
+  if (y.d != 0.0) d += p * std::log(x.v) * y.d;
+  return {p, d};
 }
 inline Dual atan2(const Dual& y, const Dual& x) {
   const double r2 = x.v * x.v + y.v * y.v;

@@ -173,7 +173,8 @@ MinimizerSummary MinimizeIpopt(ConstrainedProblem* problem, const MinimizerOptio
         s.max_violation = std::max(s.max_violation, info[i].equality
                                                         ? std::abs(s.constraint_values[i])
                                                         : s.constraint_values[i]);
-      const double eps = std::max(options.active_epsilon, 1e-6 * std::abs(s.cost));
+      // Active: within IPOPT's complementarity tolerance of the boundary (relative to the cost).
+      const double eps = 1e-6 * std::max(1.0, std::abs(s.cost));
       for (int i = 0; i < s.constraint_values.size(); ++i)
         if (info[i].equality || s.constraint_values[i] >= -eps)
           s.active.push_back({i, info[i].name, s.constraint_values[i], s.multipliers[i]});

@@ -1,0 +1,404 @@
+#include "apps/design_file.h"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <set>
+
+#include <yaml-cpp/yaml.h>
+
+#include "apps/expression.h"
+#include "apps/overrides.h"
+#include "apps/spec_node.h"
+#include "common/input_error.h"
+#include "design/analysis.h"
+
+namespace apps {
+
+namespace {
+
+using design::Dual;
+using design::Vector;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// An expression of the file with the path it came from (for messages).
+struct Text {
+  std::string expr;
+  std::string where;  // "<file>: <path>"
+};
+
+struct FileModel {
+  std::vector<std::string> variables;
+  std::vector<std::pair<std::string, Text>> parameters;
+  struct Body {
+    std::string name;
+    Text mass, inertia;
+    std::vector<Text> guess;  // 3 or empty
+  };
+  struct Joint {
+    std::string name;
+    int body_i = design::kGround, body_j = design::kGround;
+    Text xi, yi, xj, yj;
+  };
+  struct Driver {
+    std::string name;
+    int body_i = design::kGround, body_j = design::kGround;
+    Text offset;
+    double rate = 1.0;
+  };
+  struct Point {
+    std::string name;
+    int body = design::kGround;
+    Text x, y;
+  };
+  std::vector<Body> bodies;
+  std::vector<Joint> joints;
+  std::vector<Driver> drivers;
+  std::vector<Point> points;
+  Text gx{"0", ""}, gy{"0", ""};
+};
+
+// Names a file expression can use: the variables and parameters, plus `extra` (state
+// quantities, I, range...).
+template <class T>
+using Names = std::map<std::string, T>;
+
+template <class T>
+T Eval(const Text& text, const Names<T>& names) {
+  auto list = [&names] {
+    std::vector<std::string> out;
+    for (const auto& kv : names) out.push_back(kv.first);
+    return out;
+  };
+  try {
+    if constexpr (std::is_same<T, double>::value) {
+      ExpressionScope scope;
+      scope.resolve = [&names](const std::string& n, double* v) {
+        const auto it = names.find(n);
+        if (it == names.end()) return false;
+        *v = it->second;
+        return true;
+      };
+      scope.names = list;
+      scope.dotted_names = true;
+      return EvaluateExpression(text.expr, scope);
+    } else {
+      DualExpressionScope scope;
+      scope.resolve = [&names](const std::string& n, Dual* v) {
+        const auto it = names.find(n);
+        if (it == names.end()) return false;
+        *v = it->second;
+        return true;
+      };
+      scope.names = list;
+      scope.dotted_names = true;
+      return EvaluateExpression(text.expr, scope);
+    }
+  } catch (const ExpressionError& e) {
+    throw common::InputError(text.where, "'" + text.expr + "': " + e.what() + " (at character " +
+                                             std::to_string(e.position()) + ")");
+  }
+}
+
+template <class T>
+Names<T> DesignNames(const FileModel& m, const Vector<T>& b) {
+  Names<T> names;
+  for (size_t k = 0; k < m.variables.size(); ++k) names[m.variables[k]] = b[k];
+  for (const auto& p : m.parameters) names[p.first] = Eval(p.second, names);
+  return names;
+}
+
+template <class T>
+design::MechanismData<T> Build(const FileModel& m, const Vector<T>& b) {
+  const Names<T> n = DesignNames(m, b);
+  design::MechanismData<T> d;
+  for (const auto& body : m.bodies) {
+    design::BodyData<T> bd{body.name, Eval(body.mass, n), Eval(body.inertia, n)};
+    for (int k = 0; k < static_cast<int>(body.guess.size()); ++k)
+      bd.guess[k] = design::Value(Eval(body.guess[k], n));
+    d.bodies.push_back(bd);
+  }
+  for (const auto& j : m.joints)
+    d.joints.push_back({j.name, j.body_i, design::Vec2<T>(Eval(j.xi, n), Eval(j.yi, n)), j.body_j,
+                        design::Vec2<T>(Eval(j.xj, n), Eval(j.yj, n))});
+  for (const auto& dr : m.drivers)
+    d.drivers.push_back({dr.name, dr.body_i, dr.body_j, Eval(dr.offset, n), dr.rate});
+  for (const auto& p : m.points)
+    d.points.push_back({p.name, p.body, design::Vec2<T>(Eval(p.x, n), Eval(p.y, n))});
+  d.gravity = design::Vec2<T>(Eval(m.gx, n), Eval(m.gy, n));
+  return d;
+}
+
+// The state quantities of one grid point by name: bodies' coordinates, rates, accelerations;
+// points' positions, velocities, accelerations; joint forces; driver torques; alpha.
+template <class T>
+Names<T> StateNames(const FileModel& m, const design::PointArgs<T>& x) {
+  Names<T> n = DesignNames(m, x.b);
+  const char* coordinate[3] = {"x", "y", "theta"};
+  const char* rate[3] = {"vx", "vy", "omega"};
+  const char* accel[3] = {"ax", "ay", "alpha"};
+  for (size_t k = 0; k < m.bodies.size(); ++k)
+    for (int c = 0; c < 3; ++c) {
+      const std::string& b = m.bodies[k].name;
+      n[b + "." + coordinate[c]] = x.q[3 * k + c];
+      n[b + "." + rate[c]] = x.v[3 * k + c];
+      n[b + "." + accel[c]] = x.a[3 * k + c];
+    }
+  for (const auto& p : x.data.points) {
+    const design::PointMotion<T> pm = design::MovePoint<T>(p.body, p.s, x.q, x.v, x.a);
+    n[p.name + ".x"] = pm.p.x();
+    n[p.name + ".y"] = pm.p.y();
+    n[p.name + ".vx"] = pm.v.x();
+    n[p.name + ".vy"] = pm.v.y();
+    n[p.name + ".ax"] = pm.a.x();
+    n[p.name + ".ay"] = pm.a.y();
+  }
+  int row = 0;
+  for (const auto& j : m.joints) {
+    n[j.name + ".fx"] = x.lambda[row++];
+    n[j.name + ".fy"] = x.lambda[row++];
+  }
+  for (const auto& d : m.drivers) n[d.name + ".torque"] = x.lambda[row++];
+  n["alpha"] = T(x.alpha);
+  return n;
+}
+
+class DesignReader {
+ public:
+  DesignReader(const YAML::Node& root, std::string file) : root_(root, file, "", nullptr), file_(file) {}
+  design::DesignProblem Read();
+
+ private:
+  Text TextOf(const SpecNode& node) const {
+    if (!node.IsScalar()) node.Fail("expected a number or an expression, got " + node.Describe());
+    return {node.yaml().as<std::string>(), node.where()};
+  }
+  int BodyIndex(const SpecNode& node, bool allow_ground) const {
+    const std::string name = node.String();
+    if (allow_ground && name == "ground") return design::kGround;
+    for (size_t k = 0; k < model_->bodies.size(); ++k)
+      if (model_->bodies[k].name == name) return static_cast<int>(k);
+    node.Fail("unknown body '" + name + "'" + (allow_ground ? " (or ground)" : ""));
+  }
+  void ReadVariables(const SpecNode& node, design::DesignProblem* p);
+  void ReadMechanism(const SpecNode& d);
+  design::Functional ReadFunctional(const std::string& name, const SpecNode& node,
+                                    const design::DesignProblem& p, bool* equality);
+
+  SpecNode root_;
+  std::string file_;
+  std::shared_ptr<FileModel> model_ = std::make_shared<FileModel>();
+  Eigen::VectorXd reference_design_;
+};
+
+void DesignReader::ReadVariables(const SpecNode& node, design::DesignProblem* p) {
+  std::vector<double> start, lower, upper, scale;
+  for (const auto& [name, v] : node.Entries()) {
+    if (!IsValidParameterName(name)) v.Fail("not a valid variable name");
+    v.ExpectMap({"start", "lower", "upper", "scale"});
+    model_->variables.push_back(name);
+    p->variable_names.push_back(name);
+    start.push_back(v.Get("start").Number());
+    lower.push_back(v.Has("lower") ? v.Get("lower").Number(true) : -kInf);
+    upper.push_back(v.Has("upper") ? v.Get("upper").Number(true) : kInf);
+    scale.push_back(v.Has("scale") ? v.Get("scale").Positive() : 1.0);
+  }
+  if (start.empty()) node.Fail("declare at least one design variable");
+  p->start = Eigen::Map<Eigen::VectorXd>(start.data(), start.size());
+  p->lower = Eigen::Map<Eigen::VectorXd>(lower.data(), lower.size());
+  p->upper = Eigen::Map<Eigen::VectorXd>(upper.data(), upper.size());
+  p->scale = Eigen::Map<Eigen::VectorXd>(scale.data(), scale.size());
+}
+
+void DesignReader::ReadMechanism(const SpecNode& d) {
+  FileModel& m = *model_;
+  if (d.Has("parameters"))
+    for (const auto& [name, v] : d.Get("parameters").Entries()) {
+      if (!IsValidParameterName(name)) v.Fail("not a valid parameter name");
+      m.parameters.push_back({name, TextOf(v)});
+    }
+  for (const auto& [name, v] : d.Get("bodies").Entries()) {
+    v.ExpectMap({"mass", "inertia", "guess"});
+    FileModel::Body b{name, TextOf(v.Get("mass")), TextOf(v.Get("inertia")), {}};
+    if (v.Has("guess")) {
+      const auto items = v.Get("guess").Items();
+      if (items.size() != 3) v.Get("guess").Fail("expected [x, y, theta]");
+      for (const auto& item : items) b.guess.push_back(TextOf(item));
+    }
+    m.bodies.push_back(b);
+  }
+  for (const auto& [name, v] : d.Get("joints").Entries()) {
+    v.ExpectMap({"body_i", "point_i", "body_j", "point_j"});
+    FileModel::Joint j;
+    j.name = name;
+    j.body_i = BodyIndex(v.Get("body_i"), true);
+    j.body_j = BodyIndex(v.Get("body_j"), true);
+    const auto pi = v.Get("point_i").Items(), pj = v.Get("point_j").Items();
+    if (pi.size() != 2) v.Get("point_i").Fail("expected [x, y]");
+    if (pj.size() != 2) v.Get("point_j").Fail("expected [x, y]");
+    j.xi = TextOf(pi[0]);
+    j.yi = TextOf(pi[1]);
+    j.xj = TextOf(pj[0]);
+    j.yj = TextOf(pj[1]);
+    m.joints.push_back(j);
+  }
+  for (const auto& [name, v] : d.Get("drivers").Entries()) {
+    v.ExpectMap({"body_i", "body_j", "offset", "rate"});
+    FileModel::Driver dr;
+    dr.name = name;
+    dr.body_i = BodyIndex(v.Get("body_i"), true);
+    dr.body_j = v.Has("body_j") ? BodyIndex(v.Get("body_j"), true) : design::kGround;
+    dr.offset = v.Has("offset") ? TextOf(v.Get("offset")) : Text{"0", v.where()};
+    dr.rate = v.Number("rate", 1.0);
+    m.drivers.push_back(dr);
+  }
+  if (d.Has("points"))
+    for (const auto& [name, v] : d.Get("points").Entries()) {
+      v.ExpectMap({"body", "at"});
+      const auto at = v.Get("at").Items();
+      if (at.size() != 2) v.Get("at").Fail("expected [x, y]");
+      m.points.push_back({name, BodyIndex(v.Get("body"), true), TextOf(at[0]), TextOf(at[1])});
+    }
+  if (d.Has("gravity")) {
+    const auto g = d.Get("gravity").Items();
+    if (g.size() != 2) d.Get("gravity").Fail("expected [gx, gy]");
+    m.gx = TextOf(g[0]);
+    m.gy = TextOf(g[1]);
+  }
+}
+
+design::Functional DesignReader::ReadFunctional(const std::string& name, const SpecNode& node,
+                                                const design::DesignProblem& p, bool* equality) {
+  node.ExpectMap({"grid", "integral", "sum", "design", "weights", "value", "equality"});
+  *equality = node.Has("equality") && node.Get("equality").Bool();
+  int kinds = 0;
+  for (const char* k : {"grid", "integral", "sum", "design"}) kinds += node.Has(k) ? 1 : 0;
+  if (kinds != 1) node.Fail("give exactly one of grid, integral, sum, design");
+  const std::shared_ptr<const FileModel> m = model_;
+  if (node.Has("design")) {
+    const Text t = TextOf(node.Get("design"));
+    return design::Functional::Design(name, [m, t](const auto& b) { return Eval(t, DesignNames(*m, b)); });
+  }
+  const Text h = TextOf(node.Get(node.Has("grid") ? "grid" : node.Has("sum") ? "sum" : "integral"));
+  auto point = [m, h](const auto& x) { return Eval(h, StateNames(*m, x)); };
+  if (node.Has("grid")) {
+    if (node.Has("value") || node.Has("weights")) node.Fail("a grid functional takes no value or weights");
+    return design::Functional::GridPoint(name, point);
+  }
+  const double range = p.grid.range();
+  // I at the reference design (when the file gives one): I_ref in the value expression.
+  double reference = std::numeric_limits<double>::quiet_NaN();
+  if (reference_design_.size() > 0) {
+    const design::Functional probe = design::Functional::GridPoint(name, point);
+    try {
+      const design::DesignEvaluation e(p.mechanism, p.grid, reference_design_, p.analysis);
+      reference = p.grid.weights.dot(e.PointValues(probe));
+    } catch (const design::AssemblyError& error) {
+      root_.Get("design").Get("reference_design").Fail(error.what());
+    }
+  }
+  const Text g = node.Has("value") ? TextOf(node.Get("value")) : Text{"I", node.where()};
+  auto outer = [m, g, range, reference](const auto& i, const auto& b) {
+    using T = std::decay_t<decltype(i)>;
+    Names<T> n = DesignNames(*m, b);
+    n["I"] = i;
+    n["range"] = T(range);
+    if (!std::isnan(reference)) n["I_ref"] = T(reference);
+    return Eval(g, n);
+  };
+  if (node.Has("integral")) {
+    if (node.Has("weights")) node.Fail("an integral takes the grid's quadrature weights");
+    return design::Functional::Integral(name, point, outer);
+  }
+  const SpecNode w = node.Get("weights");
+  w.ExpectMap({"first", "last"});
+  Eigen::VectorXd weights = Eigen::VectorXd::Zero(p.grid.alphas.size());
+  weights[0] += w.Number("first", 0.0);
+  weights[weights.size() - 1] += w.Number("last", 0.0);
+  return design::Functional::WeightedSum(name, weights, point, outer);
+}
+
+design::DesignProblem DesignReader::Read() {
+  root_.ExpectMap({"design"});
+  const SpecNode d = root_.Get("design");
+  d.ExpectMap({"name", "description", "variables", "parameters", "bodies", "joints", "drivers",
+               "points", "gravity", "input", "reference_design", "cost", "constraints"});
+  design::DesignProblem p;
+  p.id = d.String("name", "design");
+  ReadVariables(d.Get("variables"), &p);
+  ReadMechanism(d);
+  const std::shared_ptr<const FileModel> m = model_;
+  p.mechanism = design::MechanismDefinition(
+      static_cast<int>(m->variables.size()), [m](const auto& b) { return Build(*m, b); });
+  const SpecNode in = d.Get("input");
+  in.ExpectMap({"from", "to", "points", "periodic", "rate"});
+  const bool periodic = in.Has("periodic") && in.Get("periodic").Bool();
+  p.grid = design::InputGrid::Uniform(in.Get("from").Number(), in.Get("to").Number(),
+                                      in.Get("points").Integer(2), periodic);
+  p.grid.rates.alpha_rate = in.Number("rate", 1.0);
+  // The mechanism data at the start: expression errors and inconsistent data surface here.
+  try {
+    design::CheckMechanism(p.mechanism.Build(p.start));
+  } catch (const common::InputError& e) {
+    if (e.where().rfind(file_, 0) == 0) throw;
+    throw common::InputError(file_ + ": design", e.what());
+  }
+  if (d.Has("reference_design")) {
+    const SpecNode r = d.Get("reference_design");
+    r.ExpectMap(m->variables);
+    reference_design_ = p.start;
+    for (size_t k = 0; k < m->variables.size(); ++k)
+      if (r.Has(m->variables[k])) reference_design_[k] = r.Get(m->variables[k]).Number();
+  }
+  bool equality = false;
+  p.cost = ReadFunctional("cost", d.Get("cost"), p, &equality);
+  if (equality) d.Get("cost").Fail("a cost is not an equality");
+  if (d.Has("constraints"))
+    for (const auto& [name, v] : d.Get("constraints").Entries()) {
+      design::DesignConstraint c{ReadFunctional(name, v, p, &equality), false};
+      c.equality = equality;
+      p.constraints.push_back(c);
+    }
+  const std::string name = p.id;
+  p.id = file_;  // Check's messages then read "<file>: design.<variable>: ..."
+  try {
+    p.Check();
+    p.id = name;
+  } catch (const design::AssemblyError& e) {
+    throw common::InputError(file_ + ": design", std::string("the start design: ") + e.what());
+  } catch (const common::InputError& e) {
+    if (e.where().rfind(file_, 0) == 0) throw;
+    throw common::InputError(file_ + ": " + e.where(), e.problem());
+  }
+  return p;
+}
+
+YAML::Node LoadYaml(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw common::InputError(file, "cannot open the file");
+  try {
+    return YAML::Load(in);
+  } catch (const YAML::ParserException& e) {
+    throw common::InputError(file + ": line " + std::to_string(e.mark.line + 1),
+                             "YAML syntax error: " + e.msg);
+  }
+}
+
+}  // namespace
+
+bool IsDesignFile(const std::string& file) {
+  const YAML::Node root = LoadYaml(file);
+  return root.IsMap() && root["design"];
+}
+
+design::DesignProblem ReadDesignFile(const std::string& file,
+                                     const std::vector<std::string>& overrides) {
+  YAML::Node root = LoadYaml(file);
+  for (const std::string& o : overrides) ApplyOverride(root, o, file);
+  return DesignReader(root, file).Read();
+}
+
+}  // namespace apps

@@ -1,0 +1,126 @@
+// Design files (apps/design_file.h) and `dmoc design`: the shipped ds-1.yaml and ds-5.yaml give
+// the same values and adjoint gradients as the problems built in code (design/catalogue.h); the
+// command writes summary.json and analyses.csv; bad input is one line, exit 2, nothing written.
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "apps/design_file.h"
+#include "common/input_error.h"
+#include "design/catalogue.h"
+#include "design/design_evaluation.h"
+#include "tests/apps/run_dmoc.h"
+
+namespace apps {
+namespace {
+
+using apps_test::RunDmoc;
+
+std::string Source(const std::string& relative) { return std::string(DMOC_SOURCE_DIR) + "/" + relative; }
+
+// Values and gradients of every functional of two problems agree at design b.
+void ExpectSameProblem(const design::DesignProblem& file, const design::DesignProblem& code,
+                       const Eigen::VectorXd& b) {
+  ASSERT_EQ(file.constraints.size(), code.constraints.size());
+  design::DesignEvaluation ef(file.mechanism, file.grid, b, file.analysis);
+  design::DesignEvaluation ec(code.mechanism, code.grid, b, code.analysis);
+  auto close = [](const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
+    return (x - y).cwiseAbs().maxCoeff() <= 1e-11 * std::max(1.0, y.cwiseAbs().maxCoeff());
+  };
+  EXPECT_NEAR(ef.Value(file.cost), ec.Value(code.cost), 1e-11 * std::abs(ec.Value(code.cost)));
+  EXPECT_TRUE(close(ef.Gradient(file.cost), ec.Gradient(code.cost)));
+  for (size_t c = 0; c < code.constraints.size(); ++c) {
+    const design::Functional& ff = file.constraints[c].functional;
+    const design::Functional& fc = code.constraints[c].functional;
+    EXPECT_EQ(ff.name(), fc.name());
+    if (fc.kind() == design::FunctionalKind::kGridPoint) {
+      EXPECT_TRUE(close(ef.PointValues(ff), ec.PointValues(fc))) << fc.name();
+      for (int j : {0, 7, 18})
+        EXPECT_TRUE(close(ef.PointGradient(ff, j), ec.PointGradient(fc, j))) << fc.name() << j;
+    } else {
+      EXPECT_NEAR(ef.Value(ff), ec.Value(fc), 1e-11 * std::max(1.0, std::abs(ec.Value(fc)))) << fc.name();
+      EXPECT_TRUE(close(ef.Gradient(ff), ec.Gradient(fc))) << fc.name();
+    }
+  }
+}
+
+TEST(DesignFileTest, Ds1FileIsTheCatalogueProblem) {
+  const design::DesignProblem file = ReadDesignFile(Source("problems/ds-1.yaml"));
+  const design::DesignProblem code = design::Ds1Problem();
+  EXPECT_EQ(file.variable_names, code.variable_names);
+  EXPECT_EQ(file.start, code.start);
+  EXPECT_EQ(file.lower, code.lower);
+  EXPECT_EQ(file.upper, code.upper);
+  Eigen::VectorXd b(9);
+  b << 3.3, 11.5, 12.6, 0.05, -0.1, -15.9, 5.6, 0.35, 0.4;
+  ExpectSameProblem(file, code, file.start);
+  ExpectSameProblem(file, code, b);
+}
+
+TEST(DesignFileTest, Ds5FileIsTheCatalogueProblem) {
+  const design::DesignProblem file = ReadDesignFile(Source("problems/ds-5.yaml"));
+  const design::DesignProblem code = design::Ds5Problem(72);
+  EXPECT_EQ(file.scale, code.scale);
+  ExpectSameProblem(file, code, Eigen::Vector3d(0.3, 0.0, 0.0));
+  ExpectSameProblem(file, code, Eigen::Vector3d(0.8, -0.03, 0.05));
+}
+
+TEST(DesignFileTest, DesignCommandWritesSummaryAndAnalyses) {
+  const std::string dir = apps_test::MakeTempDir() + "/ds1";
+  const auto r = RunDmoc("design problems/ds-1.yaml --quiet --out '" + dir + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json s = nlohmann::json::parse(apps_test::ReadFile(dir + "/summary.json"));
+  EXPECT_TRUE(s["converged"].get<bool>());
+  EXPECT_LE(s["cost"].get<double>(), 0.0019);
+  EXPECT_EQ(s["design"].size(), 9u);
+  EXPECT_EQ(s["constraints"].size(), 2u * 19 + 4);
+  EXPECT_GT(s["active"].size(), 0u);
+  EXPECT_GT(s["analyses"].get<int>(), s["iterations"].get<int>());
+  const std::string csv = apps_test::ReadFile(dir + "/analyses.csv");
+  EXPECT_EQ(apps_test::CountLines(csv), 20);
+  EXPECT_EQ(csv.rfind("alpha,crank.x,crank.y,crank.theta,", 0), 0u);
+  EXPECT_NE(csv.find(",P.x,P.y,deviation_above,deviation_below\n"), std::string::npos);
+}
+
+struct BadCase {
+  std::string set;
+  std::string message;
+};
+
+TEST(DesignFileTest, BadInputIsOneLineExitTwoNothingWritten) {
+  const std::vector<BadCase> cases = {
+      {"design.variables.b2.start=2", "cannot assemble at alpha = -0.349066"},
+      {"design.variables.b1.start=0.5", "design.variables.b1: start 0.5 outside its bounds [1, inf]"},
+      {"design.drivers.extra={body_i: rocker}", "over-constrained by 1"},
+      {"design.variables.b10={start: 1}", "design.variables.b10: nothing depends on this design variable"},
+      {"design.joints.O4.point_j=[base*cos(b4), b6 + bse]", "design.joints.O4.point_j.1"},
+      {"design.constraints.travel.sum=Q.x", "unknown name 'Q.x'"},
+  };
+  for (const BadCase& c : cases) {
+    const std::string dir = apps_test::MakeTempDir() + "/out";
+    const auto r = RunDmoc("design problems/ds-1.yaml --quiet --out '" + dir + "' --set '" + c.set + "'");
+    EXPECT_EQ(r.exit_code, 2) << c.set << ": " << r.err;
+    EXPECT_EQ(apps_test::CountLines(r.err), 1) << c.set << ": " << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.set << ": " << r.err;
+    EXPECT_NE(r.err.find("ds-1.yaml"), std::string::npos) << c.set << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir)) << c.set;
+  }
+}
+
+TEST(DesignFileTest, DriversLeavingAFreedomAreReported) {
+  const std::string dir = apps_test::MakeTempDir();
+  std::string text = apps_test::ReadFile(Source("problems/ds-1.yaml"));
+  // Without the base pivot O4 the drivers leave two degrees of freedom.
+  const size_t at = text.find("    O4: {");
+  const size_t end = text.find("  drivers:");
+  text.erase(at, end - at);
+  apps_test::WriteFile(dir + "/free.yaml", text);
+  const auto r = RunDmoc("design '" + dir + "/free.yaml' --quiet --out '" + dir + "/out'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("leave 2 degree(s) of freedom"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
+}
+
+}  // namespace
+}  // namespace apps

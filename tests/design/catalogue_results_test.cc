@@ -63,7 +63,9 @@ TEST(CatalogueResultsTest, Ds5BalancedWithinTheBearingLimits) {
     ratios.push_back(f.shaking / unbalanced.shaking);
     EXPECT_LT(ratios.back(), 0.69) << s.method;  // better than the earlier literature's design
   }
-  if (ratios.size() == 2) EXPECT_NEAR(ratios[0], ratios[1], 1e-6);
+  if (ratios.size() == 2) {
+    EXPECT_NEAR(ratios[0], ratios[1], 1e-6);
+  }
 }
 
 }  // namespace

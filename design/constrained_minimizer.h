@@ -15,7 +15,6 @@
 //                        evaluation error (IPOPT cuts its step).
 #pragma once
 
-#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -40,7 +39,7 @@ struct MinimizerOptions {
   double initial_step = 0.1;           // first step bound (scaled)
   double max_step = 1.0;
   double cost_fraction = 0.0;          // > 0: predicted cost decrease at most this fraction of |psi_0|
-  bool verbose = std::getenv("DMOC_GP_VERBOSE") != nullptr;
+  bool verbose = false;                // an iteration log on stdout
 };
 
 struct ActiveConstraint {

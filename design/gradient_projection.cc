@@ -92,6 +92,11 @@ class GradientProjection {
     return Eigen::VectorXd(-N.transpose().completeOrthogonalDecomposition().solve(values))
         .cwiseProduct(scale_);
   }
+  bool LineSearch(const Iterate& x, const std::vector<WorkingRow>& rows, const Eigen::MatrixXd& N,
+                  double penalty, double pg2, Eigen::VectorXd db, double* step, Iterate* trial,
+                  bool* full);
+  void FillSummary(const Iterate& x, const std::vector<WorkingRow>& rows,
+                   const Eigen::VectorXd& mu, MinimizerSummary* s) const;
   Eigen::VectorXd Clamp(const Eigen::VectorXd& b) const {
     return b.cwiseMax(lower_).cwiseMin(upper_);
   }
@@ -162,6 +167,70 @@ Eigen::VectorXd GradientProjection::Multipliers(std::vector<WorkingRow>* rows,
   }
 }
 
+// Backtracking on the merit psi_0 + penalty * violation from x along db (halved up to 50
+// times; *step, the gradient part's length, with it). Returns false when no trial is accepted;
+// *full says whether the first trial was.
+bool GradientProjection::LineSearch(const Iterate& x, const std::vector<WorkingRow>& rows,
+                                    const Eigen::MatrixXd& N, double penalty, double pg2,
+                                    Eigen::VectorXd db, double* step, Iterate* trial, bool* full) {
+  const double merit = x.cost + penalty * x.violation;
+  auto acceptable = [&](const Iterate& t) {
+    const double decrease = *step * pg2 + penalty * x.violation;
+    return t.cost + penalty * t.violation <= merit - 1e-4 * decrease;
+  };
+  std::string why;
+  for (int cut = 0; cut < 50; ++cut) {
+    if (EvaluateAt(Clamp(x.b + db.cwiseProduct(scale_)), trial, &why)) {
+      if (o_.verbose)
+        fmt::print("   trial cost {:.10g} viol {:.3g} merit {:.10g} vs {:.10g} |db| {:.3g}\n",
+                   trial->cost, trial->violation, trial->cost + penalty * trial->violation, merit,
+                   db.norm());
+      if (acceptable(*trial)) return true;
+      // Second-order correction: the step along the tangent space leaves the curved active
+      // constraints; correct them once more at the trial point with the same N (one analysis,
+      // no gradients) before cutting the step.
+      Iterate corrected;
+      if (!rows.empty() &&
+          EvaluateAt(Clamp(trial->b + SecondOrderCorrection(rows, N, *trial)), &corrected, &why) &&
+          acceptable(corrected)) {
+        *trial = corrected;
+        return true;
+      }
+    }
+    db *= 0.5;
+    *step *= 0.5;
+    *full = false;
+  }
+  return false;
+}
+
+void GradientProjection::FillSummary(const Iterate& x, const std::vector<WorkingRow>& rows,
+                                     const Eigen::VectorXd& mu, MinimizerSummary* s) const {
+  s->b = x.b;
+  s->cost = x.cost;
+  s->constraint_values = x.c;
+  s->max_violation = x.violation;
+  s->multipliers = Eigen::VectorXd::Zero(x.c.size());
+  const auto names = p_->variable_names();
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const WorkingRow& w = rows[r];
+    ActiveConstraint a;
+    a.multiplier = mu[r];  // scaling each gradient by the variable scales leaves mu unchanged
+    a.value = w.value;
+    if (w.constraint >= 0) {
+      a.index = w.constraint;
+      a.name = p_->constraints()[w.constraint].name;
+      s->multipliers[w.constraint] = mu[r];
+    } else {
+      a.index = -1;
+      a.name = std::string(w.upper ? "upper bound " : "lower bound ") + names[w.variable];
+    }
+    s->active.push_back(a);
+  }
+  s->analyses = p_->analyses();
+  s->adjoint_solves = p_->adjoint_solves();
+}
+
 MinimizerSummary GradientProjection::Run() {
   const auto t0 = std::chrono::steady_clock::now();
   MinimizerSummary s;
@@ -202,7 +271,6 @@ MinimizerSummary GradientProjection::Run() {
       break;
     }
     if (mu.size() > 0) penalty = std::max(penalty, 2.0 * mu.cwiseAbs().sum());
-    const double merit = x.cost + penalty * x.violation;
     // A projected gradient at rounding level (as many independent active constraints as
     // variables) gives no direction: the step is the constraint correction alone.
     const double pg2 =
@@ -214,39 +282,9 @@ MinimizerSummary GradientProjection::Run() {
       step = std::min(step, fraction * std::abs(x.cost) / pg2);
     Eigen::VectorXd db = -step * projected + correction;
     if (db.norm() > o_.max_step) db *= o_.max_step / db.norm();
-    bool accepted = false, full = true;
     Iterate trial;
-    auto acceptable = [&](const Iterate& t) {
-      const double decrease = step * pg2 + penalty * x.violation;
-      return t.cost + penalty * t.violation <= merit - 1e-4 * decrease;
-    };
-    for (int cut = 0; cut < 50 && !accepted; ++cut) {
-      const Eigen::VectorXd b_trial = Clamp(x.b + db.cwiseProduct(scale_));
-      if (EvaluateAt(b_trial, &trial, &why)) {
-        if (o_.verbose)
-          fmt::print("   trial cost {:.10g} viol {:.3g} merit {:.10g} vs {:.10g} |db| {:.3g}\n",
-                     trial.cost, trial.violation, trial.cost + penalty * trial.violation, merit,
-                     db.norm());
-        accepted = acceptable(trial);
-        // Second-order correction: the step along the tangent space leaves the curved active
-        // constraints; correct them once more at the trial point with the same N (one analysis,
-        // no gradients) before cutting the step.
-        if (!accepted && !rows.empty()) {
-          Iterate corrected;
-          if (EvaluateAt(Clamp(trial.b + SecondOrderCorrection(rows, N, trial)), &corrected,
-                         &why) &&
-              acceptable(corrected)) {
-            trial = corrected;
-            accepted = true;
-          }
-        }
-      }
-      if (!accepted) {
-        db *= 0.5;
-        step *= 0.5;
-        full = false;
-      }
-    }
+    bool full = true;
+    const bool accepted = LineSearch(x, rows, N, penalty, pg2, db, &step, &trial, &full);
     if (!accepted) {
       s.stop_reason = "no decrease of the merit function along the step (cut 50 times)";
       s.converged = x.violation <= o_.constraint_tolerance;
@@ -271,29 +309,7 @@ MinimizerSummary GradientProjection::Run() {
       break;
     }
   }
-  s.b = x.b;
-  s.cost = x.cost;
-  s.constraint_values = x.c;
-  s.max_violation = x.violation;
-  s.multipliers = Eigen::VectorXd::Zero(x.c.size());
-  const auto names = p_->variable_names();
-  for (size_t r = 0; r < rows.size(); ++r) {
-    const WorkingRow& w = rows[r];
-    ActiveConstraint a;
-    a.multiplier = mu[r];  // scaling each gradient by the variable scales leaves mu unchanged
-    a.value = w.value;
-    if (w.constraint >= 0) {
-      a.index = w.constraint;
-      a.name = p_->constraints()[w.constraint].name;
-      s.multipliers[w.constraint] = mu[r];
-    } else {
-      a.index = -1;
-      a.name = std::string(w.upper ? "upper bound " : "lower bound ") + names[w.variable];
-    }
-    s.active.push_back(a);
-  }
-  s.analyses = p_->analyses();
-  s.adjoint_solves = p_->adjoint_solves();
+  FillSummary(x, rows, mu, &s);
   s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "apps/commands.h"
+#include "apps/design_file.h"
 #include "apps/loaded_problem.h"
 #include "apps/model_builder.h"
 #include "apps/spec_node.h"
@@ -153,6 +154,7 @@ int RunGradientCheck(const LoadedProblem& p) {
 }  // namespace
 
 int RunCheck(const RunOptions& options) {
+  if (IsDesignFile(options.file)) return RunDesignCheck(options);
   const LoadedProblem p = LoadProblem(options.file, options.overrides);
   const ProblemSpec& s = p.spec;
   const dae::DescriptorModel& model = *p.model;

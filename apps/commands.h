@@ -46,6 +46,9 @@ struct DesignRunOptions {
   bool quiet = false;
 };
 int RunDesign(const DesignRunOptions& options);
+// dmoc check on a design file: the problem at its start design; with options.gradient every
+// functional's adjoint gradient against central differences (exit 1 above 1e-5 relative).
+int RunDesignCheck(const RunOptions& options);
 
 struct BatchOptions {
   std::string manifest;

@@ -1,6 +1,8 @@
 // dmoc design FILE: solve a mechanism design problem (docs/mechanism-design.md) with the
 // gradient projection or IPOPT and write summary.json and analyses.csv (the final design's
 // analyses over the input grid).
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -87,7 +89,76 @@ void WriteAnalyses(const std::string& path, const design::DesignProblem& p,
   }
 }
 
+// Largest |adjoint - central difference| over the design variables, relative to the gradient's
+// size but at least 1e-3 max(1, |psi|), above the differences' rounding noise (a gradient that
+// vanishes, as DS-5's bearing force at joint 1 does at the start design, is compared absolutely),
+// for one scalar (grid index j, or -1).
+double GradientError(const design::DesignProblem& p, design::DesignEvaluation* e,
+                     const design::Functional& f, int j) {
+  const Eigen::VectorXd adjoint = j < 0 ? e->Gradient(f) : e->PointGradient(f, j);
+  const Eigen::VectorXd q0 = e->analysis().points[0].q;
+  Eigen::VectorXd fd(adjoint.size());
+  for (int k = 0; k < adjoint.size(); ++k) {
+    const double h = 1e-6 * std::max(1.0, std::abs(e->b()[k]));
+    double values[2];
+    for (int side = 0; side < 2; ++side) {
+      Eigen::VectorXd b = e->b();
+      b[k] += side == 0 ? h : -h;
+      const design::DesignEvaluation ek(p.mechanism, p.grid, b, p.analysis, q0);
+      values[side] = j < 0 ? ek.Value(f) : ek.PointValues(f)[j];
+    }
+    fd[k] = (values[0] - values[1]) / (2 * h);
+  }
+  const double value = j < 0 ? e->Value(f) : e->PointValues(f)[j];
+  const double scale = std::max({adjoint.cwiseAbs().maxCoeff(), fd.cwiseAbs().maxCoeff(),
+                                 1e-3 * std::max(1.0, std::abs(value))});
+  return (adjoint - fd).cwiseAbs().maxCoeff() / scale;
+}
+
 }  // namespace
+
+int RunDesignCheck(const RunOptions& options) {
+  const design::DesignProblem p = ReadDesignFile(options.file, options.overrides);
+  design::DesignEvaluation e(p.mechanism, p.grid, p.start, p.analysis);
+  const auto& m = e.data();
+  fmt::print("design {} ({}): {} bodies, {} joints, {} drivers, {} points\n", p.id, options.file,
+             m.bodies.size(), m.joints.size(), m.drivers.size(), m.points.size());
+  for (int k = 0; k < p.num_variables(); ++k)
+    fmt::print("  {:<8} start {:<12.8g} bounds [{:g}, {:g}]\n", p.variable_names[k], p.start[k],
+               p.lower[k], p.upper[k]);
+  fmt::print("input grid: {} points from {:.6g}, {} ({}), alpha' = {:g}\n", p.grid.alphas.size(),
+             p.grid.alphas.front(), p.grid.periodic ? "periodic" : "end points included",
+             p.grid.periodic ? "periodic trapezoid" : "trapezoid", p.grid.rates.alpha_rate);
+  std::vector<std::pair<const design::Functional*, std::string>> all{{&p.cost, "cost"}};
+  for (const auto& c : p.constraints)
+    all.push_back({&c.functional, c.equality ? "= 0" : "<= 0"});
+  double worst = 0.0;
+  for (const auto& [f, role] : all) {
+    const bool grid = f->kind() == design::FunctionalKind::kGridPoint;
+    const double value = grid ? e.PointValues(*f).maxCoeff() : e.Value(*f);
+    std::string line = fmt::format("  {:<20} {:<5} {} {:.10g}", f->name(), role,
+                                   grid ? "max over the grid" : "value", value);
+    if (options.gradient) {
+      double error = 0.0;
+      if (grid) {
+        for (int j = 0; j < static_cast<int>(p.grid.alphas.size()); ++j)
+          error = std::max(error, GradientError(p, &e, *f, j));
+      } else {
+        error = GradientError(p, &e, *f, -1);
+      }
+      worst = std::max(worst, error);
+      line += fmt::format("   adjoint vs central differences {:.2g}", error);
+    }
+    fmt::print("{}\n", line);
+  }
+  if (options.gradient) {
+    constexpr double kTolerance = 1e-5;
+    fmt::print("gradient check: largest relative difference {:.2g} ({} {:g})\n", worst,
+               worst <= kTolerance ? "within" : "above", kTolerance);
+    if (worst > kTolerance) return kExitNumericalFailure;
+  }
+  return kExitOk;
+}
 
 int RunDesign(const DesignRunOptions& options) {
   const design::DesignProblem p = ReadDesignFile(options.file, options.overrides);

@@ -83,6 +83,19 @@ TEST(DesignFileTest, DesignCommandWritesSummaryAndAnalyses) {
   EXPECT_NE(csv.find(",P.x,P.y,deviation_above,deviation_below\n"), std::string::npos);
 }
 
+TEST(DesignFileTest, CheckGradientComparesEveryFunctional) {
+  for (const char* file : {"problems/ds-1.yaml", "problems/ds-5.yaml"}) {
+    const auto r = RunDmoc(std::string("check ") + file + " --gradient");
+    EXPECT_EQ(r.exit_code, 0) << file << ": " << r.out << r.err;
+    EXPECT_NE(r.out.find("gradient check: largest relative difference"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("(within 1e-05)"), std::string::npos) << r.out;
+  }
+  const auto r = RunDmoc("check problems/ds-1.yaml");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("deviation_above      <= 0  max over the grid"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("gradient check"), std::string::npos);
+}
+
 struct BadCase {
   std::string set;
   std::string message;

@@ -1,5 +1,5 @@
-// Batch manifests (README "Batch runs"): which problem files to run, with which overrides.
-// Two forms:
+// Batch manifests (apps/PROBLEM_FORMAT.md, "Batch manifests"): which problem files to run, with
+// which overrides. Two forms:
 //
 //   plain text, one job per line:   problems/pd-2b.yaml --set parameters.m=5 [--command simulate]
 //                                   (# starts a comment; quotes '...' or "..." group words)

@@ -21,15 +21,15 @@ namespace {
 // Above this the derivative checker's worst relative entry means a wrong Jacobian: its own
 // error is far below (O(h^4) truncation with h = 1e-3, derivative_checker.h).
 constexpr double kDerivativeTolerance = 1e-6;
-// At the files' tolerances (rtol ~1e-9) the adjoint gradient is good to ~1e-7 (README).
+// At the files' tolerances (rtol ~1e-9) the adjoint gradient is good to ~1e-7
+// (docs/design.md §4.5).
 constexpr double kGradientTolerance = 1e-5;
 constexpr double kTaylorSlopeTolerance = 0.3;
 // The differences are taken at most at this rtol (atol scaled alike) and with a restart at
 // every control node: J is smooth in c only to about its integration error, which central
-// differences divide by their step, and without restarts that error varies ~60x more with c.
-// Measured on PD-2b (cubic spline, N = 100, the file crosses its nodes): differences off by
-// 1.2e-5 at rtol 1e-11 without restarts, 2e-7 with them, where the two adjoint gradients agree
-// to 1e-9. The file's own integration is then compared with that checked gradient.
+// differences divide by their step, and without restarts that error varies far more with c
+// (docs/benchmarks.md §4). The file's own integration is then compared with that checked
+// gradient.
 constexpr double kGradientCheckRtol = 1e-11;
 // A gradient below this times max(1, |J|) vanishes (u* = 0 given as the guess: SM-1a, PD-2a):
 // there is nothing to divide by, and the check compares absolutely.

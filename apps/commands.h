@@ -1,4 +1,4 @@
-// The subcommands of dmoc (README "Command line"). Each returns the process exit code:
+// The subcommands of dmoc (README, "The command line"). Each returns the process exit code:
 //   0 success, 1 numerical failure (integration, optimiser), 2 invalid input (thrown as
 //   common::InputError and reported by main as one line).
 #pragma once

@@ -1,4 +1,4 @@
-// dmoc: the command line (README "Command line"). Parses the arguments with CLI11 and hands
+// dmoc: the command line (README, "The command line"). Parses the arguments with CLI11 and hands
 // over to apps/commands.h; every invalid input ends here as one line on stderr, exit code 2.
 #include <cstdio>
 #include <exception>

@@ -1,5 +1,5 @@
 // Reading a problem file (YAML; JSON is accepted as the YAML subset it is) into a ProblemSpec.
-// The format is documented in the README ("Problem files"). Reading is strict: unknown keys,
+// The format is documented in apps/PROBLEM_FORMAT.md. Reading is strict: unknown keys,
 // missing fields, wrong types, unknown names, non-positive masses and inertias, tf <= t0, NaN or
 // Inf all throw common::InputError with where = "<file>: <dotted path>".
 #pragma once

@@ -1,4 +1,4 @@
-// The contents of a problem file (README "Problem files"), parsed and validated but not yet
+// The contents of a problem file (apps/PROBLEM_FORMAT.md), parsed and validated but not yet
 // built into a model: plain data with every expression evaluated, every name checked against
 // the names the file defines, and the file path of every entry kept for later messages.
 //

@@ -1,5 +1,5 @@
 // The augmented (saddle-point) system of the descriptor equations at (q, v) and control u
-// (Suh eq. 4.15, DESIGN.md 1):
+// (Suh eq. 4.15, docs/design.md §2.2):
 //
 //     [ M      -Phi_q^T ] [ a      ]   [ f               ]
 //     [ Phi_q   0       ] [ lambda ] = [ -(Phi_q v)_q v  ]

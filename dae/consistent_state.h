@@ -1,5 +1,5 @@
-// Consistent initial values of the descriptor equations (DESIGN.md 1, Suh eq. 4.15). IDACalcIC
-// handles index 1 only, so the state is made consistent here in three steps:
+// Consistent initial values of the descriptor equations (docs/design.md §2.2, Suh eq. 4.15).
+// IDACalcIC handles index 1 only, so the state is made consistent here in three steps:
 //  1. positions: q = argmin 1/2 (q - q0)^T M (q - q0) subject to Phi(q) = 0, the held
 //     coordinates fixed (Gauss-Newton on the KKT conditions; its fixed point is the exact
 //     M-weighted projection because the first-order condition M (q - q0) = -Phi_q^T nu does not

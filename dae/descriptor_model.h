@@ -44,7 +44,7 @@ struct ModelData {
   // CalcDerivatives() (also fills the values above):
   SparseMatrix phi_q;          // nlambda x nq
   SparseMatrix phiT_lambda_q;  // nq x nq:      d/dq (Phi_q^T lambda), lambda as given
-  SparseMatrix phi_q_v_q;      // nlambda x nq: d/dq (Phi_q v)   (= Phidot_q of DESIGN 2.2)
+  SparseMatrix phi_q_v_q;      // nlambda x nq: d/dq (Phi_q v)   (= Phidot_q, docs/design.md §4.2)
   SparseMatrix f_q;            // nq x nq
   SparseMatrix f_v;            // nq x nq
   // Workspace owned by the model's implementation.

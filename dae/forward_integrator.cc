@@ -25,9 +25,8 @@ namespace dae {
 namespace {
 
 // IntegratorOptions::mu_weights_from_positions: mu's weight 1 / (c rtol |q|_inf + atol_mu).
-// Measured on the catalogue: c = 1 or 0.1 cost steps and lambda accuracy (MP-3a, PWL: 1.2e-6
-// relative instead of < 1e-6), c = 0.001 still fails CH-64 (swing control, merged segments);
-// 0.01 passes CH-2..64 and the accuracy tests.
+// A larger c costs steps and multiplier accuracy, a much smaller one brings back CH-64's
+// convergence failure; 0.01 passes CH-2..64 and the accuracy tests (docs/benchmarks.md §11).
 constexpr double kMuPositionScale = 0.01;
 
 

@@ -4,7 +4,7 @@
 
 namespace dae {
 
-// Which first-order form of the equations of motion IDAS integrates (DESIGN.md 1):
+// Which first-order form of the equations of motion IDAS integrates (docs/design.md §2.1):
 //  kIndex3: y = [q, v, lambda], F = [q' - v, M v' - Phi_q^T lambda - f, Phi]
 //  kGGL:    y = [q, v, lambda, mu], F = [q' - v + Phi_q^T mu, M v' - Phi_q^T lambda - f, Phi,
 //           Phi_q v] (Gear-Gupta-Leimkuhler stabilized index 2; mu = 0 on the exact solution)
@@ -14,7 +14,7 @@ const char* FormulationName(Formulation f);
 bool ParseFormulation(const std::string& name, Formulation* f);  // "index3" | "ggl"
 
 struct IntegratorOptions {
-  // The default is the formulation that measures best (README, "Forward integration").
+  // The default is the more accurate formulation (docs/benchmarks.md §2).
   Formulation formulation = Formulation::kGGL;
   double rtol = 1e-9;
   double atol = 1e-11;       // on q; velocities and multipliers get their own scaling
@@ -30,8 +30,9 @@ struct IntegratorOptions {
   // GGL's mu is zero on the exact solution and moves q by h G^T mu per step, so its Newton
   // convergence weight takes the positions' scale: w = 1 / (0.01 rtol |q|_inf + atol_mu)
   // instead of 1 / atol_mu. With 1 / atol_mu = 1e11 (rtol |q| ~ 3e-8 for the 32 m chain) the
-  // round-off of the Newton update (cond ~ N^2 / h^2) could not pass the test: CH-64 failed with
-  // IDA_CONV_FAIL at t = 0.03, h -> 1e-10. mu is not in the local error test; this only
+  // round-off of the Newton update (cond ~ N^2 / h^2) could not pass the test on the long chains
+  // (IDA_CONV_FAIL, ChainTest.PerComponentMuWeightsFailOnSixtyFourLinks). mu is not in the local
+  // error test; this only
   // decides when Newton has converged. (Doing the same for lambda, relative to |lambda|_inf, is
   // not needed and loses accuracy on small multipliers: the sliding masses' tie force.)
   bool mu_weights_from_positions = true;
@@ -39,10 +40,10 @@ struct IntegratorOptions {
   // k = 1 for the index-2 components (GGL: lambda, mu; index 3: v), k = 2 for index-3 lambda.
   // The classical scaling for BDF on higher-index DAEs (Hairer, Lubich, Roche 1989): the Newton
   // matrix is conditioned like 1/h^k in these components, so without it IDAS's small first
-  // steps cannot converge at tight tolerances (measured: README, "Forward integration").
+  // steps cannot converge at tight tolerances (docs/design.md §2.4, docs/benchmarks.md §2).
   bool scale_weights_by_step = true;
   // Whether the velocities enter the local error test. kAuto: yes, except index 3 without
-  // scale_weights_by_step (the seed's setting, DESIGN.md 1 table).
+  // scale_weights_by_step, whose unscaled velocities stall the first steps (docs/design.md §2.4).
   enum class VelocityErrorTest { kAuto, kInclude, kExclude };
   VelocityErrorTest velocity_error_test = VelocityErrorTest::kAuto;
   // IDAAdjInit: steps between adjoint checkpoints (record_for_adjoint). A segment with more
@@ -57,27 +58,20 @@ struct IntegratorOptions {
   // reproduce the forward steps and knows no stops but the segment end.) One integrator segment
   // then spans several control pieces (ForwardIntegrator::segment_breakpoints), and the
   // reported multipliers on it come from the augmented system at (q, v, u) (IDAS's lambda,
-  // interpolated across a kink of lambda', was off by 3.5e-6 of max |lambda| on MP-3a). Jumps
-  // of u always restart. ocp::'s adjoint handles both (merged segments of any length: IDAS's
-  // re-integration between checkpoints reproduces the recorded steps). The default keeps one
-  // segment per control interval: for a gradient (forward + adjoint) it is the cheaper one at
-  // the problem files' tolerances, since the backward solve across the nodes' kinks takes
-  // 1.4x the steps at 2.2 instead of 1.7 residuals per step (bench/forward_accuracy/
-  // forward_cost.md, "Gradient": PD-2b at the optimum 229M instructions with restarts, 276M
-  // merged with checkpoint_steps 5000, 356M with 100; MP-3b 474M / 654M / 872M).
-  // Measured (bench/forward_accuracy/forward_cost, PWL on 100 intervals, rtol 1e-9): a smooth
-  // control (u = 0) takes 4.5-7x fewer steps without restarts (PD-2b 3385 -> 487, MP-3b
-  // 3344 -> 724); where the slope jumps at every node (the solution's v'' jumps there) only
-  // 1.1-1.8x fewer (PD-2b 3377 -> 1904), J to 1e-8 relative either way. At rtol 1e-12 the kinks
-  // force steps ~1e-7 where the GGL Newton iteration no longer converges: MP-3b and CH-8 fail
-  // without restarts, not with them.
+  // interpolated across a kink of lambda', is less accurate). Jumps of u always restart.
+  // ocp::'s adjoint handles both (merged segments of any length: IDAS's re-integration between
+  // checkpoints reproduces the recorded steps). The default keeps one segment per control
+  // interval: with piecewise-linear control the backward solve across the nodes' kinks costs
+  // more than the restarts save, and at very tight tolerances (rtol 1e-12) the kinks force steps
+  // so small that the GGL Newton iteration no longer converges. For a control that is smooth at
+  // its nodes (the cubic spline) crossing is far cheaper, at the price of a J that is noisier
+  // in c (docs/design.md §2.3, docs/benchmarks.md §4; bench/forward_accuracy/forward_cost.md).
   bool restart_at_continuous_breakpoints = true;
   // The quadrature (QuadratureIntegrand) of each segment starts from the integral so far
   // instead of from 0, so IDAS's test rtol |Q| + atol applies to the whole integral rather than
-  // to one segment's part of it (100x tighter on 100 restarts). Measured, PD-2b, 100 restarts,
-  // running cost with ocp::'s scaling, rtol 1e-9: 3377 -> 2525 steps (2379 without a
-  // quadrature), MP-3b 3649 -> 3048; J relative error 2e-9 -> 4e-8. Off by default: ocp::'s
-  // scaling of the running cost and its gradient tests were tuned with per-segment integrals.
+  // to one segment's part of it (N times looser on N restarts): fewer steps, a less accurate J
+  // (bench/forward_accuracy/forward_cost.md). Off by default: ocp::'s scaling of the running
+  // cost (docs/design.md §3.2) and its gradient tests assume per-segment integrals.
   bool quadrature_across_segments = false;
 
   bool IsValid(std::string* error) const;

@@ -1,7 +1,7 @@
 // The sparse Newton matrices of the descriptor equations, assembled from one set of Jacobian
-// blocks ("mirrored Jacobian blocks", DESIGN.md 2.1): the forward matrix dF/dy + c_j dF/dy' of
-// either formulation and, in ocp::, the backward (adjoint) matrix are different arrangements of
-// the same blocks, so no Jacobian is written twice.
+// blocks ("mirrored Jacobian blocks", docs/design.md §2.1, §4.1): the forward matrix
+// dF/dy + c_j dF/dy' of either formulation and, in ocp::, the backward (adjoint) matrix are
+// different arrangements of the same blocks, so no Jacobian is written twice.
 //
 // Blocks at one point (q, v, lambda[, mu], u), M = diag(m) constant:
 //   G    = Phi_q                                   nlambda x nq
@@ -20,7 +20,7 @@
 //   [ K            c M - f_v   -G^T  0   ]
 //   [ G            0           0     0   ]
 //   [ Gv_q         G           0     0   ]
-// Backward (adjoint, DESIGN.md 2.2), yB = [p_q, r, p_lambda]:
+// Backward (adjoint in Suh's second-order form, docs/design.md §4.1), yB = [p_q, r, p_lambda]:
 //   [ c M + f_v^T  -I    0    ]
 //   [ K^T          c I   G^T  ]
 //   [ G            0     0    ]

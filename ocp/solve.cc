@@ -33,8 +33,8 @@ void Solve(const SolverOptions& options, const Problem& problem, SolverSummary* 
 
 namespace {
 bool StagedMethod(const SolverOptions& options) {
-  // Every method: the sweep through the stages measured MP-3b 6.8 -> 2.4 s, CH-2 4.2 -> 2.1 s
-  // at the same J (the sweep keeps no memory between stages; it restarts its Anderson history).
+  // Every method: the sweep gains from the stages as much as the others (it keeps no memory
+  // between stages; it restarts its Anderson history).
   return options.max_iterations > 0 && options.max_evaluations > 1;
 }
 }  // namespace

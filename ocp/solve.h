@@ -1,4 +1,4 @@
-// The one entry point for an optimal control problem (DESIGN.md 2.4):
+// The one entry point for an optimal control problem (docs/design.md §5):
 //
 //     Problem -> OcpObjective (forward + adjoint, integration tolerances from
 //                options.integrator) -> ocp::Minimize (options.method) -> final forward and
@@ -40,7 +40,7 @@ std::vector<double> DefaultOutputTimes(const Problem& problem);
 void Solve(const SolverOptions& options, const Problem& problem, SolverSummary* summary,
            Solution* solution);
 
-// Whether Solve runs the accuracy-continuation stage: accuracy_continuation on, method L-BFGS or Newton-CG,
+// Whether Solve runs the accuracy-continuation stage (any method): accuracy_continuation on,
 // continuation_rtol > integrator.rtol, gradient_tolerance < continuation_gradient_tolerance,
 // max_iterations > 0 and max_evaluations > 1.
 bool UsesAccuracyContinuation(const SolverOptions& options);
@@ -49,7 +49,7 @@ bool UsesAccuracyContinuation(const SolverOptions& options);
 // gradient_tolerance = continuation_gradient_tolerance.
 SolverOptions ContinuationStageOptions(const SolverOptions& options);
 // Whether Solve starts on a coarse grid: mesh_continuation_intervals > 0, at most half the
-// problem's intervals, method L-BFGS or Newton-CG, no warm start (initial coefficients given
+// problem's intervals (any method), no warm start (initial coefficients given
 // that differ from Problem::InitialCoefficients),
 // gradient_tolerance < mesh_continuation_gradient_tolerance, max_iterations > 0,
 // max_evaluations > 1.

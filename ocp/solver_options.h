@@ -14,10 +14,10 @@
 namespace ocp {
 
 enum class Method {
-  // Projected L-BFGS with a Wolfe line search, initial inverse Hessian gamma * G^-1 (lbfgsb.h).
+  // Projected L-BFGS with a Wolfe line search, initial inverse Hessian gamma * G^-1 (lbfgs.h).
   kLbfgs,
   // Suh's forward-backward sweep: c <- P(c - omega G^-1 dJ/dc), Anderson-accelerated by
-  // default (sweep_solver.h).
+  // default (sweep.h).
   kSweep,
   // Truncated Newton, trust region: G^-1-preconditioned Steihaug CG on Hessian-vector
   // products (newton_cg.h).
@@ -52,8 +52,8 @@ struct SolverOptions {
 
   // ---- L-BFGS ---------------------------------------------------------------------------------
   // Number of (s, y) pairs kept. Each costs two vectors and two dot products per iteration,
-  // nothing next to a simulation; measured on MP-3b / CH-2 (PWL, 50 intervals), 30 pairs need
-  // 97 / 175 evaluations where 10 need 162 / > 249.
+  // nothing next to a simulation, while the terminal penalties' many large eigenvalues need many
+  // pairs: 30 needs far fewer evaluations than 10 on MP-3b and CH-2 (docs/benchmarks.md §11).
   int lbfgs_memory = 30;
   // The Gauss-Newton model of the terminal penalties (objective.h, gauss_newton_preconditioner.h)
   // as L-BFGS's initial inverse Hessian instead of gamma G^-1 (the pairs cleared at each
@@ -61,8 +61,8 @@ struct SolverOptions {
   // rebuilt every gauss_newton_interval iterations, at one forward and one backward solve per
   // terminal residual each time; 0: off. Objectives without a model (Objective::GaussNewton
   // false) ignore it. Worth it where many terminal residuals make the Hessian's large
-  // eigenvalues (the chains), not on PD-2b / MP-3b (MP-3b, L-BFGS: 78 -> 33 iterations but
-  // 100 -> 231 backward solves). README "Gauss-Newton model" has the measurements.
+  // eigenvalues (the chains), not on PD-2b / MP-3b, where the rows cost more backward solves
+  // than the iterations they save (docs/design.md §5.5, docs/benchmarks.md §8).
   int gauss_newton_interval = 0;
 
   // ---- Line search (L-BFGS; Newton-CG at bounds and as fallback) --------------------------
@@ -85,7 +85,7 @@ struct SolverOptions {
   double sweep_relaxation = 1.0;
   // Halvings of omega allowed within one iteration before giving up (kLineSearchFailure).
   int sweep_max_halvings = 30;
-  // Anderson acceleration of the sweep (type II, Walker & Ni 2011; sweep_solver.h): the next
+  // Anderson acceleration of the sweep (type II, Walker & Ni 2011; sweep.h): the next
   // control combines the last sweep_anderson_memory sweeps so that the linearised stationarity
   // residual is least in the L2 norm; a combination that does not lower J is replaced by the
   // plain relaxed sweep and the history restarts. 0: the plain sweep only.
@@ -118,10 +118,9 @@ struct SolverOptions {
   // its own: noise floor, line-search failure), then continues from that point with
   // `integrator`, within what is left of max_iterations, max_evaluations and
   // time_limit_seconds. L-BFGS keeps its memory across the switch. Off when
-  // continuation_rtol <= integrator.rtol or gradient_tolerance >= the stage's tolerance. Measured (L-BFGS, rtol 1e-9, CPU time of ocp::Solve): MP-3b 4.7 -> 2.8 s
-  // (67 of 83 iterations at 1e-5, a gradient there costs 0.46 of one at 1e-9), PD-2b 0.27 ->
-  // 0.23 s, J the same to 1e-9 relative; stage rtol 1e-6 / 1e-4 and stage tolerance 1e-2 measured
-  // no better.
+  // continuation_rtol <= integrator.rtol or gradient_tolerance >= the stage's tolerance. Most
+  // iterations then run at the loose tolerance, where a gradient costs about half, and J ends
+  // the same (tests/ocp/continuation_test.cc; docs/design.md §5.6).
   bool accuracy_continuation = true;
   double continuation_rtol = 1e-5;
   double continuation_gradient_tolerance = 1e-3;
@@ -151,8 +150,8 @@ struct SolverOptions {
 
   // ---- Integration ----------------------------------------------------------------------------
   // Tolerances of the forward and backward solves behind each evaluation; an optimiser asked
-  // for 1e-6 in J needs integration tolerances around 1e-9 (DESIGN.md 3). Used by the problem
-  // that builds the Objective; the optimisers themselves do not read it.
+  // for 1e-6 in J needs integration tolerances around 1e-9 (docs/design.md §4.5). Used by the
+  // problem that builds the Objective; the optimisers themselves do not read it.
   dae::IntegratorOptions integrator;
 
   // True when every option is in range; otherwise false with *error naming the option and value.

@@ -1,5 +1,5 @@
 # MP-3a: two-link manipulator hanging from a ground pin, control cost only: u* = 0, J* = 0
-# (Suh 5.3, shared/PROBLEMS.md). shoulder.fx/fy: force of the ground on link1; elbow.fx/fy: force
+# (Suh 5.3, docs/catalogue.md §4). shoulder.fx/fy: force of the ground on link1; elbow.fx/fy: force
 # of link2 on link1.
 name: mp-3a
 description: "Two-link manipulator (Suh 5.3), cost u1^2 + u2^2: u* = 0, J* = 0"
@@ -42,7 +42,7 @@ cost:
 # gradient_tolerance 1e-6 on the relative stationarity norm s: near the optimum
 # J - J* ~ (s max(1, |J|))^2 / (2 mu), mu >= 1 the curvature in the control's L2 metric (the
 # u^2 weight), i.e. below 1e-8 of J, under the 1e-8 .. 1e-6 error of the 100-interval
-# control; rtol 1e-9 keeps J and its gradient accurate enough for s = 1e-6 (DESIGN.md 3).
+# control; rtol 1e-9 keeps J and its gradient accurate enough for s = 1e-6 (docs/design.md §4.5).
 solver:
   method: lbfgs
   max_iterations: 200

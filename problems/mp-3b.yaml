@@ -1,5 +1,5 @@
 # MP-3b: two-link manipulator swung to the horizontal and stopped there, with a reaction-force
-# cost (Suh 5.3, shared/PROBLEMS.md). shoulder.fx/fy: force of the ground on link1; elbow.fx/fy:
+# cost (Suh 5.3, docs/catalogue.md §4). shoulder.fx/fy: force of the ground on link1; elbow.fx/fy:
 # force of link2 on link1.
 name: mp-3b
 description: "Two-link manipulator (Suh 5.3), cost u^2 + 0.1 |joint forces|^2, swing to horizontal at rest"
@@ -47,18 +47,18 @@ cost:
       weight: alpha
     - {type: velocity, velocities: all, target: 0, weight: beta}
 # Control and solver: a cubic spline on 120 intervals, restarted at every node (the default),
-# gradient_tolerance 1e-8 on the relative stationarity norm. Measured against the reference
-# (README "Optimal control"): every column of the trajectory within 7.9e-7 of its largest value
-# over the whole horizon (u 7e-7; the spline's error falls as h^4 and sits where u turns fast,
-# near tf: N = 100 leaves u 3e-6 off), J 4.5e-9 off, in 1.1 .. 1.3 s. The piecewise-linear
-# control on 100 intervals took 1.3 .. 1.5 s with u 6e-4 off. Integrated straight across the
-# nodes the spline costs 0.4 .. 1.1 s, but whether L-BFGS then converges or stops with
-# NO_PROGRESS at a relative stationarity norm of 2e-6 .. 1.6e-5 turns on the last digit of atol:
-# without restarts J's noise is ~60x larger (apps/check_command.cc) and a line search sees it.
+# gradient_tolerance 1e-8 on the relative stationarity norm. Against the reference every column
+# of the trajectory is within 7.9e-7 of its largest value over the whole horizon (u 7e-7; the
+# spline's error falls as h^4 and sits where u turns fast, near tf: N = 100 leaves u 3e-6 off),
+# J 4.5e-9 off; the piecewise-linear control on 100 intervals leaves u 6e-4 off
+# (docs/benchmarks.md §5). Integrated straight across the nodes the spline is cheaper, but
+# whether L-BFGS then converges or stops with NO_PROGRESS at a relative stationarity norm of
+# 2e-6 .. 1.6e-5 turns on the last digit of atol: without restarts J is far noisier in c and a
+# line search sees it (docs/benchmarks.md §4).
 # L-BFGS converges in 90 .. 100 iterations (the terminal penalties make it ill-conditioned;
 # Newton-CG needs fewer iterations but more solves), within 200. J - J* ~ (s max(1, |J|))^2 /
 # (2 mu), mu >= 1 the curvature in the control's L2 metric, so gradient_tolerance 1e-8 is for u,
-# not for J; rtol 1e-9 keeps J and its gradient accurate enough for it (DESIGN.md 3).
+# not for J; rtol 1e-9 keeps J and its gradient accurate enough for it (docs/design.md §4.5).
 solver:
   method: lbfgs
   max_iterations: 200

@@ -1,5 +1,5 @@
 # PD-2a: simple pendulum, control cost only: u* = 0 (the rod swings freely), J* = 0
-# (Suh 5.2, shared/PROBLEMS.md). Multipliers pin.fx, pin.fy: force of the ground on the rod.
+# (Suh 5.2, docs/catalogue.md §3). Multipliers pin.fx, pin.fy: force of the ground on the rod.
 name: pd-2a
 description: Simple pendulum (Suh 5.2), cost u^2, no terminal penalty
 parameters:
@@ -34,7 +34,7 @@ cost:
 # gradient_tolerance 1e-6 on the relative stationarity norm s: near the optimum
 # J - J* ~ (s max(1, |J|))^2 / (2 mu), mu >= 1 the curvature in the control's L2 metric (the
 # u^2 weight), i.e. below 1e-8 of J, under the 1e-8 .. 1e-6 error of the 100-interval
-# control; rtol 1e-9 keeps J and its gradient accurate enough for s = 1e-6 (DESIGN.md 3).
+# control; rtol 1e-9 keeps J and its gradient accurate enough for s = 1e-6 (docs/design.md §4.5).
 solver:
   method: lbfgs
   max_iterations: 200

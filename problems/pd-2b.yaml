@@ -1,5 +1,5 @@
 # PD-2b: simple pendulum with a reaction-force cost and a terminal penalty (Suh 5.2,
-# shared/PROBLEMS.md). Multipliers pin.fx, pin.fy are the force the ground exerts on the rod.
+# docs/catalogue.md §3). Multipliers pin.fx, pin.fy are the force the ground exerts on the rod.
 name: pd-2b
 description: Simple pendulum (Suh 5.2), cost u^2 + |pin force|^2, swing to theta = -1.57 at rest
 parameters:
@@ -42,9 +42,10 @@ cost:
 # Control and solver: a cubic spline integrated straight across its nodes (it is C2 there, so
 # no restart, no re-projection of the adjoint; checkpoint_steps 1000 keeps the whole horizon,
 # ~530 steps at the initial guess, in one checkpoint interval: IDAS allocates that many points
-# per objective, and 5000 cost 29.5 ms against 25 ms a solve, same J). Measured against the piecewise-linear control with a restart at
-# every node (README "Optimal control"): 27 ms instead of 205 ms, and the trajectories match the
-# minimal-coordinate reference to 6e-8 of their largest values instead of 9e-5 (J 1e-10 off).
+# per objective, so a much larger interval costs time for nothing). Against the piecewise-linear
+# control with a restart at every node it solves several times faster, and the trajectories match
+# the minimal-coordinate reference to 6e-8 of their largest values instead of 9e-5 (J 1e-10
+# off; docs/benchmarks.md §4, §5).
 # gradient_tolerance 1e-8 on the relative stationarity norm s, because the flat directions of
 # J (which move u but hardly J) converge last: at 1e-6 u is still 8e-5 off, at 1e-7 4e-6. L-BFGS
 # converges in 8 iterations; rtol 1e-9 keeps J and its gradient accurate enough for that.

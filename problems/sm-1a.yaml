@@ -1,5 +1,5 @@
 # SM-1a: two sliding masses on springs, constrained to equal displacement (Suh 5.1,
-# shared/PROBLEMS.md). Each mass slides along x on a translational guide; its spring is a
+# docs/catalogue.md §2). Each mass slides along x on a translational guide; its spring is a
 # zero-length spring to the ground origin (on the guide line), so it pulls with -k x.
 # The tie is Phi = mass1.x - mass2.x = 0 (Suh prints x2 - x1: tie.f is minus his lambda; the
 # cost squares it). guideK.fn carries the weight m_K g.
@@ -33,7 +33,7 @@ cost:
 # gradient_tolerance 1e-6 on the relative stationarity norm s: near the optimum
 # J - J* ~ (s max(1, |J|))^2 / (2 mu), mu >= 1 the curvature in the control's L2 metric (the
 # u^2 weight), i.e. below 1e-8 of J, under the 1e-8 .. 1e-6 error of the 100-interval
-# control; rtol 1e-9 keeps J and its gradient accurate enough for s = 1e-6 (DESIGN.md 3).
+# control; rtol 1e-9 keeps J and its gradient accurate enough for s = 1e-6 (docs/design.md §4.5).
 solver:
   method: lbfgs
   max_iterations: 200

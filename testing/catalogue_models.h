@@ -1,8 +1,8 @@
-// The descriptor models of the problem catalogue (shared PROBLEMS.md), built in code for tests,
+// The descriptor models of the problem catalogue (docs/catalogue.md), built in code for tests,
 // benchmarks and examples. Every function returns a finalized model with gravity (0, -9.81) and
 // the initial state of the bodies set (q0 and v0 on the constraint manifold). Links are uniform
 // rods along their body x axis: half-length l, inertia m l^2 / 3 about the centre (as in
-// PROBLEMS.md), centre of mass at distance l from the proximal pin.
+// docs/catalogue.md), centre of mass at distance l from the proximal pin.
 //
 // Sign of the multipliers: with M q'' - Phi_q^T lambda = f, a joint Phi = (point on body i) -
 // (point on body j) has multipliers = force of body j on body i. The ground pins are written

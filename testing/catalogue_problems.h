@@ -1,4 +1,4 @@
-// The optimal control problems of the catalogue (shared PROBLEMS.md) built in code, on the
+// The optimal control problems of the catalogue (docs/catalogue.md) built in code, on the
 // models of testing/catalogue_models.h: for tests, benchmarks and examples (the problem files under
 // problems/ say the same in YAML).
 //
@@ -7,7 +7,7 @@
 //   MP-3a, MP-3b          two-link manipulator (Suh 5.3)
 //   CH-<n>                n-link chain (scaling benchmark), e.g. "CH-8"
 //
-// Costs as PROBLEMS.md: J = h + 1/2 integral r dt with r and h of the tables there.
+// Costs as docs/catalogue.md: J = h + 1/2 integral r dt with r and h of the tables there.
 #pragma once
 
 #include <string>
@@ -27,7 +27,7 @@ Problem MakeCatalogueProblem(const std::string& id,
                              ControlKind kind = ControlKind::kPiecewiseLinear,
                              int intervals = 100);
 
-// The reference optimum J* of PROBLEMS.md ("Reference values", minimal-coordinate Pontryagin
+// The reference optimum J* of docs/catalogue.md (§6, minimal-coordinate Pontryagin
 // solutions, continuous controls), or NaN where the catalogue gives none (CH).
 double CatalogueReferenceCost(const std::string& id);
 

@@ -1,4 +1,4 @@
-// MP-3b in minimal coordinates, written for the collocation baseline (PROBLEMS.md, MP).
+// MP-3b in minimal coordinates, written for the collocation baseline (docs/catalogue.md §4).
 //
 // Two uniform links, masses m1, m2, half-lengths l1, l2, centroidal inertias Ji = mi li^2 / 3,
 // absolute angles th1, th2, absolute torques u1 (on link 1), u2 (on link 2).
@@ -37,7 +37,7 @@ struct ArmModel {
   static constexpr double kLambdaWeight = 0.1;
   static constexpr double kAlpha = 100.0;
   static constexpr double kBeta = 100.0;
-  static constexpr double kReferenceJ = 92.147570313;  // PROBLEMS.md, reference values.
+  static constexpr double kReferenceJ = 92.147570313;  // docs/catalogue.md §6.
 
   static void InitialState(double* x) {
     x[0] = -M_PI / 3.0;

@@ -137,7 +137,7 @@ void CheckArguments(int N, int repetitions) {
                                 " < 1");
 }
 
-// Catalogue ids are lower case in file names ("pd-2b"), upper case in PROBLEMS.md ("PD-2b").
+// Catalogue ids are lower case in file names ("pd-2b"), upper case in docs/catalogue.md ("PD-2b").
 std::string Lower(std::string id) {
   for (char& c : id) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return id;

@@ -11,7 +11,7 @@
 // The dynamics are written here from the catalogue in minimal coordinates (pendulum_model.h,
 // arm_model.h); nothing is shared with dae/, ocp/ or problems/.
 //
-// Problem ids: "pd-2b", "mp-3b" (PROBLEMS.md; case does not matter). Unknown ids and N < 1 or repetitions < 1 throw
+// Problem ids: "pd-2b", "mp-3b" (docs/catalogue.md; case does not matter). Unknown ids and N < 1 or repetitions < 1 throw
 // std::invalid_argument; an IPOPT failure is reported in BaselineResult::status.
 #ifndef DMOC_BENCH_BASELINES_COLLOCATION_H_
 #define DMOC_BENCH_BASELINES_COLLOCATION_H_
@@ -31,7 +31,7 @@ struct BaselineResult {
   int nu = 0;
   bool converged = false;   // IPOPT returned Solve_Succeeded
   std::string status;       // IPOPT's return status, by name
-  double J_reference = 0.0;  // J* of the catalogue (PROBLEMS.md, reference values)
+  double J_reference = 0.0;  // J* of the catalogue (docs/catalogue.md §6)
   std::vector<double> all_seconds;  // wall time of every timed repetition
   double cpu_seconds = 0.0;  // median process CPU time of one solve (less sensitive to load)
 };

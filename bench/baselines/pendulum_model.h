@@ -1,4 +1,4 @@
-// PD-2b in minimal coordinates, written for the collocation baseline (PROBLEMS.md, PD).
+// PD-2b in minimal coordinates, written for the collocation baseline (docs/catalogue.md §3).
 //
 // Uniform rod, mass m, half-length l (centre of mass at l from the ground pin), I = m l^2 / 3.
 // State x = (theta, omega), control u (torque on the rod). Pin inertia I + m l^2 = 4/3 m l^2:
@@ -28,7 +28,7 @@ struct PendulumModel {
   static constexpr double kThetaTarget = -1.57;
   static constexpr double kAlpha = 100.0;
   static constexpr double kBeta = 100.0;
-  static constexpr double kReferenceJ = 4909.7387614;  // PROBLEMS.md, reference values.
+  static constexpr double kReferenceJ = 4909.7387614;  // docs/catalogue.md §6.
 
   static void InitialState(double* x) {
     x[0] = -0.5236;

@@ -1,5 +1,5 @@
 # Accuracy of the forward integration against the minimal-coordinate models, both formulations,
-# several tolerances: the table in the README ("Forward integration") comes from this program.
+# several tolerances: bench/results/forward_accuracy.md (docs/benchmarks.md §2) is its output.
 if(TARGET dmoc_problems)
   add_executable(forward_accuracy forward_accuracy.cc)
   target_link_libraries(forward_accuracy PRIVATE dmoc_testing dmoc_problems)

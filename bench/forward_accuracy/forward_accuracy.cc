@@ -1,7 +1,7 @@
 // Forward accuracy of the descriptor integration against the minimal-coordinate models
 // (CVODE at rtol 1e-13): max theta error, max lambda error relative to max |lambda|, constraint
 // drift, steps and failures, for both formulations with their default settings (atol = rtol/100).
-// Prints a Markdown table; the README's forward-accuracy table is its output.
+// Prints a Markdown table: bench/results/forward_accuracy.md (docs/benchmarks.md §2).
 #include <cmath>
 #include <cstdio>
 #include <functional>

@@ -50,7 +50,7 @@ struct CaseOptions {
 
 // The problem file of a case.
 std::string ProblemFile(const CaseOptions& options);
-// "pd-2b" -> "PD-2b" (the ids of PROBLEMS.md and of the reference solver).
+// "pd-2b" -> "PD-2b" (the ids of docs/catalogue.md and of the reference solver).
 std::string CatalogueId(const std::string& file_id);
 
 // Runs the case and returns its results as JSON ("ok": false with "error" on failure; invalid

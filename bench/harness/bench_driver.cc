@@ -45,13 +45,13 @@ constexpr int kScalingIntervals = 100;
 // 10x looser tolerance, then the index-3 formulation.
 const std::vector<const char*> kFallbacks = {"solver.integrator.rtol=1e-8",
                                              "solver.integrator.formulation=index3"};
-// The baseline comparisons of the brief: PD-2b with N = 100, MP-3b with N = 200.
+// The baseline comparisons: PD-2b with N = 100, MP-3b with N = 200 (the collocation grids).
 const std::vector<std::pair<std::string, int>> kBaselines = {{"pd-2b", 100}, {"mp-3b", 200}};
 const std::vector<std::pair<std::string, int>> kQuickBaselines = {{"pd-2b", 100}};
-// dmoc a second time beside IPOPT, at settings for the brief's target accuracy (1e-6 in J)
+// dmoc a second time beside IPOPT, at settings for a target accuracy of 1e-6 in J
 // instead of the file's (which aim at u to 1e-6 of the reference over the whole horizon):
 // the spline on 20 intervals, stationarity 1e-5 (J - J* ~ (s |J|)^2 / 2 mu), rtol 1e-7. Chosen
-// by one-off solves (README "Performance"); the run measures the J error they reach.
+// by trial solves; the run measures the J error they reach (docs/benchmarks.md §7).
 const std::vector<std::string> kJAccuracySettings = {
     "control.intervals=20", "solver.gradient_tolerance=1e-5", "solver.integrator.rtol=1e-7",
     "solver.integrator.atol=1e-9"};

@@ -13,7 +13,7 @@
 //           exactly), and, when the file's solve took at most core_solve_limit_seconds,
 //           ocp::Solve of the code-built problem with the file's solver options from the
 //           file's initial guess, its status and J.
-//   ref     J* of PROBLEMS.md, or the reference solver's J (CH-2, CH-4), as the accuracy.
+//   ref     J* of docs/catalogue.md §6, or the reference solver's J (CH-2, CH-4), as the accuracy.
 //   batch   `dmoc batch` of every file (catalogue order, the files' own settings) with --jobs 1
 //           and --jobs 2: wall-time ratio, the best ratio two threads allow with these jobs
 //           (max(longest, sum / 2) / sum), and J of every job against the other run and the

@@ -1,4 +1,4 @@
-// The adjoint DAE of the descriptor equations (DESIGN.md 2.1), for either formulation, built
+// The adjoint DAE of the descriptor equations (docs/design.md §4.1), for either formulation, built
 // from the forward Jacobian blocks (dae/newton_matrix.h) and nothing else.
 //
 // Forward residual F(y', y, u) = 0, y = [q, v, lambda] (kIndex3) or [q, v, lambda, mu] (kGGL):
@@ -58,7 +58,7 @@ class AdjointDae {
   // With recompute_lambda, lambda is not taken from y but from the augmented system at (q, v, u)
   // (ForwardLambda, augmented_system.h): the adjoint (index 2 in a_mu for GGL, index 3 in
   // a_lambda) effectively differentiates g_lambda(lambda(t)), and IDAS's interpolated lambda is
-  // too rough for that (4x more backward steps on PD-2b, README "Adjoint").
+  // too rough for that: it costs many more backward steps (docs/design.md §2.5).
   void SetForwardPoint(const double* y, const Eigen::VectorXd& u);
   void SetForwardPoint(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                        const Eigen::VectorXd& lambda, const Eigen::VectorXd* mu,

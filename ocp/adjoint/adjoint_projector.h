@@ -1,4 +1,5 @@
-// Consistent values of the adjoint at the final time and at control breakpoints (DESIGN.md 2.2).
+// Consistent values of the adjoint at the final time and at control breakpoints
+// (docs/design.md §4.2, §4.3).
 //
 // From the boundary term of the Lagrangian, h_q dq + h_v dv + a_q^T dq + a_v^T M dv = 0 for all
 // admissible variations (G dq = 0, G dv + Gv_q dq = 0, G = Phi_q, Gv_q = (Phi_q v)_q = Phidot_q):

@@ -1,5 +1,5 @@
 // The backward (adjoint) integration with IDAS and the exact gradient of J with respect to the
-// control coefficients (DESIGN.md 2.1 - 2.3):
+// control coefficients (docs/design.md §4):
 //
 //     dJ/dc_k = integral (g_u - a_v^T B) phi_k dt
 //
@@ -11,7 +11,7 @@
 // k = last..0 one backward problem lives on segment_memory(k) (IDACreateB once, then
 // IDAReInitB / IDAQuadReInitB on later evaluations):
 //   1. its final value at the segment end: at tf the consistent terminal conditions, at an
-//      interior node the re-projection of the right-limit value a(t_b+) (terminal_conditions.h);
+//      interior node the re-projection of the right-limit value a(t_b+) (adjoint_projector.h);
 //   2. IDASolveB to the segment begin with the adjoint DAE of adjoint_dae.h (sparse KLU Newton
 //      matrix assembled from the forward blocks, transposed), algebraic parts out of the error
 //      test, tolerances like the forward's scaled by the adjoint's magnitude;
@@ -24,8 +24,8 @@
 //      from the segment end, so IDAGetQuadB returns +integral).
 // The part integral g_u phi_k dt is exact instead: the control terms are weighted squares,
 // g_u = W (u - u_target), so it is W (G c - u_target G 1) with the Gram matrix G. (Integrated
-// by IDAS, this polynomial with an absolute tolerance and a zero start at every node forced
-// 1e-6 steps at order 1 on SM-1a, where a = 0: 9e4 steps per segment.)
+// by IDAS, this polynomial, with an absolute tolerance and a zero start at every node, forces
+// tiny order-1 steps where the adjoint itself is zero.)
 // The first backward step after a restart is the fragile one: a failed segment is retried with
 // other first steps (AdjointResult::attempts). Numerical trouble is reported in AdjointResult,
 // never thrown.
@@ -57,8 +57,7 @@ struct AdjointOptions {
   double atol = 0.0;
   // Integrate the gradient with IDAS's backward quadrature, in its error test. Off by default
   // (Gauss-Legendre per control piece from the dense output, 3, above): with an absolute
-  // tolerance from a zero start at every node the error test forced steps ~1e-6 at order 1
-  // (SM-1b: 4.6e4 steps per segment).
+  // tolerance from a zero start at every node the error test forces tiny steps at order 1.
   bool quadrature_error_control = false;
 };
 

@@ -6,9 +6,9 @@
 //
 // through the Schur complement S = Phi_q M^-1 Phi_q^T: dae::AugmentedSolver (S refilled in place
 // from a product list, LDL^T analysed once, no allocation per call), with the general sparse
-// product as a fallback when that solver reports S singular (the old path: it returns whatever
-// the factorization gives, as before). Called at every quadrature and adjoint residual point,
-// so its cost matters (was 24 % of a PD-2b gradient with S rebuilt by a sparse product).
+// product as a fallback when that solver reports S singular (SolveGeneral: it returns whatever
+// the factorization gives). Called at every quadrature and adjoint residual point, so its cost
+// matters: S is never rebuilt by a sparse product on the fast path.
 // ocp:: evaluates every lambda-dependent quantity (running cost, adjoint residual, terminal
 // conditions) with these multipliers instead of IDAS's: IDAS keeps lambda out of its error test
 // and its first tiny steps after a restart see a Newton matrix conditioned like 1/h^2 (GGL) or

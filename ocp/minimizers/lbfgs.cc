@@ -19,8 +19,7 @@ constexpr double kMinCurvatureRatio = 1e-8;
 // A reduced pair is skipped when its cosine s^T y / (|s| |y|) is below this.
 constexpr double kMinReducedCosine = 1e-12;
 // Wolfe c2 of a steepest-descent step (empty memory): its length is a guess, and a nearly
-// exact line minimum makes the first pair, and with it gamma, right (measured: LQ test problem
-// 11 -> 6 evaluations, pendulum swing 45 -> 40).
+// exact line minimum makes the first pair, and with it gamma, right (docs/benchmarks.md §11).
 constexpr double kFirstStepCurvature = 0.1;
 
 class LbfgsMemory {
@@ -146,8 +145,8 @@ void MinimizeLbfgs(const SolverOptions& options, Objective* objective, Eigen::Ve
 
   GaussNewtonSchedule gauss_newton(options.gauss_newton_interval);
   while (!monitor.StopBeforeIteration(f, gradient_norm)) {
-    // The pairs corrected the old model; on top of a new one they did harm (CH-8 kept: 167
-    // iterations, 42 s; cleared: 41 iterations, 21 s).
+    // The pairs corrected the previous model; on top of a new one they do harm, so a rebuilt
+    // model starts a fresh memory (docs/design.md §5.5).
     if (gauss_newton.Update(objective, x) != GaussNewtonSchedule::Event::kUnchanged)
       memory.Clear();
     const GaussNewtonPreconditioner* model = gauss_newton.model();

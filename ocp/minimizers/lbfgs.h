@@ -8,11 +8,11 @@
 // rather than the newest pair's: an optimal control Hessian is G times a bulk plus a compact
 // part (here the terminal penalties), each pair's gamma is an inverse Rayleigh quotient, and H0
 // should be the inverse of the bulk, the smallest curvature seen, while the pairs carry the
-// large eigenvalues (measured: MP-3b 120 -> 96 evaluations, PD-2b 11 -> 10). Until a pair exists
-// (and after a reset) the step is the L2 steepest descent -G^-1 g with first trial
-// t0 = min(1, 1 / ||G^-1 g||_G) and a tight curvature condition c2 = min(c2, 0.1) (a nearly
-// exact line minimum gives a first pair worth keeping); afterwards t0 = 1. The step length
-// satisfies the strong Wolfe conditions (wolfe_line_search.h); a pair with
+// large eigenvalues (fewer evaluations than the newest pair's gamma, docs/benchmarks.md §11).
+// Until a pair exists (and after a reset) the step is the L2 steepest descent -G^-1 g with
+// first trial t0 = min(1, 1 / ||G^-1 g||_G) and a tight curvature condition c2 = min(c2, 0.1)
+// (a nearly exact line minimum gives a first pair worth keeping); afterwards t0 = 1. The step
+// length satisfies the strong Wolfe conditions (wolfe_line_search.h); a pair with
 // s^T y <= 1e-8 |g^T s| is not stored.
 //
 // With bounds (two-metric projection, Bertsekas; L-BFGS-B's active set without its Cauchy

@@ -1,7 +1,7 @@
 // The one entry point of the optimisers: minimise J(c) over the box of the objective's bounds,
 // starting from *c (projected onto the bounds), with the method of options.method:
-//   kLbfgs    projected L-BFGS in the G metric, strong Wolfe line search   (lbfgsb.h)
-//   kSweep    Suh's relaxed forward-backward sweep                        (sweep_solver.h)
+//   kLbfgs    projected L-BFGS in the G metric, strong Wolfe line search   (lbfgs.h)
+//   kSweep    Suh's relaxed forward-backward sweep                        (sweep.h)
 //   kNewtonCg truncated Newton, trust region, G^-1-preconditioned CG      (newton_cg.h)
 // On return *c is the best accepted point and *summary says how the solve ended.
 // Invalid options, a c of the wrong size or inconsistent bounds throw common::InputError;

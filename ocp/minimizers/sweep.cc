@@ -17,9 +17,8 @@ namespace {
 // A history column whose part orthogonal to the newer columns is below this fraction of its
 // length is (nearly) their combination: it and all older columns are dropped. Gradient
 // differences carry the integration error of two solves, so a nearly dependent column is
-// mostly noise that gamma ~ 1 / (that fraction) would amplify into a wild step. Measured
-// (evaluations MP-3b / CH-2): 1e-8: 191 / 163, 1e-4: 171 / 223, 1e-3: 124 / 117,
-// 3e-3: 135 / 115, 1e-2: 143 / 151; SM-1c, PD-2b and the analytic quadratics do not notice.
+// mostly noise that gamma ~ 1 / (that fraction) would amplify into a wild step. 1e-3 needs the
+// fewest evaluations on MP-3b and CH-2 among 1e-8 .. 1e-2 (docs/benchmarks.md §11).
 constexpr double kDropTolerance = 1e-3;
 // The plain sweep's omega grows by this after a sweep accepted without halving.
 constexpr double kRelaxationGrowth = 1.5;

@@ -31,7 +31,7 @@
 //    through J(0), J'(0) = -||r||^2 and J(omega), within [0.01, 0.5] omega (halving needs
 //    log2(omega kappa) trials).
 //
-// Safeguard of the plain sweep (as before): when the trial raises J (or the evaluation fails)
+// Safeguard of the plain sweep: when the trial raises J (or the evaluation fails)
 // it is rejected and omega halved (cut, above), up to sweep_max_halvings times per iteration;
 // past time_limit_seconds the solve ends with the last accepted point (kTimeLimit). Stops on the
 // same tests as the other methods (solver_options.h).

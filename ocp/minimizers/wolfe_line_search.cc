@@ -33,7 +33,7 @@ constexpr double kMaxExtrapolation = 4.0;
 // ... or up to t + 100 (t - t_prev) when phi' grew from t_prev to t (phi convex there), so the
 // cubic is a model worth following: a first step whose length is a guess (L-BFGS's steepest
 // descent, 1 / ||G^-1 g||_G) then reaches the line minimum in one extrapolation instead of one
-// per factor 4 (measured: PD-2b's first step 4 -> 3 trials, 0.0064 -> 0.23 in one jump).
+// per factor 4.
 constexpr double kMaxModelExtrapolation = 100.0;
 // A bracket this narrow relative to the step cannot be resolved in double precision.
 constexpr double kRelativeBracketWidth = 1e-12;

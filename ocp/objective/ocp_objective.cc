@@ -137,7 +137,7 @@ bool OcpObjective::GaussNewton(const Eigen::VectorXd& c, GaussNewtonModel* model
   // integrators, its own recording at c), on a borrowed thread when one is free, else here
   // after the first half. Always in two halves: an adjoint solve's rounding depends on the
   // solver's history (CH-4: rows 6e-7 apart on a fresh solver), so the result must not depend
-  // on whether a thread was free (threads_test.cc). Without a budget, one recording as before.
+  // on whether a thread was free (threads_test.cc). Without a budget, one recording for all.
   const int rows = static_cast<int>(residuals.size());
   GaussNewtonRows first, second;
   if (!thread_budget_ || rows < 2) {

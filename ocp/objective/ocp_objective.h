@@ -45,9 +45,9 @@ class OcpObjective : public Objective {
   // direction of the constraint manifold's tangent space (GaussNewtonFunctionals in the .cc),
   // all on one new forward recording at c made without the
   // running-cost quadrature: IDAS re-solves a backward problem on a recording whose
-  // checkpoints carry an error-controlled quadrature only once; on the second pass its
-  // re-integration of the last checkpoint interval overran the interval's storage (a crash
-  // inside IDASolveB, found with valgrind; a recording without it serves any number of passes).
+  // checkpoints carry an error-controlled quadrature only once; on a second pass its
+  // re-integration of the last checkpoint interval overruns the interval's storage (a crash
+  // inside IDASolveB; a recording without it serves any number of passes).
   // With a thread budget (set_thread_budget) the rows come in two halves on two recordings, the
   // second on a helper objective, on a borrowed thread when one is free (the .cc says why
   // always two).
@@ -84,7 +84,7 @@ class OcpObjective : public Objective {
   // The running-cost scale taken at the first evaluation (0 before it), which floors every later
   // scale. A continuation stage hands it to the next stage's fresh objective, so a stage that
   // starts at a zero optimum (J ~ 0: SM-1a/b) keeps the problem's scale instead of taking ~1e-24
-  // there and resolving the rounding noise of lambda^2 (SM-1b took 26 s instead of 0.3).
+  // there and resolving the rounding noise of lambda^2 at great cost (docs/design.md §3.2).
   double first_running_cost_scale() const { return evaluator_->running_quadrature().first_scale(); }
   void set_first_running_cost_scale(double scale) {
     evaluator_->running_quadrature().set_first_scale(scale);

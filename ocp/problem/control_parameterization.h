@@ -1,4 +1,5 @@
-// Control parameterisation on a uniform grid t0 = t_0 < t_1 < ... < t_N = tf (DESIGN.md 2.3):
+// Control parameterisation on a uniform grid t0 = t_0 < t_1 < ... < t_N = tf
+// (docs/design.md §3.3):
 //
 //     u(t) = sum_k c_k phi_k(t)
 //
@@ -12,8 +13,9 @@
 //                      s^3/6. c_k is not a value of u (u(t_k) = (c_k + 4 c_{k+1} + c_{k+2}) / 6).
 //
 // Coefficient layout (both kinds): c[k * nu + j] is coefficient k of input j.
-// Every interior node t_1..t_{N-1} is a breakpoint of the ControlFunction, so the forward and
-// the adjoint integrations restart there and segment k of the integration is interval k.
+// Every interior node t_1..t_{N-1} is a breakpoint of the ControlFunction: by default the
+// forward and the adjoint integrations restart there and segment k of the integration is
+// interval k; where u is continuous they may cross it instead (docs/design.md §2.3).
 //
 // Box bounds per input map to bounds per coefficient; for every kind they bound u(t) itself
 // (u on an interval is a convex combination of its active coefficients: the B-splines are

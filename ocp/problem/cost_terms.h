@@ -1,4 +1,4 @@
-// Cost terms of an optimal control problem (PROBLEMS.md conventions):
+// Cost terms of an optimal control problem (docs/design.md §3.1):
 //
 //     J = h(q(tf), v(tf)) + 1/2 * integral_t0^tf r(q, v, lambda, u) dt
 //
@@ -9,8 +9,8 @@
 //     terminal: h_term = 1/2 sum_i w_i (x[k_i](tf) - x_target_i)^2,   x one of q, v
 //
 // With g := r / 2 (the integrand of J) both kinds have the same gradient w_i (x - x_target),
-// which is what the adjoint needs: g_q, g_v, g_lambda, g_u (DESIGN.md 2.1, 2.3) and h_q, h_v
-// (the terminal conditions, DESIGN.md 2.2). Weights are >= 0, so J >= 0.
+// which is what the adjoint needs: g_q, g_v, g_lambda, g_u (docs/design.md §4.1, §4.4) and h_q,
+// h_v (the terminal conditions, docs/design.md §4.2). Weights are >= 0, so J >= 0.
 #pragma once
 
 #include <string>

@@ -1,12 +1,12 @@
-// An optimal control problem on a descriptor multibody model (DESIGN.md 2):
+// An optimal control problem on a descriptor multibody model (docs/design.md §3):
 //
 //     minimise J(c) = h(q(tf), v(tf)) + 1/2 * integral_t0^tf r(q, v, lambda, u) dt
 //     subject to   M q'' - Phi_q^T lambda = f(q, q', u),  Phi(q) = 0,
 //                  q(t0), q'(t0) given (made consistent), u(t) = sum_k c_k phi_k(t),
 //                  lower <= c <= upper.
 //
-// The running terms are the r inside the one-half (PROBLEMS.md); the terminal terms already
-// carry their own 1/2 (cost_terms.h). t0 and tf are fixed, the final state is free.
+// The running terms are the r inside the one-half (docs/catalogue.md §1); the terminal terms
+// already carry their own 1/2 (cost_terms.h). t0 and tf are fixed, the final state is free.
 #pragma once
 
 #include <memory>

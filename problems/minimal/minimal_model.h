@@ -1,9 +1,9 @@
-// Minimal-coordinate ODE models x' = F(t, x, u) of the catalogue problems (shared/PROBLEMS.md),
+// Minimal-coordinate ODE models x' = F(t, x, u) of the catalogue problems (docs/catalogue.md),
 // x = [generalized coordinates, their rates]. They are the independent side of every comparison
 // with the descriptor solver: they share no code with dae/ or ocp/, only the problem data.
 //
 // Every model also maps its minimal state (and control) to the descriptor quantities, with the
-// descriptor model's conventions (PROBLEMS.md, dae/constraint.h):
+// descriptor model's conventions (docs/catalogue.md §1, dae/constraint.h):
 //   q      stacks [x_i, y_i, theta_i] of each body's centre of mass, bodies in catalogue order;
 //   q'     the same rates;
 //   lambda stacks the multipliers of each joint in catalogue order; for a joint written
@@ -19,7 +19,7 @@
 
 namespace problems {
 
-// Gravity of every catalogue problem (PROBLEMS.md), acting along -y.
+// Gravity of every catalogue problem (docs/catalogue.md §1), acting along -y.
 constexpr double kGravity = 9.81;
 
 class MinimalModel {

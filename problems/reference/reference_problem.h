@@ -1,8 +1,8 @@
-// A catalogue problem (shared/PROBLEMS.md) as plain data for the minimal-coordinate reference
+// A catalogue problem (docs/catalogue.md) as plain data for the minimal-coordinate reference
 // solver. ReferenceProblem::Catalogue(id) fills every field with the catalogue's values; a
 // caller may then change any of them (masses, initial state, weights, targets, tf).
 //
-// Cost (PROBLEMS.md): J = h + 1/2 int r dt with
+// Cost (docs/catalogue.md §1): J = h + 1/2 int r dt with
 //   r = control_weight * |u|^2 + lambda_weight * |lambda_c|^2,
 //   lambda_c = the multipliers the catalogue's cost counts: SM the tie force only (Suh's lambda),
 //              PD, MP, CH every revolute joint's (fx, fy);

@@ -7,7 +7,7 @@
 // multiplies the terminal weights alpha, beta and (by default) the lambda weight, starting from
 // a straight-line guess toward the target; each solve starts from the previous extremal, and a
 // failed step is retried with s halfway (geometrically) to the last success. For MP-3b this
-// reaches the extremal of PROBLEMS.md (J* = 92.147570313, the one a gradient method from u = 0
+// reaches the extremal of docs/catalogue.md §6 (J* = 92.147570313, the one a gradient method from u = 0
 // finds); from the free swing (u = 0) the same continuation runs into a fold near s = 0.035
 // (the branch of extremals that end hanging turns back), which is why the free motion is not
 // the default guess there.

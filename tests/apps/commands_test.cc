@@ -272,8 +272,8 @@ TEST(Commands, CheckGradientAgreesWithFiniteDifferences) {
                        "within "), std::string::npos) << r.out;
 }
 
-// At u* = 0 given as the guess the gradient vanishes: nothing to divide by (this used to report
-// "max relative error 1 ... FAILED" on SM-1a, PD-2a and MP-3a).
+// At u* = 0 given as the guess the gradient vanishes: nothing to divide by (a relative check
+// would report "max relative error 1 ... FAILED" on SM-1a, PD-2a and MP-3a).
 TEST(Commands, CheckGradientAtAStationaryGuess) {
   const RunResult r = RunDmoc("check problems/pd-2a.yaml --gradient --set control.intervals=10");
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;

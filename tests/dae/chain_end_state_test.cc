@@ -1,5 +1,5 @@
-// The end-state part of the chains' cost at the target (README "Why the long chains do not
-// converge"): the terminal penalties alpha/2 |delta|^2 + beta/2 |omega|^2 plus the term
+// The end-state part of the chains' cost at the target (docs/benchmarks.md §6, why the long chains do not
+// converge): the terminal penalties alpha/2 |delta|^2 + beta/2 |omega|^2 plus the term
 // w g sum_k M_k^2 v_c,y(tf) that the reaction-force cost 1/2 w int |lambda_k|^2 holds (test
 // ChainTest.ReactionImpulsesAreTheMomentumChangesOfTheLinksBelow), with the centres of mass'
 // velocities taken from the descriptor model's own consistent state. Its Hessian couples delta_1
@@ -63,7 +63,7 @@ TEST(ChainEndState, CouplingOfTheTopLinkMakesTheCostIndefiniteFromThirtyTwoLinks
     EXPECT_NEAR(coupling, ClosedFormCoupling(n), 1e-5 * ClosedFormCoupling(n)) << n;
     EXPECT_NEAR(curvature_delta, kAlpha, 1e-3) << n;  // the term is flat in delta at rest
     EXPECT_NEAR(curvature_omega, kBeta, 1e-3) << n;
-    // Least eigenvalue of the 2 x 2 block [alpha c; c beta] (README table: 27 and -460).
+    // Least eigenvalue of the 2 x 2 block [alpha c; c beta] (docs/benchmarks.md §6: 27 and -460).
     const double least = 0.5 * (curvature_delta + curvature_omega) -
                          std::hypot(0.5 * (curvature_delta - curvature_omega), coupling);
     if (n == 16) EXPECT_NEAR(least, 27.0, 0.1);

@@ -1,9 +1,9 @@
-// The chain CH-N (PROBLEMS.md) at the problem files' tolerances (GGL, rtol 1e-9, atol 1e-11),
-// released from rest, crossing the nodes of a 100-interval control grid, against the
-// minimal-coordinate model (problems::MinimalChain, CVODE):
-// CH-64 used to fail with IDA_CONV_FAIL (dmoc simulate: t = 0.26; with 100 restarts: t = 0.04):
-// GGL's mu converged against 1 / atol_mu, beyond the round-off of the Newton update after the
-// small steps of a restart (IntegratorOptions::mu_weights_from_positions).
+// The chain CH-N (docs/catalogue.md §5) at the problem files' tolerances (GGL, rtol 1e-9,
+// atol 1e-11), released from rest, crossing the nodes of a 100-interval control grid, against
+// the minimal-coordinate model (problems::MinimalChain, CVODE). CH-64 fails with IDA_CONV_FAIL
+// when GGL's mu converges against 1 / atol_mu, beyond the round-off of the Newton update after
+// the small steps of a restart (IntegratorOptions::mu_weights_from_positions; a test below
+// keeps that failure).
 #include <cmath>
 #include <vector>
 
@@ -114,7 +114,7 @@ class SineTorques : public ControlFunction {
 //     int lambda_k dt = +-M_k (v_c(T) - v_c(0) -+ g T).
 // So 1/2 w int |lambda_k|^2 = 1/2 w M_k^2 (g^2 T - 2 g . (v_c(T) - v_c(0)) + int |a_c|^2): the
 // chains' reaction-force cost holds a term w g M_k^2 v_c,y(T) of the end state alone, whose
-// weight w g sum_k M_k^2 grows as N^3 (README "Known gaps", why CH-32 and CH-64 do not
+// weight w g sum_k M_k^2 grows as N^3 (docs/benchmarks.md §6: why CH-32 and CH-64 do not
 // converge). The multipliers of the descriptor integration satisfy it to the integration error.
 TEST(ChainTest, ReactionImpulsesAreTheMomentumChangesOfTheLinksBelow) {
   const int n = 8;

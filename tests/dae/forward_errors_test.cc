@@ -1,5 +1,6 @@
-// Invalid input throws common::InputError naming the culprit (joint, body, option); numerical trouble
-// inside a solve is a kFailure result with a message naming time and segment (CONVENTIONS).
+// Invalid input throws common::InputError naming the culprit (joint, body, option); numerical
+// trouble inside a solve is a kFailure result with a message naming time and segment
+// (docs/architecture.md §4).
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -92,7 +93,7 @@ TEST(ForwardErrors, EverythingHeldOffTheManifoldNamesTheJoint) {
 }
 
 TEST(ForwardErrors, HeldCoordinatesAreKeptExactly) {
-  // Pendulum given by theta alone: x and y come from the constraint (PROBLEMS.md PD).
+  // Pendulum given by theta alone: x and y come from the constraint (docs/catalogue.md §3).
   const DescriptorModel model = Pendulum();
   ForwardIntegrator integrator(model, IntegratorOptions());
   FunctionControl u(1);

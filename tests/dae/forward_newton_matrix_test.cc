@@ -2,7 +2,7 @@
 // forward matrix of both formulations against central differences of the residual for every
 // catalogue model, the residual against its dense formula, no allocation per call, and the
 // generic block assembler (transposes, diagonals, slots, pattern reuse,
-// the backward arrangement of DESIGN.md 2.2 built from the same blocks).
+// the backward arrangement of docs/design.md §4.1 built from the same blocks).
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -231,7 +231,7 @@ TEST(BlockSparseAssembler, AssemblesSignedScaledTransposedBlocks) {
   EXPECT_NE(error.find("outside the pattern"), std::string::npos);
 }
 
-// The backward Newton matrix of DESIGN.md 2.2 from the same blocks the forward one uses:
+// The backward Newton matrix of docs/design.md §4.1 from the same blocks the forward one uses:
 // for yB = [p_q, r, p_lambda], [[c M + f_v^T, -I, 0], [K^T, c I, Phi_q^T], [Phi_q, 0, 0]].
 // Checked against the forward blocks rearranged densely by hand.
 TEST(BlockSparseAssembler, MirroredBackwardMatrixFromTheForwardBlocks) {

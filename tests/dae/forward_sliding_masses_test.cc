@@ -1,4 +1,4 @@
-// Forward integration of the sliding masses SM-1a (PROBLEMS.md) against the closed form
+// Forward integration of the sliding masses SM-1a (docs/catalogue.md §2) against the closed form
 // x(t) = x0 cos(w t) + (v0 / w) sin(w t), w^2 = (k1 + k2) / (m1 + m2), and the tie force from
 // m2 x'' + k2 x = -tie.f (dae::MakeSlidingMasses' sign). Default formulation (GGL) and index 3:
 // all constraints are linear here, so index 3 reaches the same tolerances.

@@ -202,7 +202,7 @@ class RosenbrockObjective : public CountingObjective {
 // steps per piecewise-constant control interval, J = 1/2 integral u^2 dt + w/2 |x(T) - target|^2
 // with the exact discrete adjoint gradient: a smooth optimal control problem with a non-quadratic
 // J, for comparing evaluation counts. With k = 3 g / (4 l) and b = 3 / (4 m l^2) it is the rod of
-// PD-2 in q = theta + pi/2 (PROBLEMS.md).
+// PD-2 in q = theta + pi/2 (docs/catalogue.md §3).
 class PendulumObjective : public CountingObjective {
  public:
   PendulumObjective(const ControlBasis& basis, int substeps, double weight, Eigen::Vector2d x0,

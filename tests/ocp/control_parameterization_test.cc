@@ -126,7 +126,7 @@ TEST(CostTerms, GradientsMatchDifferences) {
   check(u, gu, [&](const Eigen::VectorXd& x) { return cost.Running(q, v, l, x); });
   check(q, hq, [&](const Eigen::VectorXd& x) { return cost.Terminal(x, v); });
   check(v, hv, [&](const Eigen::VectorXd& x) { return cost.Terminal(q, x); });
-  // W lambda' for the quadratic lambda terms (0.1 |lambda|^2 / 2 per PROBLEMS.md's r/2).
+  // W lambda' for the quadratic lambda terms (0.1 |lambda|^2 / 2 per docs/catalogue.md's r/2).
   const Eigen::VectorXd rate = cost.LambdaGradientRate(Eigen::VectorXd::Ones(4));
   EXPECT_NEAR(rate[0], 0.1, kExact);
   EXPECT_TRUE(cost.depends_on_lambda());

@@ -117,8 +117,8 @@ TEST(GaussNewtonObjective, NoModelWithoutTerminalPenalty) {
 
 // ocp::Solve (its continuation stages included) with L-BFGS and Newton-CG from the model on
 // CH-2 (4 terminal residuals, N = 20) reaches the optimum of plain L-BFGS, L-BFGS in fewer
-// iterations. (Fewer solves too from CH-4 on, where the terminal residuals are many: README
-// "Gauss-Newton model".)
+// iterations. (Fewer solves too from CH-4 on, where the terminal residuals are many:
+// docs/benchmarks.md §8.)
 TEST(GaussNewtonSolvers, SameOptimum) {
   const Problem problem = MakeCatalogueProblem("CH-2", ControlKind::kPiecewiseLinear, 20);
   struct Run {

@@ -1,7 +1,7 @@
 // The adjoint gradient against central finite differences (Richardson-extrapolated) and the
 // Taylor test, on PD-2b and MP-3b (reaction forces in the running cost, terminal penalties on
 // all coordinates and velocities), at smooth non-optimal controls, piecewise constant and
-// piecewise linear, N = 10, rtol 1e-11. Then what the projections of DESIGN.md 2.2 buy.
+// piecewise linear, N = 10, rtol 1e-11. Then what the projections of docs/design.md §4.2, §4.3 buy.
 #include <cmath>
 #include <cstdio>
 
@@ -224,7 +224,7 @@ TEST(NoRestarts, GradientAtTheProblemFilesSettingsMatchesRestartsAndATightRefere
 }
 
 // Consistent values but projected along the wrong directions (Euclidean, no Phidot_q term):
-// measurably wrong at tf, as the prototypes show for naive transversality.
+// measurably wrong at tf, like naive transversality (docs/design.md §4.2).
 TEST(Projections, EuclideanTerminalValuesGiveAWrongGradient) {
   AdjointOptions a;
   a.terminal = AdjointProjection::kEuclidean;
@@ -274,7 +274,7 @@ TEST(Projections, BreakpointReprojectionMattersForPiecewiseConstantControls) {
 }
 
 // GGL with piecewise-linear u: lambda is continuous at the nodes, so the consistent jump is zero
-// and skipping the re-projection changes nothing (DESIGN.md 2.2: only r jumps, and for GGL's
+// and skipping the re-projection changes nothing (docs/design.md §4.3: only r jumps, and for GGL's
 // adjoint the velocity-level condition G a_q = 0 does not involve lambda').
 TEST(Projections, NoJumpForGglWithPiecewiseLinearControls) {
   const Case c{"PD-2b", ControlKind::kPiecewiseLinear, 20.0, 10.0, 3e-3, 10.0};

@@ -146,7 +146,7 @@ TEST(NewtonCg, FindsAnOptimumWithActiveBounds) {
 }
 
 // The measurement behind the choice of method: evaluations (each one forward + one backward
-// solve) to the default relative stationarity 1e-6. The PD-2-like rod (PROBLEMS.md data, 50
+// solve) to the default relative stationarity 1e-6. The PD-2-like rod (docs/catalogue.md data, 50
 // intervals) is mildly nonlinear, like the catalogue problems; the swing from the bottom to the
 // top (q: 0 -> pi in 3 s) is strongly nonlinear.
 TEST(NewtonCg, EveryMethodSolvesThePdLikeRodWithinFifteenEvaluations) {

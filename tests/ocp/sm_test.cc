@@ -1,4 +1,4 @@
-// The sliding masses (Suh 5.1, PROBLEMS.md SM) solved by ocp::Solve from Suh's initial guess
+// The sliding masses (Suh 5.1, docs/catalogue.md §2) solved by ocp::Solve from Suh's initial guess
 // u = 10: SM-1a and SM-1b have u* = 0 (and lambda_tie* = 0), SM-1c is linear-quadratic with an
 // exact solution computed here from the Hamiltonian matrix exponential. No terminal transient:
 // u is compared over the whole horizon, its last 5 % included.
@@ -68,7 +68,7 @@ struct ExactLq {
 
 TEST(SlidingMasses, ExactLqSolutionReproducesTheCatalogue) {
   const ExactLq lq(0.5, 1.0, 0.5, 10.0, 1.0, 0.0, 1.0);
-  EXPECT_NEAR(lq.cost, 4.1308424976, 1e-9);  // PROBLEMS.md
+  EXPECT_NEAR(lq.cost, 4.1308424976, 1e-9);  // docs/catalogue.md §6
   EXPECT_NEAR(lq.Control(0.0), -1.98369, 1e-5);
   EXPECT_NEAR(lq.Control(1.0), 1.43385, 1e-5);
 }

@@ -156,8 +156,8 @@ TEST(Sweep, HalvesOmegaWhenTheCostIncreases) {
 }
 
 TEST(Sweep, PlainSweepNeedsMoreSolvesThanLbfgs) {
-  // DESIGN.md 2.4 expects the gradient methods to need far fewer state/adjoint solves than
-  // the plain sweep.
+  // The gradient methods need far fewer state/adjoint solves than the plain sweep
+  // (docs/design.md §5.3).
   long evaluations[2];
   for (int i = 0; i < 2; ++i) {
     LqObjective lq = MakeLq(ControlBasis::kPiecewiseConstant, 40, 10.0);

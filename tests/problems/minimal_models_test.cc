@@ -1,6 +1,6 @@
 // Minimal-coordinate models: energy conservation, and the descriptor quantities they return
 // checked against the descriptor equations M q'' - Phi_q^T lambda = f written out here
-// independently (joints as Phi = point on body i - point on body j, PROBLEMS.md).
+// independently (joints as Phi = point on body i - point on body j, docs/catalogue.md §1).
 #include <cmath>
 #include <memory>
 #include <vector>

@@ -1,5 +1,5 @@
 // The minimal-coordinate reference solver: closed-form LQ solution (SM-1c), derivative checks
-// of the Pontryagin system, the catalogue values of PROBLEMS.md, zero-cost problems, and the
+// of the Pontryagin system, the catalogue values of docs/catalogue.md §6, zero-cost problems, and the
 // independence of J from the solver's tolerances and shooting mesh.
 #include <cmath>
 #include <cstdio>
@@ -187,7 +187,7 @@ TEST(PontryaginSystem, DerivativesMatchCentralDifferences) {
   for (const char* id : {"SM-1c", "PD-2b", "MP-3b", "CH-3"}) CheckDerivatives(id);
 }
 
-// ---- catalogue values (PROBLEMS.md), to the digits given there ----
+// ---- catalogue values (docs/catalogue.md §6), to the digits given there ----
 
 TEST(ReferenceSolver, CatalogueSm1c) {
   const ReferenceSolution& sol = Solved("SM-1c");

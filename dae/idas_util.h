@@ -1,6 +1,6 @@
-// Small RAII owners for the SUNDIALS objects dmoc uses (context, serial vectors, matrices,
-// linear solvers, IDAS memory) and the translation of IDAS return codes into messages.
-// Numerical trouble is reported as text by the caller's status, never thrown (docs/architecture.md §4).
+// Small RAII owners for the SUNDIALS objects dmoc uses (context, serial vectors, matrices, linear
+// solvers, IDAS memory) and the translation of IDAS return codes into messages. Numerical trouble
+// is reported as text by the caller's status, never thrown (docs/architecture.md §4).
 #pragma once
 
 #include <idas/idas.h>

@@ -11,8 +11,9 @@
 // The dynamics are written here from the catalogue in minimal coordinates (pendulum_model.h,
 // arm_model.h); nothing is shared with dae/, ocp/ or problems/.
 //
-// Problem ids: "pd-2b", "mp-3b" (docs/catalogue.md; case does not matter). Unknown ids and N < 1 or repetitions < 1 throw
-// std::invalid_argument; an IPOPT failure is reported in BaselineResult::status.
+// Problem ids: "pd-2b", "mp-3b" (docs/catalogue.md; case does not matter). Unknown ids and N < 1 or
+// repetitions < 1 throw std::invalid_argument; an IPOPT failure is reported in
+// BaselineResult::status.
 #ifndef DMOC_BENCH_BASELINES_COLLOCATION_H_
 #define DMOC_BENCH_BASELINES_COLLOCATION_H_
 

@@ -4,13 +4,13 @@
 // quantities on a user time grid. Shares no code with dae/ or ocp/.
 //
 // Problems with a terminal penalty are reached by continuation in one scale s in (0, 1] that
-// multiplies the terminal weights alpha, beta and (by default) the lambda weight, starting from
-// a straight-line guess toward the target; each solve starts from the previous extremal, and a
-// failed step is retried with s halfway (geometrically) to the last success. For MP-3b this
-// reaches the extremal of docs/catalogue.md §6 (J* = 92.147570313, the one a gradient method from u = 0
-// finds); from the free swing (u = 0) the same continuation runs into a fold near s = 0.035
-// (the branch of extremals that end hanging turns back), which is why the free motion is not
-// the default guess there.
+// multiplies the terminal weights alpha, beta and (by default) the lambda weight, starting from a
+// straight-line guess toward the target; each solve starts from the previous extremal, and a failed
+// step is retried with s halfway (geometrically) to the last success. For MP-3b this reaches the
+// extremal of docs/catalogue.md §6 (J* = 92.147570313, the one a gradient method from u = 0 finds);
+// from the free swing (u = 0) the same continuation runs into a fold near s = 0.035 (the branch of
+// extremals that end hanging turns back), which is why the free motion is not the default guess
+// there.
 //
 // Output convention: lambda as in the descriptor model (force body j exerts on body i,
 // M q'' - Phi_q^T lambda = f); see each minimal model's header for the vector order.

@@ -1,5 +1,5 @@
-// The end-state part of the chains' cost at the target (docs/benchmarks.md §6, why the long chains do not
-// converge): the terminal penalties alpha/2 |delta|^2 + beta/2 |omega|^2 plus the term
+// The end-state part of the chains' cost at the target (docs/benchmarks.md §6, why the long chains
+// do not converge): the terminal penalties alpha/2 |delta|^2 + beta/2 |omega|^2 plus the term
 // w g sum_k M_k^2 v_c,y(tf) that the reaction-force cost 1/2 w int |lambda_k|^2 holds (test
 // ChainTest.ReactionImpulsesAreTheMomentumChangesOfTheLinksBelow), with the centres of mass'
 // velocities taken from the descriptor model's own consistent state. Its Hessian couples delta_1

@@ -1,6 +1,6 @@
-// Forward integration of the two-link arm MP-3a (docs/catalogue.md §4: th1 = -pi/3, th2 = -pi/6, at rest)
-// against the minimal-coordinate model (problems::MinimalTwoLinkArm, CVODE at rtol 1e-12), for the
-// default formulation (GGL, rtol 1e-10) and for index 3 (rtol 1e-12; it does not reach the
+// Forward integration of the two-link arm MP-3a (docs/catalogue.md §4: th1 = -pi/3, th2 = -pi/6, at
+// rest) against the minimal-coordinate model (problems::MinimalTwoLinkArm, CVODE at rtol 1e-12),
+// for the default formulation (GGL, rtol 1e-10) and for index 3 (rtol 1e-12; it does not reach the
 // multiplier tolerance, see the pendulum test).
 #include <cmath>
 

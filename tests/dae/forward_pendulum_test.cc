@@ -1,5 +1,5 @@
-// Forward integration of the pendulum PD-2a (docs/catalogue.md §3) against the minimal-coordinate model
-// (problems::MinimalPendulum, CVODE at rtol 1e-12), for the default formulation (GGL) at rtol
+// Forward integration of the pendulum PD-2a (docs/catalogue.md §3) against the minimal-coordinate
+// model (problems::MinimalPendulum, CVODE at rtol 1e-12), for the default formulation (GGL) at rtol
 // 1e-10 and for index 3, which reaches the theta tolerance only at rtol 1e-12 and the multipliers
 // only to ~1e-4 relative (docs/benchmarks.md §2).
 #include <cmath>

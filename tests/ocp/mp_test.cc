@@ -1,5 +1,5 @@
-// MP-3b (two-link manipulator, reaction forces in the cost, terminal penalty on all six
-// coordinates and velocities) solved by ocp::Solve from u = 0, against J* of docs/catalogue.md §6 and the
+// MP-3b (two-link manipulator, reaction forces in the cost, terminal penalty on all six coordinates
+// and velocities) solved by ocp::Solve from u = 0, against J* of docs/catalogue.md §6 and the
 // independent minimal-coordinate reference solution (problems/reference).
 //
 // L-BFGS needs ~100 iterations on MP-3b from u = 0 whatever N (N = 10: 105, N = 100: 120,

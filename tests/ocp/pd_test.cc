@@ -1,7 +1,7 @@
-// PD-2b (pendulum, reaction forces in the cost, terminal penalty on all coordinates and
-// velocities) solved by ocp::Solve with N = 100, against J* of docs/catalogue.md §6 and the independent
-// minimal-coordinate reference solution (problems/reference): J, and u(t) over the whole
-// horizon. Also which control parameterisation meets which accuracy at N = 100.
+// PD-2b (pendulum, reaction forces in the cost, terminal penalty on all coordinates and velocities)
+// solved by ocp::Solve with N = 100, against J* of docs/catalogue.md §6 and the independent
+// minimal-coordinate reference solution (problems/reference): J, and u(t) over the whole horizon.
+// Also which control parameterisation meets which accuracy at N = 100.
 #include <cmath>
 #include <cstdio>
 

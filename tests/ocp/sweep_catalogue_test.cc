@@ -1,7 +1,7 @@
-// Suh's forward-backward sweep (Method::kSweep, with its default Anderson acceleration and
-// adaptive relaxation) on the catalogue problems the plain sweep could not solve to the
-// acceptance tolerances, from the problems' own initial guess u = 0: PD-2b and MP-3b, piecewise
-// linear, N = 100, against J* of docs/catalogue.md §6 and the independent minimal-coordinate reference
+// Suh's forward-backward sweep (Method::kSweep, with its default Anderson acceleration and adaptive
+// relaxation) on the catalogue problems the plain sweep could not solve to the acceptance
+// tolerances, from the problems' own initial guess u = 0: PD-2b and MP-3b, piecewise linear,
+// N = 100, against J* of docs/catalogue.md §6 and the independent minimal-coordinate reference
 // solution (problems/reference), as tests/ocp/pd_test.cc and tests/ocp/mp_test.cc do for
 // L-BFGS. u is compared over the whole horizon on the reference grid.
 #include <cmath>

@@ -1,5 +1,5 @@
-// The minimal-coordinate reference solver: closed-form LQ solution (SM-1c), derivative checks
-// of the Pontryagin system, the catalogue values of docs/catalogue.md §6, zero-cost problems, and the
+// The minimal-coordinate reference solver: closed-form LQ solution (SM-1c), derivative checks of
+// the Pontryagin system, the catalogue values of docs/catalogue.md §6, zero-cost problems, and the
 // independence of J from the solver's tolerances and shooting mesh.
 #include <cmath>
 #include <cstdio>

@@ -1,5 +1,5 @@
 # CH-4: chain of 4 uniform links hanging from a ground pin, an absolute torque on every link
-# (scaling benchmark, shared/PROBLEMS.md). joint1 holds link1 to the ground (joint1.fx/fy: force
+# (scaling benchmark, docs/catalogue.md §5). joint1 holds link1 to the ground (joint1.fx/fy: force
 # of the ground on link1); joint<k> joins link<k-1> to link<k> (force of link<k> on link<k-1>).
 # Generated: the same pattern for every N.
 name: ch-4
@@ -50,20 +50,17 @@ cost:
       weight: beta
 # Control: a cubic spline on 20 intervals (N + 3 = 23 coefficients per torque), integrated
 # straight across its nodes (C2 there: no restart, no re-projection of the adjoint;
-# checkpoint_steps 5000 keeps the horizon in one checkpoint interval). Measured against the
-# piecewise-linear control on 50 intervals with a restart at every node (one-off runs, README
-# "Catalogue files"): CH-2 0.5 .. 0.75 s instead of 1.1 s, CH-4 3.5 s instead of 8.2 s, CH-8
-# 13 .. 16 s instead of 33.5 s, CH-16 44 s instead of 70 s, CH-32 J 5281.5 after 600 s instead
-# of 5342.6 after 720 s; J against the minimal-coordinate reference's continuous optimum:
-# CH-2 5.5e-11, CH-4 8.2e-9 (the 50-interval PWL 4.1e-9, 5.7e-9). rtol 1e-10, not 1e-9:
-# without restarts J's noise at 1e-9 stopped CH-16 with NO_PROGRESS at s = 2.9e-5.
+# checkpoint_steps 5000 keeps the horizon in one checkpoint interval). Against the
+# piecewise-linear control on 50 intervals with a restart at every node it solves 1.5-2.5x
+# faster with fewer coefficients and reaches the same J or a lower one (docs/benchmarks.md §4,
+# §5). rtol 1e-10, not 1e-9: without restarts J is noisier in c, and at 1e-9 the line search of
+# CH-16 stopped at that noise (NO_PROGRESS) before the tolerance.
 # Solver: L-BFGS started from the Gauss-Newton model of the terminal penalties, rebuilt every
 # 3 iterations (gauss_newton_interval; one forward and 2N backward solves each time): the
 # chain's 2N terminal residuals make the Hessian's largest eigenvalues, which plain L-BFGS must
-# learn pair by pair and plain Newton-CG meets with many CG steps. Measured from u = 0 with the
-# 50-interval PWL control (bench/results/catalogue-solves.md, 7fba636): CH-2 1.1 s
-# (Newton-CG 4.2 s), CH-4 8.2 s (Newton-CG 26.8 s, L-BFGS NO_PROGRESS at the noise floor),
-# CH-8 33.5 s (Newton-CG 169 s), CH-16 70.3 s (L-BFGS 183 s); README "Gauss-Newton model".
+# learn pair by pair and plain Newton-CG meets with many CG steps. From u = 0 it takes several
+# times less time than the better of plain L-BFGS and Newton-CG (docs/design.md §5.5,
+# docs/benchmarks.md §8).
 # CH-32 and CH-64 converge with neither and keep plain L-BFGS.
 # gradient_tolerance 1e-6 on the relative stationarity norm s: J - J* ~ (s max(1, |J|))^2
 # / (2 mu), mu >= 1 (the u^2 weight), below 1e-8 of J (CH-8: J at s = 1.4e-5 and at

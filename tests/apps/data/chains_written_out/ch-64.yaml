@@ -1,5 +1,5 @@
 # CH-64: chain of 64 uniform links hanging from a ground pin, an absolute torque on every link
-# (scaling benchmark, shared/PROBLEMS.md). joint1 holds link1 to the ground (joint1.fx/fy: force
+# (scaling benchmark, docs/catalogue.md §5). joint1 holds link1 to the ground (joint1.fx/fy: force
 # of the ground on link1); joint<k> joins link<k-1> to link<k> (force of link<k> on link<k-1>).
 # Generated: the same pattern for every N.
 name: ch-64
@@ -230,24 +230,20 @@ cost:
       weight: beta
 # Control: a cubic spline on 20 intervals (N + 3 = 23 coefficients per torque), integrated
 # straight across its nodes (C2 there: no restart, no re-projection of the adjoint;
-# checkpoint_steps 5000 keeps the horizon in one checkpoint interval). Measured against the
-# piecewise-linear control on 50 intervals with a restart at every node (one-off runs, README
-# "Catalogue files"): CH-2 0.5 .. 0.75 s instead of 1.1 s, CH-4 3.5 s instead of 8.2 s, CH-8
-# 13 .. 16 s instead of 33.5 s, CH-16 44 s instead of 70 s, CH-32 J 5281.5 after 600 s instead
-# of 5342.6 after 720 s; J against the minimal-coordinate reference's continuous optimum:
-# CH-2 5.5e-11, CH-4 8.2e-9 (the 50-interval PWL 4.1e-9, 5.7e-9). rtol 1e-10, not 1e-9:
-# without restarts J's noise at 1e-9 stopped CH-16 with NO_PROGRESS at s = 2.9e-5.
+# checkpoint_steps 5000 keeps the horizon in one checkpoint interval). Against the
+# piecewise-linear control on 50 intervals with a restart at every node it solves 1.5-2.5x
+# faster with fewer coefficients and reaches the same J or a lower one (docs/benchmarks.md §4,
+# §5). rtol 1e-10, not 1e-9: without restarts J is noisier in c, and at 1e-9 the line search of
+# CH-16 stopped at that noise (NO_PROGRESS) before the tolerance.
 # Solver: plain L-BFGS. The Gauss-Newton model that the shorter chains use
-# (gauss_newton_interval 3) costs 2N backward solves per rebuild and, measured on CH-32 from u =
-# 0 with the 50-interval PWL control, got less far in the same time: J 5414.6 after 705 s
-# against 5357 after 720 s without it (with the spline: J 5465 after 91 s, where plain L-BFGS
-# was at 5401 after 90 s). Neither converges: from u = 0 the long chains need many short steps
-# (the Hessian is indefinite there, and a Gauss-Newton step holds for a tenth of its length;
-# README "Known gaps"), bench/results/catalogue-solves.md has the committed run. Why: the
-# reaction cost holds a term w g sum_k M_k^2 v_c,y(tf) of the end state (M_k the mass below
-# joint k), which makes the end-state cost indefinite at the target from CH-32 on (least
-# eigenvalue 27 on CH-16, -460 on CH-32, -4286 on CH-64); with w scaled down until it is
-# definite, both converge (README "Why the long chains do not converge").
+# (gauss_newton_interval 3) costs 2N backward solves per rebuild and gets less far in the same
+# time here. Neither converges within the time limit (bench/results/catalogue-solves.md): from
+# u = 0 the long chains need many short steps (the Hessian is indefinite there, and a
+# Gauss-Newton step holds for a tenth of its length). Why: the reaction cost holds a term
+# w g sum_k M_k^2 v_c,y(tf) of the end state (M_k the mass below joint k), which makes the
+# end-state cost indefinite at the target from CH-32 on (least eigenvalue 27 on CH-16, -460 on
+# CH-32, -4286 on CH-64); with w scaled down until it is definite, both converge
+# (docs/benchmarks.md §6).
 # gradient_tolerance 1e-5 on the relative stationarity norm s, not 1e-6: the gradient's
 # noise floor (measured at rtol 1e-9) is near 1e-5 on the long chains. J - J* ~ (s |J|)^2 / (2 mu),
 # mu >= 1 (the u^2 weight), so the relative error is at most s^2 |J| / 2 = 5e-11 |J|: 4e-8 on

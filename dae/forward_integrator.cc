@@ -789,8 +789,8 @@ bool ForwardIntegrator::Impl::IntegrateSegment(Segment* s, bool last, double eps
 
 // The integrals up to the end of segment s into out->quadratures, read at t_end explicitly:
 // after IDASolveF returned at an output time just before the segment end, the call that
-// reaches the stop time can leave IDAGetQuad's time at that output time (MP-3b, N = 25, rtol
-// 1e-8: segment 0.6-0.64 summed to 0.635, J off by 0.4 %).
+// reaches the stop time can leave IDAGetQuad's time at that output time, and the segment's
+// integral would miss its last part.
 bool ForwardIntegrator::Impl::AccumulateQuadratures(Segment* s, Trajectory* out,
                                                     SegmentError* error) {
   const int nquad = static_cast<int>(out->quadratures.size());

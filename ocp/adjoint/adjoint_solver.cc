@@ -368,8 +368,8 @@ std::string AdjointSolver::Impl::ReinitBackwardProblem(Segment* s, const Project
 
 // First step. GGL: the forward's step at the segment end, the time scale of the solution there
 // (IDAS's own estimate from |a'| alone takes ~10 % more steps). Index 3: IDAS's estimate; the
-// forward's step was too large for a backward start at order 1 in 3 of 6 PD-2b runs
-// (error-test failures down to hmin at the first node). attempt 1 takes the other strategy,
+// forward's step can be too large for a backward start at order 1 (on PD-2b: error-test
+// failures down to hmin at the first node). attempt 1 takes the other strategy,
 // attempt 2 a thousand times smaller.
 void AdjointSolver::Impl::SetFirstStep(Segment* s, double t_end, int attempt) {
   void* mem = s->mem;

@@ -44,6 +44,8 @@ struct DesignRunOptions {
   std::string method = "gradient_projection";  // or "ipopt"
   int max_iterations = 3000;
   bool quiet = false;
+  bool plot = false;       // mechanism, constraints and forces figures (apps/design_plots.h)
+  std::string format;      // with plot: png (default), pdf or svg
 };
 int RunDesign(const DesignRunOptions& options);
 // dmoc check on a design file: the problem at its start design; with options.gradient every

@@ -11,6 +11,7 @@
 
 #include "apps/commands.h"
 #include "apps/design_file.h"
+#include "apps/design_plots.h"
 #include "common/input_error.h"
 #include "design/constrained_minimizer.h"
 #include "design/design_nlp.h"
@@ -161,7 +162,11 @@ int RunDesignCheck(const RunOptions& options) {
 }
 
 int RunDesign(const DesignRunOptions& options) {
-  const design::DesignProblem p = ReadDesignFile(options.file, options.overrides);
+  if (!options.plot && !options.format.empty()) throw common::InputError("--format", "needs --plot");
+  const ImageFormat format =
+      options.format.empty() ? ImageFormat::kPng : ParseImageFormat(options.format);
+  DesignFileExtras extras;
+  const design::DesignProblem p = ReadDesignFile(options.file, options.overrides, &extras);
   design::MinimizerOptions o;
   if (options.method == "ipopt") {
     if (!design::HaveIpopt())
@@ -187,6 +192,9 @@ int RunDesign(const DesignRunOptions& options) {
                                                          : Eigen::VectorXd());
   std::ofstream(dir + "/summary.json") << SummaryJson(p, s, nlp, options.file).dump(2) << "\n";
   WriteAnalyses(dir + "/analyses.csv", p, final_design);
+  std::vector<std::string> figures;
+  if (options.plot)
+    figures = WriteDesignPlots(dir, p, extras, s.b, final_design.analysis().points[0].q, format);
   if (!options.quiet) {
     fmt::print("{}: {} ({}) after {} iterations, {} analyses, {} adjoint solves, {:.2f} s\n",
                p.id, s.stop_reason, s.method, s.iterations, s.analyses, s.adjoint_solves,
@@ -199,6 +207,7 @@ int RunDesign(const DesignRunOptions& options) {
     for (const auto& a : s.active)
       fmt::print("  active {} = {:.3g}, multiplier {:.6g}\n", a.name, a.value, a.multiplier);
     fmt::print("  wrote {}/summary.json\n  wrote {}/analyses.csv\n", dir, dir);
+    for (const auto& figure : figures) fmt::print("  wrote {}\n", figure);
   }
   if (!s.converged) {
     fmt::print(stderr, "error: {}: the optimiser did not converge ({})\n", options.file,

@@ -170,6 +170,7 @@ class DesignReader {
  public:
   DesignReader(const YAML::Node& root, std::string file) : root_(root, file, "", nullptr), file_(file) {}
   design::DesignProblem Read();
+  DesignFileExtras Extras() const;
 
  private:
   Text TextOf(const SpecNode& node) const {
@@ -325,7 +326,8 @@ design::DesignProblem DesignReader::Read() {
   root_.ExpectMap({"design"});
   const SpecNode d = root_.Get("design");
   d.ExpectMap({"name", "description", "variables", "parameters", "bodies", "joints", "drivers",
-               "points", "gravity", "input", "reference_design", "cost", "constraints"});
+               "points", "gravity", "input", "reference_design", "cost", "constraints",
+               "plot"});
   design::DesignProblem p;
   p.id = d.String("name", "design");
   ReadVariables(d.Get("variables"), &p);
@@ -376,6 +378,27 @@ design::DesignProblem DesignReader::Read() {
   return p;
 }
 
+DesignFileExtras DesignReader::Extras() const {
+  DesignFileExtras extras;
+  extras.reference_design = reference_design_;
+  const SpecNode d = root_.Get("design");
+  if (!d.Has("plot")) return extras;
+  const SpecNode plot = d.Get("plot");
+  plot.ExpectMap({"wanted_path", "units"});
+  if (plot.Has("wanted_path"))
+    for (const SpecNode& item : plot.Get("wanted_path").Items()) {
+      const auto xy = item.Items();
+      if (xy.size() != 2) item.Fail("expected [x, y]");
+      extras.wanted_path.emplace_back(xy[0].Number(), xy[1].Number());
+    }
+  if (plot.Has("units")) {
+    const std::string units = plot.Get("units").String();
+    if (units != "si" && units != "none") plot.Get("units").Fail("expected si or none");
+    extras.si_units = units == "si";
+  }
+  return extras;
+}
+
 YAML::Node LoadYaml(const std::string& file) {
   std::ifstream in(file);
   if (!in) throw common::InputError(file, "cannot open the file");
@@ -395,10 +418,14 @@ bool IsDesignFile(const std::string& file) {
 }
 
 design::DesignProblem ReadDesignFile(const std::string& file,
-                                     const std::vector<std::string>& overrides) {
+                                     const std::vector<std::string>& overrides,
+                                     DesignFileExtras* extras) {
   YAML::Node root = LoadYaml(file);
   for (const std::string& o : overrides) ApplyOverride(root, o, file);
-  return DesignReader(root, file).Read();
+  DesignReader reader(root, file);
+  design::DesignProblem p = reader.Read();
+  if (extras) *extras = reader.Extras();
+  return p;
 }
 
 }  // namespace apps

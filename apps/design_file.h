@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "design/design_problem.h"
 
 namespace apps {
@@ -16,10 +18,19 @@ namespace apps {
 // problem). Throws common::InputError when the file cannot be read.
 bool IsDesignFile(const std::string& file);
 
+// What a design file says beyond the problem, for its figures: the reference design (empty when
+// the file gives none) and the optional `plot:` section.
+struct DesignFileExtras {
+  Eigen::VectorXd reference_design;
+  std::vector<Eigen::Vector2d> wanted_path;  // plot.wanted_path: a polyline in the plane
+  bool si_units = false;                     // plot.units: si (lengths m, forces N, torques N m)
+};
+
 // Reads and checks the file after applying the --set overrides (paths as in control files:
 // design.variables.b1.start=2). Throws common::InputError "<file>: <path>: <what>" for bad input,
-// including a start design that cannot be assembled.
+// including a start design that cannot be assembled. Fills *extras when given.
 design::DesignProblem ReadDesignFile(const std::string& file,
-                                     const std::vector<std::string>& overrides = {});
+                                     const std::vector<std::string>& overrides = {},
+                                     DesignFileExtras* extras = nullptr);
 
 }  // namespace apps

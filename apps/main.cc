@@ -85,6 +85,9 @@ int main(int argc, char** argv) {
   design->add_option("--max-iterations", design_run.max_iterations, "iteration limit (default 3000)")
       ->check(CLI::PositiveNumber);
   design->add_flag("--quiet", design_run.quiet, "no report");
+  design->add_flag("--plot", design_run.plot,
+                   "figures: the mechanism and paths, grid-point constraints, forces");
+  design->add_option("--format", design_run.format, "with --plot: png (default), pdf or svg");
 
   apps::BatchOptions batch;
   CLI::App* batch_cmd = app.add_subcommand("batch", "run many jobs in parallel, resumably");

@@ -95,17 +95,33 @@ Range DataRange(const std::vector<PlotSeries>& series, bool y) {
   return r;
 }
 
-// The legend entries: the series' labels, the overflow summarised.
+const double* Colour(int k);
+
+const double* SeriesColour(const Panel& panel, size_t k) {
+  const int c = panel.series[k].colour;
+  return Colour(c >= 0 ? c : panel.first_colour + static_cast<int>(k));
+}
+
+// The series with a legend entry, in order.
+std::vector<size_t> LegendSeries(const Panel& panel) {
+  std::vector<size_t> shown;
+  for (size_t k = 0; k < panel.series.size(); ++k)
+    if (panel.series[k].in_legend) shown.push_back(k);
+  return shown;
+}
+
+// The legend entries: the labels of the series shown in the legend, the overflow summarised.
 std::vector<std::string> LegendLabels(const Panel& panel) {
+  const std::vector<size_t> shown = LegendSeries(panel);
   std::vector<std::string> labels;
   bool any = false;
-  for (size_t k = 0; k < panel.series.size() && k < kMaxLegendEntries; ++k) {
-    labels.push_back(panel.series[k].label);
-    any = any || !panel.series[k].label.empty();
+  for (size_t k = 0; k < shown.size() && k < kMaxLegendEntries; ++k) {
+    labels.push_back(panel.series[shown[k]].label);
+    any = any || !panel.series[shown[k]].label.empty();
   }
   if (!any) return {};
-  if (panel.series.size() > kMaxLegendEntries) {
-    labels.push_back(fmt::format("... and {} more", panel.series.size() - kMaxLegendEntries));
+  if (shown.size() > kMaxLegendEntries) {
+    labels.push_back(fmt::format("... and {} more", shown.size() - kMaxLegendEntries));
   }
   return labels;
 }
@@ -149,7 +165,7 @@ void DrawSeries(cairo_t* cr, const Panel& panel, const Rect& a, const Range& x, 
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   for (size_t k = 0; k < panel.series.size(); ++k) {
     const PlotSeries& s = panel.series[k];
-    const double* c = Colour(panel.first_colour + static_cast<int>(k));
+    const double* c = SeriesColour(panel, k);
     cairo_set_source_rgb(cr, c[0], c[1], c[2]);
     const double dash[] = {8.0, 5.0};
     cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0);
@@ -176,13 +192,14 @@ void DrawLegend(cairo_t* cr, const Panel& panel, const std::vector<std::string>&
                 double top) {
   cairo_set_font_size(cr, 12);
   const double row = 17;
+  const std::vector<size_t> shown = LegendSeries(panel);
   for (size_t k = 0; k < labels.size(); ++k) {
     const double y = top + 4 + row * (k + 0.5);
-    if (k < panel.series.size() && k < kMaxLegendEntries) {
-      const double* c = Colour(panel.first_colour + static_cast<int>(k));
+    if (k < shown.size() && k < kMaxLegendEntries) {
+      const double* c = SeriesColour(panel, shown[k]);
       cairo_set_source_rgb(cr, c[0], c[1], c[2]);
       const double dash[] = {6.0, 3.0};
-      cairo_set_dash(cr, dash, panel.series[k].dashed ? 2 : 0, 0);
+      cairo_set_dash(cr, dash, panel.series[shown[k]].dashed ? 2 : 0, 0);
       cairo_set_line_width(cr, 2);
       cairo_move_to(cr, x, y);
       cairo_line_to(cr, x + 26, y);
@@ -214,7 +231,20 @@ Margins MarginsOf(cairo_t* cr, const Panel& panel, const Range& y, double cell_w
 
 // One panel in its cell: title, axes with the y label, the series, the legend on the right.
 // The margins are those of its grid column, so that stacked panels' axes line up.
-void DrawPanel(cairo_t* cr, const Panel& panel, const Rect& cell, const Range& x, const Range& y,
+// Widens the shorter of x and y about its centre so that one unit has the same length on both
+// axes of `a`, with a margin of 4% of the larger span.
+void EqualAspect(const Rect& a, Range* x, Range* y) {
+  const double pad = 0.04 * std::max(x->hi - x->lo, y->hi - y->lo);
+  *x = {x->lo - pad, x->hi + pad};
+  *y = {y->lo - pad, y->hi + pad};
+  const double ux = (x->hi - x->lo) / a.w, uy = (y->hi - y->lo) / a.h;
+  Range* narrow = ux < uy ? x : y;
+  const double half = 0.5 * std::max(ux, uy) * (ux < uy ? a.w : a.h);
+  const double centre = 0.5 * (narrow->lo + narrow->hi);
+  *narrow = {centre - half, centre + half};
+}
+
+void DrawPanel(cairo_t* cr, const Panel& panel, const Rect& cell, Range x, Range y,
                const Margins& margins, const std::string& x_label, bool bottom_row) {
   const std::vector<std::string> labels = LegendLabels(panel);
   const double tick_width = margins.ticks, legend_width = margins.legend;
@@ -222,6 +252,7 @@ void DrawPanel(cairo_t* cr, const Panel& panel, const Rect& cell, const Range& x
   const double top = cell.y + (panel.title.empty() ? 12 : 30);
   const double bottom = cell.y + cell.h - (bottom_row ? 54 : 28);
   const Rect axes{left, top, std::max(10.0, right - left), std::max(10.0, bottom - top)};
+  if (panel.equal_aspect) EqualAspect(axes, &x, &y);
 
   DrawAxes(cr, axes, x, y, true);
   cairo_set_font_size(cr, 13);

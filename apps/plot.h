@@ -28,6 +28,8 @@ struct PlotSeries {
   std::string label;
   std::vector<double> x, y;
   bool dashed = false;
+  int colour = -1;         // palette index; -1: the panel's first_colour + the series' index
+  bool in_legend = true;   // false: drawn without a legend entry (a mechanism's links)
 };
 
 struct Panel {
@@ -36,6 +38,9 @@ struct Panel {
   std::vector<PlotSeries> series;
   int y_group = -1;      // panels with the same y_group >= 0 share one y range
   int first_colour = 0;  // palette index of the first series
+  // One length unit on both axes (a drawing in the plane): the shorter range is widened about
+  // its centre to the axes' aspect. Meant for a figure of one panel.
+  bool equal_aspect = false;
 };
 
 struct Figure {

@@ -42,3 +42,4 @@ design:
     crank_long_coupler: {design: b2 - b3 + b1 - 10}
     crank_long_rocker: {design: b3 - b2 + b1 - 10}
     crank_short: {design: b1 + 10 - b2 - b3}
+  plot: {wanted_path: [[2, 0], [11, 0]]}   # the line y = 0 that P should follow

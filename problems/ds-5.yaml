@@ -41,3 +41,4 @@ design:
   constraints:
     bearing1_rms: {integral: O2.fx^2 + O2.fy^2, value: sqrt(I/range) - 1.25*sqrt(I_ref/range)}
     bearing4_rms: {integral: O4.fx^2 + O4.fy^2, value: sqrt(I/range) - 1.25*sqrt(I_ref/range)}
+  plot: {units: si}

@@ -3,6 +3,7 @@
 // command writes summary.json and analyses.csv; bad input is one line, exit 2, nothing written.
 #include <filesystem>
 
+#include <cairo.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -133,6 +134,68 @@ TEST(DesignFileTest, DriversLeavingAFreedomAreReported) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("leave 2 degree(s) of freedom"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
+}
+
+// A PNG cairo can read back, of the size the figure was drawn at.
+void ExpectPng(const std::string& path, int width) {
+  cairo_surface_t* image = cairo_image_surface_create_from_png(path.c_str());
+  EXPECT_EQ(cairo_surface_status(image), CAIRO_STATUS_SUCCESS) << path;
+  EXPECT_EQ(cairo_image_surface_get_width(image), width) << path;
+  cairo_surface_destroy(image);
+}
+
+TEST(DesignFileTest, PlotWritesTheMechanismConstraintsAndForces) {
+  const std::string dir = apps_test::MakeTempDir() + "/ds1";
+  const auto r = RunDmoc("design problems/ds-1.yaml --method ipopt --plot --out '" + dir + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ExpectPng(dir + "/mechanism.png", 1000);
+  ExpectPng(dir + "/constraints.png", 900);
+  ExpectPng(dir + "/forces.png", 2 * 640);
+  EXPECT_NE(r.out.find("wrote " + dir + "/mechanism.png"), std::string::npos) << r.out;
+}
+
+TEST(DesignFileTest, PlotFormatsAndNoConstraintsFigureWithoutGridConstraints) {
+  // DS-5 has integral constraints only; two iterations are enough for the figures (exit 1: not
+  // converged, the outputs are still written).
+  const std::string dir = apps_test::MakeTempDir() + "/ds5";
+  const auto r = RunDmoc("design problems/ds-5.yaml --quiet --max-iterations 2 --plot --format svg"
+                         " --out '" + dir + "'");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const std::string svg = apps_test::ReadFile(dir + "/forces.svg");
+  EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
+  EXPECT_NE(apps_test::ReadFile(dir + "/mechanism.svg").find("</svg>"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/constraints.svg"));
+}
+
+TEST(DesignFileTest, PlotAndParameterInputErrorsNameTheCulprit) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--plot --format gif", "--format: unknown format 'gif'"},
+      {"--format pdf", "--format: needs --plot"},
+      {"--plot --set 'design.plot.wanted_path=[[0, 0, 1]]'", "design.plot.wanted_path.0: expected [x, y]"},
+      {"--set design.plot.units=imperial", "design.plot.units: expected si or none"},
+      {"--set design.parameters.base=bse", "design.parameters.base: 'bse': unknown name"},
+  };
+  for (const auto& [args, message] : cases) {
+    const std::string dir = apps_test::MakeTempDir() + "/out";
+    const auto r = RunDmoc("design problems/ds-1.yaml --quiet --out '" + dir + "' " + args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_EQ(apps_test::CountLines(r.err), 1) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir)) << args;
+  }
+}
+
+TEST(DesignFileTest, SetOverridesAParameter) {
+  // The base length as a parameter: 10 in the file; the catalogue's DS-1 at the start design
+  // has travel 4.62, a longer base changes it.
+  const design::DesignProblem file = ReadDesignFile(Source("problems/ds-1.yaml"));
+  const design::DesignProblem longer =
+      ReadDesignFile(Source("problems/ds-1.yaml"), {"design.parameters.base=10.5"});
+  const design::DesignEvaluation a(file.mechanism, file.grid, file.start, file.analysis);
+  const design::DesignEvaluation b(longer.mechanism, longer.grid, longer.start, longer.analysis);
+  EXPECT_NE(a.data().joints[3].s_j.x(), b.data().joints[3].s_j.x());
+  EXPECT_NEAR(b.data().joints[3].s_j.x(), 10.5, 1e-15);
 }
 
 }  // namespace

@@ -35,6 +35,7 @@
 
 #include "apps/batch_manifest.h"
 #include "apps/commands.h"
+#include "apps/design_file.h"
 #include "apps/loaded_problem.h"
 #include "apps/outputs.h"
 #include "apps/overrides.h"
@@ -69,9 +70,14 @@ std::string Fnv1a64(const std::string& text) {
 // or layout does not. A file that does not load is keyed by its error (the job will fail).
 std::string ResolvedProblemText(const BatchJob& job) {
   try {
-    // Resolved as the reader resolves it (repeats expanded, overrides of generated entries).
-    const YAML::Node root =
-        ResolveProblemTree(LoadYamlFile(job.file), job.file, job.overrides).tree;
+    // Resolved as the reader resolves it (repeats expanded, overrides of generated entries; a
+    // design file has no repeats: its overrides applied).
+    YAML::Node root = LoadYamlFile(job.file);
+    if (IsDesignFile(job.file)) {
+      for (const std::string& o : job.overrides) ApplyOverride(root, o, job.file);
+    } else {
+      root = ResolveProblemTree(root, job.file, job.overrides).tree;
+    }
     YAML::Emitter e;
     e << root;
     return e.c_str();
@@ -89,6 +95,28 @@ nlohmann::json JobKey(const BatchJob& job) {
           {"dmoc_version", DMOC_VERSION}};
 }
 
+// A design file's job (command solve): dmoc design into job_dir with the default minimiser;
+// J is the design cost. Throws common::InputError on bad input.
+void RunDesignJob(const BatchJob& job, const std::string& job_dir, nlohmann::json* row) {
+  if (job.command != "solve")
+    throw common::InputError(job.file, "a design file runs as 'solve' (dmoc design), not '" +
+                                           job.command + "'");
+  DesignRunOptions o;
+  o.file = job.file;
+  o.overrides = job.overrides;
+  o.out = job_dir;
+  o.quiet = true;
+  const int exit_code = RunDesign(o);
+  if (::access((job_dir + "/summary.json").c_str(), R_OK) != 0)
+    throw std::runtime_error(fmt::format("the design run failed (exit {})", exit_code));
+  const nlohmann::json s = nlohmann::json::parse(ReadWholeFile(job_dir + "/summary.json"));
+  (*row)["J"] = s["cost"];
+  (*row)["iterations"] = s["iterations"];
+  (*row)["converged"] = s["converged"];
+  (*row)["status"] = s["converged"].get<bool>() ? "ok" : "not_converged";
+  if (!s["converged"].get<bool>()) (*row)["error"] = s["stop_reason"];
+}
+
 // Runs one job; never throws (a failing job is a row with its message).
 nlohmann::json RunOneJob(const BatchJob& job, const nlohmann::json& key,
                          const std::string& job_dir, ocp::ThreadBudget* threads) {
@@ -101,6 +129,12 @@ nlohmann::json RunOneJob(const BatchJob& job, const nlohmann::json& key,
   row["converged"] = false;
   row["error"] = "";
   try {
+    if (IsDesignFile(job.file)) {
+      RunDesignJob(job, job_dir, &row);
+      row["wall_seconds"] =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return row;
+    }
     const LoadedProblem p = LoadProblem(job.file, job.overrides);
     SimulationResult sim;
     RunInfo info;

@@ -317,5 +317,42 @@ TEST(Batch, ResultsListEveryFinishedJobWhenKilled) {
   EXPECT_LE(static_cast<int>(listed.size()), with_row + 2);
 }
 
+// Design files run as batch jobs (dmoc design with the default minimiser): J is the design cost,
+// equal to a direct dmoc design run's; a bad override fails its job naming the path; a re-run
+// keeps the finished rows (the resolved design file is the key).
+TEST(Batch, DesignFilesRunAsJobs) {
+  const std::string dir = MakeTempDir();
+  const std::string ds1 = std::string(DMOC_SOURCE_DIR) + "/problems/ds-1.yaml";
+  WriteFile(dir + "/jobs.txt", ds1 + "\n" + ds1 + " --set design.parameters.base=bse\n" + ds1 +
+                                   " --set design.variables.b7.upper=15\n");
+  const std::string batch = "batch '" + dir + "/jobs.txt' --jobs 2 --out '" + dir + "/out'";
+  const RunResult r = RunDmoc(batch);
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  std::string header;
+  const std::string csv = ReadFile(dir + "/out/results.csv");
+  const std::multimap<int, std::string> rows = ReadResults(dir + "/out/results.csv", &header);
+  ASSERT_EQ(rows.size(), 3u) << csv;
+  EXPECT_EQ(rows.find(1)->second, "ok") << csv;
+  EXPECT_EQ(rows.find(2)->second, "failed") << csv;
+  EXPECT_EQ(rows.find(3)->second, "ok") << csv;
+  EXPECT_NE(csv.find("design.parameters.base: 'bse': unknown name"), std::string::npos) << csv;
+
+  const RunResult direct = RunDmoc("design '" + ds1 + "' --quiet --out '" + dir + "/direct'");
+  ASSERT_EQ(direct.exit_code, 0) << direct.err;
+  const std::string summary = ReadFile(dir + "/direct/summary.json");
+  const size_t at = summary.find("\"cost\": ");
+  ASSERT_NE(at, std::string::npos);
+  const double cost = std::stod(summary.substr(at + 8));
+  EXPECT_NEAR(std::stod(ResultJ(dir + "/out/results.csv", 1)), cost, 1e-12 * cost);
+  EXPECT_LT(cost, 0.0019);
+  // A tighter bound on the coupler point's distance: a different, not smaller, deviation.
+  EXPECT_GE(std::stod(ResultJ(dir + "/out/results.csv", 3)), cost * (1 - 1e-9));
+  EXPECT_FALSE(ReadFile(dir + "/out/jobs/0001/analyses.csv").empty());
+
+  const double finished = RowTime(dir + "/out/jobs/0001.json");
+  const RunResult again = RunDmoc(batch);
+  EXPECT_EQ(RowTime(dir + "/out/jobs/0001.json"), finished);
+}
+
 }  // namespace
 }  // namespace apps_test

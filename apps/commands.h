@@ -51,6 +51,9 @@ int RunDesign(const DesignRunOptions& options);
 // dmoc check on a design file: the problem at its start design; with options.gradient every
 // functional's adjoint gradient against central differences (exit 1 above 1e-5 relative).
 int RunDesignCheck(const RunOptions& options);
+// dmoc reference on a design file: the problem on the independent four-bar
+// (problems/reference/four_bar.h) solved by IPOPT with central differences (apps/design_reference.cc).
+int RunDesignReference(const RunOptions& options);
 
 struct BatchOptions {
   std::string manifest;

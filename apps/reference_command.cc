@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "apps/commands.h"
+#include "apps/design_file.h"
 #include "apps/model_builder.h"
 #include "apps/outputs.h"
 #include "apps/reference_builder.h"
@@ -15,6 +16,7 @@
 namespace apps {
 
 int RunReference(const RunOptions& options) {
+  if (IsDesignFile(options.file)) return RunDesignReference(options);
   const LoadedProblem p = LoadProblem(options.file, options.overrides);
   const FigureOptions figures =
       MakeFigureOptions(options.plot, options.plot_format, options.plot_columns, *p.model);

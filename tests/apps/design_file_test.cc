@@ -198,5 +198,40 @@ TEST(DesignFileTest, SetOverridesAParameter) {
   EXPECT_NEAR(b.data().joints[3].s_j.x(), 10.5, 1e-15);
 }
 
+double SummaryCost(const std::string& dir) {
+  return nlohmann::json::parse(apps_test::ReadFile(dir + "/summary.json"))["cost"].get<double>();
+}
+
+// dmoc reference on a design file: the same problem on the independent four-bar, solved by IPOPT
+// with central differences, reaches the design layer's optimum (DS-1 from the file's start: the
+// same local optimum as dmoc design --method ipopt; DS-5: the shaking force of both minimisers).
+TEST(DesignFileTest, ReferenceSolvesTheSameProblemOnTheIndependentFourBar) {
+  const std::string dir = apps_test::MakeTempDir();
+  const auto ref = RunDmoc("reference problems/ds-1.yaml --quiet --out '" + dir + "/ref'");
+  ASSERT_EQ(ref.exit_code, 0) << ref.err;
+  const auto own = RunDmoc("design problems/ds-1.yaml --quiet --method ipopt --out '" + dir + "/own'");
+  ASSERT_EQ(own.exit_code, 0) << own.err;
+  EXPECT_NEAR(SummaryCost(dir + "/ref"), SummaryCost(dir + "/own"), 1e-6 * SummaryCost(dir + "/own"));
+  const auto ds5 = RunDmoc("reference problems/ds-5.yaml --quiet --out '" + dir + "/ds5'");
+  ASSERT_EQ(ds5.exit_code, 0) << ds5.err;
+  EXPECT_NEAR(SummaryCost(dir + "/ds5"), 1.322117, 1e-6);
+}
+
+TEST(DesignFileTest, ReferenceRefusesAProblemItDoesNotModel) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"problems/ds-1.yaml --set design.parameters.base=11",
+       "ds-1.yaml: design: deviation_above[0] is"},
+      {"problems/ds-1.yaml --set design.name=other", "ds-1.yaml: design.name: no independent reference"},
+  };
+  for (const auto& [args, message] : cases) {
+    const std::string dir = apps_test::MakeTempDir() + "/out";
+    const auto r = RunDmoc("reference " + args + " --quiet --out '" + dir + "'");
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_EQ(apps_test::CountLines(r.err), 1) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir)) << args;
+  }
+}
+
 }  // namespace
 }  // namespace apps

@@ -24,10 +24,12 @@ using design::Vector;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// An expression of the file with the path it came from (for messages).
+// An expression of the file with the path it came from (for messages), parsed once (Compile)
+// against the slots of the names it may use.
 struct Text {
   std::string expr;
   std::string where;  // "<file>: <path>"
+  std::shared_ptr<const CompiledExpression> code;
 };
 
 struct FileModel {
@@ -59,61 +61,58 @@ struct FileModel {
   std::vector<Driver> drivers;
   std::vector<Point> points;
   Text gx{"0", ""}, gy{"0", ""};
+  // The names an expression can use, one slot each, in this order: the variables, the parameters,
+  // the state quantities of a grid point (StateSlots' order), then I, range, I_ref.
+  std::vector<std::string> slots;
+  int first_state = 0, first_outer = 0;
 };
 
-// Names a file expression can use: the variables and parameters, plus `extra` (state
-// quantities, I, range...).
-template <class T>
-using Names = std::map<std::string, T>;
+// The slots of the names visible in a context: [0, design_end) and [from, to).
+struct Visible {
+  int design_end = 0, from = 0, to = 0;
+};
 
-template <class T>
-T Eval(const Text& text, const Names<T>& names) {
-  auto list = [&names] {
-    std::vector<std::string> out;
-    for (const auto& kv : names) out.push_back(kv.first);
-    return out;
+// Parses text once; a later slot shadows an earlier one of the same name (a parameter declared
+// with a variable's name, as the name tables did). Throws the file's InputError on an error.
+void Compile(const FileModel& m, const Visible& v, Text* text) {
+  auto visible = [&m, v](int k) { return k < v.design_end || (k >= v.from && k < v.to); };
+  auto slot = [&m, visible](const std::string& name) {
+    for (int k = static_cast<int>(m.slots.size()) - 1; k >= 0; --k)
+      if (visible(k) && m.slots[k] == name) return k;
+    return -1;
+  };
+  auto names = [&m, visible] {
+    std::set<std::string> out;
+    for (int k = 0; k < static_cast<int>(m.slots.size()); ++k)
+      if (visible(k)) out.insert(m.slots[k]);
+    return std::vector<std::string>(out.begin(), out.end());
   };
   try {
-    if constexpr (std::is_same<T, double>::value) {
-      ExpressionScope scope;
-      scope.resolve = [&names](const std::string& n, double* v) {
-        const auto it = names.find(n);
-        if (it == names.end()) return false;
-        *v = it->second;
-        return true;
-      };
-      scope.names = list;
-      scope.dotted_names = true;
-      return EvaluateExpression(text.expr, scope);
-    } else {
-      DualExpressionScope scope;
-      scope.resolve = [&names](const std::string& n, Dual* v) {
-        const auto it = names.find(n);
-        if (it == names.end()) return false;
-        *v = it->second;
-        return true;
-      };
-      scope.names = list;
-      scope.dotted_names = true;
-      return EvaluateExpression(text.expr, scope);
-    }
+    text->code = std::make_shared<const CompiledExpression>(text->expr, slot, names, true);
   } catch (const ExpressionError& e) {
-    throw common::InputError(text.where, "'" + text.expr + "': " + e.what() + " (at character " +
-                                             std::to_string(e.position()) + ")");
+    throw common::InputError(text->where, "'" + text->expr + "': " + e.what() +
+                                              " (at character " + std::to_string(e.position()) + ")");
   }
 }
 
 template <class T>
-Names<T> DesignNames(const FileModel& m, const Vector<T>& b) {
-  Names<T> names;
-  for (size_t k = 0; k < m.variables.size(); ++k) names[m.variables[k]] = b[k];
-  for (const auto& p : m.parameters) names[p.first] = Eval(p.second, names);
-  return names;
+T Eval(const Text& text, const std::vector<T>& slots) {
+  return text.code->Evaluate(slots.data());
+}
+
+// The slots with the variables and parameters at b (the rest zero).
+template <class T>
+std::vector<T> DesignSlots(const FileModel& m, const Vector<T>& b) {
+  std::vector<T> slots(m.slots.size(), T(0.0));
+  for (size_t k = 0; k < m.variables.size(); ++k) slots[k] = b[k];
+  const size_t nv = m.variables.size();
+  for (size_t p = 0; p < m.parameters.size(); ++p) slots[nv + p] = Eval(m.parameters[p].second, slots);
+  return slots;
 }
 
 template <class T>
 design::MechanismData<T> Build(const FileModel& m, const Vector<T>& b) {
-  const Names<T> n = DesignNames(m, b);
+  const std::vector<T> n = DesignSlots(m, b);
   design::MechanismData<T> d;
   for (const auto& body : m.bodies) {
     design::BodyData<T> bd{body.name, Eval(body.mass, n), Eval(body.inertia, n)};
@@ -132,37 +131,44 @@ design::MechanismData<T> Build(const FileModel& m, const Vector<T>& b) {
   return d;
 }
 
-// The state quantities of one grid point by name: bodies' coordinates, rates, accelerations;
-// points' positions, velocities, accelerations; joint forces; driver torques; alpha.
+const char* const kCoordinate[3] = {"x", "y", "theta"};
+const char* const kRate[3] = {"vx", "vy", "omega"};
+const char* const kAcceleration[3] = {"ax", "ay", "alpha"};
+const char* const kPointQuantity[6] = {"x", "y", "vx", "vy", "ax", "ay"};
+
+// The state slots' names, in StateSlots' order.
+std::vector<std::string> StateSlotNames(const FileModel& m) {
+  std::vector<std::string> n;
+  for (const auto& body : m.bodies)
+    for (int c = 0; c < 3; ++c)
+      for (const char* q : {kCoordinate[c], kRate[c], kAcceleration[c]}) n.push_back(body.name + "." + q);
+  for (const auto& p : m.points)
+    for (const char* q : kPointQuantity) n.push_back(p.name + "." + q);
+  for (const auto& j : m.joints) n.push_back(j.name + ".fx"), n.push_back(j.name + ".fy");
+  for (const auto& d : m.drivers) n.push_back(d.name + ".torque");
+  n.push_back("alpha");
+  return n;
+}
+
+// The slots of one grid point: the design's, and the state quantities: bodies' coordinates,
+// rates, accelerations; points' positions, velocities, accelerations; joint forces; driver
+// torques; alpha.
 template <class T>
-Names<T> StateNames(const FileModel& m, const design::PointArgs<T>& x) {
-  Names<T> n = DesignNames(m, x.b);
-  const char* coordinate[3] = {"x", "y", "theta"};
-  const char* rate[3] = {"vx", "vy", "omega"};
-  const char* accel[3] = {"ax", "ay", "alpha"};
+std::vector<T> StateSlots(const FileModel& m, const design::PointArgs<T>& x) {
+  std::vector<T> n = DesignSlots(m, x.b);
+  int slot = m.first_state;
   for (size_t k = 0; k < m.bodies.size(); ++k)
     for (int c = 0; c < 3; ++c) {
-      const std::string& b = m.bodies[k].name;
-      n[b + "." + coordinate[c]] = x.q[3 * k + c];
-      n[b + "." + rate[c]] = x.v[3 * k + c];
-      n[b + "." + accel[c]] = x.a[3 * k + c];
+      n[slot++] = x.q[3 * k + c];
+      n[slot++] = x.v[3 * k + c];
+      n[slot++] = x.a[3 * k + c];
     }
   for (const auto& p : x.data.points) {
     const design::PointMotion<T> pm = design::MovePoint<T>(p.body, p.s, x.q, x.v, x.a);
-    n[p.name + ".x"] = pm.p.x();
-    n[p.name + ".y"] = pm.p.y();
-    n[p.name + ".vx"] = pm.v.x();
-    n[p.name + ".vy"] = pm.v.y();
-    n[p.name + ".ax"] = pm.a.x();
-    n[p.name + ".ay"] = pm.a.y();
+    for (const T& value : {pm.p.x(), pm.p.y(), pm.v.x(), pm.v.y(), pm.a.x(), pm.a.y()}) n[slot++] = value;
   }
-  int row = 0;
-  for (const auto& j : m.joints) {
-    n[j.name + ".fx"] = x.lambda[row++];
-    n[j.name + ".fy"] = x.lambda[row++];
-  }
-  for (const auto& d : m.drivers) n[d.name + ".torque"] = x.lambda[row++];
-  n["alpha"] = T(x.alpha);
+  for (int row = 0; row < static_cast<int>(x.lambda.size()); ++row) n[slot++] = x.lambda[row];
+  n[slot] = T(x.alpha);
   return n;
 }
 
@@ -186,6 +192,7 @@ class DesignReader {
   }
   void ReadVariables(const SpecNode& node, design::DesignProblem* p);
   void ReadMechanism(const SpecNode& d);
+  void CompileMechanism();
   design::Functional ReadFunctional(const std::string& name, const SpecNode& node,
                                     const design::DesignProblem& p, bool* equality);
 
@@ -271,6 +278,34 @@ void DesignReader::ReadMechanism(const SpecNode& d) {
   }
 }
 
+// The slot layout, then every mechanism expression parsed once: a parameter sees the variables
+// and the parameters before it, the bodies, joints, drivers, points and gravity all of them.
+void DesignReader::CompileMechanism() {
+  FileModel& m = *model_;
+  m.slots = m.variables;
+  for (const auto& p : m.parameters) m.slots.push_back(p.first);
+  m.first_state = static_cast<int>(m.slots.size());
+  for (const std::string& n : StateSlotNames(m)) m.slots.push_back(n);
+  m.first_outer = static_cast<int>(m.slots.size());
+  for (const char* n : {"I", "range", "I_ref"}) m.slots.push_back(n);
+  const int nv = static_cast<int>(m.variables.size());
+  for (size_t p = 0; p < m.parameters.size(); ++p)
+    Compile(m, {nv + static_cast<int>(p)}, &m.parameters[p].second);
+  const Visible design{m.first_state};
+  for (auto& b : m.bodies) {
+    Compile(m, design, &b.mass);
+    Compile(m, design, &b.inertia);
+    for (Text& g : b.guess) Compile(m, design, &g);
+  }
+  for (auto& j : m.joints)
+    for (Text* t : {&j.xi, &j.yi, &j.xj, &j.yj}) Compile(m, design, t);
+  for (auto& dr : m.drivers) Compile(m, design, &dr.offset);
+  for (auto& pt : m.points)
+    for (Text* t : {&pt.x, &pt.y}) Compile(m, design, t);
+  Compile(m, design, &m.gx);
+  Compile(m, design, &m.gy);
+}
+
 design::Functional DesignReader::ReadFunctional(const std::string& name, const SpecNode& node,
                                                 const design::DesignProblem& p, bool* equality) {
   node.ExpectMap({"grid", "integral", "sum", "design", "weights", "value", "equality"});
@@ -280,11 +315,13 @@ design::Functional DesignReader::ReadFunctional(const std::string& name, const S
   if (kinds != 1) node.Fail("give exactly one of grid, integral, sum, design");
   const std::shared_ptr<const FileModel> m = model_;
   if (node.Has("design")) {
-    const Text t = TextOf(node.Get("design"));
-    return design::Functional::Design(name, [m, t](const auto& b) { return Eval(t, DesignNames(*m, b)); });
+    Text t = TextOf(node.Get("design"));
+    Compile(*m, {m->first_state}, &t);
+    return design::Functional::Design(name, [m, t](const auto& b) { return Eval(t, DesignSlots(*m, b)); });
   }
-  const Text h = TextOf(node.Get(node.Has("grid") ? "grid" : node.Has("sum") ? "sum" : "integral"));
-  auto point = [m, h](const auto& x) { return Eval(h, StateNames(*m, x)); };
+  Text h = TextOf(node.Get(node.Has("grid") ? "grid" : node.Has("sum") ? "sum" : "integral"));
+  Compile(*m, {m->first_outer}, &h);
+  auto point = [m, h](const auto& x) { return Eval(h, StateSlots(*m, x)); };
   if (node.Has("grid")) {
     if (node.Has("value") || node.Has("weights")) node.Fail("a grid functional takes no value or weights");
     return design::Functional::GridPoint(name, point);
@@ -301,13 +338,15 @@ design::Functional DesignReader::ReadFunctional(const std::string& name, const S
       root_.Get("design").Get("reference_design").Fail(error.what());
     }
   }
-  const Text g = node.Has("value") ? TextOf(node.Get("value")) : Text{"I", node.where()};
+  Text g = node.Has("value") ? TextOf(node.Get("value")) : Text{"I", node.where()};
+  const int outer_names = std::isnan(reference) ? 2 : 3;  // I, range (, I_ref)
+  Compile(*m, {m->first_state, m->first_outer, m->first_outer + outer_names}, &g);
   auto outer = [m, g, range, reference](const auto& i, const auto& b) {
     using T = std::decay_t<decltype(i)>;
-    Names<T> n = DesignNames(*m, b);
-    n["I"] = i;
-    n["range"] = T(range);
-    if (!std::isnan(reference)) n["I_ref"] = T(reference);
+    std::vector<T> n = DesignSlots(*m, b);
+    n[m->first_outer] = i;
+    n[m->first_outer + 1] = T(range);
+    n[m->first_outer + 2] = T(std::isnan(reference) ? 0.0 : reference);
     return Eval(g, n);
   };
   if (node.Has("integral")) {
@@ -332,6 +371,7 @@ design::DesignProblem DesignReader::Read() {
   p.id = d.String("name", "design");
   ReadVariables(d.Get("variables"), &p);
   ReadMechanism(d);
+  CompileMechanism();
   const std::shared_ptr<const FileModel> m = model_;
   p.mechanism = design::MechanismDefinition(
       static_cast<int>(m->variables.size()), [m](const auto& b) { return Build(*m, b); });

@@ -16,8 +16,48 @@ const std::vector<std::string> kFunctions = {"sqrt", "sin",  "cos", "tan",
 bool IsNameStart(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
 bool IsNameChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
 
-// T: double, or design::Dual for exact derivatives (design files). Scope: ExpressionScope or
-// DualExpressionScope.
+using Code = CompiledExpression::Code;
+using Op = CompiledExpression::Op;
+
+// The value type that records: every operation appends an Op to the tape being compiled (one
+// compilation at a time per thread) and stands for its result.
+thread_local std::vector<Op>* recording = nullptr;
+
+struct Recorded {
+  int index = -1;
+  Recorded() : Recorded(0.0) {}
+  Recorded(double constant) : index(Push({Code::kConstant, -1, -1, constant})) {}  // NOLINT
+  Recorded(int at, bool) : index(at) {}
+  static Recorded Of(const Op& op) { return Recorded(Push(op), true); }
+  static int Push(const Op& op) {
+    recording->push_back(op);
+    return static_cast<int>(recording->size()) - 1;
+  }
+  Recorded& operator+=(const Recorded& o) { return *this = Of({Code::kAdd, index, o.index}); }
+  Recorded& operator-=(const Recorded& o) { return *this = Of({Code::kSub, index, o.index}); }
+  Recorded& operator*=(const Recorded& o) { return *this = Of({Code::kMul, index, o.index}); }
+  Recorded& operator/=(const Recorded& o) { return *this = Of({Code::kDiv, index, o.index}); }
+};
+Recorded operator-(const Recorded& a) { return Recorded::Of({Code::kNeg, a.index}); }
+Recorded pow(const Recorded& a, const Recorded& b) { return Recorded::Of({Code::kPow, a.index, b.index}); }
+Recorded atan2(const Recorded& a, const Recorded& b) {
+  return Recorded::Of({Code::kAtan2, a.index, b.index});
+}
+Recorded sqrt(const Recorded& a) { return Recorded::Of({Code::kSqrt, a.index}); }
+Recorded sin(const Recorded& a) { return Recorded::Of({Code::kSin, a.index}); }
+Recorded cos(const Recorded& a) { return Recorded::Of({Code::kCos, a.index}); }
+Recorded tan(const Recorded& a) { return Recorded::Of({Code::kTan, a.index}); }
+Recorded exp(const Recorded& a) { return Recorded::Of({Code::kExp, a.index}); }
+Recorded log(const Recorded& a) { return Recorded::Of({Code::kLog, a.index}); }
+
+struct RecordingScope {
+  std::function<bool(const std::string& name, Recorded* value)> resolve;
+  std::function<std::vector<std::string>()> names;
+  bool dotted_names = false;
+};
+
+// T: double, or design::Dual for exact derivatives (design files), or Recorded (compiling).
+// Scope: ExpressionScope, DualExpressionScope or RecordingScope.
 template <class T, class Scope>
 class Parser {
  public:
@@ -182,6 +222,7 @@ class Parser {
 
   static double Abs(double x) { return std::fabs(x); }
   static design::Dual Abs(const design::Dual& x) { return design::abs(x); }
+  static Recorded Abs(const Recorded& x) { return Recorded::Of({Code::kAbs, x.index}); }
   bool DottedNames() const { return scope_.dotted_names; }
 
   const std::string& s_;
@@ -198,6 +239,75 @@ double EvaluateExpression(const std::string& text, const ExpressionScope& scope)
 design::Dual EvaluateExpression(const std::string& text, const DualExpressionScope& scope) {
   return Parser<design::Dual, DualExpressionScope>(text, scope).Parse();
 }
+
+CompiledExpression::CompiledExpression(const std::string& text,
+                                       const std::function<int(const std::string&)>& slot,
+                                       const std::function<std::vector<std::string>()>& names,
+                                       bool dotted_names) {
+  RecordingScope scope;
+  scope.resolve = [&slot](const std::string& name, Recorded* value) {
+    const int k = slot(name);
+    if (k < 0) return false;
+    *value = Recorded::Of({Code::kSlot, k});
+    return true;
+  };
+  scope.names = names;
+  scope.dotted_names = dotted_names;
+  std::vector<Op>* outer = recording;
+  recording = &ops_;
+  try {
+    result_ = Parser<Recorded, RecordingScope>(text, scope).Parse().index;
+  } catch (...) {
+    recording = outer;
+    throw;
+  }
+  recording = outer;
+}
+
+namespace {
+
+double AbsOf(double x) { return std::fabs(x); }
+design::Dual AbsOf(const design::Dual& x) { return design::abs(x); }
+
+}  // namespace
+
+template <class T>
+T CompiledExpression::Run(const T* slots) const {
+  using std::atan2;
+  using std::cos;
+  using std::exp;
+  using std::log;
+  using std::pow;
+  using std::sin;
+  using std::sqrt;
+  using std::tan;
+  std::vector<T> v(ops_.size());
+  for (size_t i = 0; i < ops_.size(); ++i) {
+    const Op& op = ops_[i];
+    switch (op.code) {
+      case Code::kConstant: v[i] = T(op.constant); break;
+      case Code::kSlot: v[i] = slots[op.a]; break;
+      case Code::kAdd: v[i] = v[op.a]; v[i] += v[op.b]; break;
+      case Code::kSub: v[i] = v[op.a]; v[i] -= v[op.b]; break;
+      case Code::kMul: v[i] = v[op.a]; v[i] *= v[op.b]; break;
+      case Code::kDiv: v[i] = v[op.a]; v[i] /= v[op.b]; break;
+      case Code::kNeg: v[i] = -v[op.a]; break;
+      case Code::kPow: v[i] = pow(v[op.a], v[op.b]); break;
+      case Code::kSqrt: v[i] = sqrt(v[op.a]); break;
+      case Code::kSin: v[i] = sin(v[op.a]); break;
+      case Code::kCos: v[i] = cos(v[op.a]); break;
+      case Code::kTan: v[i] = tan(v[op.a]); break;
+      case Code::kExp: v[i] = exp(v[op.a]); break;
+      case Code::kLog: v[i] = log(v[op.a]); break;
+      case Code::kAbs: v[i] = AbsOf(v[op.a]); break;
+      case Code::kAtan2: v[i] = atan2(v[op.a], v[op.b]); break;
+    }
+  }
+  return v[result_];
+}
+
+double CompiledExpression::Evaluate(const double* slots) const { return Run(slots); }
+design::Dual CompiledExpression::Evaluate(const design::Dual* slots) const { return Run(slots); }
 
 bool IsValidParameterName(const std::string& text) {
   if (text.empty() || !IsNameStart(text[0])) return false;

@@ -54,6 +54,35 @@ struct DualExpressionScope {
 double EvaluateExpression(const std::string& text, const ExpressionScope& scope);
 design::Dual EvaluateExpression(const std::string& text, const DualExpressionScope& scope);
 
+// An expression parsed once into a sequence of operations over numbered slots, then evaluated on
+// doubles or dual numbers with exactly the arithmetic of EvaluateExpression (the same operations
+// in the same order), without parsing or looking names up again (design files evaluate their
+// expressions at every grid point and in every seeded direction).
+class CompiledExpression {
+ public:
+  // slot(name): the slot of a known name, or -1; names: the known ones for the "did you mean"
+  // hint. Throws ExpressionError as EvaluateExpression does for the same text and names.
+  CompiledExpression(const std::string& text, const std::function<int(const std::string&)>& slot,
+                     const std::function<std::vector<std::string>()>& names, bool dotted_names);
+  // slots[k]: the value of the name of slot k.
+  double Evaluate(const double* slots) const;
+  design::Dual Evaluate(const design::Dual* slots) const;
+
+  enum class Code { kConstant, kSlot, kAdd, kSub, kMul, kDiv, kNeg, kPow, kSqrt, kSin, kCos,
+                    kTan, kExp, kLog, kAbs, kAtan2 };
+  struct Op {
+    Code code;
+    int a = -1, b = -1;     // operands (earlier ops), or the slot for kSlot
+    double constant = 0.0;  // kConstant
+  };
+
+ private:
+  template <class T>
+  T Run(const T* slots) const;
+  std::vector<Op> ops_;
+  int result_ = -1;
+};
+
 // True when `text` is an identifier usable as a parameter name ([A-Za-z_][A-Za-z0-9_]*) and not
 // a function name or pi.
 bool IsValidParameterName(const std::string& text);

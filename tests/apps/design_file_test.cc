@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/design_file.h"
+#include "apps/expression.h"
 #include "common/input_error.h"
 #include "design/catalogue.h"
 #include "design/design_evaluation.h"
@@ -230,6 +231,61 @@ TEST(DesignFileTest, ReferenceRefusesAProblemItDoesNotModel) {
     EXPECT_EQ(apps_test::CountLines(r.err), 1) << args << ": " << r.err;
     EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir)) << args;
+  }
+}
+
+// A compiled expression replays exactly the parser's arithmetic: bitwise the same value and
+// derivative as EvaluateExpression, on doubles and duals; the same errors at the same character.
+TEST(DesignFileTest, CompiledExpressionsEqualTheParserBitwise) {
+  const std::vector<std::string> names{"b1", "b2", "P.y"};
+  const double values[3] = {0.7, -1.3, 2.9};
+  const design::Dual duals[3] = {{0.7, 1.0}, {-1.3, 0.25}, {2.9, -2.0}};
+  auto slot = [&names](const std::string& n) {
+    for (size_t k = 0; k < names.size(); ++k)
+      if (names[k] == n) return static_cast<int>(k);
+    return -1;
+  };
+  auto list = [&names] { return names; };
+  ExpressionScope scope;
+  scope.resolve = [&](const std::string& n, double* v) {
+    const int k = slot(n);
+    if (k >= 0) *v = values[k];
+    return k >= 0;
+  };
+  scope.names = list;
+  scope.dotted_names = true;
+  DualExpressionScope dual_scope;
+  dual_scope.resolve = [&](const std::string& n, design::Dual* v) {
+    const int k = slot(n);
+    if (k >= 0) *v = duals[k];
+    return k >= 0;
+  };
+  dual_scope.names = list;
+  dual_scope.dotted_names = true;
+  for (const std::string text :
+       {"b1 + b2*P.y - 3/b1", "-b1^2 + sqrt(abs(b2)) * sin(P.y) / cos(b1)",
+        "atan2(b2, b1) + exp(-b1) * log(P.y) - tan(b2/7)", "2^b1^0.5 - (b1 - b2) / (P.y + pi)",
+        "abs(-b1) * 1e-3 + 4"}) {
+    const CompiledExpression c(text, slot, list, true);
+    EXPECT_EQ(c.Evaluate(values), EvaluateExpression(text, scope)) << text;
+    const design::Dual a = c.Evaluate(duals), b = EvaluateExpression(text, dual_scope);
+    EXPECT_EQ(a.v, b.v) << text;
+    EXPECT_EQ(a.d, b.d) << text;
+  }
+  for (const std::string text : {"b1 + Py", "sqrt(b1", "b1 b2", "sin b1"}) {
+    std::string compiled, parsed;
+    try {
+      CompiledExpression(text, slot, list, true);
+    } catch (const ExpressionError& e) {
+      compiled = std::to_string(e.position()) + e.what();
+    }
+    try {
+      EvaluateExpression(text, scope);
+    } catch (const ExpressionError& e) {
+      parsed = std::to_string(e.position()) + e.what();
+    }
+    EXPECT_FALSE(compiled.empty()) << text;
+    EXPECT_EQ(compiled, parsed) << text;
   }
 }
 

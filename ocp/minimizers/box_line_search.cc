@@ -19,7 +19,7 @@ struct EvaluatedPoint {
 BoxStep BoxLineSearch(MinimizerMonitor* monitor, const Eigen::VectorXd& c, double cost,
                       const Eigen::VectorXd& gradient, const Eigen::VectorXd& d,
                       double initial_step, double curvature) {
-  const SolverOptions& options = monitor->options();
+  const MinimizerOptions& options = monitor->options();
   const BoxConstraints& box = monitor->box();
   const long left = options.max_evaluations - monitor->summary()->num_evaluations;
   const int max_trials =

@@ -1,5 +1,5 @@
 // One line of the optimiser's iteration log (SolverSummary::iterations, the live log and the
-// user callback of SolverOptions). Iteration 0 is the initial point.
+// user callback of MinimizerOptions). Iteration 0 is the initial point.
 #pragma once
 
 namespace ocp {

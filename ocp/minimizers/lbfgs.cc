@@ -105,14 +105,14 @@ class LbfgsMemory {
 
 }  // namespace
 
-void MinimizeLbfgs(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
+void MinimizeLbfgs(const MinimizerOptions& options, Objective* objective, Eigen::VectorXd* c,
                     SolverSummary* summary) {
   MinimizeLbfgs(options, objective, c, summary, nullptr);
 }
 
 // long: one loop of L-BFGS (direction from the memory, line search, pair update, Gauss-Newton
 // refresh, stopping tests) on one shared iterate and memory.
-void MinimizeLbfgs(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
+void MinimizeLbfgs(const MinimizerOptions& options, Objective* objective, Eigen::VectorXd* c,
                     SolverSummary* summary, LbfgsPairs* pairs) {
   MinimizerMonitor monitor(options, objective, c, summary);
   LbfgsMemory memory(options.lbfgs_memory);

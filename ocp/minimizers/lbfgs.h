@@ -23,7 +23,7 @@
 // when the first trial stays in the box, else the Armijo search on the projection arc, which
 // adds many bounds in one iteration (box_line_search.h).
 //
-// With SolverOptions::gauss_newton_interval > 0 and an objective that offers the
+// With MinimizerOptions::gauss_newton_interval > 0 and an objective that offers the
 // Gauss-Newton model (Objective::GaussNewton), H0 = P^-1 of that model instead
 // (gauss_newton_preconditioner.h), rebuilt with the memory cleared every that many
 // iterations: between rebuilds the pairs learn what the model leaves out (the curvature of the
@@ -40,12 +40,12 @@
 #include <Eigen/Core>
 
 #include "ocp/objective/objective.h"
-#include "ocp/solver_options.h"
+#include "ocp/minimizers/minimizer_options.h"
 #include "ocp/solver_summary.h"
 
 namespace ocp {
 
-void MinimizeLbfgs(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
+void MinimizeLbfgs(const MinimizerOptions& options, Objective* objective, Eigen::VectorXd* c,
                     SolverSummary* summary);
 
 // The memory of a solve, oldest pair first (s = c_{k+1} - c_k, y = g_{k+1} - g_k).
@@ -56,7 +56,7 @@ struct LbfgsPairs {
 // leaving the final memory there: a solve continued on a nearby objective (ocp::Solve's accuracy
 // continuation) keeps its curvature model. Pairs whose sizes do not match c throw
 // common::InputError. pairs may be null.
-void MinimizeLbfgs(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
+void MinimizeLbfgs(const MinimizerOptions& options, Objective* objective, Eigen::VectorXd* c,
                     SolverSummary* summary, LbfgsPairs* pairs);
 
 }  // namespace ocp

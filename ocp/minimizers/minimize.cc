@@ -7,7 +7,7 @@
 
 namespace ocp {
 
-void Minimize(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
+void Minimize(const MinimizerOptions& options, Objective* objective, Eigen::VectorXd* c,
               SolverSummary* summary) {
   switch (options.method) {
     case Method::kLbfgs:
@@ -22,7 +22,7 @@ void Minimize(const SolverOptions& options, Objective* objective, Eigen::VectorX
   }
   std::string error;
   options.IsValid(&error);
-  throw common::InputError("SolverOptions", error);
+  throw common::InputError("MinimizerOptions", error);
 }
 
 }  // namespace ocp

@@ -12,12 +12,12 @@
 #include <Eigen/Core>
 
 #include "ocp/objective/objective.h"
-#include "ocp/solver_options.h"
+#include "ocp/minimizers/minimizer_options.h"
 #include "ocp/solver_summary.h"
 
 namespace ocp {
 
-void Minimize(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
+void Minimize(const MinimizerOptions& options, Objective* objective, Eigen::VectorXd* c,
               SolverSummary* summary);
 
 }  // namespace ocp

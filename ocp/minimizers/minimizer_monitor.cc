@@ -11,11 +11,11 @@
 
 namespace ocp {
 
-const SolverOptions& MinimizerMonitor::Checked(const SolverOptions& options,
+const MinimizerOptions& MinimizerMonitor::Checked(const MinimizerOptions& options,
                                                Objective* objective, Eigen::VectorXd* c,
                                                SolverSummary* summary) {
   std::string error;
-  if (!options.IsValid(&error)) throw common::InputError("SolverOptions", error);
+  if (!options.IsValid(&error)) throw common::InputError("MinimizerOptions", error);
   if (!objective) throw common::InputError("ocp::Minimize", "objective is null");
   if (!c || !summary) throw common::InputError("ocp::Minimize", "c and summary must be non-null");
   if (c->size() != objective->num_parameters())
@@ -26,7 +26,7 @@ const SolverOptions& MinimizerMonitor::Checked(const SolverOptions& options,
   return options;
 }
 
-MinimizerMonitor::MinimizerMonitor(const SolverOptions& options, Objective* objective,
+MinimizerMonitor::MinimizerMonitor(const MinimizerOptions& options, Objective* objective,
                                    Eigen::VectorXd* c, SolverSummary* summary)
     : options_(Checked(options, objective, c, summary)),
       objective_(objective),

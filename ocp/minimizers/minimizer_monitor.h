@@ -1,5 +1,5 @@
 // Bookkeeping shared by the minimisers behind ocp::Minimize: counted and timed evaluations,
-// the stationarity norm, the stopping tests of SolverOptions, the iteration log (summary,
+// the stationarity norm, the stopping tests of MinimizerOptions, the iteration log (summary,
 // stdout, callback) and the final summary fields. The minimisers only do mathematics.
 #pragma once
 
@@ -11,7 +11,7 @@
 
 #include "ocp/minimizers/box_constraints.h"
 #include "ocp/objective/objective.h"
-#include "ocp/solver_options.h"
+#include "ocp/minimizers/minimizer_options.h"
 #include "ocp/solver_summary.h"
 
 namespace ocp {
@@ -22,13 +22,13 @@ class MinimizerMonitor {
   // for invalid options, a c of the wrong size, or inconsistent bounds.
   // Sets the objective's deadline (Objective::SetDeadline) from time_limit_seconds, so that an
   // evaluation running past the limit stops; Finish and the destructor clear it.
-  MinimizerMonitor(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
+  MinimizerMonitor(const MinimizerOptions& options, Objective* objective, Eigen::VectorXd* c,
                    SolverSummary* summary);
   ~MinimizerMonitor();
   MinimizerMonitor(const MinimizerMonitor&) = delete;
   MinimizerMonitor& operator=(const MinimizerMonitor&) = delete;
 
-  const SolverOptions& options() const { return options_; }
+  const MinimizerOptions& options() const { return options_; }
   Objective* objective() { return objective_; }
   const BoxConstraints& box() const { return box_; }
   SolverSummary* summary() { return summary_; }
@@ -72,10 +72,10 @@ class MinimizerMonitor {
   double Seconds() const;
 
   // Runs before the members are built: the checks that must precede BoxConstraints.
-  static const SolverOptions& Checked(const SolverOptions& options, Objective* objective,
+  static const MinimizerOptions& Checked(const MinimizerOptions& options, Objective* objective,
                                       Eigen::VectorXd* c, SolverSummary* summary);
 
-  SolverOptions options_;
+  MinimizerOptions options_;
   Objective* objective_;
   SolverSummary* summary_;
   BoxConstraints box_;

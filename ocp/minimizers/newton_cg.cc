@@ -29,7 +29,7 @@ class HessianVectorProduct {
       if (monitor_->ObjectiveHessianVectorProduct(c, v, Hv)) return true;
       use_objective_ = false;  // not offered (or failed): differences from now on
     }
-    const SolverOptions& options = monitor_->options();
+    const MinimizerOptions& options = monitor_->options();
     const double v_norm = v.lpNorm<Eigen::Infinity>();
     if (!(v_norm > 0.0)) {
       *Hv = Eigen::VectorXd::Zero(v.size());
@@ -128,7 +128,7 @@ constexpr double kInitialRadiusFactor = 10.0;
 // long: one loop of the trust-region Newton-CG method (model step by Steihaug CG, ratio test,
 // radius update, acceptance, stopping tests); every part reads and updates the same iterate,
 // radius and model, so split phases would pass most of that state back and forth.
-void MinimizeNewtonCg(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
+void MinimizeNewtonCg(const MinimizerOptions& options, Objective* objective, Eigen::VectorXd* c,
                       SolverSummary* summary) {
   MinimizerMonitor monitor(options, objective, c, summary);
   const BoxConstraints& box = monitor.box();

@@ -22,19 +22,19 @@
 // projection arc (box_line_search.h). IterationRecord::step_size holds the radius used.
 //
 // Hessian-vector products: Objective::HessianVectorProduct when it returns true; otherwise
-// differences of adjoint gradients (SolverOptions::newton_cg_difference_step,
+// differences of adjoint gradients (MinimizerOptions::newton_cg_difference_step,
 // newton_cg_central_differences), one (forward) or two (central) Evaluate calls per product.
 #pragma once
 
 #include <Eigen/Core>
 
 #include "ocp/objective/objective.h"
-#include "ocp/solver_options.h"
+#include "ocp/minimizers/minimizer_options.h"
 #include "ocp/solver_summary.h"
 
 namespace ocp {
 
-void MinimizeNewtonCg(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
+void MinimizeNewtonCg(const MinimizerOptions& options, Objective* objective, Eigen::VectorXd* c,
                       SolverSummary* summary);
 
 }  // namespace ocp

@@ -103,7 +103,7 @@ class AndersonHistory {
 // long: one loop of the sweep (step, acceleration of the history, safeguard, acceptance,
 // stopping tests) on one shared iterate and history; split phases would pass that state back
 // and forth.
-void MinimizeSweep(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
+void MinimizeSweep(const MinimizerOptions& options, Objective* objective, Eigen::VectorXd* c,
                    SolverSummary* summary) {
   MinimizerMonitor monitor(options, objective, c, summary);
   const auto start = common::Now();

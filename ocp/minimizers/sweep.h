@@ -9,7 +9,7 @@
 // The plain sweep is a fixed-point iteration whose error contracts by |1 - omega lambda| per
 // mode (lambda the eigenvalues of G^-1 d2J/dc2, the L2 Hessian): slow for any spread of
 // lambda, and for omega > 2 / lambda_max not at all (SM-1c: lambda ~ 2, omega = 1). Two changes,
-// both optional (solver_options.h):
+// both optional (minimizer_options.h):
 //
 //  * Anderson acceleration, type II (Walker & Ni, SIAM J. Numer. Anal. 49, 2011), mixing
 //    beta = omega, memory m: from the last steps dx_i = c_{i+1} - c_i and gradient changes
@@ -34,18 +34,18 @@
 // Safeguard of the plain sweep: when the trial raises J (or the evaluation fails)
 // it is rejected and omega halved (cut, above), up to sweep_max_halvings times per iteration;
 // past time_limit_seconds the solve ends with the last accepted point (kTimeLimit). Stops on the
-// same tests as the other methods (solver_options.h).
+// same tests as the other methods (minimizer_options.h).
 #pragma once
 
 #include <Eigen/Core>
 
 #include "ocp/objective/objective.h"
-#include "ocp/solver_options.h"
+#include "ocp/minimizers/minimizer_options.h"
 #include "ocp/solver_summary.h"
 
 namespace ocp {
 
-void MinimizeSweep(const SolverOptions& options, Objective* objective, Eigen::VectorXd* c,
+void MinimizeSweep(const MinimizerOptions& options, Objective* objective, Eigen::VectorXd* c,
                    SolverSummary* summary);
 
 }  // namespace ocp

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <sstream>
+#include <type_traits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -203,6 +204,51 @@ TEST(Minimize, ZeroIterationsOnlyEvaluates) {
   EXPECT_EQ(summary.termination_type, ocp::TerminationType::kNoConvergence);
   EXPECT_EQ(summary.num_evaluations, 1);
   EXPECT_EQ(c, Eigen::VectorXd::Zero(lq.num_parameters()));
+}
+
+// The seam between ocp::Solve's options and the minimisers': a SolverOptions is a
+// MinimizerOptions plus the continuation's and the integrator's settings, which the minimisers
+// never see; so the minimiser's part alone gives the same solve, and each part checks its own
+// fields under its own name.
+static_assert(std::is_base_of<ocp::MinimizerOptions, SolverOptions>::value);
+static_assert(std::is_base_of<ocp::ContinuationOptions, SolverOptions>::value);
+
+TEST(MinimizerOptions, AreAllTheMinimisersRead) {
+  SolverOptions full;
+  full.method = Method::kNewtonCg;
+  full.gradient_tolerance = 1e-10;
+  full.integrator.rtol = 0.5;             // invalid for the integrator,
+  full.continuation_rtol = 2.0;           // and for the continuation:
+  full.mesh_continuation_intervals = -3;  // neither is the minimiser's concern
+  const ocp::MinimizerOptions narrow = full;
+  std::string error;
+  EXPECT_FALSE(full.IsValid(&error));
+  EXPECT_TRUE(narrow.IsValid(&error)) << error;
+  LqObjective a = SmallLq(), b = SmallLq();
+  Eigen::VectorXd ca = Eigen::VectorXd::Zero(a.num_parameters()), cb = ca;
+  SolverSummary sa, sb;
+  ocp::Minimize(narrow, &a, &ca, &sa);
+  ocp::Minimize(full, &b, &cb, &sb);
+  EXPECT_EQ(sa.termination_type, ocp::TerminationType::kConverged) << sa.message;
+  EXPECT_EQ(ca, cb);  // bit for bit: the same inputs reach the minimiser
+  EXPECT_EQ(sa.num_iterations, sb.num_iterations);
+  EXPECT_EQ(sa.num_evaluations, sb.num_evaluations);
+}
+
+TEST(MinimizerOptions, EachPartNamesItself) {
+  ocp::MinimizerOptions m;
+  m.lbfgs_memory = 0;
+  std::string error;
+  EXPECT_FALSE(m.IsValid(&error));
+  EXPECT_NE(error.find("MinimizerOptions.lbfgs_memory = 0"), std::string::npos) << error;
+  ocp::ContinuationOptions c;
+  c.continuation_rtol = 1.5;
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("ContinuationOptions.continuation_rtol = 1.5"), std::string::npos) << error;
+  SolverOptions s;
+  s.continuation_rtol = 1.5;
+  EXPECT_FALSE(s.IsValid(&error));
+  EXPECT_NE(error.find("SolverOptions.continuation_rtol = 1.5"), std::string::npos) << error;
 }
 
 }  // namespace

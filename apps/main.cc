@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "apps/commands.h"
+#include "apps/option_tables.h"
 #include "common/input_error.h"
 
 int main(int argc, char** argv) {
@@ -96,6 +97,9 @@ int main(int argc, char** argv) {
   batch_cmd->add_option("--jobs,-j", batch.jobs, "threads (default 1)");
   batch_cmd->add_option("--out", batch.out, "output directory")->required();
 
+  CLI::App* options_cmd = app.add_subcommand(
+      "options", "print the reference of the solver: section's keys (apps/PROBLEM_FORMAT.md)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (check->parsed()) return apps::RunCheck(run);
@@ -106,6 +110,10 @@ int main(int argc, char** argv) {
                                                    compare_format);
     if (batch_cmd->parsed()) return apps::RunBatch(batch);
     if (design->parsed()) return apps::RunDesign(design_run);
+    if (options_cmd->parsed()) {
+      std::fputs(apps::OptionsReference().c_str(), stdout);
+      return apps::kExitOk;
+    }
   } catch (const common::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return apps::kExitInputError;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "apps/option_tables.h"
 #include "apps/outputs.h"
 #include "apps/plot.h"
 #include "ocp/problem/control_parameterization.h"
@@ -42,22 +43,16 @@ nlohmann::json MakeSummary(const LoadedProblem& p, const SimulationResult& sim,
         std::vector<double>(info.coefficients.data(),
                             info.coefficients.data() + info.coefficients.size());
   }
-  j["integrator"] = {{"formulation", dae::FormulationName(io.formulation)},
-                     {"rtol", io.rtol},
-                     {"atol", io.atol},
-                     {"steps", st.steps},
-                     {"residual_evals", st.residual_evals},
-                     {"jacobian_evals", st.jacobian_evals}};
+  // The options as the field tables name them (option_tables.h), the run's statistics beside.
+  j["integrator"] = EchoFields(IntegratorFields(), io);
+  j["integrator"]["steps"] = st.steps;
+  j["integrator"]["residual_evals"] = st.residual_evals;
+  j["integrator"]["jacobian_evals"] = st.jacobian_evals;
   if (info.command == "solve") {
     const ocp::SolverOptions& so = p.spec.solver.options;
-    j["solver"] = {{"method", ocp::MethodName(so.method)},
-                   {"max_iterations", so.max_iterations},
-                   {"max_evaluations", so.max_evaluations},
-                   {"gradient_tolerance", so.gradient_tolerance},
-                   {"cost_tolerance", so.cost_tolerance},
-                   {"gauss_newton_interval", so.gauss_newton_interval},
-                   {"time_limit", Number(so.time_limit_seconds)},  // null: none
-                   {"threads", info.threads}};
+    j["solver"] = EchoFields<ocp::MinimizerOptions>(MinimizerFields(), so);  // time_limit null: none
+    j["solver"].update(EchoFields<ocp::ContinuationOptions>(ContinuationFields(), so));
+    j["solver"]["threads"] = info.threads;
   }
   j["multiplier_convention"] = kMultiplierConvention;
   j["columns"] = TrajectoryColumns(*p.model);

@@ -32,8 +32,10 @@ struct RunInfo {
   Eigen::VectorXd coefficients;
 };
 
-// The summary as JSON (also what batch reads back). A solve also records the optimiser's
-// settings ("solver": method and stopping options of the file after --set).
+// The summary as JSON (also what batch reads back). "integrator" holds every integrator option
+// of the file after --set (keys of option_tables.h) and the run's step counts; a solve also
+// records the minimiser's and the continuation's options ("solver", same keys as the file's
+// `solver:` section) and its threads.
 nlohmann::json MakeSummary(const LoadedProblem& p, const SimulationResult& sim,
                            const RunInfo& info);
 

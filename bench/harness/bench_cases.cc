@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "apps/loaded_problem.h"
+#include "apps/option_tables.h"
 #include "apps/outputs.h"
 #include "apps/solve_core.h"
 #include "bench/harness/statistics.h"
@@ -126,12 +127,17 @@ double VmHwmMb() {
 apps::LoadedProblem Load(const CaseOptions& o, bool with_method) {
   std::vector<std::string> overrides;
   if (o.intervals > 0) overrides.push_back("control.intervals=" + std::to_string(o.intervals));
-  if (with_method && !o.method.empty()) overrides.push_back("solver.method=" + o.method);
+  if (with_method && !o.method.empty()) overrides.push_back(apps::SolverOverride("method", o.method));
   if (with_method && o.time_limit_seconds > 0.0) {
-    overrides.push_back("solver.time_limit=" + std::to_string(o.time_limit_seconds));
+    overrides.push_back(apps::SolverOverride("time_limit", std::to_string(o.time_limit_seconds)));
   }
   overrides.insert(overrides.end(), o.overrides.begin(), o.overrides.end());
   return apps::LoadProblem(ProblemFile(o), overrides);
+}
+
+// An integrator option of the problem as summary.json echoes it (apps/option_tables.h).
+Json Integrator(const apps::LoadedProblem& p, const char* key) {
+  return apps::EchoFields(apps::IntegratorFields(), p.spec.solver.options.integrator).at(key);
 }
 
 Json ProblemSize(const apps::LoadedProblem& p) {
@@ -142,9 +148,9 @@ Json ProblemSize(const apps::LoadedProblem& p) {
           {"intervals", param.intervals()},
           {"control", ocp::ControlKindName(param.kind())},
           {"num_parameters", param.num_parameters()},
-          {"rtol", p.spec.solver.options.integrator.rtol},
-          {"atol", p.spec.solver.options.integrator.atol},
-          {"formulation", dae::FormulationName(p.spec.solver.options.integrator.formulation)}};
+          {"rtol", Integrator(p, "rtol")},
+          {"atol", Integrator(p, "atol")},
+          {"formulation", Integrator(p, "formulation")}};
 }
 
 // One forward solve (J only) and one gradient evaluation of the objective at c0, as the

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/option_tables.h"
 #include "bench/harness/bench_cases.h"
 #include "bench/harness/child_process.h"
 #include "bench/harness/machine_info.h"
@@ -43,8 +44,10 @@ const std::vector<int> kQuickChainLinks = {2, 4, 8};
 constexpr int kScalingIntervals = 100;
 // Settings a failed scaling point is measured with again, in turn: the same formulation at a
 // 10x looser tolerance, then the index-3 formulation.
-const std::vector<const char*> kFallbacks = {"solver.integrator.rtol=1e-8",
-                                             "solver.integrator.formulation=index3"};
+// (The solver paths come from apps::SolverOverride, which checks each key against the option
+// tables, so a renamed option stops the bench at once instead of being ignored.)
+const std::vector<std::string> kFallbacks = {apps::SolverOverride("integrator.rtol", "1e-8"),
+                                             apps::SolverOverride("integrator.formulation", "index3")};
 // The baseline comparisons: PD-2b with N = 100, MP-3b with N = 200 (the collocation grids).
 const std::vector<std::pair<std::string, int>> kBaselines = {{"pd-2b", 100}, {"mp-3b", 200}};
 const std::vector<std::pair<std::string, int>> kQuickBaselines = {{"pd-2b", 100}};
@@ -53,11 +56,11 @@ const std::vector<std::pair<std::string, int>> kQuickBaselines = {{"pd-2b", 100}
 // the spline on 20 intervals, stationarity 1e-5 (J - J* ~ (s |J|)^2 / 2 mu), rtol 1e-7. Chosen
 // by trial solves; the run measures the J error they reach (docs/benchmarks.md §7).
 const std::vector<std::string> kJAccuracySettings = {
-    "control.intervals=20", "solver.gradient_tolerance=1e-5", "solver.integrator.rtol=1e-7",
-    "solver.integrator.atol=1e-9"};
+    "control.intervals=20", apps::SolverOverride("gradient_tolerance", "1e-5"),
+    apps::SolverOverride("integrator.rtol", "1e-7"), apps::SolverOverride("integrator.atol", "1e-9")};
 // PD-2b's 20 intervals are already the coarse grid's size: no mesh continuation stage.
 const std::map<std::string, std::vector<std::string>> kJAccuracyExtra = {
-    {"pd-2b", {"solver.mesh_continuation_intervals=0"}}};
+    {"pd-2b", {apps::SolverOverride("mesh_continuation_intervals", "0")}}};
 // Targets reported beside the numbers (never asserted).
 constexpr double kTargetChainMemoryMb = 300.0;
 constexpr double kTargetGradientSlope = 1.1;
@@ -391,7 +394,7 @@ Json ScalingSection(const DriverOptions& o, Runner* runner) {
     // works; shown beside it and kept out of the slope: the failure is the result, the second
     // row says what the size costs.
     if (!p["ok"].get<bool>()) {
-      for (const char* fallback : kFallbacks) {
+      for (const std::string& fallback : kFallbacks) {
         CaseOptions c = runner->Case("gradient", id, "", kScalingIntervals);
         c.overrides.push_back(fallback);
         Json f = ScalingPoint(runner->Run(c));

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/option_tables.h"
 #include "bench/harness/bench_cases.h"
 #include "bench/harness/child_process.h"
 #include "bench/harness/machine_info.h"
@@ -89,7 +90,7 @@ std::string FileOf(const CatalogueOptions& o, const std::string& id) {
 
 std::vector<std::string> TimeLimitSet(const CatalogueOptions& o) {
   if (o.solve_time_limit_seconds <= 0.0) return {};
-  return {"--set", "solver.time_limit=" + Format("%.17g", o.solve_time_limit_seconds)};
+  return {"--set", apps::SolverOverride("time_limit", Format("%.17g", o.solve_time_limit_seconds))};
 }
 
 // Why a child did not finish normally.
@@ -149,7 +150,7 @@ Json CoreRow(const CatalogueOptions& o, const std::string& work, const std::stri
   if (core_solve) argv.push_back("--core-solve");
   if (o.solve_time_limit_seconds > 0.0) {
     argv.push_back("--set");
-    argv.push_back("solver.time_limit=" + Format("%.17g", o.solve_time_limit_seconds));
+    argv.push_back(apps::SolverOverride("time_limit", Format("%.17g", o.solve_time_limit_seconds)));
   }
   std::fprintf(stderr, "[core]  %-7s %s ", id.c_str(), core_solve ? "J(c*) + solve" : "J(c*)");
   const ChildResult r = RunChild(argv, log, o.timeout_seconds);
@@ -212,7 +213,8 @@ Json BatchComparison(const CatalogueOptions& o, const std::string& work, const s
     for (const std::string& id : ids) {
       out << FileOf(o, id);
       if (o.solve_time_limit_seconds > 0.0) {
-        out << " --set solver.time_limit=" << Format("%.17g", o.solve_time_limit_seconds);
+        out << " --set "
+            << apps::SolverOverride("time_limit", Format("%.17g", o.solve_time_limit_seconds));
       }
       out << "\n";
     }

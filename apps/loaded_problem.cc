@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -70,6 +71,7 @@ LoadedProblem LoadProblem(const std::string& file, const std::vector<std::string
   p.overrides = overrides;
   p.model = std::make_shared<const dae::DescriptorModel>(BuildModel(p.spec));
   p.problem = BuildProblem(p.spec, p.model);
+  for (const std::string& w : p.spec.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   return p;
 }
 

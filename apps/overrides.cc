@@ -19,6 +19,14 @@ std::vector<std::string> Split(const std::string& path) {
   }
 }
 
+// A list index below size, written in decimal digits (no sign, no overflow).
+bool ParseIndex(const std::string& text, size_t size, size_t* index) {
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) return false;
+  if (text.size() > 18) return false;  // beyond any list, and beyond what stoull could hold
+  *index = std::stoull(text);
+  return *index < size;
+}
+
 std::string Join(const std::vector<std::string>& parts, size_t begin, size_t end) {
   std::string out;
   for (size_t i = begin; i < end; ++i) out += (i > begin ? "." : "") + parts[i];
@@ -53,9 +61,10 @@ void ApplyOverride(YAML::Node root, const std::string& assignment, const std::st
     if (node.IsSequence()) {
       const std::string& p = parts[i];
       size_t index = 0;
-      bool numeric = p.find_first_not_of("0123456789") == std::string::npos;
-      if (numeric) index = std::stoul(p);
-      if (!numeric || index >= node.size()) {
+      if (!ParseIndex(p, node.size(), &index)) {
+        if (node.size() == 0) {
+          throw common::InputError(where, here + " is an empty list: it has no item '" + p + "'");
+        }
         throw common::InputError(where, here + " is a list of " + std::to_string(node.size()) +
                                          " items: expected an index 0.." +
                                          std::to_string(node.size() - 1) + ", got '" + p + "'");
@@ -86,6 +95,13 @@ void ApplyOverride(YAML::Node root, const std::string& assignment, const std::st
       if (i + 1 < parts.size() || parts[i].empty()) {
         throw common::InputError(where, "no '" + parts[i] + "' in " + here +
                                          DidYouMean(parts[i], keys));
+      }
+      // A new key in `parameters` would be accepted as a parameter that nothing uses, so a
+      // misspelt name would change nothing and say nothing.
+      if (i == 1 && parts[0] == "parameters") {
+        throw common::InputError(where, "no parameter '" + parts[i] + "' in the file" +
+                                         DidYouMean(parts[i], keys) +
+                                         " (--set changes a parameter, it cannot add one)");
       }
       node[parts[i]] = value;  // a new key; the parser judges it
       return;

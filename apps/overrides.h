@@ -4,7 +4,8 @@
 // cost.running.1.weight, gravity.1); keys that themselves contain dots (coordinate names such
 // as rod.theta in a target map) are matched greedily. Every component but the last must exist;
 // the last may name a new key in an existing map (an optional setting the file left at its
-// default), which the strict parser then accepts or rejects. VALUE is read as YAML, so lists
+// default), which the strict parser then accepts or rejects, except in `parameters`: a new
+// parameter would be one that nothing uses, so a misspelt parameter is an error there. VALUE is read as YAML, so lists
 // work too: --set control.bounds.u=[-50,50].
 #pragma once
 

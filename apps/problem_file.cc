@@ -37,6 +37,22 @@ std::string Stem(const std::string& file) {
   return dot == std::string::npos || dot == 0 ? base : base.substr(0, dot);
 }
 
+// The problem's name names its output directory (out/<name>) and its rows in batch results, so
+// it must be one path component: letters, digits, _ and -, starting with a letter, digit or _
+// (no '/', no '.', so no "../" can lead outside out/).
+std::string ProblemName(const SpecNode& node) {
+  const std::string name = node.String();
+  bool ok = std::isalnum(static_cast<unsigned char>(name[0])) || name[0] == '_';
+  for (char c : name) {
+    ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-');
+  }
+  if (!ok) {
+    node.Fail("'" + name + "' is not a valid problem name (letters, digits, _ and -, starting "
+              "with a letter, digit or _: it names the output directory)");
+  }
+  return name;
+}
+
 // Increasing scales in (0, 1], the last 1 (problems::ReferenceOptions::continuation).
 void ReadContinuation(const SpecNode& node, std::vector<double>* out) {
   std::vector<double>& scales = *out;
@@ -140,7 +156,7 @@ ProblemSpec ParseProblem(const YAML::Node& yaml, const std::string& file) {
   spec.file = file;
   if (top.Has("parameters")) parameters.Read(top.At("parameters"));
   spec.parameters = parameters.EvaluateAll();
-  spec.name = top.Has("name") ? top.At("name").String() : Stem(file);
+  spec.name = top.Has("name") ? ProblemName(top.At("name")) : Stem(file);
   if (top.Has("description")) spec.description = top.At("description").String();
   if (top.Has("gravity")) spec.gravity = top.At("gravity").Vector2();
   ReadModelSection(top, &spec);
@@ -148,6 +164,9 @@ ProblemSpec ParseProblem(const YAML::Node& yaml, const std::string& file) {
   ReadCostSection(top, &spec);
   ReadSolverSection(top, &spec);
   if (top.Has("reference")) ReadReference(top.At("reference"), &spec);
+  for (const std::string& name : parameters.Unused()) {
+    spec.warnings.push_back(file + ": parameters." + name + ": not used by any expression");
+  }
   return spec;
 }
 

@@ -3,7 +3,9 @@
 namespace apps {
 
 ProblemParameters::ProblemParameters() {
-  scope_.resolve = [this](const std::string& name, double* value) { return Resolve(name, value); };
+  scope_.resolve = [this](const std::string& name, double* value) {
+    return Resolve(name, value, true);
+  };
   scope_.names = [this]() {
     std::vector<std::string> names;
     for (const auto& entry : raw_) names.push_back(entry.first);
@@ -28,13 +30,40 @@ std::vector<std::pair<std::string, double>> ProblemParameters::EvaluateAll() {
   std::vector<std::pair<std::string, double>> out;
   for (const auto& entry : raw_) {
     double value = 0.0;
-    Resolve(entry.first, &value);
+    Resolve(entry.first, &value, false);
     out.emplace_back(entry.first, value);
   }
   return out;
 }
 
-bool ProblemParameters::Resolve(const std::string& name, double* value) {
+std::vector<std::string> ProblemParameters::Unused() const {
+  std::set<std::string> reached;
+  std::vector<std::string> todo(used_.begin(), used_.end());
+  while (!todo.empty()) {
+    const std::string name = todo.back();
+    todo.pop_back();
+    if (!reached.insert(name).second) continue;
+    const auto edges = uses_.find(name);
+    if (edges != uses_.end()) todo.insert(todo.end(), edges->second.begin(), edges->second.end());
+  }
+  std::vector<std::string> unused;
+  for (const auto& entry : raw_) {
+    if (!reached.count(entry.first)) unused.push_back(entry.first);
+  }
+  return unused;
+}
+
+bool ProblemParameters::Resolve(const std::string& name, double* value, bool is_use) {
+  bool known = false;
+  for (const auto& entry : raw_) known = known || entry.first == name;
+  if (!known) return false;
+  if (is_use) {
+    if (open_.empty()) {
+      used_.insert(name);
+    } else {
+      uses_[open_.back()].insert(name);
+    }
+  }
   const auto done = values_.find(name);
   if (done != values_.end()) {
     *value = done->second;
@@ -53,9 +82,9 @@ bool ProblemParameters::Resolve(const std::string& name, double* value) {
     *value = node.Number();
     open_.pop_back();
     values_[name] = *value;
-    return true;
+    break;
   }
-  return false;
+  return true;
 }
 
 }  // namespace apps

@@ -1,9 +1,11 @@
 // The `parameters:` section of a problem file: named numbers that every expression of the file
 // may use, evaluated lazily so that a parameter may use any other one, in any order, with a
-// clear message for a circular definition.
+// clear message for a circular definition. Records which parameters the rest of the file uses,
+// so that one nothing uses (a typo, a leftover) can be reported.
 #pragma once
 
 #include <map>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -19,20 +21,25 @@ class ProblemParameters {
   ProblemParameters(const ProblemParameters&) = delete;
   ProblemParameters& operator=(const ProblemParameters&) = delete;
 
-  // Resolves the parameters' names (for the expressions of every section).
+  // Resolves the parameters' names (for the expressions of every section); each use counts.
   const ExpressionScope* scope() const { return &scope_; }
 
   // Takes the entries of the section; fails for a name that cannot be a parameter.
   void Read(const SpecNode& node);
-  // Every parameter's value, in file order.
+  // Every parameter's value, in file order (evaluating them is not a use).
   std::vector<std::pair<std::string, double>> EvaluateAll();
+  // The parameters no expression outside the section uses, directly or through other
+  // parameters that are used, in file order.
+  std::vector<std::string> Unused() const;
 
  private:
-  bool Resolve(const std::string& name, double* value);
+  bool Resolve(const std::string& name, double* value, bool is_use);
 
   std::vector<std::pair<std::string, SpecNode>> raw_;
   std::map<std::string, double> values_;
   std::vector<std::string> open_;  // being evaluated, outermost first
+  std::set<std::string> used_;     // used by an expression outside the section
+  std::map<std::string, std::set<std::string>> uses_;  // parameter -> the parameters it uses
   ExpressionScope scope_;
 };
 

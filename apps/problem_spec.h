@@ -138,6 +138,9 @@ struct ProblemSpec {
   // scales of the terminal and lambda weights solved in turn; empty: the default ladder).
   int reference_shooting_intervals = 0;
   std::vector<double> reference_continuation;
+  // What is not wrong but probably not meant ("<file>: parameters.mm: not used by any
+  // expression"); the commands print each on stderr as "warning: ...".
+  std::vector<std::string> warnings;
 
   // Derived names, in model order.
   std::vector<std::string> CoordinateNames() const;

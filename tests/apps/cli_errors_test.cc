@@ -274,5 +274,46 @@ TEST_F(CliErrors, ReferenceShootingIntervals) {
   ExpectError("bad.yaml", "", {"reference.shooting_intervals: must be at least 2, got 1"});
 }
 
+// A misspelt parameter on the command line would otherwise be added as a new parameter that
+// nothing uses: the run went ahead with m unchanged and exit 0.
+TEST_F(CliErrors, SetOfAParameterTheFileLacksSuggestsTheNearMiss) {
+  ExpectError("pend.yaml", "--set parameters.mm=5",
+              {"--set parameters.mm=5: no parameter 'mm' in the file (did you mean 'm'?)"});
+}
+
+TEST_F(CliErrors, ParameterNothingUsesIsAWarning) {
+  WriteVariant("th: -1}", "th: -1, spare: 3, also: spare}");
+  const RunResult r = RunDmoc("simulate bad.yaml --out out", dir_);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: bad.yaml: parameters.spare: not used by any expression"),
+            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("warning: bad.yaml: parameters.also: not used by any expression"),
+            std::string::npos) << r.err;
+  EXPECT_EQ(CountLines(r.err), 2) << r.err;
+  const RunResult clean = RunDmoc("simulate pend.yaml --out out2", dir_);
+  EXPECT_EQ(clean.exit_code, 0) << clean.err;
+  EXPECT_EQ(clean.err, "");
+}
+
+// std::stoul threw out_of_range ("error: stoul", exit 1) for an index beyond unsigned long.
+TEST_F(CliErrors, HugeListIndexNamesThePath) {
+  ExpectError("pend.yaml", "--set cost.running.99999999999999999999999.weight=1",
+              {"'cost.running' is a list of 1 items: expected an index 0..0, got "
+               "'99999999999999999999999'"});
+}
+
+// The name names the output directory: "../x" wrote out/../x, outside out/.
+TEST_F(CliErrors, ProblemNameMustBeOnePathComponent) {
+  WriteVariant("name: pend", "name: ../escaped");
+  const RunResult r = RunDmoc("simulate bad.yaml", dir_);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("error: bad.yaml: name: '../escaped' is not a valid problem name"),
+            std::string::npos) << r.err;
+  EXPECT_TRUE(DirectoryEmptyOrMissing(dir_ + "/escaped"));
+  EXPECT_TRUE(DirectoryEmptyOrMissing(dir_ + "/out"));
+  ExpectError("pend.yaml", "--set name=a/b", {"name: 'a/b' is not a valid problem name"});
+}
+
 }  // namespace
 }  // namespace apps_test

@@ -91,6 +91,79 @@ TEST(Overrides, ScalarsListsAndDottedKeys) {
   EXPECT_THROW(ApplyOverride(root, "a.b.c=1", "f.yaml"), common::InputError);
 }
 
+TEST(Overrides, AParameterTheFileLacksIsAnError) {
+  YAML::Node root = YAML::Load("parameters: {m: 1, l: 2}\nsolver: {}\n");
+  try {
+    ApplyOverride(root, "parameters.mm=5", "f.yaml");
+    ADD_FAILURE() << "a new parameter was added";
+  } catch (const common::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no parameter 'mm' in the file (did you mean 'm'?)"),
+              std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(root["parameters"]["mm"]);
+  ApplyOverride(root, "parameters.m=5", "f.yaml");  // an existing one changes
+  EXPECT_EQ(root["parameters"]["m"].as<double>(), 5.0);
+  ApplyOverride(root, "solver.max_iterations=5", "f.yaml");  // an optional key elsewhere: the parser judges
+  EXPECT_EQ(root["solver"]["max_iterations"].as<int>(), 5);
+}
+
+TEST(Overrides, HugeOrMissingIndexNamesThePath) {
+  YAML::Node root = YAML::Load("a: {c: [1, 2], e: []}\n");
+  for (const char* bad : {"a.c.99999999999999999999999=1", "a.c.18446744073709551616=1",
+                          "a.c.2=1"}) {
+    try {
+      ApplyOverride(root, bad, "f.yaml");
+      ADD_FAILURE() << bad;
+    } catch (const common::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("'a.c' is a list of 2 items: expected an index 0..1"),
+                std::string::npos) << e.what();
+    }
+  }
+  try {
+    ApplyOverride(root, "a.e.0=1", "f.yaml");
+    ADD_FAILURE() << "index into an empty list";
+  } catch (const common::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'a.e' is an empty list"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ProblemFile, UnusedParametersAreReportedOnce) {
+  const std::string file = std::string(DMOC_SOURCE_DIR) + "/problems/pd-2b.yaml";
+  EXPECT_TRUE(ReadProblemFile(file, {}).warnings.empty());
+  YAML::Node root = LoadYamlFile(file);
+  root["parameters"]["spare"] = "2*m";     // uses m, but nothing uses it
+  root["parameters"]["via"] = "3";         // used through a used parameter: no warning
+  root["parameters"]["m2"] = "via*m";
+  root["bodies"]["rod"]["mass"] = "m2 / via";
+  const ProblemSpec s = ParseProblem(root, "f.yaml");
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_EQ(s.warnings[0], "f.yaml: parameters.spare: not used by any expression");
+}
+
+TEST(ProblemFile, ShippedFilesUseEveryParameter) {
+  for (const char* id : {"pd-2a", "pd-2b", "mp-3a", "mp-3b", "sm-1a", "sm-1b", "sm-1c", "ch-2",
+                         "ch-4", "ch-8", "ch-16", "ch-32", "ch-64"}) {
+    const ProblemSpec s =
+        ReadProblemFile(std::string(DMOC_SOURCE_DIR) + "/problems/" + id + ".yaml", {});
+    EXPECT_TRUE(s.warnings.empty()) << id << ": " << (s.warnings.empty() ? "" : s.warnings[0]);
+  }
+}
+
+TEST(ProblemFile, NameMustBeOnePathComponent) {
+  const std::string file = std::string(DMOC_SOURCE_DIR) + "/problems/pd-2b.yaml";
+  EXPECT_EQ(ReadProblemFile(file, {"name=pd-2b_v2"}).name, "pd-2b_v2");
+  for (const char* bad : {"name=../x", "name=a/b", "name=.hidden", "name=/abs", "name='a b'"}) {
+    try {
+      ReadProblemFile(file, {bad});
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const common::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(": name: '"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("is not a valid problem name"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 TEST(ProblemFile, SetOnAParameterPropagates) {
   const std::string file = std::string(DMOC_SOURCE_DIR) + "/problems/pd-2b.yaml";
   const ProblemSpec base = ReadProblemFile(file, {});

@@ -310,8 +310,17 @@ TEST_F(CliErrors, ProblemNameMustBeOnePathComponent) {
   EXPECT_EQ(CountLines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("error: bad.yaml: name: '../escaped' is not a valid problem name"),
             std::string::npos) << r.err;
-  EXPECT_TRUE(DirectoryEmptyOrMissing(dir_ + "/escaped"));
   EXPECT_TRUE(DirectoryEmptyOrMissing(dir_ + "/out"));
+  // Nothing beside the two files either (out/../escaped... would be here).
+  DIR* d = ::opendir(dir_.c_str());
+  ASSERT_NE(d, nullptr);
+  std::vector<std::string> entries;
+  while (dirent* e = ::readdir(d)) {
+    const std::string n = e->d_name;
+    if (n != "." && n != ".." && n != "out") entries.push_back(n);
+  }
+  ::closedir(d);
+  EXPECT_EQ(entries.size(), 2u) << "written outside out/";
   ExpectError("pend.yaml", "--set name=a/b", {"name: 'a/b' is not a valid problem name"});
 }
 

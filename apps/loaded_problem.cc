@@ -71,7 +71,10 @@ LoadedProblem LoadProblem(const std::string& file, const std::vector<std::string
   p.overrides = overrides;
   p.model = std::make_shared<const dae::DescriptorModel>(BuildModel(p.spec));
   p.problem = BuildProblem(p.spec, p.model);
-  for (const std::string& w : p.spec.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  for (const std::string& name : p.spec.unused_parameters) {
+    std::fprintf(stderr, "warning: %s: parameters.%s: not used by any expression\n", file.c_str(),
+                 name.c_str());
+  }
   return p;
 }
 

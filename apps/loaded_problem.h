@@ -24,8 +24,8 @@ struct LoadedProblem {
 };
 
 // Reads, overrides, parses, builds the model and the problem. Throws common::InputError with the
-// file in every message; prints the spec's warnings (an unused parameter) on stderr once the
-// problem is built.
+// file in every message; warns on stderr about each unused parameter once the problem is
+// built.
 LoadedProblem LoadProblem(const std::string& file, const std::vector<std::string>& overrides);
 
 // The output grid of trajectory.csv: the control grid nodes t0 .. tf; for the cubic spline

@@ -164,9 +164,7 @@ ProblemSpec ParseProblem(const YAML::Node& yaml, const std::string& file) {
   ReadCostSection(top, &spec);
   ReadSolverSection(top, &spec);
   if (top.Has("reference")) ReadReference(top.At("reference"), &spec);
-  for (const std::string& name : parameters.Unused()) {
-    spec.warnings.push_back(file + ": parameters." + name + ": not used by any expression");
-  }
+  spec.unused_parameters = parameters.Unused();
   return spec;
 }
 

@@ -138,9 +138,9 @@ struct ProblemSpec {
   // scales of the terminal and lambda weights solved in turn; empty: the default ladder).
   int reference_shooting_intervals = 0;
   std::vector<double> reference_continuation;
-  // What is not wrong but probably not meant ("<file>: parameters.mm: not used by any
-  // expression"); the commands print each on stderr as "warning: ...".
-  std::vector<std::string> warnings;
+  // Parameters that no expression, range or substitution uses, directly or through a used
+  // parameter (a typo, a leftover), in file order; LoadProblem warns about each on stderr.
+  std::vector<std::string> unused_parameters;
 
   // Derived names, in model order.
   std::vector<std::string> CoordinateNames() const;

@@ -1,8 +1,10 @@
 #include "apps/repeat_expansion.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <map>
+#include <set>
 #include <regex>
 #include <utility>
 
@@ -97,6 +99,7 @@ class ParameterValues {
     return false;
   }
   bool Resolve(const std::string& name, double* value) {
+    if (Has(name)) used_.insert(name);
     const auto done = values_.find(name);
     if (done != values_.end()) return *value = done->second, true;
     for (const auto& [key, node] : raw_) {
@@ -123,9 +126,12 @@ class ParameterValues {
     for (const auto& entry : raw_) names.push_back(entry.first);
     return names;
   }
+  // The parameters a range or substitution needed (directly or through another parameter).
+  const std::set<std::string>& used() const { return used_; }
 
  private:
   std::string file_;
+  std::set<std::string> used_;
   std::vector<std::pair<std::string, YAML::Node>> raw_;
   std::map<std::string, double> values_;
   std::vector<std::string> open_;
@@ -185,6 +191,7 @@ class Expander {
     }
     return YAML::Clone(node);
   }
+  const std::set<std::string>& used_parameters() const { return parameters_.used(); }
 
  private:
   [[noreturn]] void Fail(const Context& ctx, const std::string& what) const {
@@ -411,6 +418,7 @@ RepeatExpansion::RepeatExpansion(const YAML::Node& root, const std::string& file
                                       ? YAML::Clone(it->second)
                                       : expander.Expand(it->second, Context{{}, key, key, "", ""}));
   }
+  used_parameters_ = expander.used_parameters();
 }
 
 std::string RepeatExpansion::WrittenWhere(const std::string& where) const {
@@ -452,7 +460,15 @@ ProblemSpec ExpandAndParse(
     const std::function<ProblemSpec(const YAML::Node&, const std::string&)>& parse) {
   const ResolvedProblemTree resolved = ResolveProblemTree(std::move(root), file, overrides);
   try {
-    return parse(resolved.tree, file);
+    ProblemSpec spec = parse(resolved.tree, file);
+    // A parameter that only a range or a substitution uses is used too.
+    std::vector<std::string>& unused = spec.unused_parameters;
+    unused.erase(std::remove_if(unused.begin(), unused.end(),
+                                [&](const std::string& name) {
+                                  return resolved.expansion.used_parameters().count(name) > 0;
+                                }),
+                 unused.end());
+    return spec;
   } catch (const common::InputError& e) {
     const std::string where = resolved.expansion.WrittenWhere(e.where());
     if (where == e.where()) throw;

@@ -13,6 +13,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <functional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,10 @@ class RepeatExpansion {
   // its indices when the path lies in a generated entry; any other `where` is returned as is.
   std::string WrittenWhere(const std::string& where) const;
 
+  // The parameters the ranges and substitutions used (so the section reader does not call
+  // them unused).
+  const std::set<std::string>& used_parameters() const { return used_parameters_; }
+
   static constexpr long kMaxInstances = 100000;
 
   // Where an expanded path came from: its written path, split at the innermost repeated
@@ -46,6 +51,7 @@ class RepeatExpansion {
   std::string file_;
   YAML::Node tree_;
   std::vector<Origin> origins_;
+  std::set<std::string> used_parameters_;
 };
 
 // The tree a problem file is read from: the `--set` overrides of parameters applied before the
@@ -59,7 +65,8 @@ ResolvedProblemTree ResolveProblemTree(YAML::Node root, const std::string& file,
                                        const std::vector<std::string>& overrides);
 
 // Resolves the tree, then `parse` reads it; an common::InputError it throws about a generated
-// entry is rethrown naming the template and its indices.
+// entry is rethrown naming the template and its indices. Parameters the expansion used are
+// removed from the spec's unused_parameters.
 ProblemSpec ExpandAndParse(
     YAML::Node root, const std::string& file, const std::vector<std::string>& overrides,
     const std::function<ProblemSpec(const YAML::Node&, const std::string&)>& parse);

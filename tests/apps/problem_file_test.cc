@@ -129,15 +129,14 @@ TEST(Overrides, HugeOrMissingIndexNamesThePath) {
 
 TEST(ProblemFile, UnusedParametersAreReportedOnce) {
   const std::string file = std::string(DMOC_SOURCE_DIR) + "/problems/pd-2b.yaml";
-  EXPECT_TRUE(ReadProblemFile(file, {}).warnings.empty());
+  EXPECT_TRUE(ReadProblemFile(file, {}).unused_parameters.empty());
   YAML::Node root = LoadYamlFile(file);
   root["parameters"]["spare"] = "2*m";     // uses m, but nothing uses it
   root["parameters"]["via"] = "3";         // used through a used parameter: no warning
   root["parameters"]["m2"] = "via*m";
   root["bodies"]["rod"]["mass"] = "m2 / via";
   const ProblemSpec s = ParseProblem(root, "f.yaml");
-  ASSERT_EQ(s.warnings.size(), 1u);
-  EXPECT_EQ(s.warnings[0], "f.yaml: parameters.spare: not used by any expression");
+  EXPECT_EQ(s.unused_parameters, std::vector<std::string>{"spare"});
 }
 
 TEST(ProblemFile, ShippedFilesUseEveryParameter) {
@@ -145,7 +144,7 @@ TEST(ProblemFile, ShippedFilesUseEveryParameter) {
                          "ch-4", "ch-8", "ch-16", "ch-32", "ch-64"}) {
     const ProblemSpec s =
         ReadProblemFile(std::string(DMOC_SOURCE_DIR) + "/problems/" + id + ".yaml", {});
-    EXPECT_TRUE(s.warnings.empty()) << id << ": " << (s.warnings.empty() ? "" : s.warnings[0]);
+    EXPECT_TRUE(s.unused_parameters.empty()) << id << ": " << s.unused_parameters.front();
   }
 }
 

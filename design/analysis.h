@@ -1,5 +1,5 @@
 // Position, velocity, acceleration and kineto-static force analysis of a driven mechanism on a
-// grid of the input alpha (DESIGN-MECHANISMS.md section 1), all four with one LU of Phi_q per
+// grid of the input alpha (docs/mechanism-design.md §1.3), all four with one LU of Phi_q per
 // grid point:
 //
 //   position      Newton on Phi(q, b, alpha_j) = 0 from the previous grid point's q + q' dalpha

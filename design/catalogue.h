@@ -1,4 +1,4 @@
-// The two mechanism design problems of DESIGN-MECHANISMS.md section 5, built in code:
+// The two mechanism design problems of docs/mechanism-design.md §5, built in code:
 //   DS-1  four-bar path generator: minimise the largest deviation b9 of the coupler point P from
 //         the line y = 0 over 19 grid points of the crank angle, subject to P's travel, the crank
 //         conditions and bounds;

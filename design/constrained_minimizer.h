@@ -2,7 +2,7 @@
 // gradients (Ceres style: Options in, Summary out):
 //
 //   kGradientProjection  the seed's generalised steepest descent with constraint correction
-//                        (Haug & Arora 1979; DESIGN-MECHANISMS.md section 4): epsilon-active
+//                        (Haug & Arora 1979; docs/mechanism-design.md §1.6): epsilon-active
 //                        constraints (of a parametric group only the relative maxima over the
 //                        grid), step db = -s P grad psi_0 - N (N^T N)^+ psi_A in the variables
 //                        scaled by `scale`, multipliers mu = -(N^T N)^+ N^T grad psi_0; a constraint

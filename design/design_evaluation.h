@@ -1,6 +1,6 @@
 // A mechanism design evaluated at one b: the analyses over the input grid, the values of
-// functionals, and their exact gradients d psi / d b by the adjoint method (DESIGN-MECHANISMS.md
-// section 3). With U = (q, q', q'', lambda) at a grid point and R(U, b) = 0 its four state
+// functionals, and their exact gradients d psi / d b by the adjoint method (docs/mechanism-design.md
+// §1.5). With U = (q, q', q'', lambda) at a grid point and R(U, b) = 0 its four state
 // equations (design/state_equations.h),
 //
 //   d psi / d b = psi_b - eta^T R_b,     R_U^T eta = psi_U^T.

@@ -1,4 +1,4 @@
-// Functionals of a driven mechanism's design (DESIGN-MECHANISMS.md section 2):
+// Functionals of a driven mechanism's design (docs/mechanism-design.md §1.4):
 //
 //   grid point   psi_j = h(U_j, b, alpha_j) at every grid point j (a parametric constraint is
 //                imposed on the grid: one scalar per grid point);

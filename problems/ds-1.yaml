@@ -1,5 +1,5 @@
 # DS-1: four-bar path generator (Sohoni & Haug 1981, example 1; data of
-# shared/DESIGN-MECHANISMS.md section 5). Minimise the largest deviation b9 of the coupler point
+# docs/mechanism-design.md §5). Minimise the largest deviation b9 of the coupler point
 # P from the line y = 0 over 19 grid points of the crank angle (+-20 degrees), subject to P's
 # travel along the line, the crank conditions and bounds. Links: x axis along the link, centre of
 # mass at the middle (unit masses: the problem is kinematic). Run: dmoc design problems/ds-1.yaml

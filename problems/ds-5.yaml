@@ -1,5 +1,5 @@
-# DS-5: dynamic balancing of a four-bar by one counterweight (Sohoni & Haug 1981, example 5; data
-# of shared/DESIGN-MECHANISMS.md section 5). A point mass b1 on the rocker at (-b2, b3) of the
+# DS-5: dynamic balancing of a four-bar by one counterweight (Sohoni & Haug 1981, example 5; results
+# in docs/mechanism-design.md §5). A point mass b1 on the rocker at (-b2, b3) of the
 # rocker's frame (origin O4, x axis to B); minimise the RMS shaking force -(F1 + F4) over one
 # revolution at constant crank speed with the RMS bearing forces at joints 1 and 4 at most 1.25
 # times those of the unbalanced mechanism (reference_design). Horizontal: no gravity. The periodic

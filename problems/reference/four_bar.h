@@ -45,7 +45,7 @@ struct FourBarState {
 // false when the loop cannot close (|A - O4| outside [|l2 - l3|, l2 + l3]).
 FourBarState SolveFourBar(const FourBar& m, double theta2, double omega2, double alpha2);
 
-// The catalogue's mechanisms from DESIGN-MECHANISMS.md section 5 at design b (problem data only).
+// The catalogue's mechanisms from docs/mechanism-design.md §5 at design b (problem data only).
 FourBar Ds1FourBar(const Eigen::VectorXd& b);  // crank angle theta2 = b4 + b5 + alpha
 FourBar Ds5FourBar(const Eigen::Vector3d& b);  // theta2 = omega t, omega = 10 pi rad/s
 

@@ -1,4 +1,4 @@
-# DS-1: four-bar path generator (Sohoni & Haug 1981, example 1; data of
+# DS-1: four-bar path generator (Sohoni & Haug 1981, example 1; results in
 # docs/mechanism-design.md §5). Minimise the largest deviation b9 of the coupler point
 # P from the line y = 0 over 19 grid points of the crank angle (+-20 degrees), subject to P's
 # travel along the line, the crank conditions and bounds. Links: x axis along the link, centre of

@@ -22,6 +22,15 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 # KLU: SUNDIALS' sunlinsolklu target brings SuiteSparse's klu with it.
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+# Sanitizer builds (scripts/test-sanitizers): DMOC_SANITIZE=address,undefined or thread. Every
+# report is an error (no recovery), so a finding fails its test.
+set(DMOC_SANITIZE "" CACHE STRING "Sanitizers to build with (address,undefined | thread), empty for none")
+if(DMOC_SANITIZE)
+  add_compile_options(-fsanitize=${DMOC_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${DMOC_SANITIZE})
+endif()
+option(DMOC_BUILD_BENCH "Build bench/ (benchmarks and the IPOPT baseline)" ON)
 include_directories(${PROJECT_SOURCE_DIR})
 
 # Targets shared by every folder.
@@ -30,7 +39,11 @@ set(DMOC_SUNDIALS_LIBS
     SUNDIALS::sunlinsolklu_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
 
 enable_testing()
-foreach(dir common dae ocp design testing problems apps bench)
+set(_dirs common dae ocp design testing problems apps)
+if(DMOC_BUILD_BENCH)
+  list(APPEND _dirs bench)
+endif()
+foreach(dir ${_dirs})
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -165,7 +165,7 @@ double ReferenceCost(const CatalogueOptions& o, const std::string& work, const s
                      std::string* source) {
   const double catalogue = ocp::CatalogueReferenceCost(CatalogueId(id));
   if (std::isfinite(catalogue)) {
-    *source = "PROBLEMS.md";
+    *source = "docs/catalogue.md";
     return catalogue;
   }
   if (id.rfind("ch-", 0) != 0 || std::atoi(id.c_str() + 3) > kReferenceChainLinks) {
@@ -423,7 +423,7 @@ std::string CatalogueMarkdown(const nlohmann::json& r) {
         "solve's J (floor 1); core solve = ocp::Solve of the code-built problem with the file's "
         "options from the file's initial guess (only where the file's solve took at most "
         << Format("%.0f", Number(meta, "core_solve_limit_seconds"))
-        << " s). err J = against J* of PROBLEMS.md or the reference solver (CH-2, CH-4): "
+        << " s). err J = against J* of docs/catalogue.md or the reference solver (CH-2, CH-4): "
            "relative, absolute where J* = 0; it contains the discretisation error of the "
            "file's control and the integration error.\n\n";
   md << "| file | method | tol | status | J | rel. stat. | iter | fwd/bwd | wall [s] | peak [MB] "

@@ -126,7 +126,7 @@ void Accuracy(const Json& results, std::ostringstream& md) {
   const Json& refs = results["references"];
   if (!refs.empty()) {
     md << "Reference solver (Pontryagin, multiple shooting, minimal coordinates):\n\n";
-    md << "| problem | J_ref | J* (PROBLEMS.md) | time [s] | Newton it. | peak [MB] |\n";
+    md << "| problem | J_ref | J* (docs/catalogue.md) | time [s] | Newton it. | peak [MB] |\n";
     md << "|---|---|---|---|---|---|\n";
     for (const Json& r : refs) {
       md << "| " << Str(r, "problem") << " | "
@@ -153,7 +153,7 @@ void Baselines(const Json& results, std::ostringstream& md) {
         "the overrides listed, chosen for the brief's target accuracy of 1e-6 in J. "
         "IPOPT: Hermite-Simpson on N intervals (the brief's calibration), piecewise-constant "
         "control, exact Hessian (bench/baselines). "
-        "Errors relative to J* of PROBLEMS.md; IPOPT's J as the NLP reports it and re-simulated "
+        "Errors relative to J* of docs/catalogue.md; IPOPT's J as the NLP reports it and re-simulated "
         "(RK4) from its control. t/sim = dmoc's solve time / one forward simulation at the same "
         "settings (the issue's target: <= 15).\n\n";
   md << "| problem | dmoc settings | dmoc control | dmoc err J | IPOPT N | IPOPT err J (NLP / sim.) | "

@@ -7,8 +7,10 @@
 #include <utility>
 #include <vector>
 
+#include "apps/memory_estimate.h"
 #include "apps/section_readers.h"
 #include "apps/suggest.h"
+#include "common/input_error.h"
 #include "ocp/problem/control_parameterization.h"
 
 namespace apps {
@@ -69,7 +71,13 @@ void ReadInitialGuess(const SpecNode& node, const std::vector<std::string>& inpu
                       const ExpressionScope* parameters, const ProblemSpec& spec,
                       ControlSpec* c) {
   const int nu = static_cast<int>(inputs.size());
-  const ocp::ControlParameterization param(c->kind, nu, spec.t0, spec.tf, c->intervals);
+  const ocp::ControlParameterization param = [&] {
+    try {
+      return ocp::ControlParameterization(c->kind, nu, spec.t0, spec.tf, c->intervals);
+    } catch (const common::InputError& e) {
+      node.Fail(e.problem());
+    }
+  }();
   c->initial_coefficients = Eigen::VectorXd::Zero(param.num_parameters());
   if (!node.Has("initial_guess")) return;
   const SpecNode guess = node.Get("initial_guess");
@@ -118,6 +126,18 @@ void ReadInitialGuess(const SpecNode& node, const std::vector<std::string>& inpu
   }
 }
 
+// The model's size from the bodies, joints and inputs, the grid and the solver options.
+SolveSize SolveSizeOf(const ProblemSpec& spec) {
+  SolveSize size;
+  size.nq = 3 * static_cast<int>(spec.bodies.size());
+  for (const JointSpec& j : spec.joints) size.nlambda += j.type == JointType::kLinear ? 1 : 2;
+  size.nu = static_cast<int>(spec.inputs.size());
+  size.kind = spec.control.kind;
+  size.intervals = spec.control.intervals;
+  size.options = spec.solver.options;
+  return size;
+}
+
 void ReadControl(const SpecNode& node, const ExpressionScope* parameters, ProblemSpec* spec) {
   node.ExpectMap({"parameterization", "intervals", "initial_guess", "bounds"});
   ControlSpec& c = spec->control;
@@ -130,6 +150,9 @@ void ReadControl(const SpecNode& node, const ExpressionScope* parameters, Proble
     }
   }
   if (node.Has("intervals")) c.intervals = node.Get("intervals").Integer(1);
+  // Before anything is allocated per interval.
+  const std::string refusal = MemoryRefusal(SolveSizeOf(*spec));
+  if (!refusal.empty()) (node.Has("intervals") ? node.Get("intervals") : node).Fail(refusal);
   const std::vector<std::string> inputs = spec->InputNames();
   ReadBounds(node, inputs, &c);
   ReadInitialGuess(node, inputs, parameters, *spec, &c);

@@ -56,6 +56,9 @@ struct RecordingScope {
   bool dotted_names = false;
 };
 
+// Far beyond any formula a person writes, far within the stack (a level is a few frames).
+constexpr int kMaxNesting = 200;
+
 // T: double, or design::Dual for exact derivatives (design files), or Recorded (compiling).
 // Scope: ExpressionScope, DualExpressionScope or RecordingScope.
 template <class T, class Scope>
@@ -119,7 +122,18 @@ class Parser {
       }
     }
   }
+  // Every recursion of the grammar passes through Unary (a parenthesis, a function argument,
+  // a sign, an exponent), so the depth counted here bounds the parser's stack.
   T Unary() {
+    if (++depth_ > kMaxNesting) {
+      Fail(pos_, "nested too deeply (more than " + std::to_string(kMaxNesting) +
+                     " levels of parentheses, signs or exponents)");
+    }
+    const T value = SignedOperand();
+    --depth_;
+    return value;
+  }
+  T SignedOperand() {
     if (Accept('-')) return -Unary();
     if (Accept('+')) return Unary();
     return Power();
@@ -228,6 +242,7 @@ class Parser {
   const std::string& s_;
   const Scope& scope_;
   size_t pos_ = 0;
+  int depth_ = 0;
 };
 
 }  // namespace

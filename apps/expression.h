@@ -49,7 +49,8 @@ struct DualExpressionScope {
 };
 
 // Evaluates `text`. Throws ExpressionError on a syntax error, an unknown name or function, a
-// wrong number of function arguments. The result may be non-finite (log(-1), 1/0): callers
+// wrong number of function arguments, nesting deeper than 200 levels (parentheses, signs,
+// exponents: the parser is recursive and its stack is bounded). The result may be non-finite (log(-1), 1/0): callers
 // decide whether that is allowed.
 double EvaluateExpression(const std::string& text, const ExpressionScope& scope);
 design::Dual EvaluateExpression(const std::string& text, const DualExpressionScope& scope);

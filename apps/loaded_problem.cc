@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -10,6 +12,7 @@
 #include "apps/model_builder.h"
 #include "apps/outputs.h"
 #include "apps/problem_builder.h"
+#include "apps/spec_node.h"
 #include "apps/problem_file.h"
 #include "common/input_error.h"
 #include "ocp/objective/cost_evaluation.h"
@@ -63,6 +66,51 @@ class TabulatedControl : public ocp::CostControl {
   std::vector<double> breakpoints_, segment_begin_;
 };
 
+// A value of the file so large (or small) that the model's arithmetic overflows: each body's
+// weight and inverse mass and inertia, then every quantity the model computes at the initial
+// state. Found here, such a value is named as bad input; found later, it surfaced as a failed
+// derivative check or a non-finite integrand, blamed on the numerics.
+void CheckNoOverflow(const LoadedProblem& p) {
+  const ProblemSpec& spec = p.spec;
+  for (const BodySpec& b : spec.bodies) {
+    const std::string mass = spec.file + ": " + b.path + ".mass";
+    if (!(b.mass * spec.gravity).allFinite()) {
+      throw common::InputError(mass, "the weight, mass " + FormatNumber(b.mass) + " times gravity [" +
+                                         FormatNumber(spec.gravity.x()) + ", " +
+                                         FormatNumber(spec.gravity.y()) +
+                                         "], overflows (not a finite double)");
+    }
+    if (!std::isfinite(1.0 / b.mass)) {
+      throw common::InputError(mass, FormatNumber(b.mass) + " is too small: 1 / mass overflows");
+    }
+    if (!std::isfinite(1.0 / b.inertia)) {
+      throw common::InputError(spec.file + ": " + b.path + ".inertia",
+                               FormatNumber(b.inertia) + " is too small: 1 / inertia overflows");
+    }
+  }
+  const dae::DescriptorModel& m = *p.model;
+  dae::ModelData data = m.CreateData();
+  Eigen::VectorXd u0;
+  InitialGuessControl(p)->Eval(spec.t0, 0, &u0, nullptr);
+  const Eigen::VectorXd q0 = p.problem.InitialPositions(), v0 = p.problem.InitialVelocities();
+  m.CalcDerivatives(q0, v0, Eigen::VectorXd::Zero(m.nlambda()), u0, &data);
+  auto fail = [&](const std::string& what) {
+    throw common::InputError(spec.file, what + " at the initial state overflows (not a finite "
+                                        "double): a value of the file is too large");
+  };
+  const std::vector<std::string> coordinates = m.coordinate_names();
+  for (int i = 0; i < m.nq(); ++i) {
+    if (!std::isfinite(data.f[i])) fail("the applied force on " + coordinates[i]);
+  }
+  if (!data.phi.allFinite()) fail("the constraint residual");
+  for (const dae::SparseMatrix* a : {&data.phi_q, &data.phi_q_v_q, &data.f_q, &data.f_v}) {
+    if (!Eigen::Map<const Eigen::VectorXd>(a->valuePtr(), a->nonZeros()).allFinite()) {
+      fail("a derivative of the model's forces or constraints");
+    }
+  }
+  if (!(0.5 * v0.cwiseProduct(m.mass_diagonal()).dot(v0) < HUGE_VAL)) fail("the kinetic energy");
+}
+
 }  // namespace
 
 LoadedProblem LoadProblem(const std::string& file, const std::vector<std::string>& overrides) {
@@ -71,6 +119,7 @@ LoadedProblem LoadProblem(const std::string& file, const std::vector<std::string
   p.overrides = overrides;
   p.model = std::make_shared<const dae::DescriptorModel>(BuildModel(p.spec));
   p.problem = BuildProblem(p.spec, p.model);
+  CheckNoOverflow(p);
   for (const std::string& name : p.spec.unused_parameters) {
     std::fprintf(stderr, "warning: %s: parameters.%s: not used by any expression\n", file.c_str(),
                  name.c_str());
@@ -105,6 +154,8 @@ bool IsJsonPath(const std::string& path) {
 }
 
 Eigen::VectorXd CoefficientsFromSummary(const LoadedProblem& p, const std::string& summary) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(summary, ec)) throw common::InputError(summary, "is a directory, not a file");
   std::ifstream in(summary);
   if (!in) throw common::InputError(summary, "cannot be read");
   const nlohmann::json s = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);

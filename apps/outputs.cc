@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -92,6 +93,8 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
 }
 
 std::string ReadWholeFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw common::InputError(path, "is a directory, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw common::InputError(path, "cannot open the file");
   std::ostringstream s;
@@ -174,6 +177,10 @@ CsvTable ReadCsv(const std::string& path) {
       const double value = std::strtod(cells[i].c_str(), &end);
       if (cells[i].empty() || *end != '\0') {
         throw common::InputError(where, "column '" + table.columns[i] + "': not a number: '" +
+                                         cells[i] + "'");
+      }
+      if (!std::isfinite(value)) {
+        throw common::InputError(where, "column '" + table.columns[i] + "': must be finite, got '" +
                                          cells[i] + "'");
       }
       row.push_back(value);

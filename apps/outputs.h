@@ -44,7 +44,8 @@ struct CsvTable {
   std::vector<std::vector<double>> rows;
   int Column(const std::string& name) const;  // -1 if absent
 };
-// Throws common::InputError("<path>:<line>", ...) on a malformed file.
+// Throws common::InputError("<path>:<line>", ...) on a malformed file (a cell that is not a
+// number, or not a finite one: nan, inf).
 CsvTable ReadCsv(const std::string& path);
 
 // The multiplier sign convention, stated in every summary.json.

@@ -3,6 +3,7 @@
 #include "apps/problem_file.h"
 
 #include <cctype>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -129,6 +130,8 @@ std::vector<std::string> ProblemSpec::BodyNames() const {
 }
 
 YAML::Node LoadYamlFile(const std::string& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) throw common::InputError(file, "is a directory, not a file");
   std::ifstream in(file);
   if (!in) throw common::InputError(file, "cannot open the file");
   try {
@@ -160,9 +163,10 @@ ProblemSpec ParseProblem(const YAML::Node& yaml, const std::string& file) {
   if (top.Has("description")) spec.description = top.At("description").String();
   if (top.Has("gravity")) spec.gravity = top.At("gravity").Vector2();
   ReadModelSection(top, &spec);
+  // The solver before the control: the control grid's memory check uses its options.
+  ReadSolverSection(top, &spec);
   ReadControlSection(top, &spec);
   ReadCostSection(top, &spec);
-  ReadSolverSection(top, &spec);
   if (top.Has("reference")) ReadReference(top.At("reference"), &spec);
   spec.unused_parameters = parameters.Unused();
   return spec;

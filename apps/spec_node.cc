@@ -1,5 +1,6 @@
 #include "apps/spec_node.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -94,6 +95,19 @@ std::string Origin(const YAML::Node& node, double value) {
 }
 }  // namespace
 
+namespace {
+// The expression as quoted in a message: whole when short, else the 60 characters around the
+// 1-based position (a message stays one readable line).
+std::string QuotedExcerpt(const std::string& text, size_t position) {
+  constexpr size_t kWhole = 80, kBefore = 30, kLength = 60;
+  if (text.size() <= kWhole) return "'" + text + "'";
+  const size_t begin = position > kBefore ? std::min(position - kBefore, text.size() - kLength) : 0;
+  return "'" + std::string(begin > 0 ? "..." : "") + text.substr(begin, kLength) +
+         (begin + kLength < text.size() ? "..." : "") + "' (" + std::to_string(text.size()) +
+         " characters)";
+}
+}  // namespace
+
 double SpecNode::NumberIn(const ExpressionScope& scope) const {
   if (!node_.IsScalar() || node_.Scalar().empty()) Fail("expected a number, got " + Describe());
   const std::string text = node_.Scalar();
@@ -101,7 +115,8 @@ double SpecNode::NumberIn(const ExpressionScope& scope) const {
   try {
     value = EvaluateExpression(text, scope);
   } catch (const ExpressionError& e) {
-    Fail("in '" + text + "' at position " + std::to_string(e.position()) + ": " + e.what());
+    Fail("in " + QuotedExcerpt(text, e.position()) + " at position " +
+         std::to_string(e.position()) + ": " + e.what());
   }
   return value;
 }
@@ -146,9 +161,8 @@ double SpecNode::NonNegative() const {
 
 int SpecNode::Integer(int min_value) const {
   const double value = Number();
-  if (value != std::floor(value) || std::fabs(value) > 1e9) {
-    Fail("must be an integer, got " + FormatNumber(value));
-  }
+  if (value != std::floor(value)) Fail("must be an integer, got " + FormatNumber(value));
+  if (std::fabs(value) > 1e9) Fail("must be at most 1e9 in magnitude, got " + FormatNumber(value));
   if (value < min_value) {
     Fail("must be at least " + std::to_string(min_value) + ", got " + FormatNumber(value));
   }

@@ -1,5 +1,7 @@
 #include "ocp/adjoint/augmented_system.h"
 
+#include <limits>
+
 namespace ocp {
 
 AugmentedSystem::AugmentedSystem(const dae::DescriptorModel& model)
@@ -28,7 +30,13 @@ void AugmentedSystem::SolveGeneral(const Eigen::VectorXd& q, const Eigen::Vector
       analyzed_ = true;
     }
     ldlt_.factorize(s);
-    *lambda = ldlt_.solve(-(data_.phi_q_v_q * v) - g * minv_.cwiseProduct(data_.f));
+    if (ldlt_.info() == Eigen::Success) {
+      *lambda = ldlt_.solve(-(data_.phi_q_v_q * v) - g * minv_.cwiseProduct(data_.f));
+    } else {
+      // Not factorisable (a rank-deficient Jacobian, non-finite entries): NaN multipliers, which
+      // every caller's finiteness test reports as a failed evaluation.
+      lambda->setConstant(nl, std::numeric_limits<double>::quiet_NaN());
+    }
   }
   if (accel) *accel = minv_.cwiseProduct(data_.f + g.transpose() * *lambda);
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include <Eigen/SparseCore>
@@ -12,6 +13,12 @@
 namespace ocp {
 
 namespace {
+
+std::string FormatTime(double t) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", t);
+  return text;
+}
 
 // The four uniform cubic B-spline pieces on [0, 1] (active functions k..k+3 of interval k),
 // and their derivatives in s.
@@ -90,6 +97,18 @@ ControlParameterization::ControlParameterization(ControlKind kind, int nu, doubl
   // Nodes computed from the index (not accumulated), the last one exactly tf.
   for (int k = 0; k <= intervals; ++k) nodes_[k] = t0 + (tf - t0) * k / intervals;
   nodes_.back() = tf;
+  // A horizon so long that (tf - t0) k overflows, or intervals so short that neighbouring nodes
+  // round to one double, gives no grid: every later use (the spline's collocation matrix, the
+  // integrator's breakpoints) needs finite, increasing nodes.
+  for (int k = 0; k < intervals; ++k) {
+    if (!std::isfinite(nodes_[k]) || !(nodes_[k + 1] > nodes_[k])) {
+      throw common::InputError(
+          "control", std::to_string(intervals) + " intervals on [" + FormatTime(t0) + ", " +
+                         FormatTime(tf) + "] give no grid of finite, increasing times (node " +
+                         std::to_string(k) + " is " + FormatTime(nodes_[k]) + ", node " +
+                         std::to_string(k + 1) + " is " + FormatTime(nodes_[k + 1]) + ")");
+    }
+  }
   if (kind_ == ControlKind::kCubicSpline) {
     // Band Cholesky of the Gram matrix (bandwidth 3), once: G = L L^T.
     const int n = num_basis();
@@ -241,6 +260,13 @@ Eigen::VectorXd ControlParameterization::Interpolate(const dae::FunctionControl:
     A.setFromTriplets(entries.begin(), entries.end());
     Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
     lu.compute(A);
+    // Nonsingular for every grid the constructor accepts (Schoenberg-Whitney); checked because
+    // a failed factorisation's solve reads past its factors.
+    if (lu.info() != Eigen::Success) {
+      throw common::InputError("control", "the spline collocation matrix on " +
+                                              std::to_string(intervals_) +
+                                              " intervals is singular: " + lu.lastErrorMessage());
+    }
     Eigen::MatrixXd values(n, nu_);
     for (int i = 0; i < n; ++i) {
       const Eigen::VectorXd v = u(points[i]);
@@ -250,6 +276,9 @@ Eigen::VectorXd ControlParameterization::Interpolate(const dae::FunctionControl:
       values.row(i) = v.transpose();
     }
     const Eigen::MatrixXd coef = lu.solve(values);
+    if (lu.info() != Eigen::Success) {
+      throw common::InputError("control", "the spline collocation system could not be solved");
+    }
     for (int k = 0; k < n; ++k) c.segment(k * nu_, nu_) = coef.row(k).transpose();
     return c;
   }

@@ -18,3 +18,4 @@ endforeach()
 
 add_executable(dmoc main.cc)
 target_link_libraries(dmoc PRIVATE dmoc_app)
+target_compile_definitions(dmoc PRIVATE DMOC_VERSION="${PROJECT_VERSION}")

@@ -1,5 +1,6 @@
 // dmoc: the command line (README, "The command line"). Parses the arguments with CLI11 and hands
-// over to apps/commands.h; every invalid input ends here as one line on stderr, exit code 2.
+// over to apps/commands.h; every invalid input, on the command line too, ends here as one line
+// on stderr, exit code 2.
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -9,12 +10,78 @@
 
 #include "apps/commands.h"
 #include "apps/option_tables.h"
+#include "apps/suggest.h"
 #include "common/input_error.h"
+
+#ifndef DMOC_VERSION
+#error "DMOC_VERSION (the CMake project version) must be defined"
+#endif
+
+namespace {
+
+// An integer option that must be at least `least`: CLI11's own range check prints the range of
+// a double, 300 digits long.
+CLI::Validator AtLeast(int least) {
+  return CLI::Validator(
+      [least](std::string& text) -> std::string {
+        int value = 0;
+        if (!CLI::detail::lexical_cast(text, value)) return "expected an integer, got '" + text + "'";
+        if (value < least) return "must be at least " + std::to_string(least) + ", got " + text;
+        return "";
+      },
+      "INT>=" + std::to_string(least));
+}
+
+std::vector<std::string> CommandNames(const CLI::App& app) {
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    names.push_back(sub->get_name());
+  }
+  return names;
+}
+
+// Parses; a parse error becomes one line and exit code 2, help and --version exit 0. Returns -1
+// when the command should run.
+int Parse(CLI::App& app, int argc, char** argv) {
+  const std::vector<std::string> commands = CommandNames(app);
+  const std::string commands_list = apps::QuotedList(commands);
+  // A first word that is no option and no command: CLI11 would say "a subcommand is required".
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    for (const std::string& c : commands) known = known || c == argv[1];
+    if (!known) {
+      std::fprintf(stderr, "error: unknown command '%s'%s; commands: %s (dmoc --help)\n", argv[1],
+                   apps::DidYouMean(argv[1], commands).c_str(), commands_list.c_str());
+      return apps::kExitInputError;
+    }
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::string message = e.what();
+    if (app.get_subcommands().empty()) {
+      message = (argc > 1 ? "unknown option '" + std::string(argv[1]) + "'; " : std::string()) +
+                "a command is required: " + commands_list;
+    }
+    std::fprintf(stderr, "error: %s (dmoc --help)\n", message.c_str());
+    return apps::kExitInputError;
+  }
+  return -1;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"dmoc: optimal control of planar multibody systems in descriptor coordinates"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "all subcommands' options");
+  app.set_version_flag("--version", std::string("dmoc ") + DMOC_VERSION);
 
   apps::RunOptions run;
   auto add_run_options = [&](CLI::App* sub, bool outputs) {
@@ -51,7 +118,7 @@ int main(int argc, char** argv) {
   solve->add_option("--threads", run.threads,
                     "threads (default: the machine's cores); the Gauss-Newton model's backward "
                     "solves split across two")
-      ->check(CLI::PositiveNumber);
+      ->check(AtLeast(1));
   solve->add_option("--init", run.init,
                     "start from the control of a solve's summary.json (same control grid) "
                     "instead of the file's initial guess");
@@ -94,13 +161,13 @@ int main(int argc, char** argv) {
   CLI::App* batch_cmd = app.add_subcommand("batch", "run many jobs in parallel, resumably");
   batch_cmd->add_option("MANIFEST", batch.manifest, "job list (one per line, or YAML)")
       ->required();
-  batch_cmd->add_option("--jobs,-j", batch.jobs, "threads (default 1)");
+  batch_cmd->add_option("--jobs,-j", batch.jobs, "threads (default 1)")->check(AtLeast(1));
   batch_cmd->add_option("--out", batch.out, "output directory")->required();
 
   CLI::App* options_cmd = app.add_subcommand(
       "options", "print the reference of the solver: section's keys (apps/PROBLEM_FORMAT.md)");
 
-  CLI11_PARSE(app, argc, argv);
+  if (const int code = Parse(app, argc, argv); code >= 0) return code;
   try {
     if (check->parsed()) return apps::RunCheck(run);
     if (simulate->parsed()) return apps::RunSimulate(run);

@@ -31,6 +31,21 @@ if(DMOC_SANITIZE)
   add_link_options(-fsanitize=${DMOC_SANITIZE})
 endif()
 option(DMOC_BUILD_BENCH "Build bench/ (benchmarks and the IPOPT baseline)" ON)
+
+# Fuzzing (tests/fuzz, scripts/fuzz): every library built with AddressSanitizer,
+# UndefinedBehaviorSanitizer (aborting on the first report) and libFuzzer's coverage
+# instrumentation; the fuzz executables link libFuzzer. The tests of such a build run under
+# the same sanitizers. Needs clang (Debian's clang and libclang-rt-dev).
+option(DMOC_FUZZ "build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+if(DMOC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "DMOC_FUZZ=ON needs clang: configure with -DCMAKE_CXX_COMPILER=clang++ "
+                        "-DCMAKE_C_COMPILER=clang")
+  endif()
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 include_directories(${PROJECT_SOURCE_DIR})
 
 # Targets shared by every folder.

@@ -1,0 +1,2 @@
+- problems/pd-2b.yaml
+- problems/sm-1b.yaml

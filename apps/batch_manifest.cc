@@ -13,6 +13,7 @@ namespace apps {
 namespace {
 
 const std::vector<std::string> kCommands = {"solve", "simulate"};
+constexpr size_t kMaxJobs = 100000;
 
 std::string Resolve(const std::string& manifest, const std::string& file) {
   if (file.empty() || file[0] == '/') return file;
@@ -88,6 +89,10 @@ void ExpandEntry(const SpecNode& entry, const Defaults& defaults, const std::str
     BatchJob j = job;
     for (size_t g = 0; g < grid.size(); ++g) {
       j.overrides.push_back(grid[g].first + "=" + grid[g].second[index[g]]);
+    }
+    // A grid's jobs multiply: bound them before they exhaust the memory.
+    if (jobs->size() >= kMaxJobs) {
+      entry.Fail("the manifest expands to more than " + std::to_string(kMaxJobs) + " jobs");
     }
     j.id = static_cast<int>(jobs->size()) + 1;
     jobs->push_back(j);

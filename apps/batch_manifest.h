@@ -29,7 +29,8 @@ struct BatchJob {
   std::vector<std::string> overrides;  // "path=value", applied in order
 };
 
-// Throws common::InputError("<manifest>: <path or line>", ...) on a malformed manifest.
+// Throws common::InputError("<manifest>: <path or line>", ...) on a malformed manifest, or one
+// that expands to more than 100000 jobs.
 std::vector<BatchJob> ReadManifest(const std::string& manifest);
 
 }  // namespace apps

@@ -1,5 +1,6 @@
 #include "apps/overrides.h"
 
+#include <limits>
 #include <vector>
 
 #include "apps/suggest.h"

@@ -165,6 +165,24 @@ TEST_F(Robustness, NonFiniteValueInAControlsCsv) {
                    {"error: u.csv:3: column 't': must be finite, got 'inf'"});
 }
 
+// "error: stoul", exit 1, before.
+TEST_F(Robustness, OverrideIndexBeyondEveryList) {
+  ExpectInputError("check '" + kPd2b + "' --set joints.pin.point.99999999999999999999=1",
+                   {"'joints.pin.point' is a list of 2 items: expected an index 0..1, got "
+                    "'99999999999999999999'"});
+}
+
+// 10^7 jobs expanded in memory before.
+TEST_F(Robustness, ManifestGridThatExpandsBeyondTheJobLimit) {
+  std::string grid;
+  for (int k = 0; k < 7; ++k) {
+    grid += std::string(k ? ", " : "") + "p" + std::to_string(k) + ": [0,1,2,3,4,5,6,7,8,9]";
+  }
+  WriteFile(dir_ + "/m.yaml", "jobs:\n  - {file: pd-2b.yaml, grid: {" + grid + "}}\n");
+  ExpectInputError("batch m.yaml --out out", {"m.yaml: jobs.0: the manifest expands to more than "
+                                              "100000 jobs"});
+}
+
 // CLI11's own exit codes (104-114) before.
 TEST_F(Robustness, CommandLineErrorsExitWithTwo) {
   ExpectInputError("", {"a command is required: 'check', 'simulate', 'solve'"});

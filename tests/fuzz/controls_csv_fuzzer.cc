@@ -5,6 +5,11 @@
 
 #include "tests/fuzz/fuzz_entries.h"
 
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  fuzz::InitializeFuzzing();
+  return 0;
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   fuzz::RunOne(&fuzz::ControlsCsvInput, data, size);
   return 0;

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -102,6 +103,8 @@ void ControlsCsvInput(const std::string& data) {
     }
   }
 }
+
+void InitializeFuzzing() { ::setenv("DMOC_MEMORY_LIMIT_GB", "0.25", /*overwrite=*/0); }
 
 void RunOne(void (*entry)(const std::string&), const unsigned char* data, size_t size) {
   try {

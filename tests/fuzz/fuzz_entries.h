@@ -25,6 +25,11 @@ void BatchManifestInput(const std::string& data);
 // evaluated on every piece.
 void ControlsCsvInput(const std::string& data);
 
+// For the fuzz executables, before the first input: a memory limit for problem files of 0.25 GiB
+// (DMOC_MEMORY_LIMIT_GB, unless set) instead of 8, so that a grid the reader accepts allocates
+// far less than libFuzzer's limit and loads in milliseconds.
+void InitializeFuzzing();
+
 // Calls `entry` on the bytes, swallowing only the rejections the contract allows.
 void RunOne(void (*entry)(const std::string&), const unsigned char* data, size_t size);
 

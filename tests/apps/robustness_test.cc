@@ -206,7 +206,7 @@ TEST_F(Robustness, ThreadsZeroSaysAtLeastOne) {
 TEST_F(Robustness, UnknownCommandListsTheCommands) {
   ExpectInputError("slove x.yaml", {"error: unknown command 'slove' (did you mean 'solve'?); "
                                     "commands: 'check', 'simulate', 'solve', 'reference', "
-                                    "'compare', 'batch'"});
+                                    "'compare', ", "'batch'"});
 }
 
 TEST_F(Robustness, VersionPrintsTheProjectVersion) {

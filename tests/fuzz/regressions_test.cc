@@ -62,11 +62,14 @@ int ReplayFolder(const std::string& target, void (*entry)(const std::string&)) {
 
 TEST(FuzzRegressions, ProblemFile) {
   ReplayFolder("problem_file", &ProblemFileInput);
-  // The seed corpus of this target: the shipped problems, which must load.
+  // The seed corpus of this target: the shipped problems, which must load (design files, with
+  // a top-level design: key, are read by dmoc design instead).
   const std::vector<std::string> shipped = FilesIn(kSource + "/problems", ".yaml");
   ASSERT_FALSE(shipped.empty());
   for (const std::string& file : shipped) {
-    EXPECT_NO_THROW(ProblemFileInput(Read(file))) << file;
+    const std::string text = Read(file);
+    if (text.rfind("design:", 0) == 0 || text.find("\ndesign:") != std::string::npos) continue;
+    EXPECT_NO_THROW(ProblemFileInput(text)) << file;
   }
 }
 

@@ -78,10 +78,11 @@ TEST(Batch, KilledHalfWayResumesWithEveryJobOnce) {
     ::_exit(127);
   }
   // Kill it once about half of the jobs are done.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  // No wall-clock bound: the loop ends when the rows are there or the batch exits (a hung batch
+  // is ctest's timeout), so a slow or busy machine only makes the test take longer.
   int status = 0;
   bool exited = false;
-  while (CountRows(out + "/jobs") < kGridJobs / 2 && std::chrono::steady_clock::now() < deadline) {
+  while (CountRows(out + "/jobs") < kGridJobs / 2) {
     if (::waitpid(pid, &status, WNOHANG) == pid) {
       exited = true;
       break;
@@ -290,10 +291,11 @@ TEST(Batch, ResultsListEveryFinishedJobWhenKilled) {
             "--out", out.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  // No wall-clock bound: the loop ends when the rows are there or the batch exits (a hung batch
+  // is ctest's timeout), so a slow or busy machine only makes the test take longer.
   int status = 0;
   bool exited = false;
-  while (CountRows(out + "/jobs") < kGridJobs / 3 && std::chrono::steady_clock::now() < deadline) {
+  while (CountRows(out + "/jobs") < kGridJobs / 3) {
     if (::waitpid(pid, &status, WNOHANG) == pid) {
       exited = true;
       break;

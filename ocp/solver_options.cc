@@ -1,23 +1,9 @@
 #include "ocp/solver_options.h"
 
-#include <sstream>
+#include "common/reject_option.h"
 
 namespace ocp {
-namespace {
-
-// Writes "owner.name = value: requirement" and returns false, so each check is one line below.
-template <typename T>
-bool Reject(std::string* error, const char* owner, const char* name, T value,
-            const char* requirement) {
-  if (error) {
-    std::ostringstream s;
-    s << owner << "." << name << " = " << value << ": " << requirement;
-    *error = s.str();
-  }
-  return false;
-}
-
-}  // namespace
+using common::Reject;
 
 bool ContinuationOptions::IsValid(std::string* error) const {
   return Validate("ContinuationOptions", error);

@@ -1,7 +1,8 @@
 #include "ocp/minimizers/minimizer_options.h"
 
 #include <cmath>
-#include <sstream>
+
+#include "common/reject_option.h"
 
 namespace ocp {
 
@@ -27,21 +28,7 @@ bool ParseMethod(const std::string& name, Method* method) {
   return false;
 }
 
-namespace {
-
-// Writes "owner.name = value: requirement" and returns false, so each check is one line below.
-template <typename T>
-bool Reject(std::string* error, const char* owner, const char* name, T value,
-            const char* requirement) {
-  if (error) {
-    std::ostringstream s;
-    s << owner << "." << name << " = " << value << ": " << requirement;
-    *error = s.str();
-  }
-  return false;
-}
-
-}  // namespace
+using common::Reject;
 
 bool MinimizerOptions::IsValid(std::string* error) const {
   return Validate("MinimizerOptions", error);

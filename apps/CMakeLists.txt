@@ -19,3 +19,15 @@ endforeach()
 add_executable(dmoc main.cc)
 target_link_libraries(dmoc PRIVATE dmoc_app)
 target_compile_definitions(dmoc PRIVATE DMOC_VERSION="${PROJECT_VERSION}")
+
+# MPI for dmoc batch under mpirun (apps/batch_mpi.h): on when an MPI (Debian: libopenmpi-dev) is
+# found. Only apps/batch_mpi.cc includes mpi.h; without MPI the batch runs as one rank.
+find_package(MPI COMPONENTS C QUIET)
+option(DMOC_MPI "dmoc batch on MPI ranks (mpirun)" ${MPI_C_FOUND})
+if(DMOC_MPI)
+  find_package(MPI REQUIRED COMPONENTS C)
+  set_source_files_properties(batch_mpi.cc PROPERTIES
+                              INCLUDE_DIRECTORIES "${MPI_C_INCLUDE_DIRS}"
+                              COMPILE_DEFINITIONS DMOC_HAVE_MPI=1)
+  target_link_libraries(dmoc_app PRIVATE $<LINK_ONLY:MPI::MPI_C>)
+endif()

@@ -55,12 +55,18 @@ int RunDesignCheck(const RunOptions& options);
 // (problems/reference/four_bar.h) solved by IPOPT with central differences (apps/design_reference.cc).
 int RunDesignReference(const RunOptions& options);
 
+// dmoc batch (docs/batches.md); under mpirun every rank calls it (apps/batch_mpi.h).
 struct BatchOptions {
   std::string manifest;
-  int jobs = 1;
+  int jobs = 1;            // threads of this process (of each rank under MPI)
   std::string out;
   bool quiet = false;
+  std::string shard;       // "i/n": only the jobs of shard i of n (apps/batch_shard.h); empty: all
 };
 int RunBatch(const BatchOptions& options);
+// dmoc batch --merge DIR... --out OUT: the rows and job directories of batches of one manifest
+// (its shards) in one directory as the whole batch writes it; exit 1 when a job is missing or
+// not ok, common::InputError for inputs of different manifests or with conflicting results.
+int RunBatchMerge(const std::vector<std::string>& dirs, const std::string& out);
 
 }  // namespace apps

@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "apps/batch_mpi.h"
 #include "apps/commands.h"
 #include "apps/option_tables.h"
 #include "apps/suggest.h"
@@ -30,6 +31,31 @@ CLI::Validator AtLeast(int least) {
         return "";
       },
       "INT>=" + std::to_string(least));
+}
+
+// dmoc batch, in an MPI session when an MPI launcher started it (apps/batch_mpi.h). Every rank
+// meets the same input errors: rank 0 alone reports them, so a K-rank run prints each once.
+int RunBatchCommand(const apps::BatchOptions& batch, const std::vector<std::string>& merge) {
+  try {
+    apps::MpiSession mpi;
+    if (!merge.empty()) {
+      if (!batch.manifest.empty()) {
+        throw common::InputError("--merge", "takes output directories, not a MANIFEST ('" +
+                                                batch.manifest + "')");
+      }
+      if (!batch.shard.empty()) throw common::InputError("--shard", "does not apply to --merge");
+    } else if (batch.manifest.empty()) {
+      throw common::InputError("batch", "a MANIFEST or --merge DIR... is required");
+    }
+    if (!merge.empty()) return apps::MpiRank() == 0 ? apps::RunBatchMerge(merge, batch.out) : 0;
+    return apps::RunBatch(batch);
+  } catch (const common::InputError& e) {
+    if (apps::MpiRank() == 0) std::fprintf(stderr, "error: %s\n", e.what());
+    return apps::kExitInputError;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return apps::kExitNumericalFailure;
+  }
 }
 
 std::vector<std::string> CommandNames(const CLI::App& app) {
@@ -159,10 +185,15 @@ int main(int argc, char** argv) {
 
   apps::BatchOptions batch;
   CLI::App* batch_cmd = app.add_subcommand("batch", "run many jobs in parallel, resumably");
-  batch_cmd->add_option("MANIFEST", batch.manifest, "job list (one per line, or YAML)")
-      ->required();
-  batch_cmd->add_option("--jobs,-j", batch.jobs, "threads (default 1)")->check(AtLeast(1));
+  batch_cmd->add_option("MANIFEST", batch.manifest, "job list (one per line, or YAML)");
+  batch_cmd->add_option("--jobs,-j", batch.jobs, "threads (default 1; of each rank under mpirun)")
+      ->check(AtLeast(1));
   batch_cmd->add_option("--out", batch.out, "output directory")->required();
+  batch_cmd->add_option("--shard", batch.shard,
+                        "i/n: only the jobs k with (k - 1) mod n = i (a job array's task)");
+  std::vector<std::string> merge_dirs;
+  batch_cmd->add_option("--merge", merge_dirs,
+                        "combine these batch output directories (shards) into --out");
 
   CLI::App* options_cmd = app.add_subcommand(
       "options", "print the reference of the solver: section's keys (apps/PROBLEM_FORMAT.md)");
@@ -175,7 +206,7 @@ int main(int argc, char** argv) {
     if (reference->parsed()) return apps::RunReference(run);
     if (compare->parsed()) return apps::RunCompare(dir_a, dir_b, compare_plot, compare_columns,
                                                    compare_format);
-    if (batch_cmd->parsed()) return apps::RunBatch(batch);
+    if (batch_cmd->parsed()) return RunBatchCommand(batch, merge_dirs);
     if (design->parsed()) return apps::RunDesign(design_run);
     if (options_cmd->parsed()) {
       std::fputs(apps::OptionsReference().c_str(), stdout);

@@ -5,3 +5,7 @@ foreach(src ${TESTS})
   target_compile_definitions(apps_${name} PRIVATE DMOC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              DMOC_BINARY="$<TARGET_FILE:dmoc>" DMOC_VERSION="${PROJECT_VERSION}")
 endforeach()
+# The MPI batch test skips itself when dmoc was built without MPI.
+if(DMOC_MPI)
+  target_compile_definitions(apps_batch_mpi_test PRIVATE DMOC_HAVE_MPI=1)
+endif()

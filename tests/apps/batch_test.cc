@@ -117,7 +117,7 @@ TEST(Batch, KilledHalfWayResumesWithEveryJobOnce) {
 
   std::string header;
   const std::multimap<int, std::string> rows = ReadResults(out + "/results.csv", &header);
-  EXPECT_EQ(header, "job,file,command,overrides,status,J,iterations,wall_seconds,error");
+  EXPECT_EQ(header, "job,file,command,overrides,status,J,iterations,wall_seconds,error,host,rank");
   EXPECT_EQ(static_cast<int>(rows.size()), kGridJobs);
   for (int id = 1; id <= kGridJobs; ++id) {
     EXPECT_EQ(rows.count(id), 1u) << "job " << id;

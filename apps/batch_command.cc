@@ -4,10 +4,11 @@
 //
 // A re-run skips the jobs whose row exists, did not fail, and matches the manifest's job by
 // content (JobKey: file, command, overrides, a hash of the problem as resolved after the
-// overrides, the dmoc version): a batch killed half-way resumes where it stopped, a job whose
-// problem file changed runs again, and no job is listed twice. A failed job (status "failed":
-// the file did not load, an integration or the optimiser failed, an output could not be
-// written) is retried on every re-run; "not_converged" is a result and is kept.
+// overrides, the dmoc version and build identity): a batch killed half-way resumes where it
+// stopped, a job whose problem file or dmoc's code changed runs again, and no job is listed
+// twice. A failed job (status "failed": the file did not load, an integration or the optimiser
+// failed, an output could not be written) is retried on every re-run; "not_converged" is a
+// result and is kept.
 // Jobs start largest first (EstimatedWork), so that the longest one does not start last and
 // leave the other threads idle at the end (longest-processing-time scheduling); results.csv
 // stays in manifest order. A job that finds a thread idle (the others have run out of jobs)

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "apps/build_identity.h"
 #include "apps/commands.h"
 #include "apps/design_file.h"
 #include "apps/loaded_problem.h"
@@ -87,7 +88,7 @@ nlohmann::json JobKey(const BatchJob& job) {
           {"command", job.command},
           {"overrides", job.overrides},
           {"problem_hash", Fnv1a64(ResolvedProblemText(job))},
-          {"dmoc_version", DMOC_VERSION}};
+          {"dmoc_version", std::string(DMOC_VERSION) + "+" + BuildIdentity()}};
 }
 
 nlohmann::json RunOneJob(const BatchJob& job, const nlohmann::json& key,

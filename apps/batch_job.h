@@ -18,7 +18,8 @@ std::string JobName(int id);
 std::string Fnv1a64(const std::string& text);
 
 // What a finished row must match for the job to be skipped on a re-run: file, command,
-// overrides, a hash of the problem as resolved after the overrides, the dmoc version.
+// overrides, a hash of the problem as resolved after the overrides, the dmoc version with the
+// build identity (apps/build_identity.h).
 nlohmann::json JobKey(const BatchJob& job);
 
 // Runs one job into job_dir; never throws (a failing job is a row with status "failed" and its

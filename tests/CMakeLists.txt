@@ -20,3 +20,9 @@ foreach(dir dae ocp design problems apps fuzz)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# The build identity a batch row records (cmake/build_identity.cmake) changes with the code only.
+add_test(NAME BuildIdentity.ChangesWithTheCodeOnly
+         COMMAND ${CMAKE_COMMAND} -DSCRIPT=${PROJECT_SOURCE_DIR}/cmake/build_identity.cmake
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/build_identity_test
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/build_identity_test.cmake)

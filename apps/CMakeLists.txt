@@ -12,7 +12,7 @@ target_compile_definitions(dmoc_app PRIVATE DMOC_VERSION="${PROJECT_VERSION}")
 set(_identity_cc ${CMAKE_CURRENT_BINARY_DIR}/build_identity.cc)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _type)
 set(_identity_command ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${_identity_cc}
-    "-DCODE_DIRS=common;dae;ocp;design;testing;problems;apps"
+    -DCODE_DIRS=common,dae,ocp,design,testing,problems,apps
     "-DBUILD_TEXT=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} \
 ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_type}} sanitize=${DMOC_SANITIZE} \
 fuzz=${DMOC_FUZZ} sundials=${SUNDIALS_VERSION} eigen=${Eigen3_VERSION}"

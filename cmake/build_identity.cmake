@@ -6,8 +6,9 @@
 # unpacked tarball alike, and stays the same for the same sources and configuration (it
 # ignores docs, problem files, tests, timestamps and the machine). OUTPUT is rewritten only
 # when the identity changed, so an unchanged tree recompiles nothing.
-# Usage: cmake -DSOURCE_DIR=... -DOUTPUT=... "-DCODE_DIRS=apps;common;..." "-DBUILD_TEXT=..."
-#              -P build_identity.cmake
+# Usage: cmake -DSOURCE_DIR=... -DOUTPUT=... -DCODE_DIRS=apps,common,... "-DBUILD_TEXT=..."
+#              -P build_identity.cmake   (CODE_DIRS separated by commas: a ';' would split the
+#              argument of a custom command)
 foreach(var SOURCE_DIR OUTPUT CODE_DIRS)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "build_identity.cmake: ${var} is not set")
@@ -15,7 +16,8 @@ foreach(var SOURCE_DIR OUTPUT CODE_DIRS)
 endforeach()
 
 set(_patterns ${SOURCE_DIR}/CMakeLists.txt ${SOURCE_DIR}/cmake/*.cmake)
-foreach(dir ${CODE_DIRS})
+string(REPLACE "," ";" _dirs "${CODE_DIRS}")
+foreach(dir ${_dirs})
   list(APPEND _patterns ${SOURCE_DIR}/${dir}/*.cc ${SOURCE_DIR}/${dir}/*.h
        ${SOURCE_DIR}/${dir}/CMakeLists.txt)
 endforeach()

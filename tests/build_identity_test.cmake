@@ -15,7 +15,7 @@ file(WRITE ${_tree}/tests/t_test.cc "int T();\n")
 
 function(identity config result)
   execute_process(COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${_tree} -DOUTPUT=${_out}
-                          "-DCODE_DIRS=apps;dae" "-DBUILD_TEXT=${config}" -P ${SCRIPT}
+                          -DCODE_DIRS=apps,dae "-DBUILD_TEXT=${config}" -P ${SCRIPT}
                   RESULT_VARIABLE _rc)
   if(NOT _rc EQUAL 0)
     message(FATAL_ERROR "build_identity.cmake failed (${_rc})")

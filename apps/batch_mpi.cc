@@ -40,37 +40,43 @@ bool LaunchedByMpi() {
 
 enum Tag : int { kStart = 1, kRequest, kJob, kResult, kDone };
 
-// MPI's own waits spin on a core; a rank's waits are rare and short next to a job, so they poll
-// with a sleep instead.
-constexpr auto kPoll = std::chrono::microseconds(500);
+// MPI's own waits spin on a core; a rank's waits are rare next to its jobs, so they poll with
+// sleeps growing from 50 us to 2 ms: a message is answered within about 2 ms, and rank 0's
+// service, which waits the whole batch, wakes at most ~500 times a second.
+template <class Done>
+void PollUntil(Done done) {
+  auto pause = std::chrono::microseconds(50);
+  while (!done()) {
+    std::this_thread::sleep_for(pause);
+    pause = std::min(2 * pause, std::chrono::microseconds(2000));
+  }
+}
 
 #ifdef DMOC_HAVE_MPI
 void SendText(const std::string& text, int to, int tag) {
   MPI_Request request;
   PMPI_Isend(text.data(), static_cast<int>(text.size()), MPI_CHAR, to, tag, MPI_COMM_WORLD,
-            &request);
-  int done = 0;
-  for (;;) {
+             &request);
+  PollUntil([&] {
+    int done = 0;
     PMPI_Test(&request, &done, MPI_STATUS_IGNORE);
-    if (done) return;
-    std::this_thread::sleep_for(kPoll);
-  }
+    return done != 0;
+  });
 }
 
 // The next message from `from` with `tag` (MPI_ANY_SOURCE, MPI_ANY_TAG allowed); *status says
 // whose and which.
 std::string ReceiveText(int from, int tag, MPI_Status* status) {
-  int ready = 0;
-  for (;;) {
+  PollUntil([&] {
+    int ready = 0;
     PMPI_Iprobe(from, tag, MPI_COMM_WORLD, &ready, status);
-    if (ready) break;
-    std::this_thread::sleep_for(kPoll);
-  }
+    return ready != 0;
+  });
   int size = 0;
   PMPI_Get_count(status, MPI_CHAR, &size);
   std::string text(static_cast<size_t>(size), '\0');
   PMPI_Recv(text.data(), size, MPI_CHAR, status->MPI_SOURCE, status->MPI_TAG, MPI_COMM_WORLD,
-           MPI_STATUS_IGNORE);
+            MPI_STATUS_IGNORE);
   return text;
 }
 

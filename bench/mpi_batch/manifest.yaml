@@ -1,8 +1,10 @@
-# 40 solves of PD-2b as shipped (100 intervals, cubic spline): five target angles, four
-# horizons, two masses; each a fraction of a second to about one second.
+# 40 solves of MP-3b (the two-link arm) on a 10-interval control grid: five and four masses of
+# the two links, two terminal weights; about a second of CPU each.
+defaults:
+  set: {control.intervals: 10}
 jobs:
-  - file: problems/pd-2b.yaml
+  - file: problems/mp-3b.yaml
     grid:
-      parameters.theta_d: [-1.2, -1.4, -1.57, -1.7, -1.9]
-      horizon.tf: [0.8, 1.0, 1.2, 1.4]
-      parameters.m: [5, 10]
+      parameters.m1: [0.8, 1.0, 1.2, 1.4, 1.6]
+      parameters.m2: [0.8, 1.0, 1.2, 1.4]
+      parameters.alpha: [100, 200]

@@ -1,5 +1,6 @@
 # 40 solves of MP-3b (the two-link arm) on a 10-interval control grid: five and four masses of
-# the two links, two terminal weights; about a second of CPU each.
+# the two links, two terminal weights; one to two seconds of CPU each. On this coarse grid 24 of
+# them stop with NO_PROGRESS (not_converged, a result): the same in every run and mode.
 defaults:
   set: {control.intervals: 10}
 jobs:

@@ -58,7 +58,7 @@ for m in "${modes[@]}"; do
   done
 done
 jobs=$(($(wc -l <"$work/threads-1/results.csv") - 1))
-ok=$(grep -c ',ok,' "$work/threads-1/results.csv" || true)
+statuses=$(cut -d, -f5 "$work/threads-1/results.csv" | tail -n +2 | sort | uniq -c | awk '{ printf "%s%s %s", (NR > 1 ? ", " : ""), $1, $2 }')
 ranks() { cut -d, -f11 "$1" | tail -n +2 | sort | uniq -c | awk '{ printf "%s%s on rank %s", (NR > 1 ? ", " : ""), $1, $2 }'; }
 
 median() { tr ' ' '\n' <<<"$1" | grep . | sort -g | awk '{ a[NR] = $1 } END { print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2 }'; }
@@ -68,7 +68,7 @@ out=$root/bench/results/mpi-batch.md
   echo
   echo "Written by \`bench/mpi_batch/run.sh\` on $(date -u '+%Y-%m-%d %H:%M UTC'), $(nproc) cores, load"
   echo "average at the end $(cut -d' ' -f1-3 /proc/loadavg) (a shared machine: compare within this run)."
-  echo "Manifest \`bench/mpi_batch/manifest.yaml\`: $jobs solves, $ok ok. $repeats rounds, the three"
+  echo "Manifest \`bench/mpi_batch/manifest.yaml\`: $jobs solves ($statuses in the first threads run). $repeats rounds, the three"
   echo "modes one after the other in each; every run into a fresh directory. All runs give the same"
   echo "results.csv but for host, rank and times: $same. Jobs per rank (round 1): mpi $(ranks "$work/mpi-1/results.csv");"
   echo "mpi-free $(ranks "$work/mpi-free-1/results.csv")."

@@ -26,6 +26,9 @@
 #include "problems/reference/reference_problem.h"
 #include "problems/reference/solve_reference.h"
 
+#ifdef DMOC_BENCH_HAVE_RADAU
+#include "bench/baselines/radau_baseline.h"
+#endif
 #ifdef DMOC_BENCH_HAVE_BASELINE
 #include "bench/baselines/collocation.h"
 #endif
@@ -379,7 +382,36 @@ Json RunBaseline(const CaseOptions& o) {
 #endif
 }
 
+Json RunRadau(const CaseOptions& o) {
+#ifdef DMOC_BENCH_HAVE_RADAU
+  const int n = o.intervals > 0 ? o.intervals : 20;
+  const baselines::RadauBaselineResult r =
+      baselines::SolveRadauBaseline(o.problem, n, std::max(1, o.repetitions));
+  Json j;
+  j["ok"] = r.converged;
+  if (!r.converged) j["error"] = "IPOPT: " + r.status;
+  j["intervals"] = n;
+  j["J"] = r.J;
+  j["J_simulated"] = r.J_simulated;
+  j["ipopt_iterations"] = r.iterations;
+  j["status"] = r.status;
+  j["seconds"] = {{"median", r.seconds}, {"all", r.all_seconds}};
+  j["cpu_seconds"] = r.cpu_seconds;
+  return j;
+#else
+  return {{"ok", false}, {"error", "built without IPOPT (no Radau baseline)"}};
+#endif
+}
+
 }  // namespace
+
+bool RadauAvailable() {
+#ifdef DMOC_BENCH_HAVE_RADAU
+  return true;
+#else
+  return false;
+#endif
+}
 
 bool BaselineAvailable() {
 #ifdef DMOC_BENCH_HAVE_BASELINE
@@ -414,9 +446,11 @@ nlohmann::json RunCase(const CaseOptions& o) {
     j = RunCore(o);
   } else if (o.kind == "baseline") {
     j = RunBaseline(o);
+  } else if (o.kind == "radau") {
+    j = RunRadau(o);
   } else {
     throw common::InputError("--case", "unknown kind '" + o.kind +
-                                        "' (solve, reference, gradient, core, baseline)");
+                                        "' (solve, reference, gradient, core, baseline, radau)");
   }
   j["kind"] = o.kind;
   j["problem"] = o.problem;

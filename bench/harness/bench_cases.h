@@ -20,6 +20,8 @@
 //              ocp::Solve from the file's initial guess (catalogue_solves.h).
 //   baseline   baselines::SolveCollocation (Hermite-Simpson + IPOPT, minimal coordinates) with
 //              `intervals` piecewise-constant intervals (only when built with IPOPT).
+//   radau      baselines::SolveRadauBaseline (Radau IIA degree 3 + IPOPT, control at the
+//              collocation points, minimal coordinates) on `intervals` intervals (with IPOPT).
 #pragma once
 
 #include <string>
@@ -30,7 +32,7 @@
 namespace bench {
 
 struct CaseOptions {
-  std::string kind;        // "solve" | "reference" | "gradient" | "core" | "baseline"
+  std::string kind;        // "solve" | "reference" | "gradient" | "core" | "baseline" | "radau"
   std::string problem;     // file id: "pd-2b", "ch-16"
   std::string method;      // solve: "lbfgs" | "sweep" | "newton-cg"
   int intervals = 0;       // control intervals; 0: the file's
@@ -59,5 +61,7 @@ nlohmann::json RunCase(const CaseOptions& options);
 
 // Whether this build has the collocation baseline (IPOPT found at configure time).
 bool BaselineAvailable();
+// Whether this build has the Radau baseline (IPOPT and problems/reference's collocation).
+bool RadauAvailable();
 
 }  // namespace bench

@@ -61,6 +61,10 @@ const std::vector<std::string> kJAccuracySettings = {
 // PD-2b's 20 intervals are already the coarse grid's size: no mesh continuation stage.
 const std::map<std::string, std::vector<std::string>> kJAccuracyExtra = {
     {"pd-2b", {apps::SolverOverride("mesh_continuation_intervals", "0")}}};
+// The Radau baseline's problems, its ladder of uniform meshes and the J accuracy it must reach.
+const std::vector<std::string> kRadauProblems = {"sm-1c", "pd-2b", "mp-3b"};
+const std::vector<int> kRadauLadder = {5, 10, 15, 20, 25, 30, 40, 60, 80};
+constexpr double kRadauTarget = 1e-6;
 // Targets reported beside the numbers (never asserted).
 constexpr double kTargetChainMemoryMb = 300.0;
 constexpr double kTargetGradientSlope = 1.1;
@@ -323,6 +327,18 @@ Json BaselineRow(const std::string& id, int n, const Json& base, const Json& dmo
   return row;
 }
 
+// dmoc's L-BFGS solve with the overrides for J to 1e-6 (kJAccuracySettings), and its label.
+CaseOptions JAccuracyCase(const std::string& id, const Runner& runner) {
+  CaseOptions fast_case = runner.Case("solve", id, "lbfgs");
+  fast_case.overrides = kJAccuracySettings;
+  if (kJAccuracyExtra.count(id)) {
+    const auto& extra = kJAccuracyExtra.at(id);
+    fast_case.overrides.insert(fast_case.overrides.end(), extra.begin(), extra.end());
+  }
+  return fast_case;
+}
+std::string JAccuracyLabel(const CaseOptions& c) { return "for J to 1e-6: " + Join(c.overrides); }
+
 Json BaselineSection(const DriverOptions& o, Runner* runner, const Json& accuracy) {
   Json rows = Json::array();
   if (!BaselineAvailable()) {
@@ -343,17 +359,87 @@ Json BaselineSection(const DriverOptions& o, Runner* runner, const Json& accurac
     if (dmoc.is_null()) {
       dmoc = AccuracyRow(id, runner->Run(runner->Case("solve", id, "lbfgs")), Json::object());
     }
-    CaseOptions fast_case = runner->Case("solve", id, "lbfgs");
-    fast_case.overrides = kJAccuracySettings;
-    if (kJAccuracyExtra.count(id)) {
-      const auto& extra = kJAccuracyExtra.at(id);
-      fast_case.overrides.insert(fast_case.overrides.end(), extra.begin(), extra.end());
-    }
+    const CaseOptions fast_case = JAccuracyCase(id, *runner);
     const Json fast = AccuracyRow(id, runner->Run(fast_case), Json::object());
     rows.push_back(BaselineRow(id, n, base, dmoc, "file as shipped"));
-    rows.push_back(BaselineRow(id, n, base, fast, "for J to 1e-6: " + Join(fast_case.overrides)));
+    rows.push_back(BaselineRow(id, n, base, fast, JAccuracyLabel(fast_case)));
   }
   return {{"available", true}, {"rows", rows}};
+}
+
+// The Radau baseline (control at the collocation points; bench/baselines/radau_baseline.h):
+// for each problem the smallest N of kRadauLadder at which both the NLP's J and the
+// re-simulated J are within kRadauTarget of J*, every N tried on the way kept as a row; beside
+// it dmoc's L-BFGS time to the same accuracy (the "for J to 1e-6" solve of section 2, run here
+// where section 2 has none) and section 2's Hermite-Simpson baseline where it ran.
+Json RadauRow(const std::string& id, int n, const Json& r) {
+  const double j_star = ocp::CatalogueReferenceCost(CatalogueId(id));
+  Json row;
+  row["problem"] = CatalogueId(id);
+  row["intervals"] = n;
+  row["ok"] = r.value("ok", false);
+  if (r.contains("error")) row["error"] = r["error"];
+  row["J"] = Number(r, "J");
+  row["J_error"] = std::abs(Number(r, "J") - j_star) / j_star;
+  row["J_simulated"] = Number(r, "J_simulated");
+  row["J_simulated_error"] = std::abs(Number(r, "J_simulated") - j_star) / j_star;
+  row["seconds"] = MedianOf(r, "seconds");
+  row["seconds_all"] = r.contains("seconds") ? r["seconds"]["all"] : Json();
+  row["cpu_seconds"] = Number(r, "cpu_seconds");
+  row["iterations"] = r.value("ipopt_iterations", 0);
+  row["peak_rss_mb"] = PeakMb(r);
+  return row;
+}
+
+Json RadauSection(const DriverOptions& o, Runner* runner, const Json& baselines) {
+  Json rows = Json::array(), summary = Json::array();
+  if (!RadauAvailable()) {
+    return {{"available", false}, {"reason", "built without IPOPT (coinor-libipopt-dev)"},
+            {"rows", rows}, {"summary", summary}};
+  }
+  const std::vector<std::string> ids =
+      o.quick ? std::vector<std::string>{"pd-2b"} : kRadauProblems;
+  for (const std::string& id : ids) {
+    if (!Selected(o, id)) continue;
+    Json reached;
+    for (int n : kRadauLadder) {
+      const Json row = RadauRow(id, n, runner->Run(runner->Case("radau", id, "", n)));
+      rows.push_back(row);
+      if (row["ok"].get<bool>() && row["J_error"].get<double>() <= kRadauTarget &&
+          row["J_simulated_error"].get<double>() <= kRadauTarget) {
+        reached = row;
+        break;
+      }
+    }
+    Json s;
+    s["problem"] = CatalogueId(id);
+    s["reached"] = !reached.is_null();
+    if (!reached.is_null()) s["radau"] = reached;
+    Json dmoc, hermite;
+    for (const Json& r : baselines.value("rows", Json::array())) {
+      if (r.value("problem", "") != CatalogueId(id)) continue;
+      if (r.value("dmoc_settings", "").rfind("for J to 1e-6", 0) == 0) {
+        dmoc = {{"settings", r["dmoc_settings"]}, {"J_error", r["dmoc_J_error"]},
+                {"seconds", r["dmoc_seconds"]}, {"iterations", r["dmoc_iterations"]},
+                {"ok", r["dmoc_ok"]}};
+        hermite = {{"intervals", r["intervals"]}, {"J_error", r["baseline_J_error"]},
+                   {"J_simulated_error", r["baseline_J_simulated_error"]},
+                   {"seconds", r["baseline_seconds"]}, {"iterations", r["baseline_iterations"]}};
+      }
+    }
+    if (dmoc.is_null()) {
+      const CaseOptions fast_case = JAccuracyCase(id, *runner);
+      const Json fast = AccuracyRow(id, runner->Run(fast_case), Json::object());
+      dmoc = {{"settings", JAccuracyLabel(fast_case)}, {"J_error", fast["J_error"]},
+              {"seconds", fast["solve_seconds"]}, {"iterations", fast.value("iterations", 0)},
+              {"ok", fast["ok"]}};
+    }
+    s["dmoc"] = dmoc;
+    if (!hermite.is_null()) s["hermite_simpson"] = hermite;
+    if (!reached.is_null()) s["dmoc_over_radau"] = Number(dmoc, "seconds") / Number(reached, "seconds");
+    summary.push_back(s);
+  }
+  return {{"available", true}, {"target", kRadauTarget}, {"rows", rows}, {"summary", summary}};
 }
 
 // The numbers of one scaling measurement (a gradient case).
@@ -572,6 +658,7 @@ nlohmann::json RunBenchmarks(const DriverOptions& o) {
   results["accuracy"] = accuracy.value("rows", Json::array());
   results["references"] = accuracy.value("references", Json::array());
   if (o.baselines) results["baselines"] = BaselineSection(o, &runner, accuracy);
+  if (o.radau) results["radau_baseline"] = RadauSection(o, &runner, results.value("baselines", Json::object()));
   if (o.scaling) results["scaling"] = ScalingSection(o, &runner);
   if (o.batch) results["batch"] = BatchSection(o, &runner);
   const auto load_end = LoadAverage();

@@ -9,6 +9,9 @@
 //             memory; the reference solver's own time beside it
 //   baselines Hermite-Simpson + IPOPT (PD-2b, N = 100; MP-3b, N = 200) against dmoc's L-BFGS
 //             on the same number of intervals: J errors against J* and dmoc time / IPOPT time
+//   radau_baseline  Radau IIA collocation + IPOPT with the control at the collocation points
+//             (SM-1c, PD-2b, MP-3b): the smallest N of a ladder reaching 1e-6 in J (NLP and
+//             re-simulated), its time, and dmoc's L-BFGS time to 1e-6 beside it
 //   scaling   CH-N (N = 2 .. 64, 100 intervals): time per gradient evaluation against N, its
 //             log-log slope, peak memory of CH-64 (targets < 300 MB and slope <= 1.1 are
 //             reported beside the numbers, never asserted)
@@ -37,7 +40,7 @@ struct DriverOptions {
   double case_timeout_seconds = 120.0;
   double solve_time_limit_seconds = 60.0;  // the optimiser's time limit in every solve case
   // Sections to run.
-  bool accuracy = true, baselines = true, scaling = true, batch = true;
+  bool accuracy = true, baselines = true, radau = true, scaling = true, batch = true;
   // Only problems whose file id is in this list (empty: all of the section's).
   std::vector<std::string> only;
 };

@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
   app.add_option("--solve-time-limit", driver.solve_time_limit_seconds,
                  "the optimiser's time limit in every solve case [s]");
   app.add_option("--only", driver.only, "only these problem ids (e.g. pd-2b ch-8)");
-  app.add_option("--skip", skip, "sections to leave out: accuracy baselines scaling batch");
+  app.add_option("--skip", skip, "sections to leave out: accuracy baselines radau scaling batch");
   app.add_option("--render", render, "only re-render the Markdown of an existing results JSON");
   // --catalogue: every shipped file through `dmoc solve` and `dmoc batch` (catalogue_solves.h).
   bool catalogue = false;
@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
 
   bench::CaseOptions one;
   std::string result_path;
-  app.add_option("--case", one.kind, "run one case in this process: solve reference gradient baseline");
+  app.add_option("--case", one.kind, "run one case in this process: solve reference gradient baseline radau");
   app.add_option("--problem", one.problem, "case: problem file id (pd-2b)");
   app.add_option("--method", one.method, "case: lbfgs sweep newton-cg");
   app.add_option("--intervals", one.intervals, "case: control intervals (0: the file's)");
@@ -143,10 +143,11 @@ int main(int argc, char** argv) {
     for (const std::string& s : skip) {
       if (s == "accuracy") driver.accuracy = false;
       else if (s == "baselines") driver.baselines = false;
+      else if (s == "radau") driver.radau = false;
       else if (s == "scaling") driver.scaling = false;
       else if (s == "batch") driver.batch = false;
       else {
-        std::fprintf(stderr, "error: --skip %s: not a section (accuracy baselines scaling batch)\n",
+        std::fprintf(stderr, "error: --skip %s: not a section (accuracy baselines radau scaling batch)\n",
                      s.c_str());
         return 2;
       }

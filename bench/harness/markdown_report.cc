@@ -180,6 +180,53 @@ void Baselines(const Json& results, std::ostringstream& md) {
   md << "\n";
 }
 
+void RadauBaseline(const Json& results, std::ostringstream& md) {
+  if (!results.contains("radau_baseline")) return;
+  const Json& b = results["radau_baseline"];
+  md << "## 2b. Against Radau collocation + IPOPT, control at the collocation points\n\n";
+  if (!b.value("available", false)) {
+    md << "Not measured: " << Str(b, "reason") << ".\n\n";
+    return;
+  }
+  md << "The strongest collocation setup (bench/baselines/radau_baseline.h): Radau IIA degree 3, "
+        "the control a variable at every collocation point, exact Hessian, IPOPT tol 1e-8, "
+        "from u = 0 and the free swing. N: the smallest of the ladder at which both the NLP's J "
+        "and the J of its control re-simulated (RK4) are within 1e-6 of J*. dmoc: L-BFGS with "
+        "the overrides for J to 1e-6 (section 2). Times are medians of one solve.\n\n";
+  md << "| problem | Radau N | iter | err J (NLP / sim.) | Radau [ms] | cpu [ms] | dmoc err J | "
+        "dmoc [ms] | dmoc / Radau | Hermite-Simpson N, err J, [ms] |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const Json& s : b["summary"]) {
+    const Json r = s.value("radau", Json::object());
+    const Json d = s.value("dmoc", Json::object());
+    const Json h = s.value("hermite_simpson", Json::object());
+    md << "| " << Str(s, "problem") << " | " << (s.value("reached", false) ? Str(r, "intervals") : "not reached")
+       << " | " << Str(r, "iterations") << " | " << Fmt("%.1e", Num(r, "J_error")) << " / "
+       << Fmt("%.1e", Num(r, "J_simulated_error")) << " | " << Fmt("%.1f", 1e3 * Num(r, "seconds"))
+       << " | " << Fmt("%.1f", 1e3 * Num(r, "cpu_seconds")) << " | "
+       << Fmt("%.1e", Num(d, "J_error")) << " | " << Fmt("%.1f", 1e3 * Num(d, "seconds")) << " | "
+       << Fmt("%.2f", Num(s, "dmoc_over_radau")) << " | "
+       << (h.is_object() && !h.empty() ? Str(h, "intervals") + ", " + Fmt("%.1e", Num(h, "J_error")) +
+                                             ", " + Fmt("%.1f", 1e3 * Num(h, "seconds"))
+                                       : "–")
+       << " |\n";
+  }
+  md << "\nEvery mesh tried:\n\n| problem | N | iter | err J (NLP / sim.) | [ms] | cpu [ms] |\n"
+        "|---|---|---|---|---|---|\n";
+  for (const Json& r : b["rows"]) {
+    md << "| " << Str(r, "problem") << " | " << Str(r, "intervals") << " | " << Str(r, "iterations")
+       << " | " << Fmt("%.1e", Num(r, "J_error")) << " / " << Fmt("%.1e", Num(r, "J_simulated_error"))
+       << " | " << Fmt("%.1f", 1e3 * Num(r, "seconds")) << " | "
+       << Fmt("%.1f", 1e3 * Num(r, "cpu_seconds")) << " |\n";
+  }
+  md << "\n";
+  for (const Json& r : b["rows"])
+    if (!r.value("ok", false))
+      md << "- " << Str(r, "problem") << " N = " << Str(r, "intervals") << ": "
+         << OneLine(Str(r, "error")) << "\n";
+  md << "\n";
+}
+
 void ScalingRow(const Json& p, const Json& size, const std::string& label, std::ostringstream& md) {
   const bool ok = p.value("ok", false);
   md << "| " << label << " | " << Str(size, "nq") << " | " << Str(size, "num_parameters") << " | ";
@@ -277,6 +324,7 @@ std::string MarkdownReport(const nlohmann::json& results) {
   Header(results.value("meta", Json::object()), md);
   Accuracy(results, md);
   Baselines(results, md);
+  RadauBaseline(results, md);
   Scaling(results, md);
   Batch(results, md);
   return md.str();

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 
 #include "common/input_error.h"
@@ -302,8 +303,10 @@ CollocationResult SolveOnce(const F& functions, const CollocationCase& c,
     throw common::InputError("CollocationOptions", "IPOPT rejected the options");
 
   const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
   CollocationResult r;
+  r.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.converged = status == Ipopt::Solve_Succeeded;
   r.status = StatusName(nlp->solution().status);
@@ -313,6 +316,41 @@ CollocationResult SolveOnce(const F& functions, const CollocationCase& c,
   Multipliers(*nlp, &r);
   Outputs(functions, o, &r);
   return r;
+}
+
+// RK4 on [x, running cost] with the control of interval i at each stage time.
+template <class Model>
+double ResimulateTyped(const Model& model, const CollocationCase& c, const CollocationResult& r,
+                       int substeps) {
+  using F = CollocationFunctions<Model>;
+  constexpr int NX = F::kNx, L = F::kLocal;
+  const F f(model, c);
+  using State = Eigen::Matrix<double, NX + 1, 1>;
+  auto rhs = [&](int i, double s, const State& z) {
+    double y[L];
+    LocalPoint(f, z.head(NX), ControlIn(r, i, s), r.k, y);
+    State d;
+    double fx[NX];
+    f.Dynamics(y, fx);
+    for (int a = 0; a < NX; ++a) d[a] = fx[a];
+    d[NX] = f.Running(y);
+    return d;
+  };
+  State z;
+  z.head(NX) = c.x0;
+  z[NX] = 0.0;
+  for (int i = 0; i + 1 < static_cast<int>(r.mesh.size()); ++i) {
+    const double h = r.tf * (r.mesh[i + 1] - r.mesh[i]) / substeps, ds = 1.0 / substeps;
+    for (int k = 0; k < substeps; ++k) {
+      const double s = k * ds;
+      const State k1 = rhs(i, s, z), k2 = rhs(i, s + 0.5 * ds, z + 0.5 * h * k1),
+                  k3 = rhs(i, s + 0.5 * ds, z + 0.5 * h * k2), k4 = rhs(i, s + ds, z + h * k3);
+      z += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+  }
+  double y[L];
+  LocalPoint(f, z.head(NX), Eigen::VectorXd::Zero(F::kNu), r.k, y);
+  return c.tf_weight * r.tf + f.Terminal(y) + z[NX];
 }
 
 template <class Model>
@@ -334,6 +372,25 @@ CollocationResult SolveCollocationReference(const CollocationCase& c,
       return SolveTyped(MinimalPendulum(c.pd.mass, c.pd.half_length, c.gravity), c, o);
     case CollocationFamily::kTwoLinkArm:
       return SolveTyped(MinimalTwoLinkArm(c.mp.m1, c.mp.l1, c.mp.m2, c.mp.l2, c.gravity), c, o);
+  }
+  throw common::InputError("CollocationCase " + c.id, "unknown family");
+}
+
+double ResimulatedCost(const CollocationCase& c, const CollocationResult& r, int substeps) {
+  c.Validate();
+  if (r.mesh.size() < 2 || r.stage_u.cols() != kS * (static_cast<int>(r.mesh.size()) - 1) ||
+      substeps < 1)
+    throw common::InputError("ResimulatedCost", "no solution to re-simulate, or substeps < 1");
+  switch (c.family) {
+    case CollocationFamily::kSlidingMasses:
+      return ResimulateTyped(MinimalSlidingMasses(c.sm.m1, c.sm.k1, c.sm.m2, c.sm.k2, c.gravity),
+                             c, r, substeps);
+    case CollocationFamily::kPendulum:
+      return ResimulateTyped(MinimalPendulum(c.pd.mass, c.pd.half_length, c.gravity), c, r,
+                             substeps);
+    case CollocationFamily::kTwoLinkArm:
+      return ResimulateTyped(MinimalTwoLinkArm(c.mp.m1, c.mp.l1, c.mp.m2, c.mp.l2, c.gravity), c,
+                             r, substeps);
   }
   throw common::InputError("CollocationCase " + c.id, "unknown family");
 }

@@ -59,7 +59,8 @@ struct CollocationResult {
   bool converged = false;
   std::string status;  // IPOPT's return status by name
   int iterations = 0;
-  double seconds = 0.0;  // wall time of the IPOPT solve
+  double seconds = 0.0;      // wall time of the IPOPT solve
+  double cpu_seconds = 0.0;  // process CPU time of the same
   int intervals = 0;
 
   double J = 0.0, J_running = 0.0, J_terminal = 0.0;  // J_terminal = h(x(tf)) (no tf term)
@@ -98,6 +99,14 @@ struct CollocationResult {
 // Throws common::InputError on invalid data or options; IPOPT failing is a status.
 CollocationResult SolveCollocationReference(const CollocationCase& problem,
                                             const CollocationOptions& options = CollocationOptions());
+
+// J of the solution's control (its interpolant: interval i's collocation polynomial on
+// [t_i, t_i+1)) re-simulated from x0 by classical RK4 with `substeps` steps per interval, the
+// running cost integrated with the state: what the control really costs, independent of the
+// collocation's own states and quadrature (the honest J of a direct method). Terminal
+// equalities are not imposed: the re-simulated end state is whatever the control reaches.
+double ResimulatedCost(const CollocationCase& problem, const CollocationResult& solution,
+                       int substeps = 64);
 
 // The catalogue case `id` solved on `intervals` uniform intervals (options otherwise default).
 CollocationResult SolveCollocationReference(const std::string& id, int intervals);

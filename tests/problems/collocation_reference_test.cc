@@ -139,9 +139,15 @@ void ExpectMatchesPontryagin(const std::string& id, int intervals) {
   ASSERT_EQ(p.status, ReferenceStatus::kConverged) << p.message;
   CollocationOptions o;
   o.intervals = intervals;
-  const CollocationResult r = SolveCollocationReference(CollocationCase::Catalogue(id), o);
+  const CollocationCase c = CollocationCase::Catalogue(id);
+  const CollocationResult r = SolveCollocationReference(c, o);
   ASSERT_TRUE(r.converged) << id << " " << r.status;
   EXPECT_NEAR(r.J, p.J, 1e-8 * p.J) << id;
+  // The control re-simulated costs what the reference says (and, being a feasible control of
+  // the continuous problem, not less).
+  const double j_sim = ResimulatedCost(c, r);
+  EXPECT_NEAR(j_sim, p.J, 1e-8 * p.J) << id;
+  EXPECT_GT(j_sim, p.J * (1.0 - 1e-11)) << id;
   const double u_scale = p.u.cwiseAbs().maxCoeff();
   for (size_t s = 0; s < p.t.size(); ++s) {
     EXPECT_LT((r.Control(p.t[s]) - p.u.col(s)).cwiseAbs().maxCoeff(), 5e-5 * u_scale)

@@ -54,7 +54,7 @@ set(DMOC_SUNDIALS_LIBS
     SUNDIALS::sunlinsolklu_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
 
 enable_testing()
-set(_dirs common dae ocp design testing problems apps)
+set(_dirs common optim dae ocp design testing problems apps)
 if(DMOC_BUILD_BENCH)
   list(APPEND _dirs bench)
 endif()

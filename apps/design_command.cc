@@ -13,14 +13,14 @@
 #include "apps/design_file.h"
 #include "apps/design_plots.h"
 #include "common/input_error.h"
-#include "design/constrained_minimizer.h"
+#include "optim/constrained_minimizer.h"
 #include "design/design_nlp.h"
 
 namespace apps {
 
 namespace {
 
-nlohmann::json SummaryJson(const design::DesignProblem& p, const design::MinimizerSummary& s,
+nlohmann::json SummaryJson(const design::DesignProblem& p, const optim::MinimizerSummary& s,
                            const design::MechanismDesignNlp& nlp, const std::string& file) {
   nlohmann::json j;
   j["problem"] = p.id;
@@ -167,11 +167,11 @@ int RunDesign(const DesignRunOptions& options) {
       options.format.empty() ? ImageFormat::kPng : ParseImageFormat(options.format);
   DesignFileExtras extras;
   const design::DesignProblem p = ReadDesignFile(options.file, options.overrides, &extras);
-  design::MinimizerOptions o;
+  optim::MinimizerOptions o;
   if (options.method == "ipopt") {
-    if (!design::HaveIpopt())
+    if (!optim::HaveIpopt())
       throw common::InputError("--method ipopt", "dmoc was built without IPOPT");
-    o.method = design::MinimizerMethod::kIpopt;
+    o.method = optim::MinimizerMethod::kIpopt;
   } else if (options.method != "gradient_projection") {
     throw common::InputError("--method " + options.method,
                              "expected gradient_projection or ipopt");
@@ -179,7 +179,7 @@ int RunDesign(const DesignRunOptions& options) {
   o.scale = p.scale;
   o.max_iterations = options.max_iterations;
   design::MechanismDesignNlp nlp(p);
-  const design::MinimizerSummary s = design::Minimize(&nlp, o);
+  const optim::MinimizerSummary s = optim::Minimize(&nlp, o);
   if (s.b.size() != p.num_variables() ||
       (s.constraint_values.size() == 0 && !nlp.constraints().empty())) {
     fmt::print(stderr, "error: {}: {}\n", options.file, s.stop_reason);

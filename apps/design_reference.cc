@@ -16,7 +16,7 @@
 #include "apps/commands.h"
 #include "apps/design_file.h"
 #include "common/input_error.h"
-#include "design/constrained_minimizer.h"
+#include "optim/constrained_minimizer.h"
 #include "design/design_nlp.h"
 #include "problems/reference/four_bar.h"
 
@@ -82,13 +82,13 @@ ReferenceValues Ds5Values(const design::InputGrid& grid, const Eigen::VectorXd& 
   };
 }
 
-class ReferenceDesignNlp : public design::ConstrainedProblem {
+class ReferenceDesignNlp : public optim::ConstrainedProblem {
  public:
-  ReferenceDesignNlp(const design::DesignProblem& p, std::vector<design::ConstraintInfo> info,
+  ReferenceDesignNlp(const design::DesignProblem& p, std::vector<optim::ConstraintInfo> info,
                      ReferenceValues values)
       : p_(p), info_(std::move(info)), values_(std::move(values)) {}
   int num_variables() const override { return p_.num_variables(); }
-  const std::vector<design::ConstraintInfo>& constraints() const override { return info_; }
+  const std::vector<optim::ConstraintInfo>& constraints() const override { return info_; }
   Eigen::VectorXd start() const override { return p_.start; }
   Eigen::VectorXd lower() const override { return p_.lower; }
   Eigen::VectorXd upper() const override { return p_.upper; }
@@ -133,7 +133,7 @@ class ReferenceDesignNlp : public design::ConstrainedProblem {
 
  private:
   const design::DesignProblem& p_;
-  std::vector<design::ConstraintInfo> info_;
+  std::vector<optim::ConstraintInfo> info_;
   ReferenceValues values_;
   Eigen::VectorXd last_;
   int analyses_ = 0;
@@ -166,7 +166,7 @@ void CheckSameProblem(const std::string& file, ReferenceDesignNlp* reference,
 int RunDesignReference(const RunOptions& options) {
   DesignFileExtras extras;
   const design::DesignProblem p = ReadDesignFile(options.file, options.overrides, &extras);
-  if (!design::HaveIpopt())
+  if (!optim::HaveIpopt())
     throw common::InputError(options.file, "the design reference needs IPOPT (not built in)");
   design::MechanismDesignNlp nlp(p);
   ReferenceValues values;
@@ -182,9 +182,9 @@ int RunDesignReference(const RunOptions& options) {
   }
   ReferenceDesignNlp reference(p, nlp.constraints(), values);
   CheckSameProblem(options.file, &reference, &nlp);
-  design::MinimizerOptions o;
-  o.method = design::MinimizerMethod::kIpopt;
-  const design::MinimizerSummary s = design::Minimize(&reference, o);
+  optim::MinimizerOptions o;
+  o.method = optim::MinimizerMethod::kIpopt;
+  const optim::MinimizerSummary s = optim::Minimize(&reference, o);
   const std::string dir = options.out.empty() ? "out/" + p.id + "-reference" : options.out;
   std::filesystem::create_directories(dir);
   nlohmann::json j{{"problem", p.id}, {"file", options.file},

@@ -10,17 +10,17 @@
 #include <string>
 #include <vector>
 
-#include "design/constrained_problem.h"
+#include "optim/constrained_problem.h"
 #include "design/design_problem.h"
 
 namespace design {
 
-class MechanismDesignNlp : public ConstrainedProblem {
+class MechanismDesignNlp : public optim::ConstrainedProblem {
  public:
   explicit MechanismDesignNlp(const DesignProblem& problem);
 
   int num_variables() const override { return problem_.num_variables(); }
-  const std::vector<ConstraintInfo>& constraints() const override { return info_; }
+  const std::vector<optim::ConstraintInfo>& constraints() const override { return info_; }
   Eigen::VectorXd start() const override { return problem_.start; }
   Eigen::VectorXd lower() const override { return problem_.lower; }
   Eigen::VectorXd upper() const override { return problem_.upper; }
@@ -41,7 +41,7 @@ class MechanismDesignNlp : public ConstrainedProblem {
     int grid_index = -1;
   };
   DesignProblem problem_;
-  std::vector<ConstraintInfo> info_;
+  std::vector<optim::ConstraintInfo> info_;
   std::vector<Row> rows_;
   std::unique_ptr<DesignEvaluation> last_;
   Eigen::VectorXd q_start_;

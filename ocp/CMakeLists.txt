@@ -3,4 +3,4 @@
 # optimisers), minimizers/ (the optimisers and their line searches); solve.h at the top.
 file(GLOB_RECURSE OCP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(dmoc_ocp STATIC ${OCP_SOURCES})
-target_link_libraries(dmoc_ocp PUBLIC dmoc_dae)
+target_link_libraries(dmoc_ocp PUBLIC dmoc_dae dmoc_optim)

@@ -7,31 +7,31 @@
 #include <gtest/gtest.h>
 
 #include "design/catalogue.h"
-#include "design/constrained_minimizer.h"
+#include "optim/constrained_minimizer.h"
 #include "design/design_nlp.h"
 
 namespace design {
 namespace {
 
-MinimizerSummary Solve(const DesignProblem& p, MinimizerMethod method) {
+optim::MinimizerSummary Solve(const DesignProblem& p, optim::MinimizerMethod method) {
   MechanismDesignNlp nlp(p);
-  MinimizerOptions o;
+  optim::MinimizerOptions o;
   o.method = method;
   o.max_iterations = 3000;
   o.scale = p.scale;
-  return Minimize(&nlp, o);
+  return optim::Minimize(&nlp, o);
 }
 
-std::vector<MinimizerMethod> Methods() {
-  std::vector<MinimizerMethod> m{MinimizerMethod::kGradientProjection};
-  if (HaveIpopt()) m.push_back(MinimizerMethod::kIpopt);
+std::vector<optim::MinimizerMethod> Methods() {
+  std::vector<optim::MinimizerMethod> m{optim::MinimizerMethod::kGradientProjection};
+  if (optim::HaveIpopt()) m.push_back(optim::MinimizerMethod::kIpopt);
   return m;
 }
 
 TEST(CatalogueResultsTest, Ds1DeviationBelowTheLiterature) {
   const DesignProblem p = Ds1Problem();
-  for (MinimizerMethod method : Methods()) {
-    const MinimizerSummary s = Solve(p, method);
+  for (optim::MinimizerMethod method : Methods()) {
+    const optim::MinimizerSummary s = Solve(p, method);
     ASSERT_TRUE(s.converged) << s.method << ": " << s.stop_reason;
     EXPECT_LE(s.max_violation, 1e-8) << s.method;
     // The deviation itself from a fresh analysis of the final design (not the bound variable).
@@ -53,8 +53,8 @@ TEST(CatalogueResultsTest, Ds5BalancedWithinTheBearingLimits) {
   const DesignProblem p = Ds5Problem();
   const Ds5Forces unbalanced = Ds5RmsForces(Eigen::Vector3d::Zero());
   std::vector<double> ratios;
-  for (MinimizerMethod method : Methods()) {
-    const MinimizerSummary s = Solve(p, method);
+  for (optim::MinimizerMethod method : Methods()) {
+    const optim::MinimizerSummary s = Solve(p, method);
     ASSERT_TRUE(s.converged) << s.method << ": " << s.stop_reason;
     const Ds5Forces f = Ds5RmsForces(s.b);
     EXPECT_LE(f.f1, 1.25 * unbalanced.f1 * (1 + 1e-8)) << s.method;

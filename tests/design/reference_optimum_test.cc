@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "design/catalogue.h"
-#include "design/constrained_minimizer.h"
+#include "optim/constrained_minimizer.h"
 #include "design/design_nlp.h"
 #include "problems/reference/four_bar.h"
 
@@ -32,11 +32,11 @@ RmsForces ReferenceRms(const Eigen::Vector3d& b, int points) {
 }
 
 // DS-5 on the reference, gradients by central differences.
-class ReferenceDs5 : public ConstrainedProblem {
+class ReferenceDs5 : public optim::ConstrainedProblem {
  public:
   ReferenceDs5() : unbalanced_(ReferenceRms(Eigen::Vector3d::Zero(), 72)) {}
   int num_variables() const override { return 3; }
-  const std::vector<ConstraintInfo>& constraints() const override { return info_; }
+  const std::vector<optim::ConstraintInfo>& constraints() const override { return info_; }
   Eigen::VectorXd start() const override { return Eigen::Vector3d(0.3, 0, 0); }
   Eigen::VectorXd lower() const override { return Eigen::Vector3d(0, -0.1, -0.1); }
   Eigen::VectorXd upper() const override { return Eigen::Vector3d(2, 0.1, 0.1); }
@@ -73,25 +73,25 @@ class ReferenceDs5 : public ConstrainedProblem {
     return {f.shaking, f.f1 - 1.25 * unbalanced_.f1, f.f4 - 1.25 * unbalanced_.f4};
   }
   RmsForces unbalanced_;
-  std::vector<ConstraintInfo> info_{{"bearing1_rms"}, {"bearing4_rms"}};
+  std::vector<optim::ConstraintInfo> info_{{"bearing1_rms"}, {"bearing4_rms"}};
   Eigen::VectorXd last_;
   int analyses_ = 0;
 };
 
 TEST(ReferenceOptimumTest, Ds5RatioMatchesTheReferenceOptimum) {
-  if (!HaveIpopt()) GTEST_SKIP() << "built without IPOPT";
+  if (!optim::HaveIpopt()) GTEST_SKIP() << "built without IPOPT";
   ReferenceDs5 reference;
-  MinimizerOptions o;
-  o.method = MinimizerMethod::kIpopt;
-  const MinimizerSummary ref = Minimize(&reference, o);
+  optim::MinimizerOptions o;
+  o.method = optim::MinimizerMethod::kIpopt;
+  const optim::MinimizerSummary ref = optim::Minimize(&reference, o);
   ASSERT_TRUE(ref.converged) << ref.stop_reason;
   const double r_reference = ref.cost / reference.unbalanced_shaking();
 
   const DesignProblem p = Ds5Problem(72);
   MechanismDesignNlp nlp(p);
-  MinimizerOptions gp;
+  optim::MinimizerOptions gp;
   gp.scale = p.scale;
-  const MinimizerSummary s = Minimize(&nlp, gp);
+  const optim::MinimizerSummary s = optim::Minimize(&nlp, gp);
   ASSERT_TRUE(s.converged) << s.stop_reason;
   const double r = s.cost / Ds5RmsForces(Eigen::Vector3d::Zero()).shaking;
   EXPECT_NEAR(r, r_reference, 1e-4);

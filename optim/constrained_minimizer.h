@@ -20,9 +20,9 @@
 
 #include <Eigen/Core>
 
-#include "design/constrained_problem.h"
+#include "optim/constrained_problem.h"
 
-namespace design {
+namespace optim {
 
 enum class MinimizerMethod { kGradientProjection, kIpopt };
 
@@ -73,4 +73,4 @@ MinimizerSummary MinimizeGradientProjection(ConstrainedProblem* problem,
 MinimizerSummary MinimizeIpopt(ConstrainedProblem* problem, const MinimizerOptions& options);
 bool HaveIpopt();
 
-}  // namespace design
+}  // namespace optim

@@ -5,9 +5,9 @@
 #include <Eigen/QR>
 #include <fmt/format.h>
 
-#include "design/constrained_minimizer.h"
+#include "optim/constrained_minimizer.h"
 
-namespace design {
+namespace optim {
 
 namespace {
 
@@ -333,4 +333,4 @@ MinimizerSummary MinimizeIpopt(ConstrainedProblem*, const MinimizerOptions&) {
 }
 #endif
 
-}  // namespace design
+}  // namespace optim

@@ -8,9 +8,9 @@
 #include <cmath>
 #include <numeric>
 
-#include "design/constrained_minimizer.h"
+#include "optim/constrained_minimizer.h"
 
-namespace design {
+namespace optim {
 
 namespace {
 
@@ -197,4 +197,4 @@ MinimizerSummary MinimizeIpopt(ConstrainedProblem* problem, const MinimizerOptio
   return s;
 }
 
-}  // namespace design
+}  // namespace optim

@@ -6,9 +6,9 @@
 
 #include <gtest/gtest.h>
 
-#include "design/constrained_minimizer.h"
+#include "optim/constrained_minimizer.h"
 
-namespace design {
+namespace optim {
 namespace {
 
 // A ConstrainedProblem from closures (values and dense gradients).
@@ -183,4 +183,4 @@ TEST(MinimizerTest, ActiveSetCountsOnlyRelativeMaxima) {
 }
 
 }  // namespace
-}  // namespace design
+}  // namespace optim

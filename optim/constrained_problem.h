@@ -1,5 +1,5 @@
-// The constrained optimiser's view of a design problem (also meant for issue 15's constrained
-// optimal control): variables b with bounds, a cost psi_0(b), constraints psi_i(b) <= 0 or = 0,
+// The constrained optimiser's view of a problem (a mechanism design, a constrained optimal
+// control problem): variables b with bounds, a cost psi_0(b), constraints psi_i(b) <= 0 or = 0,
 // values for all constraints at once and gradients for those asked for.
 //
 //   minimise psi_0(b)  subject to  psi_i(b) <= 0 (i inequality), psi_i(b) = 0 (i equality),
@@ -14,7 +14,7 @@
 
 #include <Eigen/Core>
 
-namespace design {
+namespace optim {
 
 struct ConstraintInfo {
   std::string name;       // "deviation_above[3]"
@@ -45,4 +45,4 @@ class ConstrainedProblem {
   virtual int adjoint_solves() const = 0;
 };
 
-}  // namespace design
+}  // namespace optim

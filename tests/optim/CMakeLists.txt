@@ -1,0 +1,5 @@
+file(GLOB TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+foreach(src ${TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  dmoc_add_test(optim_${name} SOURCES ${src} LIBS dmoc_optim)
+endforeach()

@@ -111,9 +111,12 @@ void AppendTable(const FieldTable<Options>& table, const std::string& prefix,
 const FieldTable<ocp::MinimizerOptions>& MinimizerFields() {
   using O = ocp::MinimizerOptions;
   static const FieldTable<O> table = {
-      Choice<O>("method", &O::method, {"lbfgs", "sweep", "newton-cg"}, ocp::ParseMethod,
+      Choice<O>("method", &O::method,
+                {"lbfgs", "sweep", "newton-cg", "ipopt", "gradient_projection"}, ocp::ParseMethod,
                 ocp::MethodName, "method",
-                "projected L-BFGS, Suh's sweep, or truncated Newton with a trust region"),
+                "projected L-BFGS, Suh's sweep, or truncated Newton with a trust region; for "
+                "problems with constraints IPOPT or the gradient projection (the default there: "
+                "ipopt)"),
       Integer<O>("max_iterations", &O::max_iterations, 0,
                  "accepted steps at most; 0 only evaluates the initial guess"),
       Integer<O>("max_evaluations", &O::max_evaluations, 1,
@@ -122,6 +125,8 @@ const FieldTable<ocp::MinimizerOptions>& MinimizerFields() {
                      "converged when the relative stationarity norm falls to this"),
       NonNegative<O>("cost_tolerance", &O::cost_tolerance,
                      "converged when a step changes J by at most this times max(1, abs(J))"),
+      Positive<O>("constraint_tolerance", &O::constraint_tolerance,
+                  "ipopt, gradient_projection: largest constraint violation accepted as feasible"),
       Positive<O>("time_limit", &O::time_limit_seconds,
                   "wall-clock limit of the whole solve in seconds"),
       Integer<O>("lbfgs_memory", &O::lbfgs_memory, 1, "L-BFGS: (s, y) pairs kept", 1000),

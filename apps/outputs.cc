@@ -112,8 +112,14 @@ std::vector<std::string> TrajectoryColumns(const dae::DescriptorModel& model) {
 }
 
 std::string TrajectoryCsv(const dae::DescriptorModel& model, const dae::Trajectory& tr) {
+  return TrajectoryCsv(model, tr, {});
+}
+
+std::string TrajectoryCsv(const dae::DescriptorModel& model, const dae::Trajectory& tr,
+                          const ExtraColumns& extra) {
   fmt::memory_buffer out;
-  const std::vector<std::string> columns = TrajectoryColumns(model);
+  std::vector<std::string> columns = TrajectoryColumns(model);
+  for (const auto& [name, values] : extra) columns.push_back(name);
   for (size_t i = 0; i < columns.size(); ++i) {
     fmt::format_to(std::back_inserter(out), "{}{}", i ? "," : "", columns[i]);
   }
@@ -125,6 +131,7 @@ std::string TrajectoryCsv(const dae::DescriptorModel& model, const dae::Trajecto
         fmt::format_to(std::back_inserter(out), ",{}", (*m)(r, static_cast<Eigen::Index>(k)));
       }
     }
+    for (const auto& column : extra) fmt::format_to(std::back_inserter(out), ",{}", column.second[k]);
     out.push_back('\n');
   }
   return fmt::to_string(out);

@@ -37,6 +37,10 @@ std::vector<std::string> TrajectoryColumns(const dae::DescriptorModel& model);
 // trajectory.csv: header TrajectoryColumns, one row per output time, numbers in shortest
 // round-trip form.
 std::string TrajectoryCsv(const dae::DescriptorModel& model, const dae::Trajectory& trajectory);
+// The same with extra columns after the model's (name, one value per output time).
+using ExtraColumns = std::vector<std::pair<std::string, std::vector<double>>>;
+std::string TrajectoryCsv(const dae::DescriptorModel& model, const dae::Trajectory& trajectory,
+                          const ExtraColumns& extra);
 
 // A numeric CSV table with a header (trajectory.csv, control files).
 struct CsvTable {

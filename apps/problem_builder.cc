@@ -52,6 +52,35 @@ Eigen::VectorXd ToVector(const std::vector<double>& v) {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
+// g(q, v) of a constraint expression (ConstraintSpec's slots), its gradient by one dual
+// evaluation per state entry.
+ocp::TerminalFunction TerminalFunction(const ConstraintSpec& c, double tf) {
+  return [code = c.code, constants = c.constants, tf](const Eigen::VectorXd& q,
+                                                      const Eigen::VectorXd& v,
+                                                      Eigen::VectorXd* g_q, Eigen::VectorXd* g_v) {
+    const int nq = static_cast<int>(q.size()), n = 2 * nq;
+    std::vector<double> slots(n + 1 + constants.size());
+    for (int k = 0; k < nq; ++k) {
+      slots[k] = q[k];
+      slots[nq + k] = v[k];
+    }
+    slots[n] = tf;
+    for (size_t i = 0; i < constants.size(); ++i) slots[n + 1 + i] = constants[i];
+    if (g_q || g_v) {
+      std::vector<design::Dual> duals(slots.begin(), slots.end());
+      Eigen::VectorXd grad(n);
+      for (int k = 0; k < n; ++k) {
+        duals[k].d = 1.0;
+        grad[k] = code->Evaluate(duals.data()).d;
+        duals[k].d = 0.0;
+      }
+      if (g_q) *g_q = grad.head(nq);
+      if (g_v) *g_v = grad.tail(nq);
+    }
+    return code->Evaluate(slots.data());
+  };
+}
+
 }  // namespace
 
 ocp::Problem BuildProblem(const ProblemSpec& spec,
@@ -108,6 +137,14 @@ ocp::Problem BuildProblem(const ProblemSpec& spec,
     h.weights = ToVector(s.weights);
     h.targets = ToVector(s.targets);
     p.terminal_cost.push_back(h);
+  }
+  for (const ConstraintSpec& c : spec.constraints) {
+    ocp::TerminalConstraint t;
+    t.name = c.name;
+    t.g = TerminalFunction(c, spec.tf);
+    t.lower = c.lower;
+    t.upper = c.upper;
+    p.terminal_constraints.push_back(t);
   }
   WithFile(spec.file, [&]() { p.Validate(); });
   return p;

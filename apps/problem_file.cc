@@ -151,7 +151,7 @@ ProblemSpec ParseProblem(const YAML::Node& yaml, const std::string& file) {
     root.Fail("expected a problem (a map with bodies, joints, ...), got " + root.Describe());
   }
   root.ExpectMap({"name", "description", "parameters", "gravity", "bodies", "joints", "forces",
-                  "inputs", "initial_state", "horizon", "control", "cost", "solver",
+                  "inputs", "initial_state", "horizon", "control", "cost", "constraints", "solver",
                   "reference"});
   ProblemParameters parameters;
   const ProblemFileTop top(root, parameters);
@@ -167,6 +167,7 @@ ProblemSpec ParseProblem(const YAML::Node& yaml, const std::string& file) {
   ReadSolverSection(top, &spec);
   ReadControlSection(top, &spec);
   ReadCostSection(top, &spec);
+  ReadConstraintSection(top, &spec);
   if (top.Has("reference")) ReadReference(top.At("reference"), &spec);
   spec.unused_parameters = parameters.Unused();
   return spec;

@@ -7,11 +7,14 @@
 // M q'' - Phi_q^T lambda = f are the force the joint's `other` body exerts on its `body`.
 #pragma once
 
+#include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "apps/expression.h"
 #include "dae/descriptor_model.h"
 #include "dae/integrator_options.h"
 #include "ocp/problem/control_parameterization.h"
@@ -110,6 +113,19 @@ struct CostTermSpec {
   std::vector<double> targets;  // one per name (kControl, kReaction: 0)
 };
 
+// One entry of `constraints:` (constraint_section.cc): lower <= g <= upper, g an expression of
+// the final state. Compiled once over the slots [q names, v names, t, constants]: slot k < nq is
+// q_k, nq <= k < 2 nq is v_(k - nq), 2 nq is t (= tf), and 2 nq + 1 + i holds constants[i] (the
+// parameters the expression uses, by value).
+struct ConstraintSpec {
+  std::string name;
+  std::string path;        // "constraints.theta_end"
+  std::string expression;  // the text, for messages and outputs
+  std::shared_ptr<const CompiledExpression> code;
+  std::vector<double> constants;
+  double lower = -INFINITY, upper = INFINITY;  // equal for `equals`
+};
+
 // The optimiser's options (ocp/solver_options.h, defaults there) with what the file sets;
 // options.integrator holds the integrator settings of every forward and backward solve.
 struct SolverSpec {
@@ -132,6 +148,7 @@ struct ProblemSpec {
   ControlSpec control;
   std::vector<CostTermSpec> running_cost;
   std::vector<CostTermSpec> terminal_cost;
+  std::vector<ConstraintSpec> constraints;  // terminal constraints, in file order
   SolverSpec solver;
   std::string reference_model;  // empty: none
   // reference.shooting_intervals (0: the reference's default) and reference.continuation (the

@@ -54,10 +54,23 @@ nlohmann::json MakeSummary(const LoadedProblem& p, const SimulationResult& sim,
     j["solver"].update(EchoFields<ocp::ContinuationOptions>(ContinuationFields(), so));
     j["solver"]["threads"] = info.threads;
   }
+  if (!info.constraints.empty()) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const ocp::ConstraintReport& c : info.constraints)
+      list.push_back({{"name", c.name}, {"kind", c.kind}, {"value", Number(c.value)},
+                      {"lower", Number(c.lower)}, {"upper", Number(c.upper)},
+                      {"multiplier", Number(c.multiplier)}, {"active", c.active}});
+    j["constraints"] = list;
+  }
   j["multiplier_convention"] = kMultiplierConvention;
-  j["columns"] = TrajectoryColumns(*p.model);
+  std::vector<std::string> columns = TrajectoryColumns(*p.model);
   std::vector<std::string> units;  // one per column: what compare --plot labels its axes with
   for (const ColumnKind& kind : TrajectoryColumnKinds(*p.model)) units.push_back(kind.unit);
+  for (const ConstraintSpec& c : p.spec.constraints) {
+    columns.push_back("constraint." + c.name);
+    units.push_back("");
+  }
+  j["columns"] = columns;
   j["column_units"] = units;
   return j;
 }
@@ -67,7 +80,8 @@ std::vector<std::string> WriteRunOutputs(const std::string& dir, const LoadedPro
                                          const FigureOptions& figures) {
   MakeDirectories(dir);
   std::vector<std::string> written;
-  WriteFileAtomically(dir + "/trajectory.csv", TrajectoryCsv(*p.model, sim.trajectory));
+  WriteFileAtomically(dir + "/trajectory.csv",
+                      TrajectoryCsv(*p.model, sim.trajectory, ConstraintColumns(p, sim.trajectory)));
   written.push_back(dir + "/trajectory.csv");
   WriteFileAtomically(dir + "/summary.json", MakeSummary(p, sim, info).dump(2) + "\n");
   written.push_back(dir + "/summary.json");
@@ -78,6 +92,19 @@ std::vector<std::string> WriteRunOutputs(const std::string& dir, const LoadedPro
     }
   }
   return written;
+}
+
+ExtraColumns ConstraintColumns(const LoadedProblem& p, const dae::Trajectory& trajectory) {
+  ExtraColumns out;
+  for (const ocp::TerminalConstraint& c : p.problem.terminal_constraints) {
+    std::vector<double> values;
+    for (size_t k = 0; k < trajectory.t.size(); ++k) {
+      const Eigen::Index col = static_cast<Eigen::Index>(k);
+      values.push_back(c.g(trajectory.q.col(col), trajectory.v.col(col), nullptr, nullptr));
+    }
+    out.emplace_back("constraint." + c.name, values);
+  }
+  return out;
 }
 
 std::string OutputDirectory(const std::string& out, const LoadedProblem& p,

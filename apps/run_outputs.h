@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/loaded_problem.h"
+#include "apps/outputs.h"
+#include "ocp/solver_summary.h"
 #include "apps/plot.h"
 
 namespace apps {
@@ -30,7 +32,14 @@ struct RunInfo {
   // ocp::ControlParameterization: c[k nu + j] is coefficient k of input j). The trajectory's
   // samples of u determine them only for the piecewise kinds, not for the cubic spline.
   Eigen::VectorXd coefficients;
+  // solve with constraints: each at the returned point with its multiplier (summary.json
+  // "constraints").
+  std::vector<ocp::ConstraintReport> constraints;
 };
+
+// One column "constraint.<name>" per constraint of the problem: g along the trajectory (a
+// terminal constraint's function at every output time; its value at tf is the constrained one).
+ExtraColumns ConstraintColumns(const LoadedProblem& p, const dae::Trajectory& trajectory);
 
 // The summary as JSON (also what batch reads back). "integrator" holds every integrator option
 // of the file after --set (keys of option_tables.h) and the run's step counts; a solve also

@@ -4,6 +4,7 @@
 //   control  horizon, control                                (control_section.cc)
 //   cost     cost                                            (cost_section.cc)
 //   solver   solver, driven by the field tables of option_tables.h (solver_section.cc)
+//   constraints  constraints (constraint_section.cc; sets the constrained default method)
 // A later section may use the names an earlier one put into the spec (the cost's inputs and
 // joints, the control's inputs). A new section (a design section, say) is one more reader here
 // and one more line in ParseProblem. Every reader fails with common::InputError naming the file
@@ -41,6 +42,7 @@ void ReadModelSection(const ProblemFileTop& top, ProblemSpec* spec);
 void ReadControlSection(const ProblemFileTop& top, ProblemSpec* spec);
 void ReadCostSection(const ProblemFileTop& top, ProblemSpec* spec);
 void ReadSolverSection(const ProblemFileTop& top, ProblemSpec* spec);
+void ReadConstraintSection(const ProblemFileTop& top, ProblemSpec* spec);
 
 // ---- Checks the readers share ----
 // A name that can stand in dotted paths and column headers: letters, digits and _, starting

@@ -46,6 +46,9 @@ int RunSolve(const RunOptions& options) {
              "constraint violation {:.2g}\n",
              out.simulation.cost, out.simulation.running_cost, out.simulation.terminal_cost,
              i.gradient_norm, out.simulation.max_constraint_violation);
+  for (const ocp::ConstraintReport& c : i.constraints)
+    fmt::print("  constraint {} = {:.10g} (in [{:.6g}, {:.6g}]), multiplier {:.6g}{}\n", c.name,
+               c.value, c.lower, c.upper, c.multiplier, c.active ? ", active" : "");
   if (!i.message.empty()) fmt::print("  {}\n", i.message);
   for (const std::string& f : files) fmt::print("  wrote {}\n", f);
   if (!i.converged) {

@@ -49,6 +49,7 @@ SolveOutcome SolveLoaded(const LoadedProblem& p, bool log, ocp::ThreadBudget* th
   info.gradient_norm = summary.final_gradient_norm;
   info.relative_gradient_norm = summary.final_relative_gradient_norm;
   info.coefficients = solution.coefficients;
+  info.constraints = summary.constraints;
   info.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   info.threads = threads ? threads->capacity() : 1;

@@ -9,6 +9,7 @@
 
 #include "common/deadline.h"
 #include "common/input_error.h"
+#include "ocp/constrained_solve.h"
 #include "ocp/minimizers/lbfgs.h"
 #include "ocp/minimizers/minimize.h"
 #include "ocp/objective/ocp_objective.h"
@@ -313,6 +314,14 @@ void Solve(const SolverOptions& options, const Problem& problem,
            SolverSummary* summary, Solution* solution) {
   std::string error;
   if (!options.IsValid(&error)) throw common::InputError("solver options", error);
+  if (IsConstrainedMethod(options.method)) {
+    SolveConstrained(options, problem, output_times, initial_coefficients, summary, solution);
+    return;
+  }
+  if (!problem.terminal_constraints.empty())
+    throw common::InputError("solver options",
+                             std::string("method ") + MethodName(options.method) +
+                                 " cannot impose constraints: use ipopt or gradient_projection");
   OcpObjective objective(problem, options.integrator);
   objective.set_thread_budget(options.thread_budget);
   Eigen::VectorXd c =

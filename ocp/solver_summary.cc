@@ -20,6 +20,8 @@ const char* TerminationTypeName(TerminationType type) {
       return "TIME_LIMIT";
     case TerminationType::kNoProgress:
       return "NO_PROGRESS";
+    case TerminationType::kInfeasible:
+      return "INFEASIBLE";
   }
   return "UNKNOWN";
 }
@@ -49,6 +51,10 @@ const char* MethodLabel(Method method) {
       return "Forward-backward sweep";
     case Method::kNewtonCg:
       return "Newton-CG (trust region)";
+    case Method::kIpopt:
+      return "IPOPT (limited-memory Hessian)";
+    case Method::kGradientProjection:
+      return "Gradient projection (active set)";
   }
   return "unknown";
 }

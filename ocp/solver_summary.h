@@ -26,6 +26,22 @@ enum class TerminationType {
   // stays put: J and dJ/dc are not accurate enough for gradient_tolerance (tighten the
   // integration tolerances, or accept the point: it is the best found).
   kNoProgress,
+  // Constrained methods: stopped with a constraint violation above constraint_tolerance (the
+  // constraints cannot be met, or not from this start); the point returned is the least
+  // violation found.
+  kInfeasible,
+};
+
+// One constraint functional at the returned point (constrained methods only).
+struct ConstraintReport {
+  std::string name;
+  std::string kind;  // "terminal"
+  double value = 0.0;  // g at the returned point
+  double lower = 0.0, upper = 0.0;  // -inf / +inf where unbounded; equal for an equality
+  // nu in grad J + sum nu_k grad g_k = 0 (the active ones): dJ*/d(bound) = -nu; >= 0 at an
+  // active upper bound, <= 0 at an active lower bound.
+  double multiplier = 0.0;
+  bool active = false;  // an equality, or a bound met within the minimiser's tolerance
 };
 
 const char* TerminationTypeName(TerminationType type);  // "CONVERGENCE", "NO_CONVERGENCE", ...
@@ -61,6 +77,10 @@ struct SolverSummary {
   // Difference of Objective::counters() over the solve.
   long forward_solves = 0;
   long backward_solves = 0;
+
+  // Constrained methods: every constraint at the returned point, its largest violation.
+  std::vector<ConstraintReport> constraints;
+  double max_constraint_violation = 0.0;
 
   double total_time_seconds = 0.0;
   double evaluation_time_seconds = 0.0;  // inside Evaluate / HessianVectorProduct

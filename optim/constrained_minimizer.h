@@ -32,6 +32,12 @@ struct MinimizerOptions {
   double constraint_tolerance = 1e-8;  // largest violation accepted as feasible
   double step_tolerance = 1e-9;        // on |db| (scaled) relative to 1 + |b| (scaled)
   double optimality_tolerance = 1e-8;  // on |P grad psi_0| (scaled), IPOPT's tol
+  // IPOPT: the cost is minimised as psi_0 / cost_scale (obj_scaling_factor), so that its tol
+  // is relative to a cost of that size.
+  double cost_scale = 1.0;
+  // IPOPT: also minimise in the variables b / scale (user scaling, x_scaling = 1 / scale), so
+  // that its dual infeasibility is measured in the gradient projection's metric.
+  bool ipopt_scale_variables = false;
   // Gradient projection:
   Eigen::VectorXd scale;               // variable scales (empty: 1); the metric is W = diag(1/scale^2)
   double active_epsilon = 1e-4;        // psi_i >= -max(active_epsilon, active_fraction |psi_0|)

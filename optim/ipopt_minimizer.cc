@@ -16,7 +16,18 @@ namespace {
 
 class DesignTnlp : public Ipopt::TNLP {
  public:
-  explicit DesignTnlp(ConstrainedProblem* p) : p_(p) {}
+  DesignTnlp(ConstrainedProblem* p, const MinimizerOptions& o) : p_(p), o_(o) {}
+
+  bool get_scaling_parameters(Ipopt::Number& obj_scaling, bool& use_x_scaling, Ipopt::Index n,
+                              Ipopt::Number* x_scaling, bool& use_g_scaling, Ipopt::Index,
+                              Ipopt::Number*) override {
+    obj_scaling = 1.0 / o_.cost_scale;
+    use_x_scaling = o_.ipopt_scale_variables && o_.scale.size() == n;
+    if (use_x_scaling)
+      for (int k = 0; k < n; ++k) x_scaling[k] = 1.0 / o_.scale[k];
+    use_g_scaling = false;
+    return true;
+  }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac,
                     Ipopt::Index& nnz_h, IndexStyleEnum& style) override {
@@ -119,6 +130,7 @@ class DesignTnlp : public Ipopt::TNLP {
   }
 
   ConstrainedProblem* p_;
+  MinimizerOptions o_;
   Eigen::VectorXd b_, values_, grad_;
   Eigen::MatrixXd jac_;
   double cost_ = 0.0;
@@ -145,10 +157,13 @@ bool HaveIpopt() { return true; }
 
 MinimizerSummary MinimizeIpopt(ConstrainedProblem* problem, const MinimizerOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
-  Ipopt::SmartPtr<DesignTnlp> nlp = new DesignTnlp(problem);
+  Ipopt::SmartPtr<DesignTnlp> nlp = new DesignTnlp(problem, options);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetNumericValue("tol", options.optimality_tolerance);
   app->Options()->SetNumericValue("constr_viol_tol", options.constraint_tolerance);
+  // The cost scale and the variable scales through get_scaling_parameters.
+  if (options.cost_scale != 1.0 || options.ipopt_scale_variables)
+    app->Options()->SetStringValue("nlp_scaling_method", "user-scaling");
   app->Options()->SetIntegerValue("max_iter", options.max_iterations);
   app->Options()->SetStringValue("hessian_approximation", "limited-memory");
   app->Options()->SetIntegerValue("print_level", options.verbose ? 5 : 0);

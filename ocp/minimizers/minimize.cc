@@ -19,6 +19,12 @@ void Minimize(const MinimizerOptions& options, Objective* objective, Eigen::Vect
     case Method::kNewtonCg:
       MinimizeNewtonCg(options, objective, c, summary);
       return;
+    case Method::kIpopt:
+    case Method::kGradientProjection:
+      throw common::InputError("MinimizerOptions", std::string("method ") +
+                                                       MethodName(options.method) +
+                                                       " is a constrained minimiser: ocp::Solve "
+                                                       "runs it through ocp/constrained_solve.h");
   }
   std::string error;
   options.IsValid(&error);

@@ -14,18 +14,27 @@ const char* MethodName(Method method) {
       return "sweep";
     case Method::kNewtonCg:
       return "newton-cg";
+    case Method::kIpopt:
+      return "ipopt";
+    case Method::kGradientProjection:
+      return "gradient_projection";
   }
   return "unknown";
 }
 
 bool ParseMethod(const std::string& name, Method* method) {
-  for (Method m : {Method::kLbfgs, Method::kSweep, Method::kNewtonCg}) {
+  for (Method m : {Method::kLbfgs, Method::kSweep, Method::kNewtonCg, Method::kIpopt,
+                   Method::kGradientProjection}) {
     if (name == MethodName(m)) {
       *method = m;
       return true;
     }
   }
   return false;
+}
+
+bool IsConstrainedMethod(Method method) {
+  return method == Method::kIpopt || method == Method::kGradientProjection;
 }
 
 using common::Reject;
@@ -36,13 +45,16 @@ bool MinimizerOptions::IsValid(std::string* error) const {
 
 bool MinimizerOptions::Validate(const char* owner, std::string* error) const {
   // Comparisons are written so that NaN fails them.
-  if (method != Method::kLbfgs && method != Method::kSweep && method != Method::kNewtonCg)
+  if (method != Method::kLbfgs && method != Method::kSweep && method != Method::kNewtonCg &&
+      !IsConstrainedMethod(method))
     return Reject(error, owner, "method", static_cast<int>(method), "not a Method");
   if (!(max_iterations >= 0)) return Reject(error, owner, "max_iterations", max_iterations, "must be >= 0");
   if (!(max_evaluations >= 1))
     return Reject(error, owner, "max_evaluations", max_evaluations, "must be >= 1");
   if (!(gradient_tolerance >= 0.0))
     return Reject(error, owner, "gradient_tolerance", gradient_tolerance, "must be >= 0");
+  if (!(constraint_tolerance > 0.0))
+    return Reject(error, owner, "constraint_tolerance", constraint_tolerance, "must be > 0");
   if (!(cost_tolerance >= 0.0))
     return Reject(error, owner, "cost_tolerance", cost_tolerance, "must be >= 0");
   if (!(time_limit_seconds > 0.0))

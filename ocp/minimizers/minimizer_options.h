@@ -23,10 +23,16 @@ enum class Method {
   // Truncated Newton, trust region: G^-1-preconditioned Steihaug CG on Hessian-vector
   // products (newton_cg.h).
   kNewtonCg,
+  // The constrained minimisers of optim/ (optim/constrained_minimizer.h) for problems with hard
+  // constraints (ocp/constrained_solve.h): IPOPT with a limited-memory Hessian, or the gradient
+  // projection with an active set. ocp::Minimize does not run them.
+  kIpopt,
+  kGradientProjection,
 };
 
-const char* MethodName(Method method);                    // "lbfgs" | "sweep" | "newton-cg"
+const char* MethodName(Method method);  // "lbfgs" | "sweep" | "newton-cg" | "ipopt" | "gradient_projection"
 bool ParseMethod(const std::string& name, Method* method);  // inverse of MethodName
+bool IsConstrainedMethod(Method method);  // kIpopt or kGradientProjection
 
 struct MinimizerOptions {
   Method method = Method::kLbfgs;
@@ -48,6 +54,10 @@ struct MinimizerOptions {
   // minimiser dJ ~ |g|^2 / curvature, so a cost test much looser than gradient_tolerance^2
   // stops early; the default only catches a J that no longer changes beyond rounding.
   double cost_tolerance = 1e-14;
+  // Constrained methods: the largest constraint violation accepted as feasible (absolute, in
+  // the constraint's own unit); gradient_tolerance is then the optimality tolerance (IPOPT's
+  // tol, the gradient projection's on the projected gradient).
+  double constraint_tolerance = 1e-8;
   // Wall-clock limit of the whole solve, checked before every iteration.
   double time_limit_seconds = std::numeric_limits<double>::infinity();
 

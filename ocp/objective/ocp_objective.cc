@@ -245,7 +245,8 @@ OcpObjective::RowFunctionals OcpObjective::GaussNewtonFunctionals(
 }
 
 // A fresh forward recording at c without the running-cost quadrature (see the header).
-bool OcpObjective::RecordWithoutCost(const Eigen::VectorXd& c, std::string* error) {
+bool OcpObjective::RecordWithoutCost(const Eigen::VectorXd& c, const char* what,
+                                     std::string* error) {
   control_ = std::make_unique<ParameterizedControl>(param_, c);
   const auto fstart = std::chrono::steady_clock::now();
   ++counters_.forward_solves;
@@ -263,7 +264,7 @@ bool OcpObjective::RecordWithoutCost(const Eigen::VectorXd& c, std::string* erro
   forward_stats_.Add(traj.stats);
   forward_seconds_ += Seconds(fstart);
   if (fr.status != dae::IntegrationStatus::kSuccess) {
-    if (error) *error = "Gauss-Newton model: " + fr.message;
+    if (error) *error = std::string(what) + ": " + fr.message;
     return false;
   }
   return true;
@@ -303,7 +304,7 @@ std::vector<TerminalTerm> OcpObjective::RowFunctional(
 bool OcpObjective::SolveGaussNewtonRows(const Eigen::VectorXd& c,
                                         const std::vector<TerminalResidual>& residuals, int half,
                                         GaussNewtonRows* out, std::string* error) {
-  if (!RecordWithoutCost(c, error)) return false;
+  if (!RecordWithoutCost(c, "Gauss-Newton model", error)) return false;
   const dae::DescriptorModel& dm = *problem_.model;
   const dae::ConsistentState& xf = forward_->segment_end_state(forward_->num_segments() - 1);
   const RowFunctionals f = GaussNewtonFunctionals(xf, residuals);
@@ -336,6 +337,57 @@ bool OcpObjective::SolveGaussNewtonRows(const Eigen::VectorXd& c,
       break;
     }
     out->S.row(k - begin) = row.transpose();
+  }
+  backward_seconds_ += Seconds(bstart);
+  return ok;
+}
+
+bool OcpObjective::TerminalFunctionalGradients(
+    const Eigen::VectorXd& c,
+    const std::function<Eigen::MatrixXd(const dae::ConsistentState&)>& gradients,
+    Eigen::VectorXd* cost_gradient, Eigen::MatrixXd* jacobian, std::string* error) {
+  if (!RecordWithoutCost(c, "constraint gradients", error)) return false;
+  const dae::DescriptorModel& dm = *problem_.model;
+  const int nq = dm.nq();
+  const dae::ConsistentState& xf = forward_->segment_end_state(forward_->num_segments() - 1);
+  const auto bstart = std::chrono::steady_clock::now();
+  auto backward = [&](const char* what, Eigen::VectorXd* g) {
+    ++counters_.backward_solves;
+    const AdjointResult ar = adjoint_->Solve(*control_, g);
+    backward_stats_.Add(ar.stats);
+    if (ar.ok && g->allFinite()) return true;
+    if (error) *error = std::string(what) + ": " + (ar.ok ? std::string("not finite") : ar.message);
+    return false;
+  };
+  bool ok = !cost_gradient || backward("cost gradient", cost_gradient);
+  const Eigen::MatrixXd w = gradients(xf);
+  jacobian->resize(w.rows(), num_parameters());
+  if (ok && w.rows() > 0) {
+    // The adjoint solver reads the cost through a reference to cost_: swap in each functional
+    // (squares over all of q and v with targets x(tf) - w, so that h_x = w at xf, as
+    // RowFunctional), restore after.
+    const CostFunctional saved = cost_;
+    struct Restore {
+      CostFunctional& cost;
+      const CostFunctional& saved;
+      ~Restore() { cost = saved; }
+    } restore{cost_, saved};
+    std::vector<int> all(nq);
+    for (int i = 0; i < nq; ++i) all[i] = i;
+    for (int k = 0; k < w.rows() && ok; ++k) {
+      TerminalTerm on_q, on_v;
+      on_q.name = on_v.name = "constraint functional " + std::to_string(k);
+      on_q.variable = Variable::kCoordinate;
+      on_v.variable = Variable::kVelocity;
+      on_q.indices = on_v.indices = all;
+      on_q.weights = on_v.weights = Eigen::VectorXd::Ones(nq);
+      on_q.targets = xf.q - w.row(k).head(nq).transpose();
+      on_v.targets = xf.v - w.row(k).tail(nq).transpose();
+      cost_ = CostFunctional({}, {on_q, on_v}, nq, dm.nlambda(), dm.nu());
+      Eigen::VectorXd row;
+      ok = backward("constraint gradient", &row);
+      if (ok) jacobian->row(k) = row.transpose();
+    }
   }
   backward_seconds_ += Seconds(bstart);
   return ok;

@@ -7,6 +7,7 @@
 // every evaluation (lambda(t0) depends on u(t0)); the projection of (q0, v0) does not depend on c.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -53,6 +54,16 @@ class OcpObjective : public Objective {
   // always two).
   bool GaussNewton(const Eigen::VectorXd& c, GaussNewtonModel* model,
                    std::string* error) override;
+  // On one new forward recording at c without the running-cost quadrature (so that it serves
+  // several backward solves, as for GaussNewton): dJ/dc when cost_gradient is non-null, and the
+  // gradients of terminal functionals g_k(q(tf), v(tf)), the rows of *jacobian, each by one
+  // backward solve of the adjoint of the cost h = g_k alone (its terminal conditions projected
+  // as the cost's). gradients(xf) returns (g_q, g_v) of every functional at the recording's end
+  // state xf as the rows of a count x 2 nq matrix. False with *error when a solve failed.
+  bool TerminalFunctionalGradients(
+      const Eigen::VectorXd& c,
+      const std::function<Eigen::MatrixXd(const dae::ConsistentState&)>& gradients,
+      Eigen::VectorXd* cost_gradient, Eigen::MatrixXd* jacobian, std::string* error);
   // Threads GaussNewton may borrow (ThreadBudget; not owned, may be null: none).
   void set_thread_budget(ThreadBudget* budget) { thread_budget_ = budget; }
   // To the forward integrator and the adjoint solver (their residual callbacks check it).
@@ -112,7 +123,7 @@ class OcpObjective : public Objective {
   void TakeWorkOf(OcpObjective* helper);
   RowFunctionals GaussNewtonFunctionals(const dae::ConsistentState& xf,
                                         const std::vector<TerminalResidual>& residuals) const;
-  bool RecordWithoutCost(const Eigen::VectorXd& c, std::string* error);
+  bool RecordWithoutCost(const Eigen::VectorXd& c, const char* what, std::string* error);
   std::vector<TerminalTerm> RowFunctional(const RowFunctionals& f,
                                           const std::vector<TerminalResidual>& residuals,
                                           const dae::ConsistentState& xf, int k) const;

@@ -17,6 +17,7 @@
 
 #include "dae/descriptor_model.h"
 #include "ocp/problem/control_parameterization.h"
+#include "ocp/problem/constraint_terms.h"
 #include "ocp/problem/cost_terms.h"
 
 namespace ocp {
@@ -46,6 +47,9 @@ struct Problem {
 
   std::vector<RunningTerm> running_cost;
   std::vector<TerminalTerm> terminal_cost;
+  // Hard constraints (constraint_terms.h); a problem with any is solved by the constrained
+  // minimisers of optim/ (ocp/constrained_solve.h), not by ocp::Minimize.
+  std::vector<TerminalConstraint> terminal_constraints;
 
   // Throws common::InputError naming the culprit ("problem 'PD-2b'", "cost term '<name>'",
   // "control") on: missing or unfinalized model, tf <= t0, wrong sizes of q0/v0/initial guess/

@@ -1,0 +1,126 @@
+// The constraints section of a problem file (apps/PROBLEM_FORMAT.md "constraints"): name ->
+// {terminal: <expression of the final state>, equals: v | lower: a, upper: b}. The expression
+// is compiled once over the state names (coordinates, velocities), t and the parameters it uses;
+// the bounds are expressions of the parameters. Read after the solver section: a problem with
+// constraints needs a constrained method (ipopt, the default here, or gradient_projection).
+#include <string>
+#include <vector>
+
+#include "apps/section_readers.h"
+#include "apps/suggest.h"
+
+namespace apps {
+namespace {
+
+// What the expression of a terminal constraint may not use, with the reason.
+std::string ForbiddenName(const ProblemSpec& spec, const std::string& name) {
+  for (const std::string& u : spec.InputNames())
+    if (u == name) return "the input '" + name + "'";
+  const size_t dot = name.find('.');
+  if (dot != std::string::npos)
+    for (const std::string& j : spec.JointNames())
+      if (name.compare(0, dot, j) == 0 && dot == j.size())
+        return "the multiplier '" + name + "' of joint '" + j + "'";
+  return "";
+}
+
+void Compile(const ProblemFileTop& top, const ProblemSpec& spec, const SpecNode& where,
+             ConstraintSpec* c) {
+  std::vector<std::string> state = spec.CoordinateNames();
+  for (const std::string& v : spec.VelocityNames()) state.push_back(v);
+  const int nstate = static_cast<int>(state.size());
+  std::vector<std::string> constant_names;
+  std::string forbidden;
+  auto slot = [&](const std::string& name) -> int {
+    for (int k = 0; k < nstate; ++k)
+      if (state[k] == name) return k;
+    if (name == "t") return nstate;
+    for (size_t i = 0; i < constant_names.size(); ++i)
+      if (constant_names[i] == name) return nstate + 1 + static_cast<int>(i);
+    double value = 0.0;
+    if (top.scope() && top.scope()->resolve(name, &value)) {
+      constant_names.push_back(name);
+      c->constants.push_back(value);
+      return nstate + static_cast<int>(constant_names.size());
+    }
+    if (forbidden.empty()) forbidden = ForbiddenName(spec, name);
+    return -1;
+  };
+  auto names = [&] {
+    std::vector<std::string> all = state;
+    all.push_back("t");
+    if (top.scope()) for (const std::string& p : top.scope()->names()) all.push_back(p);
+    return all;
+  };
+  try {
+    c->code = std::make_shared<const CompiledExpression>(c->expression, slot, names, true);
+  } catch (const ExpressionError& e) {
+    if (!forbidden.empty())
+      where.Fail("'" + c->expression + "' uses " + forbidden +
+                 ": a terminal constraint is a function of the final coordinates, velocities, "
+                 "t and the parameters");
+    where.Fail("'" + c->expression + "': " + e.what() + " (at character " +
+               std::to_string(e.position()) + ")");
+  }
+}
+
+ConstraintSpec ReadConstraint(const ProblemFileTop& top, const ProblemSpec& spec,
+                              const std::string& name, const SpecNode& node) {
+  CheckName(node, name, "constraint");
+  if (!node.IsMap())
+    node.Fail("expected a constraint ({terminal: <expression>, equals: <value>} or lower/upper), "
+              "got " + node.Describe());
+  node.ExpectMap({"terminal", "path", "integral", "equals", "lower", "upper", "grid"});
+  for (const char* kind : {"path", "integral"})
+    if (node.Has(kind))
+      node.Get(kind).Fail(std::string("'") + kind +
+                          "' constraints are not implemented yet; this dmoc imposes terminal "
+                          "constraints only");
+  if (!node.Has("terminal")) node.Fail("missing 'terminal: <expression of the final state>'");
+  if (node.Has("grid")) node.Get("grid").Fail("'grid' belongs to path constraints");
+  ConstraintSpec c;
+  c.name = name;
+  c.path = node.path();
+  const SpecNode expr = node.Get("terminal");
+  c.expression = expr.String();
+  Compile(top, spec, expr, &c);
+  if (node.Has("equals")) {
+    for (const char* key : {"lower", "upper"})
+      if (node.Has(key))
+        node.Get(key).Fail(std::string("'") + key + "' together with 'equals': give one or the other");
+    c.lower = c.upper = node.Get("equals").Number();
+  } else {
+    if (!node.Has("lower") && !node.Has("upper"))
+      node.Fail("no bound: give 'equals', or 'lower' and/or 'upper'");
+    if (node.Has("lower")) c.lower = node.Get("lower").Number();
+    if (node.Has("upper")) c.upper = node.Get("upper").Number();
+    if (c.lower > c.upper)
+      node.Fail("lower " + FormatNumber(c.lower) + " above upper " + FormatNumber(c.upper) +
+                " (contradictory bounds)");
+  }
+  return c;
+}
+
+}  // namespace
+
+void ReadConstraintSection(const ProblemFileTop& top, ProblemSpec* spec) {
+  if (!top.Has("constraints")) return;
+  const SpecNode node = top.At("constraints");
+  if (!node.IsMap())
+    node.Fail("expected a map of constraints (name -> {terminal: ..., equals: ...}), got " +
+              node.Describe());
+  for (const auto& [name, item] : node.Entries())
+    spec->constraints.push_back(ReadConstraint(top, *spec, name, item));
+  if (spec->constraints.empty()) return;
+  const ocp::Method method = spec->solver.options.method;
+  const bool given = top.Has("solver") && top.At("solver").Has("method");
+  if (!given) {
+    spec->solver.options.method = ocp::Method::kIpopt;
+  } else if (!ocp::IsConstrainedMethod(method)) {
+    top.At("solver").Get("method").Fail(
+        std::string("method ") + ocp::MethodName(method) +
+        " cannot impose the file's constraints: use ipopt or gradient_projection");
+  }
+}
+
+}  // namespace apps

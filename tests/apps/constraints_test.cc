@@ -13,6 +13,7 @@
 #include "apps/loaded_problem.h"
 #include "ocp/constrained_solve.h"
 #include "ocp/objective/constrained_control_problem.h"
+#include "ocp/solve.h"
 #include "tests/apps/run_dmoc.h"
 
 namespace apps {
@@ -148,6 +149,31 @@ TEST(Pd2c, GradientProjectionMeetsTheTerminalEqualitiesAtAKktPoint) {
   // Steepest descent in the L2 metric: J and g's noise stop it near 2e-6.
   SolveAndCheckPd2c(ocp::Method::kGradientProjection,
                     {"control.intervals=20", "solver.gradient_tolerance=1e-5"});
+}
+
+double SolvedCost(const std::string& file, const std::vector<std::string>& overrides) {
+  const LoadedProblem lp = LoadProblem(file, overrides);
+  ocp::SolverSummary s;
+  ocp::Solution sol;
+  ocp::Solve(lp.spec.solver.options, lp.problem, OutputTimes(lp), Eigen::VectorXd(), &s, &sol);
+  EXPECT_TRUE(sol.ok) << sol.message;
+  return sol.cost;
+}
+
+// An independent check of PD-2c's J: PD-2b with the same targets as penalties of weight w
+// (unconstrained, L-BFGS) approaches it as J(w) = J* - C / w + O(1 / w^2); the Richardson
+// extrapolation of w = 1e6 and 1e8 must agree with the constrained J to 1e-6.
+TEST(Pd2c, PenaltyLimitOfPd2bAgreesWithTheConstrainedCost) {
+  const std::string pd2b = std::string(DMOC_SOURCE_DIR) + "/problems/pd-2b.yaml";
+  auto penalty = [&](const std::string& w) {
+    return SolvedCost(pd2b, {"parameters.alpha=" + w, "parameters.beta=" + w,
+                             "cost.terminal.0.target={rod.theta: theta_d}"});
+  };
+  const double j6 = penalty("1e6"), j8 = penalty("1e8");
+  const double limit = j8 + (j8 - j6) / 99.0;
+  const double constrained = SolvedCost(kPd2c, {});
+  EXPECT_LT(j8, constrained);
+  EXPECT_NEAR(limit, constrained, 1e-6 * constrained) << j6 << " " << j8;
 }
 
 TEST(ConstraintOutputs, SummaryAndTrajectoryCarryTheConstraints) {

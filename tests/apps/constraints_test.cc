@@ -122,7 +122,9 @@ double KktResidual(const LoadedProblem& lp, const ocp::SolverSummary& s,
   return num / den;
 }
 
-void SolveAndCheckPd2c(ocp::Method method, const std::vector<std::string>& overrides) {
+// kkt: bound on |grad L|_G / |grad J|_G (the solve's own test is relative to |J| instead).
+void SolveAndCheckPd2c(ocp::Method method, const std::vector<std::string>& overrides,
+                       double kkt) {
   LoadedProblem lp = LoadProblem(kPd2c, overrides);
   ocp::SolverOptions o = lp.spec.solver.options;
   o.method = method;
@@ -137,18 +139,18 @@ void SolveAndCheckPd2c(ocp::Method method, const std::vector<std::string>& overr
   EXPECT_TRUE(s.constraints[0].active && s.constraints[1].active);
   // The final trajectory ends there too (the last output time is tf).
   EXPECT_NEAR(sol.trajectory.q(2, sol.trajectory.t.size() - 1), -1.57, 1e-8);
-  EXPECT_LT(KktResidual(lp, s, sol.coefficients), 1e-4);
+  EXPECT_LT(KktResidual(lp, s, sol.coefficients), kkt);
   EXPECT_GT(sol.cost, 0.0);
 }
 
 TEST(Pd2c, IpoptMeetsTheTerminalEqualitiesAtAKktPoint) {
-  SolveAndCheckPd2c(ocp::Method::kIpopt, {});
+  SolveAndCheckPd2c(ocp::Method::kIpopt, {}, 1e-4);
 }
 
 TEST(Pd2c, GradientProjectionMeetsTheTerminalEqualitiesAtAKktPoint) {
   // Steepest descent in the L2 metric: J and g's noise stop it near 2e-6.
   SolveAndCheckPd2c(ocp::Method::kGradientProjection,
-                    {"control.intervals=20", "solver.gradient_tolerance=1e-5"});
+                    {"control.intervals=20", "solver.gradient_tolerance=1e-5"}, 1e-3);
 }
 
 double SolvedCost(const std::string& file, const std::vector<std::string>& overrides) {

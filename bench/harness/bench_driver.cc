@@ -319,6 +319,7 @@ Json BaselineRow(const std::string& id, int n, const Json& base, const Json& dmo
   row["dmoc_iterations"] = dmoc.value("iterations", 0);
   row["dmoc_termination"] = dmoc.value("termination", "");
   row["dmoc_seconds"] = Number(dmoc, "solve_seconds");
+  row["dmoc_cpu_seconds"] = Number(dmoc, "solve_cpu_seconds");
   row["dmoc_seconds_all"] = dmoc.value("solve_seconds_all", Json());
   row["dmoc_peak_rss_mb"] = Number(dmoc, "peak_rss_mb");
   row["dmoc_over_baseline"] = Number(dmoc, "solve_seconds") / MedianOf(base, "seconds");
@@ -420,8 +421,8 @@ Json RadauSection(const DriverOptions& o, Runner* runner, const Json& baselines)
       if (r.value("problem", "") != CatalogueId(id)) continue;
       if (r.value("dmoc_settings", "").rfind("for J to 1e-6", 0) == 0) {
         dmoc = {{"settings", r["dmoc_settings"]}, {"J_error", r["dmoc_J_error"]},
-                {"seconds", r["dmoc_seconds"]}, {"iterations", r["dmoc_iterations"]},
-                {"ok", r["dmoc_ok"]}};
+                {"seconds", r["dmoc_seconds"]}, {"cpu_seconds", r.value("dmoc_cpu_seconds", Json())},
+                {"iterations", r["dmoc_iterations"]}, {"ok", r["dmoc_ok"]}};
         hermite = {{"intervals", r["intervals"]}, {"J_error", r["baseline_J_error"]},
                    {"J_simulated_error", r["baseline_J_simulated_error"]},
                    {"seconds", r["baseline_seconds"]}, {"iterations", r["baseline_iterations"]}};
@@ -430,13 +431,18 @@ Json RadauSection(const DriverOptions& o, Runner* runner, const Json& baselines)
     if (dmoc.is_null()) {
       const CaseOptions fast_case = JAccuracyCase(id, *runner);
       const Json fast = AccuracyRow(id, runner->Run(fast_case), Json::object());
-      dmoc = {{"settings", JAccuracyLabel(fast_case)}, {"J_error", fast["J_error"]},
-              {"seconds", fast["solve_seconds"]}, {"iterations", fast.value("iterations", 0)},
-              {"ok", fast["ok"]}};
+      const double j_star = ocp::CatalogueReferenceCost(CatalogueId(id));
+      dmoc = {{"settings", JAccuracyLabel(fast_case)},
+              {"J_error", std::abs(Number(fast, "J") - j_star) / j_star},
+              {"seconds", fast["solve_seconds"]}, {"cpu_seconds", fast["solve_cpu_seconds"]},
+              {"iterations", fast.value("iterations", 0)}, {"ok", fast["ok"]}};
     }
     s["dmoc"] = dmoc;
     if (!hermite.is_null()) s["hermite_simpson"] = hermite;
-    if (!reached.is_null()) s["dmoc_over_radau"] = Number(dmoc, "seconds") / Number(reached, "seconds");
+    if (!reached.is_null()) {
+      s["dmoc_over_radau"] = Number(dmoc, "seconds") / Number(reached, "seconds");
+      s["dmoc_cpu_over_radau_cpu"] = Number(dmoc, "cpu_seconds") / Number(reached, "cpu_seconds");
+    }
     summary.push_back(s);
   }
   return {{"available", true}, {"target", kRadauTarget}, {"rows", rows}, {"summary", summary}};

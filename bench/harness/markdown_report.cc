@@ -190,12 +190,14 @@ void RadauBaseline(const Json& results, std::ostringstream& md) {
   }
   md << "The strongest collocation setup (bench/baselines/radau_baseline.h): Radau IIA degree 3, "
         "the control a variable at every collocation point, exact Hessian, IPOPT tol 1e-8, "
-        "from u = 0 and the free swing. N: the smallest of the ladder at which both the NLP's J "
+        "from u = 0 with the state on the straight line to the target at rest (SM-1c, which has "
+        "none: the free motion). N: the smallest of the ladder at which both the NLP's J "
         "and the J of its control re-simulated (RK4) are within 1e-6 of J*. dmoc: L-BFGS with "
-        "the overrides for J to 1e-6 (section 2). Times are medians of one solve.\n\n";
+        "the overrides for J to 1e-6 (section 2). Times are medians of one solve; the machine is "
+        "shared, so the CPU-time ratio is given beside the wall-time one.\n\n";
   md << "| problem | Radau N | iter | err J (NLP / sim.) | Radau [ms] | cpu [ms] | dmoc err J | "
-        "dmoc [ms] | dmoc / Radau | Hermite-Simpson N, err J, [ms] |\n";
-  md << "|---|---|---|---|---|---|---|---|---|---|\n";
+        "dmoc [ms] | cpu [ms] | dmoc / Radau (wall, cpu) | Hermite-Simpson N, err J, [ms] |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Json& s : b["summary"]) {
     const Json r = s.value("radau", Json::object());
     const Json d = s.value("dmoc", Json::object());
@@ -205,7 +207,8 @@ void RadauBaseline(const Json& results, std::ostringstream& md) {
        << Fmt("%.1e", Num(r, "J_simulated_error")) << " | " << Fmt("%.1f", 1e3 * Num(r, "seconds"))
        << " | " << Fmt("%.1f", 1e3 * Num(r, "cpu_seconds")) << " | "
        << Fmt("%.1e", Num(d, "J_error")) << " | " << Fmt("%.1f", 1e3 * Num(d, "seconds")) << " | "
-       << Fmt("%.2f", Num(s, "dmoc_over_radau")) << " | "
+       << Fmt("%.1f", 1e3 * Num(d, "cpu_seconds")) << " | " << Fmt("%.2f", Num(s, "dmoc_over_radau"))
+       << ", " << Fmt("%.2f", Num(s, "dmoc_cpu_over_radau_cpu")) << " | "
        << (h.is_object() && !h.empty() ? Str(h, "intervals") + ", " + Fmt("%.1e", Num(h, "J_error")) +
                                              ", " + Fmt("%.1f", 1e3 * Num(h, "seconds"))
                                        : "–")

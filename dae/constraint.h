@@ -41,6 +41,14 @@ class Constraint {
   virtual void CalcFirstOrder(const Eigen::VectorXd& ql, ConstraintData* data) const {
     Calc(ql, data);
   }
+  // Third derivatives, contracted: *out += T with T_bc = sum_r w_r sum_a y_a d3 Phi_r /
+  // (dq_a dq_b dq_c), i.e. d/dq of (sum_r w_r hess_r) y; symmetric, 3k x 3k (w: m, y: 3k; out
+  // sized by the caller). An exact Hessian of a Lagrangian containing w^T Phi_q y (the lifted
+  // transcription's Phi_q^T lambda and Phi_q v, ocp/collocation) is assembled from it. Every
+  // element supplies it exactly; tests/dae/third_order_test.cc checks it against differences of
+  // the analytic hess.
+  virtual void AddThirdOrder(const Eigen::VectorXd& ql, const Eigen::VectorXd& w,
+                             const Eigen::VectorXd& y, Eigen::MatrixXd* out) const = 0;
 
  private:
   std::string name_;

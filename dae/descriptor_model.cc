@@ -451,6 +451,18 @@ const Constraint& DescriptorModel::constraint(int k) const {
   return *impl_->constraints[k];
 }
 
+int DescriptorModel::num_force_elements() const {
+  return static_cast<int>(impl_->forces.size());
+}
+
+const ForceElement& DescriptorModel::force_element(int k) const {
+  if (k < 0 || k >= num_force_elements()) {
+    throw common::InputError("DescriptorModel",
+                             "force element index " + std::to_string(k) + " out of range");
+  }
+  return *impl_->forces[k];
+}
+
 int DescriptorModel::num_constraints() const {
   return static_cast<int>(impl_->constraints.size());
 }

@@ -25,6 +25,13 @@ class ForceElement {
   // Potential energy (for energy checks); dampers return 0.
   virtual double PotentialEnergy(const Eigen::VectorXd& ql) const = 0;
   virtual void Calc(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl, ForceData* data) const = 0;
+  // Second derivatives of y^T force(ql, vl) (y: 3k): *hqq += d2/dql2, *hqv += d2/(dql dvl) (row:
+  // q, column: v), *hvv += d2/dvl2, all 3k x 3k and sized by the caller. The exact Hessian of the
+  // lifted transcription's Lagrangian (ocp/collocation) needs them; every element supplies them
+  // exactly (tests/dae/third_order_test.cc: against differences of d_dq, d_dv).
+  virtual void AddSecondOrder(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl,
+                              const Eigen::VectorXd& y, Eigen::MatrixXd* hqq, Eigen::MatrixXd* hqv,
+                              Eigen::MatrixXd* hvv) const = 0;
 
  private:
   std::string name_;

@@ -29,6 +29,9 @@ class LinearConstraint : public Constraint {
   std::vector<std::string> multiplier_suffixes() const override { return {"f"}; }
   void Calc(const Eigen::VectorXd& ql, ConstraintData* data) const override;
   void CalcFirstOrder(const Eigen::VectorXd& ql, ConstraintData* data) const override;
+  // Linear: no third derivatives.
+  void AddThirdOrder(const Eigen::VectorXd&, const Eigen::VectorXd&, const Eigen::VectorXd&,
+                     Eigen::MatrixXd*) const override {}
 
  private:
   std::vector<int> bodies_;

@@ -57,3 +57,44 @@ void LinearDamper::Calc(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl,
 }
 
 }  // namespace dae
+
+namespace dae {
+
+// F = y^T force = -c a^T b with a = J_d y, b = J_d v. Only the theta column of each side of J_d
+// depends on q: d/dtheta (sign A' s) = sign P, P = -A s, and d2/dtheta2 = sign Q, Q = -A' s. So
+//   d2F/dtheta_s dtheta_t = -c [ delta_st sign_s (y_s Q_s^T b + v_s a^T Q_s)
+//                                + sign_s sign_t (y_s v_t + y_t v_s) P_s^T P_t ],
+//   d2F/dtheta_s dv_k = -c sign_s [ y_s P_s^T J_k + delta_{k theta_s} a^T P_s ],   d2F/dv2 = 0.
+void LinearDamper::AddSecondOrder(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl,
+                                  const Eigen::VectorXd& y, Eigen::MatrixXd* hqq,
+                                  Eigen::MatrixXd* hqv, Eigen::MatrixXd* hvv) const {
+  const int n = static_cast<int>(ql.size());
+  const BodyPoint* points[2] = {&point_i_, &point_j_};
+  const double signs[2] = {1.0, -1.0};
+  PointJacobian jd = PointJacobian::Zero(2, n);
+  for (int side = 0; side < 2; ++side) {
+    const BodyPoint& p = *points[side];
+    if (p.grounded()) continue;
+    jd.block<2, 2>(0, p.local) = signs[side] * Eigen::Matrix2d::Identity();
+    jd.col(p.local + 2) = signs[side] * p.ArmDerivative(ql);
+  }
+  const Eigen::Vector2d a = jd * y, b = jd * vl;
+  for (int s = 0; s < 2; ++s) {
+    const BodyPoint& ps = *points[s];
+    if (ps.grounded()) continue;
+    const int ts = ps.local + 2;
+    const Eigen::Vector2d p_s = -ps.Arm(ql), q_s = -ps.ArmDerivative(ql);
+    (*hqq)(ts, ts) -= damping_ * signs[s] * (y[ts] * q_s.dot(b) + vl[ts] * a.dot(q_s));
+    for (int t = 0; t < 2; ++t) {
+      const BodyPoint& pt = *points[t];
+      if (pt.grounded()) continue;
+      const int tt = pt.local + 2;
+      (*hqq)(ts, tt) -= damping_ * signs[s] * signs[t] * (y[ts] * vl[tt] + y[tt] * vl[ts]) *
+                        p_s.dot(-pt.Arm(ql));
+    }
+    for (int k = 0; k < n; ++k) (*hqv)(ts, k) -= damping_ * signs[s] * y[ts] * p_s.dot(jd.col(k));
+    (*hqv)(ts, ts) -= damping_ * signs[s] * a.dot(p_s);
+  }
+}
+
+}  // namespace dae

@@ -26,6 +26,8 @@ class LinearDamper : public ForceElement {
   std::vector<int> bodies() const override { return bodies_; }
   double PotentialEnergy(const Eigen::VectorXd& ql) const override { return 0.0; }
   void Calc(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl, ForceData* data) const override;
+  void AddSecondOrder(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl, const Eigen::VectorXd& y,
+                      Eigen::MatrixXd* hqq, Eigen::MatrixXd* hqv, Eigen::MatrixXd* hvv) const override;
 
  private:
   BodyPoint point_i_, point_j_;

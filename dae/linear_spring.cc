@@ -83,3 +83,63 @@ void LinearSpring::Calc(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl,
 }
 
 }  // namespace dae
+
+namespace dae {
+
+// With d = p_i - p_j, g = dV/dd, H = d2V/dd2, K = d3V/dd3 contracted with w = J_d y, and
+// F = y^T force = -sum_a y_a (d_a d)^T g:
+//   d2F/dq_b dq_c = -[ sum_a y_a (d_abc d)^T g + Y_b^T H J_c + Y_c^T H J_b
+//                      + w^T H d_bc d + J_b^T K J_c ],   Y_b = sum_a y_a d_ab d,
+// where only d_{theta theta} d = -sign A s and d_{theta theta theta} d = -sign A' s are non-zero
+// per side, and K = k L0 / |d|^2 [w dir^T + dir w^T + (w.dir) I - 3 (w.dir) dir dir^T]
+// (zero for L0 = 0, and set to zero at the singular |d| = 0).
+void LinearSpring::AddSecondOrder(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl,
+                                  const Eigen::VectorXd& y, Eigen::MatrixXd* hqq,
+                                  Eigen::MatrixXd* hqv, Eigen::MatrixXd* hvv) const {
+  const int n = static_cast<int>(ql.size());
+  const Eigen::Vector2d d = point_i_.Position(ql) - point_j_.Position(ql);
+  Eigen::Vector2d g = stiffness_ * d;
+  Eigen::Matrix2d hd = stiffness_ * Eigen::Matrix2d::Identity();
+  Eigen::Vector2d dir = Eigen::Vector2d::Zero();
+  double len = d.norm();
+  const bool with_rest = rest_length_ > 0.0 && len > 0.0;
+  if (rest_length_ > 0.0) g.setZero();
+  if (with_rest) {
+    dir = d / len;
+    g = stiffness_ * (len - rest_length_) * dir;
+    hd = stiffness_ * ((1.0 - rest_length_ / len) * Eigen::Matrix2d::Identity() +
+                       (rest_length_ / len) * dir * dir.transpose());
+  }
+  PointJacobian jd = PointJacobian::Zero(2, n);  // dd/dq_local
+  PointJacobian yd = PointJacobian::Zero(2, n);  // Y_b
+  const BodyPoint* points[2] = {&point_i_, &point_j_};
+  const double signs[2] = {1.0, -1.0};
+  for (int side = 0; side < 2; ++side) {
+    const BodyPoint& p = *points[side];
+    if (p.grounded()) continue;
+    jd.block<2, 2>(0, p.local) = signs[side] * Eigen::Matrix2d::Identity();
+    jd.col(p.local + 2) = signs[side] * p.ArmDerivative(ql);
+    yd.col(p.local + 2) = -signs[side] * p.Arm(ql) * y[p.local + 2];
+  }
+  const Eigen::Vector2d w = jd * y;
+  Eigen::Matrix2d k = Eigen::Matrix2d::Zero();
+  if (with_rest) {
+    const double wd = w.dot(dir);
+    k = stiffness_ * rest_length_ / (len * len) *
+        (w * dir.transpose() + dir * w.transpose() + wd * Eigen::Matrix2d::Identity() -
+         3.0 * wd * dir * dir.transpose());
+  }
+  Eigen::MatrixXd h = yd.transpose() * hd * jd;
+  h += h.transpose().eval();
+  h += jd.transpose() * k * jd;
+  for (int side = 0; side < 2; ++side) {
+    const BodyPoint& p = *points[side];
+    if (p.grounded()) continue;
+    const int th = p.local + 2;
+    h(th, th) += -signs[side] * p.ArmDerivative(ql).dot(g) * y[th] -
+                 signs[side] * w.dot(hd * p.Arm(ql));
+  }
+  *hqq -= h;
+}
+
+}  // namespace dae

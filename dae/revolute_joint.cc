@@ -62,3 +62,20 @@ void RevoluteJoint::Evaluate(const Eigen::VectorXd& ql, ConstraintData* data,
 }
 
 }  // namespace dae
+
+namespace dae {
+
+void RevoluteJoint::AddThirdOrder(const Eigen::VectorXd& ql, const Eigen::VectorXd& w,
+                                  const Eigen::VectorXd& y, Eigen::MatrixXd* out) const {
+  const BodyPoint* points[2] = {&point_i_, &point_j_};
+  const double signs[2] = {1.0, -1.0};
+  for (int side = 0; side < 2; ++side) {
+    const BodyPoint& p = *points[side];
+    if (p.grounded()) continue;
+    const int th = p.local + 2;
+    // d3 Phi / dtheta^3 = d(-sign A s)/dtheta = -sign A' s.
+    (*out)(th, th) -= signs[side] * w.dot(p.ArmDerivative(ql)) * y[th];
+  }
+}
+
+}  // namespace dae

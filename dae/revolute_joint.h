@@ -31,6 +31,9 @@ class RevoluteJoint : public Constraint {
   std::vector<std::string> multiplier_suffixes() const override { return {"fx", "fy"}; }
   void Calc(const Eigen::VectorXd& ql, ConstraintData* data) const override;
   void CalcFirstOrder(const Eigen::VectorXd& ql, ConstraintData* data) const override;
+  // Only d3 Phi / dtheta^3 = -A'(theta) s (per side, signed) is non-zero.
+  void AddThirdOrder(const Eigen::VectorXd& ql, const Eigen::VectorXd& w, const Eigen::VectorXd& y,
+                     Eigen::MatrixXd* out) const override;
 
   const BodyPoint& point_i() const { return point_i_; }
   const BodyPoint& point_j() const { return point_j_; }

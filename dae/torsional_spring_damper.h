@@ -24,6 +24,9 @@ class TorsionalSpringDamper : public ForceElement {
   std::vector<int> bodies() const override { return bodies_; }
   double PotentialEnergy(const Eigen::VectorXd& ql) const override;
   void Calc(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl, ForceData* data) const override;
+  // Linear in (q, v): no second derivatives.
+  void AddSecondOrder(const Eigen::VectorXd&, const Eigen::VectorXd&, const Eigen::VectorXd&,
+                      Eigen::MatrixXd*, Eigen::MatrixXd*, Eigen::MatrixXd*) const override {}
 
  private:
   double RelativeAngle(const Eigen::VectorXd& x) const;  // theta_i - theta_j (or rates)

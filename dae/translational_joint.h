@@ -38,6 +38,8 @@ class TranslationalJoint : public Constraint {
   std::vector<int> bodies() const override { return bodies_; }
   std::vector<std::string> multiplier_suffixes() const override { return {"fn", "m"}; }
   void Calc(const Eigen::VectorXd& ql, ConstraintData* data) const override;
+  void AddThirdOrder(const Eigen::VectorXd& ql, const Eigen::VectorXd& w, const Eigen::VectorXd& y,
+                     Eigen::MatrixXd* out) const override;
 
  private:
   BodyPoint point_i_, point_j_;

@@ -125,6 +125,10 @@ class WrongJacobian : public Constraint {
     d->hess.assign(1, Eigen::Matrix3d::Zero());
     d->hess[0](2, 2) = -std::sin(ql[2]);
   }
+  void AddThirdOrder(const Eigen::VectorXd& ql, const Eigen::VectorXd& w, const Eigen::VectorXd& y,
+                     Eigen::MatrixXd* out) const override {
+    (*out)(2, 2) -= w[0] * std::cos(ql[2]) * y[2];
+  }
 };
 
 TEST(JacobianTest, CheckerReportsAWrongEntry) {

@@ -199,9 +199,34 @@ const FieldTable<dae::IntegratorOptions>& IntegratorFields() {
   return table;
 }
 
+const FieldTable<ocp::TranscriptionOptions>& TranscriptionFields() {
+  using O = ocp::TranscriptionOptions;
+  static const FieldTable<O> table = {
+      Choice<O>("transcription", &O::transcription, {"shooting", "collocation"},
+                ocp::ParseTranscription, ocp::TranscriptionName, "transcription",
+                "single shooting on IDAS with the adjoint gradient (the method above), or the "
+                "lifted transcription: Radau IIA collocation of the GGL DAE, solved by IPOPT "
+                "with exact derivatives (docs/lifted-transcription.md)"),
+  };
+  return table;
+}
+
+const FieldTable<ocp::collocation::CollocationOptions>& CollocationFields() {
+  using O = ocp::collocation::CollocationOptions;
+  static const FieldTable<O> table = {
+      Integer<O>("collocation_subintervals", &O::subintervals, 1,
+                 "collocation: Radau IIA mesh intervals per control interval"),
+      Positive<O>("collocation_tolerance", &O::tolerance,
+                  "collocation: IPOPT's scaled KKT and constraint-violation tolerance"),
+  };
+  return table;
+}
+
 std::vector<std::string> SolverSectionKeys() {
   std::vector<std::string> keys = FieldKeys(MinimizerFields());
   for (const std::string& k : FieldKeys(ContinuationFields())) keys.push_back(k);
+  for (const std::string& k : FieldKeys(TranscriptionFields())) keys.push_back(k);
+  for (const std::string& k : FieldKeys(CollocationFields())) keys.push_back(k);
   keys.push_back("integrator");
   return keys;
 }
@@ -215,6 +240,11 @@ std::string OptionsReference() {
   out << "\nThe integrator of every forward and backward solve (`dae::IntegratorOptions`), under "
          "`solver.integrator`:\n\n";
   AppendTable(IntegratorFields(), "integrator.", &out);
+  out << "\nThe transcription (`ocp::TranscriptionOptions`) and the lifted transcription's "
+         "options (`ocp::collocation::CollocationOptions`):\n\n";
+  AppendTable(TranscriptionFields(), "", &out);
+  out << "\n";
+  AppendTable(CollocationFields(), "", &out);
   return out.str();
 }
 
@@ -223,6 +253,8 @@ std::string SolverOverride(const std::string& key, const std::string& value) {
   std::vector<std::string> known = FieldKeys(MinimizerFields());
   for (const std::string& k : FieldKeys(ContinuationFields())) known.push_back(k);
   for (const std::string& k : FieldKeys(IntegratorFields())) known.push_back(integrator + k);
+  for (const std::string& k : FieldKeys(TranscriptionFields())) known.push_back(k);
+  for (const std::string& k : FieldKeys(CollocationFields())) known.push_back(k);
   for (const std::string& k : known) {
     if (k == key) return "solver." + key + "=" + value;
   }

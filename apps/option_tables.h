@@ -44,6 +44,8 @@ using FieldTable = std::vector<OptionField<Options>>;
 const FieldTable<ocp::MinimizerOptions>& MinimizerFields();
 const FieldTable<ocp::ContinuationOptions>& ContinuationFields();
 const FieldTable<dae::IntegratorOptions>& IntegratorFields();
+const FieldTable<ocp::TranscriptionOptions>& TranscriptionFields();
+const FieldTable<ocp::collocation::CollocationOptions>& CollocationFields();
 
 template <typename Options>
 std::vector<std::string> FieldKeys(const FieldTable<Options>& table) {

@@ -52,6 +52,8 @@ nlohmann::json MakeSummary(const LoadedProblem& p, const SimulationResult& sim,
     const ocp::SolverOptions& so = p.spec.solver.options;
     j["solver"] = EchoFields<ocp::MinimizerOptions>(MinimizerFields(), so);  // time_limit null: none
     j["solver"].update(EchoFields<ocp::ContinuationOptions>(ContinuationFields(), so));
+    j["solver"].update(EchoFields<ocp::TranscriptionOptions>(TranscriptionFields(), so));
+    j["solver"].update(EchoFields(CollocationFields(), so.collocation));
     j["solver"]["threads"] = info.threads;
   }
   if (!info.constraints.empty()) {
@@ -61,6 +63,28 @@ nlohmann::json MakeSummary(const LoadedProblem& p, const SimulationResult& sim,
                       {"lower", Number(c.lower)}, {"upper", Number(c.upper)},
                       {"multiplier", Number(c.multiplier)}, {"active", c.active}});
     j["constraints"] = list;
+  }
+  if (info.collocation.used) {
+    const ocp::collocation::CollocationReport& r = info.collocation;
+    nlohmann::json passes = nlohmann::json::array();
+    for (const auto& pass : r.passes)
+      passes.push_back({{"intervals", pass.intervals}, {"iterations", pass.iterations},
+                        {"nlp_cost", Number(pass.nlp_cost)},
+                        {"seconds", pass.seconds}});
+    // J above is the re-simulated one (IDAS on the returned control); the NLP's beside it.
+    j["collocation"] = {{"nlp_cost", Number(r.nlp_cost)},
+                        {"resimulated_cost", Number(sim.cost)},
+                        {"relative_difference", Number((r.nlp_cost - sim.cost) /
+                                                       std::max(1.0, std::abs(sim.cost)))},
+                        {"status", r.status},
+                        {"start", r.start},
+                        {"mesh_intervals", r.mesh_intervals},
+                        {"variables", r.variables},
+                        {"constraints", r.constraints},
+                        {"jacobian_nonzeros", r.jacobian_nonzeros},
+                        {"hessian_nonzeros", r.hessian_nonzeros},
+                        {"mesh_passes", passes},
+                        {"costate_relative_difference", Number(r.costate_difference)}};
   }
   j["multiplier_convention"] = kMultiplierConvention;
   std::vector<std::string> columns = TrajectoryColumns(*p.model);

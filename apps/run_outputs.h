@@ -11,6 +11,7 @@
 #include "apps/outputs.h"
 #include "ocp/solver_summary.h"
 #include "apps/plot.h"
+#include "ocp/collocation/collocation_report.h"
 
 namespace apps {
 
@@ -35,6 +36,9 @@ struct RunInfo {
   // solve with constraints: each at the returned point with its multiplier (summary.json
   // "constraints").
   std::vector<ocp::ConstraintReport> constraints;
+  // solve with transcription: collocation: the NLP's J, size, mesh and costate check
+  // (summary.json "collocation"); used == false otherwise.
+  ocp::collocation::CollocationReport collocation;
 };
 
 // One column "constraint.<name>" per constraint of the problem: g along the trajectory (a

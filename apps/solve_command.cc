@@ -49,6 +49,14 @@ int RunSolve(const RunOptions& options) {
   for (const ocp::ConstraintReport& c : i.constraints)
     fmt::print("  constraint {} = {:.10g} (in [{:.6g}, {:.6g}]), multiplier {:.6g}{}\n", c.name,
                c.value, c.lower, c.upper, c.multiplier, c.active ? ", active" : "");
+  if (i.collocation.used) {
+    fmt::print("  collocation: J (NLP) = {:.10g}, J (re-simulated with IDAS, above) = {:.10g}, "
+               "relative difference {:.2e}; {} mesh intervals, {} variables\n",
+               i.collocation.nlp_cost, out.simulation.cost,
+               (i.collocation.nlp_cost - out.simulation.cost) /
+                   std::max(1.0, std::abs(out.simulation.cost)),
+               i.collocation.mesh_intervals, i.collocation.variables);
+  }
   if (!i.message.empty()) fmt::print("  {}\n", i.message);
   for (const std::string& f : files) fmt::print("  wrote {}\n", f);
   if (!i.converged) {

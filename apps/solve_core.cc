@@ -19,7 +19,11 @@ SolveOutcome SolveLoaded(const LoadedProblem& p, bool log, ocp::ThreadBudget* th
   SolveOutcome out;
   ocp::SolverOptions options = p.spec.solver.options;
   options.thread_budget = threads;
-  if (log) options.iteration_callback = ocp::PrintIterationLine;
+  if (log && options.transcription == ocp::Transcription::kCollocation) {
+    options.log_to_stdout = true;  // IPOPT's own columns (inf_pr, inf_du, mu, alpha)
+  } else if (log) {
+    options.iteration_callback = ocp::PrintIterationLine;
+  }
   // An initial state the constraints cannot absorb within initial_state.max_correction is the
   // file's fault (exit 2, like simulate), not an optimiser failure: check it before iterating.
   const Eigen::VectorXd start_c = initial.size() ? initial : p.problem.InitialCoefficients();
@@ -50,6 +54,7 @@ SolveOutcome SolveLoaded(const LoadedProblem& p, bool log, ocp::ThreadBudget* th
   info.relative_gradient_norm = summary.final_relative_gradient_norm;
   info.coefficients = solution.coefficients;
   info.constraints = summary.constraints;
+  info.collocation = summary.collocation;
   info.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   info.threads = threads ? threads->capacity() : 1;

@@ -1,5 +1,6 @@
 // The solver section of a problem file, read through the field tables (option_tables.h): the
-// minimiser's and the continuation's keys at the top of `solver:`, the integrator's under
+// minimiser's, the continuation's and the transcription's keys at the top of `solver:`, the
+// lifted transcription's (collocation_*) keys at the top of `solver:`, the integrator's under
 // `solver.integrator`.
 #include <string>
 
@@ -15,6 +16,8 @@ void ReadSolverSection(const ProblemFileTop& top, ProblemSpec* spec) {
   ocp::SolverOptions& o = spec->solver.options;
   ReadFields<ocp::MinimizerOptions>(MinimizerFields(), node, &o);
   ReadFields<ocp::ContinuationOptions>(ContinuationFields(), node, &o);
+  ReadFields<ocp::TranscriptionOptions>(TranscriptionFields(), node, &o);
+  ReadFields<ocp::collocation::CollocationOptions>(CollocationFields(), node, &o.collocation);
   std::string error;
   if (node.Has("integrator")) {
     const SpecNode in = node.Get("integrator");

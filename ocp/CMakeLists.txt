@@ -4,3 +4,6 @@
 file(GLOB_RECURSE OCP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(dmoc_ocp STATIC ${OCP_SOURCES})
 target_link_libraries(dmoc_ocp PUBLIC dmoc_dae dmoc_optim)
+# The lifted transcription (collocation/) solves its NLP with IPOPT.
+pkg_check_modules(OCP_IPOPT REQUIRED IMPORTED_TARGET ipopt)
+target_link_libraries(dmoc_ocp PRIVATE PkgConfig::OCP_IPOPT)

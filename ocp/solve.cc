@@ -10,6 +10,7 @@
 #include "common/deadline.h"
 #include "common/input_error.h"
 #include "ocp/constrained_solve.h"
+#include "ocp/collocation/collocation_solve.h"
 #include "ocp/minimizers/lbfgs.h"
 #include "ocp/minimizers/minimize.h"
 #include "ocp/objective/ocp_objective.h"
@@ -307,6 +308,34 @@ void MinimizeInStages(const SolverOptions& options, const std::vector<Stage>& st
   summary->total_time_seconds = SecondsSince(start);
 }
 
+// The shooting path: the continuation stages (coarse grid, loose tolerances) and the requested
+// problem, minimised on *objective; *work gets the other stages' integration work.
+void MinimizeByShooting(const SolverOptions& options, const Problem& problem, bool warm_start,
+                        OcpObjective* objective, Eigen::VectorXd* c, SolverSummary* summary,
+                        Solution* work) {
+  // The stages: coarse grid (loose), requested grid loose, requested grid as asked.
+  const bool loose_first = UsesAccuracyContinuation(options);
+  const bool coarse_first = UsesMeshContinuation(options, problem, warm_start);
+  const SolverOptions loose = ContinuationStageOptions(options);
+  Problem coarse;
+  std::vector<Stage> stages;
+  if (coarse_first) {
+    coarse = CoarseProblem(problem, options.mesh_continuation_intervals);
+    SolverOptions coarse_options = loose_first ? loose : options;
+    coarse_options.gradient_tolerance = options.mesh_continuation_gradient_tolerance;
+    stages.push_back({&coarse, coarse_options, "coarse grid"});
+    *c = coarse.InitialCoefficients();
+  }
+  if (loose_first) stages.push_back({&problem, loose, "requested grid, loose tolerances"});
+  stages.push_back({&problem, options, "requested grid and tolerances"});
+
+  if (stages.size() > 1) {
+    MinimizeInStages(options, stages, objective, c, summary, work);
+  } else {
+    Minimize(options, objective, c, summary);
+  }
+}
+
 }  // namespace
 
 void Solve(const SolverOptions& options, const Problem& problem,
@@ -314,6 +343,11 @@ void Solve(const SolverOptions& options, const Problem& problem,
            SolverSummary* summary, Solution* solution) {
   std::string error;
   if (!options.IsValid(&error)) throw common::InputError("solver options", error);
+  if (options.transcription == Transcription::kCollocation &&
+      (IsConstrainedMethod(options.method) || !problem.terminal_constraints.empty()))
+    throw common::InputError("solver options",
+                             "transcription collocation does not impose constraints yet: use "
+                             "transcription shooting (docs/lifted-transcription.md)");
   if (IsConstrainedMethod(options.method)) {
     SolveConstrained(options, problem, output_times, initial_coefficients, summary, solution);
     return;
@@ -335,27 +369,14 @@ void Solve(const SolverOptions& options, const Problem& problem,
                           "expected " + std::to_string(objective.num_parameters()) +
                               " values, got " + std::to_string(c.size()));
 
-  // The stages: coarse grid (loose), requested grid loose, requested grid as asked.
-  const bool loose_first = UsesAccuracyContinuation(options);
-  const bool coarse_first = UsesMeshContinuation(options, problem, warm_start);
-  const SolverOptions loose = ContinuationStageOptions(options);
-  Problem coarse;
-  std::vector<Stage> stages;
-  if (coarse_first) {
-    coarse = CoarseProblem(problem, options.mesh_continuation_intervals);
-    SolverOptions coarse_options = loose_first ? loose : options;
-    coarse_options.gradient_tolerance = options.mesh_continuation_gradient_tolerance;
-    stages.push_back({&coarse, coarse_options, "coarse grid"});
-    c = coarse.InitialCoefficients();
-  }
-  if (loose_first) stages.push_back({&problem, loose, "requested grid, loose tolerances"});
-  stages.push_back({&problem, options, "requested grid and tolerances"});
-
-  Solution work;  // the other stages' integration work
-  if (stages.size() > 1) {
-    MinimizeInStages(options, stages, &objective, &c, summary, &work);
+  Solution work;  // the shooting path's other stages' integration work
+  if (options.transcription == Transcription::kCollocation) {
+    // The lifted transcription has no continuation stages: IPOPT's Newton steps need none.
+    collocation::CollocationReport report;
+    collocation::MinimizeByCollocation(options, problem, &c, summary, &report);
+    summary->collocation = report;
   } else {
-    Minimize(options, &objective, &c, summary);
+    MinimizeByShooting(options, problem, warm_start, &objective, &c, summary, &work);
   }
 
   *solution = Solution();
@@ -363,6 +384,8 @@ void Solve(const SolverOptions& options, const Problem& problem,
   solution->coefficients = c;
   solution->ok = objective.Simulate(c, output_times, &solution->trajectory, &solution->cost,
                                     &solution->gradient, &solution->adjoint, &solution->message);
+  if (summary->collocation.used && solution->ok)
+    collocation::CompareCostate(solution->adjoint, problem.model->nq(), &summary->collocation);
   solution->terminal_cost = objective.terminal_cost();
   solution->running_cost = objective.running_cost();
   solution->forward_stats = objective.forward_stats();

@@ -32,7 +32,7 @@ bool SolverOptions::IsValid(std::string* error) const {
     if (error) *error = "SolverOptions.integrator: " + integrator_error;
     return false;
   }
-  return true;
+  return collocation.IsValid(error);
 }
 
 }  // namespace ocp

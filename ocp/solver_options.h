@@ -8,6 +8,7 @@
 #include <string>
 
 #include "dae/integrator_options.h"
+#include "ocp/collocation/collocation_options.h"
 #include "ocp/minimizers/minimizer_options.h"
 #include "ocp/thread_budget.h"
 
@@ -47,7 +48,7 @@ struct ContinuationOptions {
   bool Validate(const char* owner, std::string* error) const;
 };
 
-struct SolverOptions : MinimizerOptions, ContinuationOptions {
+struct SolverOptions : MinimizerOptions, ContinuationOptions, TranscriptionOptions {
   // ---- Threads --------------------------------------------------------------------------------
   // Threads ocp::Solve may borrow beside its own (not owned; null: none): the Gauss-Newton
   // model's backward solves split across a free one (thread_budget.h). The result does not

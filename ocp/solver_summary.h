@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "ocp/collocation/collocation_report.h"
 #include "ocp/minimizers/iteration_record.h"
 #include "ocp/solver_options.h"
 
@@ -84,6 +85,9 @@ struct SolverSummary {
 
   double total_time_seconds = 0.0;
   double evaluation_time_seconds = 0.0;  // inside Evaluate / HessianVectorProduct
+
+  // transcription: collocation only (report.used): the NLP's J, size, mesh and costate estimate.
+  collocation::CollocationReport collocation;
 
   // The returned c is the best accepted point (everything but an initial evaluation failure).
   bool IsSolutionUsable() const;

@@ -1,0 +1,230 @@
+#include "ocp/collocation/collocation_nlp.h"
+
+#include <cmath>
+#include <limits>
+
+#include "ocp/collocation/collocation_nlp_internal.h"
+#include "ocp/collocation/radau_iia.h"
+
+namespace ocp {
+namespace collocation {
+
+namespace {
+
+std::vector<int> Coordinates(const std::vector<int>& bodies) {
+  std::vector<int> coords;
+  for (int b : bodies)
+    for (int d = 0; d < 3; ++d) coords.push_back(3 * b + d);
+  return coords;
+}
+
+Eigen::VectorXd Gather(const Eigen::VectorXd& x, const std::vector<int>& idx) {
+  Eigen::VectorXd out(idx.size());
+  for (size_t a = 0; a < idx.size(); ++a) out[a] = x[idx[a]];
+  return out;
+}
+
+}  // namespace
+
+CollocationNlp::CollocationNlp(const Problem& problem, CollocationMesh mesh,
+                               const dae::ConsistentState& x0)
+    : problem_(problem),
+      model_(*problem.model),
+      mesh_(std::move(mesh)),
+      control_(problem.MakeParameterization()),
+      cost_(problem.MakeCost()),
+      q0_(x0.q),
+      v0_(x0.v),
+      nq_(model_.nq()),
+      nl_(model_.nlambda()),
+      nu_(model_.nu()),
+      nc_(control_.num_parameters()),
+      elements_(std::make_unique<Elements>()) {
+  for (int e = 0; e < model_.num_constraints(); ++e) {
+    const dae::Constraint& c = model_.constraint(e);
+    elements_->constraints.push_back({Coordinates(c.bodies()), model_.constraint_offset(e), c.size()});
+  }
+  for (int e = 0; e < model_.num_force_elements(); ++e)
+    elements_->forces.push_back(Coordinates(model_.force_element(e).bodies()));
+  for (int i = 0; i < mesh_.size(); ++i) {
+    for (int j = 0; j < 3; ++j) {
+      const int k = mesh_.interval(i).control_interval;
+      std::array<double, kMaxActiveBasis> values{};
+      control_.BasisValues(mesh_.StageTime(i, j), k, values.data());
+      first_basis_.push_back(control_.first_basis(k));
+      basis_.push_back(values);
+    }
+  }
+  start_ = Eigen::VectorXd::Zero(num_variables());
+  // The patterns: every element block is emitted whatever its values, so any x gives them.
+  jacobian_.BeginRecord();
+  EmitJacobian(start_);
+  jacobian_.EndRecord();
+  hessian_.BeginRecord();
+  EmitHessian(start_, 1.0, Eigen::VectorXd::Zero(num_constraints()));
+  hessian_.EndRecord();
+}
+
+CollocationNlp::~CollocationNlp() = default;
+
+Eigen::VectorXd CollocationNlp::Pack(const Eigen::MatrixXd& q, const Eigen::MatrixXd& v,
+                                     const Eigen::MatrixXd& lambda,
+                                     const Eigen::VectorXd& c) const {
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(num_variables());
+  for (int s = 0; s < num_points(); ++s) {
+    x.segment(q_index(s), nq_) = q.col(s);
+    x.segment(v_index(s), nq_) = v.col(s);
+    x.segment(lambda_index(s), nl_) = lambda.col(s);
+  }
+  x.segment(control_index(), nc_) = c;
+  return x;
+}
+
+Eigen::VectorXd CollocationNlp::Coefficients(const Eigen::VectorXd& x) const {
+  return x.segment(control_index(), nc_);
+}
+
+Eigen::VectorXd CollocationNlp::ControlAt(const Eigen::VectorXd& x, int point) const {
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(nu_);
+  for (int b = 0; b < control_.num_active(); ++b)
+    for (int j = 0; j < nu_; ++j)
+      u[j] += basis_[point][b] * x[control_index() + control_.index(first_basis_[point] + b, j)];
+  return u;
+}
+
+void CollocationNlp::Evaluate(const Eigen::VectorXd& x, int point, Stage* stage) const {
+  stage->q = x.segment(q_index(point), nq_);
+  stage->v = x.segment(v_index(point), nq_);
+  stage->lambda = x.segment(lambda_index(point), nl_);
+  stage->mu = x.segment(mu_index(point), nl_);
+  stage->u = ControlAt(x, point);
+  if (stage->data.f.size() == 0) stage->data = model_.CreateData();
+  model_.Calc(stage->q, stage->v, stage->u, &stage->data);
+  const auto& cmaps = elements_->constraints;
+  stage->constraint.resize(cmaps.size());
+  stage->cq.resize(cmaps.size());
+  stage->cv.resize(cmaps.size());
+  for (size_t e = 0; e < cmaps.size(); ++e) {
+    stage->cq[e] = Gather(stage->q, cmaps[e].coords);
+    stage->cv[e] = Gather(stage->v, cmaps[e].coords);
+    model_.constraint(static_cast<int>(e)).Calc(stage->cq[e], &stage->constraint[e]);
+  }
+  const auto& fmaps = elements_->forces;
+  stage->force.resize(fmaps.size());
+  stage->fq.resize(fmaps.size());
+  stage->fv.resize(fmaps.size());
+  for (size_t e = 0; e < fmaps.size(); ++e) {
+    stage->fq[e] = Gather(stage->q, fmaps[e]);
+    stage->fv[e] = Gather(stage->v, fmaps[e]);
+    model_.force_element(static_cast<int>(e)).Calc(stage->fq[e], stage->fv[e], &stage->force[e]);
+  }
+}
+
+void CollocationNlp::Bounds(Eigen::VectorXd* x_lower, Eigen::VectorXd* x_upper,
+                            Eigen::VectorXd* g_lower, Eigen::VectorXd* g_upper) const {
+  const double inf = std::numeric_limits<double>::infinity();
+  *x_lower = Eigen::VectorXd::Constant(num_variables(), -inf);
+  *x_upper = Eigen::VectorXd::Constant(num_variables(), inf);
+  x_lower->segment(control_index(), nc_) = control_.ExpandBounds(problem_.control.lower, -inf);
+  x_upper->segment(control_index(), nc_) = control_.ExpandBounds(problem_.control.upper, inf);
+  *g_lower = Eigen::VectorXd::Zero(num_constraints());
+  *g_upper = Eigen::VectorXd::Zero(num_constraints());
+}
+
+double CollocationNlp::RunningCost(const Eigen::VectorXd& x) const {
+  double sum = 0.0;
+  for (int s = 0; s < num_points(); ++s) {
+    const double w = mesh_.interval(s / 3).h * Radau().b[s % 3];
+    sum += w * cost_.Running(x.segment(q_index(s), nq_), x.segment(v_index(s), nq_),
+                             x.segment(lambda_index(s), nl_), ControlAt(x, s));
+  }
+  return sum;
+}
+
+double CollocationNlp::TerminalCost(const Eigen::VectorXd& x) const {
+  const int last = num_points() - 1;
+  return cost_.Terminal(x.segment(q_index(last), nq_), x.segment(v_index(last), nq_));
+}
+
+double CollocationNlp::Objective(const Eigen::VectorXd& x) {
+  return RunningCost(x) + TerminalCost(x);
+}
+
+void CollocationNlp::ObjectiveGradient(const Eigen::VectorXd& x, Eigen::VectorXd* gradient) {
+  gradient->setZero(num_variables());
+  Eigen::VectorXd gq, gv, gl, gu;
+  for (int s = 0; s < num_points(); ++s) {
+    const double w = mesh_.interval(s / 3).h * Radau().b[s % 3];
+    cost_.RunningGradient(x.segment(q_index(s), nq_), x.segment(v_index(s), nq_),
+                          x.segment(lambda_index(s), nl_), ControlAt(x, s), &gq, &gv, &gl, &gu);
+    gradient->segment(q_index(s), nq_) += w * gq;
+    gradient->segment(v_index(s), nq_) += w * gv;
+    gradient->segment(lambda_index(s), nl_) += w * gl;
+    for (int b = 0; b < control_.num_active(); ++b)
+      for (int j = 0; j < nu_; ++j)
+        (*gradient)[control_index() + control_.index(first_basis_[s] + b, j)] +=
+            w * basis_[s][b] * gu[j];
+  }
+  const int last = num_points() - 1;
+  cost_.TerminalGradient(x.segment(q_index(last), nq_), x.segment(v_index(last), nq_), &gq, &gv);
+  gradient->segment(q_index(last), nq_) += gq;
+  gradient->segment(v_index(last), nq_) += gv;
+}
+
+void CollocationNlp::Constraints(const Eigen::VectorXd& x, Eigen::VectorXd* g) {
+  g->resize(num_constraints());
+  const RadauIIA& rule = Radau();
+  const Eigen::VectorXd& mass = model_.mass_diagonal();
+  Stage stage;
+  for (int s = 0; s < num_points(); ++s) {
+    const int i = s / 3, j = s % 3;
+    const double h = mesh_.interval(i).h;
+    Evaluate(x, s, &stage);
+    Eigen::VectorXd dq = Eigen::VectorXd::Zero(nq_), dv = Eigen::VectorXd::Zero(nq_);
+    for (int k = 0; k < 4; ++k) {
+      const double coef = rule.D(j, k) / h;
+      if (k == 0 && i == 0) {
+        dq += coef * q0_;
+        dv += coef * v0_;
+      } else {
+        const int p = k == 0 ? 3 * i - 1 : 3 * i + k - 1;
+        dq += coef * x.segment(q_index(p), nq_);
+        dv += coef * x.segment(v_index(p), nq_);
+      }
+    }
+    Eigen::VectorXd rq = dq - stage.v;
+    Eigen::VectorXd rv = mass.cwiseProduct(dv) - stage.data.f;
+    const int r = row_index(s);
+    for (size_t e = 0; e < elements_->constraints.size(); ++e) {
+      const auto& map = elements_->constraints[e];
+      const dae::ConstraintData& d = stage.constraint[e];
+      const Eigen::VectorXd mu = stage.mu.segment(map.offset, map.size);
+      const Eigen::VectorXd lam = stage.lambda.segment(map.offset, map.size);
+      const Eigen::VectorXd jt_mu = d.jac.transpose() * mu, jt_lam = d.jac.transpose() * lam;
+      for (size_t a = 0; a < map.coords.size(); ++a) {
+        rq[map.coords[a]] += jt_mu[a];
+        rv[map.coords[a]] -= jt_lam[a];
+      }
+      g->segment(r + 2 * nq_ + map.offset, map.size) = d.phi;
+      g->segment(r + 2 * nq_ + nl_ + map.offset, map.size) = d.jac * stage.cv[e];
+    }
+    g->segment(r, nq_) = rq;
+    g->segment(r + nq_, nq_) = rv;
+  }
+}
+
+void CollocationNlp::JacobianValues(const Eigen::VectorXd& x, double* values) {
+  jacobian_.BeginValues(values);
+  EmitJacobian(x);
+  jacobian_.EndValues();
+}
+
+void CollocationNlp::HessianValues(const Eigen::VectorXd& x, double sigma,
+                                   const Eigen::VectorXd& y, double* values) {
+  hessian_.BeginValues(values);
+  EmitHessian(x, sigma, y);
+  hessian_.EndValues();
+}
+
+}  // namespace collocation
+}  // namespace ocp

@@ -1,0 +1,111 @@
+// The lifted transcription of an ocp::Problem (docs/lifted-transcription.md §2): direct
+// collocation of the descriptor DAE in its stabilised index-2 form (GGL, as the forward
+// integrator's default)
+//
+//     q' = v - Phi_q^T mu,   M v' = Phi_q^T lambda + f(q, v, u),   Phi(q) = 0,   Phi_q v = 0,
+//
+// (the residual of docs/design.md §2.1, so that its multipliers estimate the adjoint a) with
+// the 3-stage Radau IIA rule on a mesh that refines the control grid. The unknowns are
+// (q, v, lambda, mu) at every stage of every mesh interval (the last stage is the next mesh
+// node; the first node is the consistent initial state, fixed) and the problem's own control
+// coefficients c, so u at a stage is the parameterisation's u(t) there and the solution is a
+// control of the same space the shooting path optimises over. At each stage (rows in this
+// order, per stage):
+//
+//     R_q = (1/h) sum_k D_jk q_k - v_j + Phi_q^T mu_j                      (nq)
+//     R_v = M (1/h) sum_k D_jk v_k - Phi_q^T lambda_j - f(q_j, v_j, u_j)   (nq)
+//     R_p = Phi(q_j),   R_w = Phi_q(q_j) v_j                               (nlambda each)
+//
+// J = h(q_N, v_N) + sum_i h_i sum_j b_j g(q_ij, v_ij, lambda_ij, u_ij) (the running cost by the
+// rule's quadrature). First derivatives from the elements' Jacobians and Hessians, second
+// derivatives from their AddThirdOrder / AddSecondOrder, all exact; the patterns are the
+// elements' local blocks, so the size of everything grows linearly with the mesh.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "dae/forward_integrator.h"
+#include "ocp/collocation/collocation_mesh.h"
+#include "ocp/collocation/sparse_nlp.h"
+#include "ocp/collocation/triplet_assembler.h"
+#include "ocp/problem/problem.h"
+
+namespace ocp {
+namespace collocation {
+
+class CollocationNlp : public SparseNlp {
+ public:
+  // problem: validated; x0: its consistent initial state (q, v at t0).
+  CollocationNlp(const Problem& problem, CollocationMesh mesh, const dae::ConsistentState& x0);
+  ~CollocationNlp() override;
+
+  // ---- layout ----
+  const CollocationMesh& mesh() const { return mesh_; }
+  int num_points() const { return 3 * mesh_.size(); }  // stage points, in time order
+  int stage_size() const { return 2 * nq_ + 2 * nl_; }
+  int q_index(int point) const { return point * stage_size(); }
+  int v_index(int point) const { return q_index(point) + nq_; }
+  int lambda_index(int point) const { return q_index(point) + 2 * nq_; }
+  int mu_index(int point) const { return q_index(point) + 2 * nq_ + nl_; }
+  int control_index() const { return num_points() * stage_size(); }
+  // Rows of stage point s: R_q at s * stage_size(), R_v + nq, R_p + 2 nq, R_w + 2 nq + nlambda.
+  int row_index(int point) const { return point * stage_size(); }
+
+  // x from states at the stage points (columns, nq / nq / nlambda x num_points(); mu = 0) and c.
+  Eigen::VectorXd Pack(const Eigen::MatrixXd& q, const Eigen::MatrixXd& v,
+                       const Eigen::MatrixXd& lambda, const Eigen::VectorXd& c) const;
+  Eigen::VectorXd Coefficients(const Eigen::VectorXd& x) const;
+  void set_starting_point(const Eigen::VectorXd& x) { start_ = x; }
+  // The running and terminal parts of the NLP's J at x.
+  double RunningCost(const Eigen::VectorXd& x) const;
+  double TerminalCost(const Eigen::VectorXd& x) const;
+
+  // ---- SparseNlp ----
+  int num_variables() const override { return control_index() + nc_; }
+  int num_constraints() const override { return num_points() * stage_size(); }
+  void Bounds(Eigen::VectorXd* x_lower, Eigen::VectorXd* x_upper, Eigen::VectorXd* g_lower,
+              Eigen::VectorXd* g_upper) const override;
+  Eigen::VectorXd StartingPoint() const override { return start_; }
+  double Objective(const Eigen::VectorXd& x) override;
+  void ObjectiveGradient(const Eigen::VectorXd& x, Eigen::VectorXd* gradient) override;
+  void Constraints(const Eigen::VectorXd& x, Eigen::VectorXd* g) override;
+  const std::vector<int>& JacobianRows() const override { return jacobian_.rows(); }
+  const std::vector<int>& JacobianCols() const override { return jacobian_.cols(); }
+  void JacobianValues(const Eigen::VectorXd& x, double* values) override;
+  const std::vector<int>& HessianRows() const override { return hessian_.rows(); }
+  const std::vector<int>& HessianCols() const override { return hessian_.cols(); }
+  void HessianValues(const Eigen::VectorXd& x, double sigma, const Eigen::VectorXd& y,
+                     double* values) override;
+
+ private:
+  struct Stage;     // one stage point's element evaluations
+  struct Elements;  // global indices of every element's local coordinates
+  void Evaluate(const Eigen::VectorXd& x, int point, Stage* stage) const;
+  Eigen::VectorXd ControlAt(const Eigen::VectorXd& x, int point) const;
+  void EmitJacobian(const Eigen::VectorXd& x);
+  void EmitStageJacobian(int point, const Stage& stage);
+  void EmitHessian(const Eigen::VectorXd& x, double sigma, const Eigen::VectorXd& y);
+  void EmitStageHessian(int point, const Stage& stage, double sigma, const Eigen::VectorXd& y);
+  void EmitCostHessian(int point, double weight);
+
+  const Problem& problem_;
+  const dae::DescriptorModel& model_;
+  CollocationMesh mesh_;
+  ControlParameterization control_;
+  CostFunctional cost_;
+  Eigen::VectorXd q0_, v0_;
+  int nq_, nl_, nu_, nc_;
+  std::unique_ptr<Elements> elements_;
+  // Per stage point: the control interval's first basis index and the basis values there.
+  std::vector<int> first_basis_;
+  std::vector<std::array<double, kMaxActiveBasis>> basis_;
+  Eigen::VectorXd start_;
+  TripletAssembler jacobian_{false}, hessian_{true};
+};
+
+}  // namespace collocation
+}  // namespace ocp

@@ -1,0 +1,41 @@
+// What the lifted transcription reports beside the common SolverSummary: the NLP's own J (the
+// solve's J is the re-simulated one), its size, the mesh, IPOPT's status, and the costate
+// estimate from the multipliers of the collocation equations.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace ocp {
+namespace collocation {
+
+struct MeshPass {
+  int intervals = 0;           // mesh intervals
+  int iterations = 0;          // IPOPT iterations
+  double nlp_cost = std::numeric_limits<double>::quiet_NaN();
+  double seconds = 0.0;
+};
+
+struct CollocationReport {
+  bool used = false;  // the solve ran the lifted transcription
+  double nlp_cost = std::numeric_limits<double>::quiet_NaN();  // J of the NLP at its solution
+  std::string status;                                          // IPOPT's
+  std::string start;  // where the trajectory unknowns started
+  int mesh_intervals = 0;
+  long variables = 0, constraints = 0, jacobian_nonzeros = 0, hessian_nonzeros = 0;
+  std::vector<MeshPass> passes;  // one per mesh solved (one: there is no refinement yet)
+  // Costate estimate at the mesh nodes t_1..t_K (columns): the multipliers of R_q and R_v of
+  // the stage that ends at the node divided by its quadrature weight h b_3, in the sign and
+  // layout of the adjoint (a_q, a_v of ocp/adjoint/adjoint_solver.h).
+  std::vector<double> node_times;
+  Eigen::MatrixXd costate_q, costate_v;  // nq x K
+  // max |estimate - a| / max |a| over the nodes on the adjoint's output grid and over both
+  // blocks (a_q, a_v), against the adjoint of the re-simulated solution; NaN when not compared.
+  double costate_difference = std::numeric_limits<double>::quiet_NaN();
+};
+
+}  // namespace collocation
+}  // namespace ocp

@@ -249,6 +249,7 @@ void MinimizeInStages(const SolverOptions& options, const std::vector<Stage>& st
         StageOptions(options, stage, *summary, SecondsSince(start), i == 0, &log);
     if (i > 0) {
       if (last.termination_type == TerminationType::kTimeLimit ||
+          last.termination_type == TerminationType::kInterrupted ||
           stage_options.max_evaluations < 1 || !(stage_options.time_limit_seconds > 0.0))
         break;
       // The previous stage's start already met its tolerance (PD-2a: u = 0 is optimal): a
@@ -361,6 +362,11 @@ void Solve(const SolverOptions& options, const Problem& problem,
   *solution = Solution();
   solution->problem = problem.name;
   solution->coefficients = c;
+  // A cancelled solve ends now: the final forward and backward solve is work nobody waits for.
+  if (summary->termination_type == TerminationType::kInterrupted) {
+    solution->message = "interrupted";
+    return;
+  }
   solution->ok = objective.Simulate(c, output_times, &solution->trajectory, &solution->cost,
                                     &solution->gradient, &solution->adjoint, &solution->message);
   solution->terminal_cost = objective.terminal_cost();

@@ -19,6 +19,9 @@
 // of the last stage run. Solution's integrator statistics and times cover all stages. The final
 // solution is always simulated on the requested problem at options.integrator.
 //
+// A solve stopped by MinimizerOptions::cancel (kInterrupted) skips the final solve:
+// solution->ok is false with message "interrupted", coefficients the last accepted point.
+//
 // Invalid problems or options throw common::InputError; everything that happens during the solve
 // is reported in *summary (termination type, message) and solution->ok / message.
 #pragma once

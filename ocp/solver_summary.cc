@@ -22,6 +22,8 @@ const char* TerminationTypeName(TerminationType type) {
       return "NO_PROGRESS";
     case TerminationType::kInfeasible:
       return "INFEASIBLE";
+    case TerminationType::kInterrupted:
+      return "INTERRUPTED";
   }
   return "UNKNOWN";
 }

@@ -30,6 +30,8 @@ enum class TerminationType {
   // constraints cannot be met, or not from this start); the point returned is the least
   // violation found.
   kInfeasible,
+  // MinimizerOptions::cancel was set: the solve stopped before its next evaluation.
+  kInterrupted,
 };
 
 // One constraint functional at the returned point (constrained methods only).

@@ -60,6 +60,11 @@ double MinimizerMonitor::Seconds() const {
 
 bool MinimizerMonitor::Evaluate(const Eigen::VectorXd& c, double* cost, Eigen::VectorXd* gradient,
                                 std::string* error) {
+  if (Cancelled()) {
+    interrupted_ = true;
+    if (error) *error = "interrupted";
+    return false;
+  }
   const auto t0 = common::Now();
   ++summary_->num_evaluations;
   if (gradient) ++summary_->num_gradient_evaluations;
@@ -157,6 +162,12 @@ bool MinimizerMonitor::StopBeforeIteration(double cost, double gradient_norm) {
                " reached; relative stationarity norm " + common::FormatScientific(relative));
     return true;
   }
+  if (Cancelled()) {
+    Finish(TerminationType::kInterrupted,
+           "interrupted; relative stationarity norm " + common::FormatScientific(relative) +
+               " at the last accepted point, which is returned");
+    return true;
+  }
   const double seconds = Seconds();
   if (seconds > options_.time_limit_seconds) {
     Finish(TerminationType::kTimeLimit,
@@ -215,7 +226,11 @@ void MinimizerMonitor::Finish(TerminationType type, const std::string& message) 
   const bool failure =
       type == TerminationType::kEvaluationFailure || type == TerminationType::kLineSearchFailure;
   const bool evaluated = !summary_->iterations.empty();
-  if (failure && !deadline_message_.empty()) {
+  if (failure && interrupted_) {
+    type = TerminationType::kInterrupted;
+    summary_->message = evaluated ? "interrupted; the last accepted point is returned"
+                                  : "interrupted before the initial point was evaluated";
+  } else if (failure && !deadline_message_.empty()) {
     type = TerminationType::kTimeLimit;
     summary_->message = "time limit " + common::FormatScientific(options_.time_limit_seconds) + " s: " +
                         deadline_message_ +

@@ -34,12 +34,17 @@ class MinimizerMonitor {
   SolverSummary* summary() { return summary_; }
 
   // Objective::Evaluate, counted and timed; a non-finite cost or gradient is a failure too.
+  // Once Cancelled(), fails at once without evaluating ("interrupted").
   bool Evaluate(const Eigen::VectorXd& c, double* cost, Eigen::VectorXd* gradient,
                 std::string* error);
   // Objective::HessianVectorProduct, counted; false when the objective does not offer it.
   bool ObjectiveHessianVectorProduct(const Eigen::VectorXd& c, const Eigen::VectorXd& d,
                                      Eigen::VectorXd* Hd);
   bool EvaluationsLeft() const { return summary_->num_evaluations < options_.max_evaluations; }
+  // Whether MinimizerOptions::cancel has been set.
+  bool Cancelled() const {
+    return options_.cancel && options_.cancel->load(std::memory_order_relaxed);
+  }
 
   // sqrt(g_F^T G^-1 g_F), g_F = g without the binding set (box_constraints.h).
   double StationarityNorm(const Eigen::VectorXd& c, const Eigen::VectorXd& g) const;
@@ -54,7 +59,7 @@ class MinimizerMonitor {
   void Record(IterationRecord record);
 
   // Checks before iteration k + 1: converged at the current point (gradient), max_iterations,
-  // max_evaluations, time limit. True (and the summary's termination set) when the solve ends.
+  // max_evaluations, time limit, cancel (kInterrupted). True (and the summary's termination set) when the solve ends.
   bool StopBeforeIteration(double cost, double gradient_norm);
   // Checks after an accepted step (the record just appended): gradient and cost tolerances
   // (kConverged), then progress (kNoProgress): a step that did not move c, or kMaxRises steps
@@ -66,6 +71,7 @@ class MinimizerMonitor {
   // Ends the solve: termination, message, final values, counters and times. A failure
   // (kEvaluationFailure, kLineSearchFailure) after an evaluation stopped at the deadline is
   // kTimeLimit, with that evaluation's message: the optimisers keep the last accepted point.
+  // A failure after an evaluation refused because of cancel is kInterrupted.
   void Finish(TerminationType type, const std::string& message);
 
  private:
@@ -86,6 +92,7 @@ class MinimizerMonitor {
   int rises_ = 0;
   bool has_deadline_ = false;
   std::string deadline_message_;  // of the evaluation the deadline stopped, if one did
+  bool interrupted_ = false;      // an evaluation was refused because of cancel
   long evaluations_at_last_record_ = 0;
 };
 

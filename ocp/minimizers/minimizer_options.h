@@ -6,6 +6,7 @@
 // passed to a minimiser as it is and the minimiser sees only these fields.
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <limits>
 #include <string>
@@ -60,6 +61,11 @@ struct MinimizerOptions {
   double constraint_tolerance = 1e-8;
   // Wall-clock limit of the whole solve, checked before every iteration.
   double time_limit_seconds = std::numeric_limits<double>::infinity();
+  // A stop request from another thread (not owned; null: none), e.g. Ctrl-C in the Python
+  // module: read before every evaluation and every iteration; once true, no further
+  // evaluation starts and the solve ends as kInterrupted with the last accepted point. An
+  // evaluation already running finishes first (one forward and backward solve at most).
+  const std::atomic<bool>* cancel = nullptr;
 
   // ---- L-BFGS ---------------------------------------------------------------------------------
   // Number of (s, y) pairs kept. Each costs two vectors and two dot products per iteration,

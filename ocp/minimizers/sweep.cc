@@ -146,8 +146,14 @@ void MinimizeSweep(const MinimizerOptions& options, Objective* objective, Eigen:
     int trials = 0, failures = 0, halvings = 0;
     bool accepted = false, accelerated = false;
     // Checked before every trial: a trial cut off by the objective's deadline
-    // (Objective::SetDeadline) fails at once, and halving omega after it would not help.
+    // (Objective::SetDeadline) or refused after a cancel request fails at once, and halving
+    // omega after it would not help.
     auto out_of_budget = [&] {
+      if (monitor.Cancelled()) {
+        monitor.Finish(TerminationType::kInterrupted,
+                       "interrupted inside a sweep; the last accepted point is returned");
+        return true;
+      }
       if (!monitor.EvaluationsLeft()) {
         monitor.Finish(TerminationType::kNoConvergence,
                        "max_evaluations " + std::to_string(options.max_evaluations) +

@@ -77,7 +77,7 @@ std::string Join(const std::vector<std::string>& names) {
 // (a spread of at most 8 coefficients, to keep it quick) and the Taylor remainder along a
 // smooth direction, at tight tolerances with restarts (kGradientCheckRtol); then the gradient
 // of the file's own integration against the checked one.
-int RunGradientCheck(const LoadedProblem& p) {
+int RunGradientCheck(const LoadedProblem& p, std::FILE* out, std::FILE* err) {
   const ProblemSpec& s = p.spec;
   const dae::IntegratorOptions& file_integrator = s.solver.options.integrator;
   dae::IntegratorOptions integrator = file_integrator;
@@ -85,7 +85,7 @@ int RunGradientCheck(const LoadedProblem& p) {
   integrator.rtol *= factor;
   integrator.atol *= factor;
   integrator.restart_at_continuous_breakpoints = true;
-  fmt::print("gradient check integrated at rtol {:.2g}, atol {:.2g}, a restart at every node\n",
+  fmt::print(out, "gradient check integrated at rtol {:.2g}, atol {:.2g}, a restart at every node\n",
              integrator.rtol, integrator.atol);
   ocp::OcpObjective objective(p.problem, integrator);
   ocp::GradientCheckOptions gc;
@@ -99,10 +99,10 @@ int RunGradientCheck(const LoadedProblem& p) {
   const Eigen::VectorXd c = p.problem.InitialCoefficients();
   const ocp::GradientCheckReport report = ocp::CheckGradient(&objective, c, gc);
   if (!report.ok) {
-    fmt::print(stderr, "error: {}: gradient check: {}\n", s.file, report.error);
+    fmt::print(err, "error: {}: gradient check: {}\n", s.file, report.error);
     return kExitNumericalFailure;
   }
-  fmt::print("{}", report.log);
+  fmt::print(out, "{}", report.log);
 
   double largest = report.gradient.lpNorm<Eigen::Infinity>();
   for (int k : report.components) largest = std::max(largest, std::abs(report.fd_gradient[k]));
@@ -111,16 +111,16 @@ int RunGradientCheck(const LoadedProblem& p) {
   const bool slope_ok = std::abs(report.taylor_slope - 2.0) <= kTaylorSlopeTolerance;
   const bool gradient_ok = (stationary || report.max_relative_error <= kGradientTolerance) && slope_ok;
   if (stationary) {
-    fmt::print("gradient check at the initial guess: the gradient vanishes (max |dJ/dc| and its "
+    fmt::print(out, "gradient check at the initial guess: the gradient vanishes (max |dJ/dc| and its "
                "differences {:.2g} <= {:.2g}), Taylor slope {:.3f} ({})\n",
                largest, vanishing, report.taylor_slope, gradient_ok ? "ok" : "FAILED");
   } else {
-    fmt::print("gradient check at the initial guess: max relative error {:.2g}, Taylor slope "
+    fmt::print(out, "gradient check at the initial guess: max relative error {:.2g}, Taylor slope "
                "{:.3f} ({})\n", report.max_relative_error, report.taylor_slope,
                gradient_ok ? "ok" : "FAILED");
   }
   if (!gradient_ok) {
-    fmt::print(stderr, "error: {}: the adjoint gradient disagrees with finite differences "
+    fmt::print(err, "error: {}: the adjoint gradient disagrees with finite differences "
                        "(max relative error {:.2g}, Taylor slope {:.3f})\n",
                s.file, report.max_relative_error, report.taylor_slope);
     return kExitNumericalFailure;
@@ -132,19 +132,19 @@ int RunGradientCheck(const LoadedProblem& p) {
   Eigen::VectorXd gradient;
   std::string error;
   if (!file_objective.Evaluate(c, &cost, &gradient, &error)) {
-    fmt::print(stderr, "error: {}: gradient at the file's tolerances: {}\n", s.file, error);
+    fmt::print(err, "error: {}: gradient at the file's tolerances: {}\n", s.file, error);
     return kExitNumericalFailure;
   }
   const double difference = (gradient - report.gradient).lpNorm<Eigen::Infinity>() /
                             std::max(largest, vanishing);
   const bool file_ok = difference <= kGradientTolerance;
-  fmt::print("the file's integration (rtol {:.2g}, {}) gives it within {:.2g} ({})\n",
+  fmt::print(out, "the file's integration (rtol {:.2g}, {}) gives it within {:.2g} ({})\n",
              file_integrator.rtol,
              file_integrator.restart_at_continuous_breakpoints ? "restarts at the nodes"
                                                                : "across continuous nodes",
              difference, file_ok ? "ok" : "FAILED");
   if (!file_ok) {
-    fmt::print(stderr, "error: {}: the gradient at the file's tolerances is {:.2g} off the "
+    fmt::print(err, "error: {}: the gradient at the file's tolerances is {:.2g} off the "
                        "checked one; tighten solver.integrator.rtol\n", s.file, difference);
     return kExitNumericalFailure;
   }
@@ -155,22 +155,26 @@ int RunGradientCheck(const LoadedProblem& p) {
 
 int RunCheck(const RunOptions& options) {
   if (IsDesignFile(options.file)) return RunDesignCheck(options);
-  const LoadedProblem p = LoadProblem(options.file, options.overrides);
+  return CheckLoaded(LoadProblem(options.file, options.overrides), options.gradient, stdout,
+                     stderr);
+}
+
+int CheckLoaded(const LoadedProblem& p, bool gradient, std::FILE* out, std::FILE* err) {
   const ProblemSpec& s = p.spec;
   const dae::DescriptorModel& model = *p.model;
-  fmt::print("problem {} ({})\n", s.name, s.file);
-  if (!s.description.empty()) fmt::print("  {}\n", s.description);
-  for (const std::string& o : p.overrides) fmt::print("  --set {}\n", o);
+  fmt::print(out, "problem {} ({})\n", s.name, s.file);
+  if (!s.description.empty()) fmt::print(out, "  {}\n", s.description);
+  for (const std::string& o : p.overrides) fmt::print(out, "  --set {}\n", o);
 
-  fmt::print("bodies ({}):\n", s.bodies.size());
+  fmt::print(out, "bodies ({}):\n", s.bodies.size());
   for (const BodySpec& b : s.bodies) {
-    fmt::print("  {:<12} mass {:<10.6g} inertia {:<10.6g} q0 = ({:.6g}, {:.6g}, {:.6g})  "
+    fmt::print(out, "  {:<12} mass {:<10.6g} inertia {:<10.6g} q0 = ({:.6g}, {:.6g}, {:.6g})  "
                "v0 = ({:.6g}, {:.6g}, {:.6g})\n",
                b.name, b.mass, b.inertia, b.position.x(), b.position.y(), b.angle,
                b.velocity.x(), b.velocity.y(), b.angular_velocity);
   }
-  fmt::print("coordinates ({}): {}\n", model.nq(), Join(model.coordinate_names()));
-  fmt::print("constraints ({}, {}):\n", Count(s.joints.size(), "joint"),
+  fmt::print(out, "coordinates ({}): {}\n", model.nq(), Join(model.coordinate_names()));
+  fmt::print(out, "constraints ({}, {}):\n", Count(s.joints.size(), "joint"),
              Count(model.nlambda(), "equation"));
   for (int k = 0; k < model.num_constraints(); ++k) {
     const JointSpec& j = s.joints[k];
@@ -179,18 +183,18 @@ int RunCheck(const RunOptions& options) {
     for (const std::string& suffix : model.constraint(k).multiplier_suffixes()) {
       names.push_back(j.name + "." + suffix);
     }
-    fmt::print("  {:<12} {:<14} {:<20} multipliers {}\n", j.name, JointTypeName(j.type), between,
+    fmt::print(out, "  {:<12} {:<14} {:<20} multipliers {}\n", j.name, JointTypeName(j.type), between,
                Join(names));
   }
   if (!s.forces.empty()) {
-    fmt::print("force elements ({}):\n", s.forces.size());
+    fmt::print(out, "force elements ({}):\n", s.forces.size());
     for (const ForceSpec& f : s.forces) {
-      fmt::print("  {:<12} {:<14} {} - {}\n", f.name, ForceTypeName(f.type), f.body, f.other);
+      fmt::print(out, "  {:<12} {:<14} {} - {}\n", f.name, ForceTypeName(f.type), f.body, f.other);
     }
   }
-  fmt::print("inputs ({}):\n", s.inputs.size());
+  fmt::print(out, "inputs ({}):\n", s.inputs.size());
   for (const InputSpec& in : s.inputs) {
-    fmt::print("  {:<12} {:<8} on {}{}\n", in.name, InputKindName(in.kind), in.body,
+    fmt::print(out, "  {:<12} {:<8} on {}{}\n", in.name, InputKindName(in.kind), in.body,
                in.reaction_body.empty() ? "" : ", reaction on " + in.reaction_body);
   }
 
@@ -209,15 +213,15 @@ int RunCheck(const RunOptions& options) {
     smallest = sv[sv.size() - 1];
     for (Eigen::Index i = 0; i < sv.size(); ++i) rank += sv[i] > 1e-10 * std::max(1.0, largest);
   }
-  fmt::print("degrees of freedom: {} coordinates - {} independent constraints = {}\n", model.nq(),
+  fmt::print(out, "degrees of freedom: {} coordinates - {} independent constraints = {}\n", model.nq(),
              rank, model.nq() - rank);
-  fmt::print("constraint Jacobian at q0: rank {} of {} ({}), singular values {:.4g} .. {:.4g}\n",
+  fmt::print(out, "constraint Jacobian at q0: rank {} of {} ({}), singular values {:.4g} .. {:.4g}\n",
              rank, jac.rows(), rank == jac.rows() ? "full row rank" : "RANK DEFICIENT", smallest,
              largest);
 
   // Initial-state consistency: residuals as given, then the projection.
   Eigen::VectorXd phi_dot = jac * v0;
-  fmt::print("initial state as given: |Phi(q0)| = {:.3g}, |Phi_q v0| = {:.3g}\n",
+  fmt::print(out, "initial state as given: |Phi(q0)| = {:.3g}, |Phi_q v0| = {:.3g}\n",
              data.phi.size() ? data.phi.cwiseAbs().maxCoeff() : 0.0,
              phi_dot.size() ? phi_dot.cwiseAbs().maxCoeff() : 0.0);
   const auto guess = InitialGuessControl(p);
@@ -231,7 +235,7 @@ int RunCheck(const RunOptions& options) {
   Eigen::Index iq = 0, iv = 0;
   const double dq = (x0.q - p.problem.InitialPositions()).cwiseAbs().maxCoeff(&iq);
   const double dv = (x0.v - p.problem.InitialVelocities()).cwiseAbs().maxCoeff(&iv);
-  fmt::print("made consistent (held: {}): largest change {} by {:.3g}, {} by {:.3g}\n",
+  fmt::print(out, "made consistent (held: {}): largest change {} by {:.3g}, {} by {:.3g}\n",
              s.initial_state.hold.empty() ? "none" : Join(s.initial_state.hold), qn[iq], dq,
              vn[iv], dv);
   const std::vector<std::string> ln = model.multiplier_names();
@@ -239,7 +243,7 @@ int RunCheck(const RunOptions& options) {
   for (Eigen::Index i = 0; i < x0.lambda.size(); ++i) {
     lambdas += fmt::format("{}{} = {:.6g}", i ? ", " : "", ln[i], x0.lambda[i]);
   }
-  fmt::print("multipliers at t0: {}\n", lambdas.empty() ? "none" : lambdas);
+  fmt::print(out, "multipliers at t0: {}\n", lambdas.empty() ? "none" : lambdas);
 
   // Analytic Jacobians against differences, at the consistent initial state.
   Eigen::VectorXd u_t0;
@@ -248,28 +252,28 @@ int RunCheck(const RunOptions& options) {
       dae::CheckModelDerivatives(model, x0.q, x0.v, x0.lambda, u_t0);
   const dae::BlockCheck* worst = check.worst();
   const bool derivatives_ok = check.max_error <= kDerivativeTolerance;
-  fmt::print("derivative check at t0: max relative error {:.2g}{} ({})\n", check.max_error,
+  fmt::print(out, "derivative check at t0: max relative error {:.2g}{} ({})\n", check.max_error,
              worst ? fmt::format(" in {}[{}, {}]", worst->block, worst->row_name, worst->col_name)
                    : "",
              derivatives_ok ? "ok" : "FAILED");
-  if (!derivatives_ok) fmt::print("{}", check.log);
+  if (!derivatives_ok) fmt::print(out, "{}", check.log);
 
   const ocp::ControlParameterization par = p.problem.MakeParameterization();
-  fmt::print("control: {}, {} intervals on [{}, {}], {} coefficients\n",
+  fmt::print(out, "control: {}, {} intervals on [{}, {}], {} coefficients\n",
              ocp::ControlKindName(par.kind()), par.intervals(), FormatNumber(s.t0),
              FormatNumber(s.tf), par.num_parameters());
-  fmt::print("cost terms: {} running, {} terminal\n", s.running_cost.size(),
+  fmt::print(out, "cost terms: {} running, {} terminal\n", s.running_cost.size(),
              s.terminal_cost.size());
   if (!derivatives_ok) {
-    fmt::print(stderr, "error: {}: the model's analytic derivatives disagree with differences "
+    fmt::print(err, "error: {}: the model's analytic derivatives disagree with differences "
                        "(max relative error {:.2g})\n", s.file, check.max_error);
     return kExitNumericalFailure;
   }
-  if (options.gradient) {
-    const int status = RunGradientCheck(p);
+  if (gradient) {
+    const int status = RunGradientCheck(p, out, err);
     if (status != kExitOk) return status;
   }
-  fmt::print("check: ok\n");
+  fmt::print(out, "check: ok\n");
   return kExitOk;
 }
 

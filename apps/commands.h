@@ -3,6 +3,7 @@
 //   common::InputError and reported by main as one line).
 #pragma once
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,11 @@ struct RunOptions {
 };
 
 int RunCheck(const RunOptions& options);
+struct LoadedProblem;
+// dmoc check on a loaded problem file (not a design file): the report on out, the error lines
+// of a failed check on err; the exit code (kExitOk, kExitNumericalFailure). Throws
+// common::InputError for an initial state that cannot be made consistent.
+int CheckLoaded(const LoadedProblem& p, bool gradient, std::FILE* out, std::FILE* err);
 int RunSimulate(const RunOptions& options);
 int RunSolve(const RunOptions& options);
 int RunReference(const RunOptions& options);

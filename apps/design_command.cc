@@ -4,14 +4,16 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
+#include <sstream>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "apps/commands.h"
 #include "apps/design_file.h"
+#include "apps/design_core.h"
 #include "apps/design_plots.h"
+#include "apps/outputs.h"
 #include "common/input_error.h"
 #include "optim/constrained_minimizer.h"
 #include "design/design_nlp.h"
@@ -55,9 +57,10 @@ nlohmann::json SummaryJson(const design::DesignProblem& p, const optim::Minimize
   return j;
 }
 
-void WriteAnalyses(const std::string& path, const design::DesignProblem& p,
-                   const design::DesignEvaluation& e) {
-  std::ofstream out(path);
+}  // namespace
+
+std::string AnalysesCsv(const design::DesignProblem& p, const design::DesignEvaluation& e) {
+  std::ostringstream out;
   const auto& m = e.data();
   std::vector<std::string> header{"alpha"};
   for (const auto& n : design::CoordinateNames(m)) header.push_back(n);
@@ -88,7 +91,10 @@ void WriteAnalyses(const std::string& path, const design::DesignProblem& p,
     for (const auto& g : grid_values) out << fmt::format(",{:.17g}", g[j]);
     out << "\n";
   }
+  return out.str();
 }
+
+namespace {
 
 // Largest |adjoint - central difference| over the design variables, relative to the gradient's
 // size but at least 1e-3 max(1, |psi|), above the differences' rounding noise (a gradient that
@@ -119,15 +125,20 @@ double GradientError(const design::DesignProblem& p, design::DesignEvaluation* e
 }  // namespace
 
 int RunDesignCheck(const RunOptions& options) {
-  const design::DesignProblem p = ReadDesignFile(options.file, options.overrides);
+  return DesignCheck(ReadDesignFile(options.file, options.overrides), options.file,
+                     options.gradient, stdout);
+}
+
+int DesignCheck(const design::DesignProblem& p, const std::string& file, bool gradient,
+                std::FILE* out) {
   design::DesignEvaluation e(p.mechanism, p.grid, p.start, p.analysis);
   const auto& m = e.data();
-  fmt::print("design {} ({}): {} bodies, {} joints, {} drivers, {} points\n", p.id, options.file,
+  fmt::print(out, "design {} ({}): {} bodies, {} joints, {} drivers, {} points\n", p.id, file,
              m.bodies.size(), m.joints.size(), m.drivers.size(), m.points.size());
   for (int k = 0; k < p.num_variables(); ++k)
-    fmt::print("  {:<8} start {:<12.8g} bounds [{:g}, {:g}]\n", p.variable_names[k], p.start[k],
+    fmt::print(out, "  {:<8} start {:<12.8g} bounds [{:g}, {:g}]\n", p.variable_names[k], p.start[k],
                p.lower[k], p.upper[k]);
-  fmt::print("input grid: {} points from {:.6g}, {} ({}), alpha' = {:g}\n", p.grid.alphas.size(),
+  fmt::print(out, "input grid: {} points from {:.6g}, {} ({}), alpha' = {:g}\n", p.grid.alphas.size(),
              p.grid.alphas.front(), p.grid.periodic ? "periodic" : "end points included",
              p.grid.periodic ? "periodic trapezoid" : "trapezoid", p.grid.rates.alpha_rate);
   std::vector<std::pair<const design::Functional*, std::string>> all{{&p.cost, "cost"}};
@@ -139,7 +150,7 @@ int RunDesignCheck(const RunOptions& options) {
     const double value = grid ? e.PointValues(*f).maxCoeff() : e.Value(*f);
     std::string line = fmt::format("  {:<20} {:<5} {} {:.10g}", f->name(), role,
                                    grid ? "max over the grid" : "value", value);
-    if (options.gradient) {
+    if (gradient) {
       double error = 0.0;
       if (grid) {
         for (int j = 0; j < static_cast<int>(p.grid.alphas.size()); ++j)
@@ -150,15 +161,62 @@ int RunDesignCheck(const RunOptions& options) {
       worst = std::max(worst, error);
       line += fmt::format("   adjoint vs central differences {:.2g}", error);
     }
-    fmt::print("{}\n", line);
+    fmt::print(out, "{}\n", line);
   }
-  if (options.gradient) {
+  if (gradient) {
     constexpr double kTolerance = 1e-5;
-    fmt::print("gradient check: largest relative difference {:.2g} ({} {:g})\n", worst,
+    fmt::print(out, "gradient check: largest relative difference {:.2g} ({} {:g})\n", worst,
                worst <= kTolerance ? "within" : "above", kTolerance);
     if (worst > kTolerance) return kExitNumericalFailure;
   }
   return kExitOk;
+}
+
+DesignOutcome SolveDesign(const design::DesignProblem& p, const std::string& file,
+                          const std::string& method, int max_iterations) {
+  optim::MinimizerOptions o;
+  if (method == "ipopt") {
+    if (!optim::HaveIpopt())
+      throw common::InputError("--method ipopt", "dmoc was built without IPOPT");
+    o.method = optim::MinimizerMethod::kIpopt;
+  } else if (method != "gradient_projection") {
+    throw common::InputError("--method " + method, "expected gradient_projection or ipopt");
+  }
+  o.scale = p.scale;
+  o.max_iterations = max_iterations;
+  design::MechanismDesignNlp nlp(p);
+  DesignOutcome out;
+  out.summary = optim::Minimize(&nlp, o);
+  const optim::MinimizerSummary& s = out.summary;
+  if (s.b.size() != p.num_variables() ||
+      (s.constraint_values.size() == 0 && !nlp.constraints().empty())) {
+    out.error = s.stop_reason;
+    return out;
+  }
+  const design::DesignEvaluation final_design(p.mechanism, p.grid, s.b, p.analysis,
+                                              nlp.last() ? nlp.last()->analysis().points[0].q
+                                                         : Eigen::VectorXd());
+  out.json = SummaryJson(p, s, nlp, file);
+  out.analyses_csv = AnalysesCsv(p, final_design);
+  out.q0 = final_design.analysis().points[0].q;
+  out.ok = true;
+  return out;
+}
+
+std::vector<std::string> WriteDesignOutputs(const std::string& dir, const design::DesignProblem& p,
+                                            const DesignFileExtras& extras,
+                                            const DesignOutcome& outcome, bool plot,
+                                            ImageFormat format) {
+  std::filesystem::create_directories(dir);
+  WriteFileAtomically(dir + "/summary.json", outcome.json.dump(2) + "\n");
+  WriteFileAtomically(dir + "/analyses.csv", outcome.analyses_csv);
+  std::vector<std::string> files{dir + "/summary.json", dir + "/analyses.csv"};
+  if (plot) {
+    for (const std::string& f :
+         WriteDesignPlots(dir, p, extras, outcome.summary.b, outcome.q0, format))
+      files.push_back(f);
+  }
+  return files;
 }
 
 int RunDesign(const DesignRunOptions& options) {
@@ -167,34 +225,15 @@ int RunDesign(const DesignRunOptions& options) {
       options.format.empty() ? ImageFormat::kPng : ParseImageFormat(options.format);
   DesignFileExtras extras;
   const design::DesignProblem p = ReadDesignFile(options.file, options.overrides, &extras);
-  optim::MinimizerOptions o;
-  if (options.method == "ipopt") {
-    if (!optim::HaveIpopt())
-      throw common::InputError("--method ipopt", "dmoc was built without IPOPT");
-    o.method = optim::MinimizerMethod::kIpopt;
-  } else if (options.method != "gradient_projection") {
-    throw common::InputError("--method " + options.method,
-                             "expected gradient_projection or ipopt");
-  }
-  o.scale = p.scale;
-  o.max_iterations = options.max_iterations;
-  design::MechanismDesignNlp nlp(p);
-  const optim::MinimizerSummary s = optim::Minimize(&nlp, o);
-  if (s.b.size() != p.num_variables() ||
-      (s.constraint_values.size() == 0 && !nlp.constraints().empty())) {
-    fmt::print(stderr, "error: {}: {}\n", options.file, s.stop_reason);
+  const DesignOutcome outcome = SolveDesign(p, options.file, options.method, options.max_iterations);
+  const optim::MinimizerSummary& s = outcome.summary;
+  if (!outcome.ok) {
+    fmt::print(stderr, "error: {}: {}\n", options.file, outcome.error);
     return kExitNumericalFailure;
   }
   const std::string dir = options.out.empty() ? "out/" + p.id : options.out;
-  std::filesystem::create_directories(dir);
-  const design::DesignEvaluation final_design(p.mechanism, p.grid, s.b, p.analysis,
-                                              nlp.last() ? nlp.last()->analysis().points[0].q
-                                                         : Eigen::VectorXd());
-  std::ofstream(dir + "/summary.json") << SummaryJson(p, s, nlp, options.file).dump(2) << "\n";
-  WriteAnalyses(dir + "/analyses.csv", p, final_design);
-  std::vector<std::string> figures;
-  if (options.plot)
-    figures = WriteDesignPlots(dir, p, extras, s.b, final_design.analysis().points[0].q, format);
+  const std::vector<std::string> files =
+      WriteDesignOutputs(dir, p, extras, outcome, options.plot, format);
   if (!options.quiet) {
     fmt::print("{}: {} ({}) after {} iterations, {} analyses, {} adjoint solves, {:.2f} s\n",
                p.id, s.stop_reason, s.method, s.iterations, s.analyses, s.adjoint_solves,
@@ -206,8 +245,7 @@ int RunDesign(const DesignRunOptions& options) {
     fmt::print("  design:{}\n", b);
     for (const auto& a : s.active)
       fmt::print("  active {} = {:.3g}, multiplier {:.6g}\n", a.name, a.value, a.multiplier);
-    fmt::print("  wrote {}/summary.json\n  wrote {}/analyses.csv\n", dir, dir);
-    for (const auto& figure : figures) fmt::print("  wrote {}\n", figure);
+    for (const auto& f : files) fmt::print("  wrote {}\n", f);
   }
   if (!s.converged) {
     fmt::print(stderr, "error: {}: the optimiser did not converge ({})\n", options.file,

@@ -5,6 +5,7 @@
 #include "apps/loaded_problem.h"
 #include "apps/outputs.h"
 #include "apps/run_outputs.h"
+#include "apps/simulate_core.h"
 
 namespace apps {
 
@@ -15,27 +16,13 @@ int RunSimulate(const RunOptions& options) {
   // Its own default directory: a simulation never overwrites the solve's outputs.
   const std::string dir = OutputDirectory(options.out, p, "-simulate");
   PrepareOutputDirectory(dir);
-  // --controls: a CSV, interpolated linearly, or a solve's summary.json, whose coefficients
-  // replay that solve's control exactly (the cubic spline's samples do not determine it).
-  const auto control =
-      options.controls.empty() ? InitialGuessControl(p)
-      : IsJsonPath(options.controls)
-          ? CoefficientControl(p, CoefficientsFromSummary(p, options.controls))
-          : TabulatedControlFromCsv(p, options.controls);
+  const auto control = ControlsFromPath(p, options.controls);
   const SimulationResult sim = Simulate(p, *control);
   if (!sim.ok) {
     fmt::print(stderr, "error: {}: integration failed: {}\n", p.spec.file, sim.message);
     return kExitNumericalFailure;
   }
-  RunInfo info;
-  info.command = "simulate";
-  info.converged = true;
-  info.stop_reason = "SIMULATION";
-  info.message = options.controls.empty() ? "forward simulation with the initial guess"
-                                          : "forward simulation with the controls of " +
-                                                options.controls;
-  info.forward_solves = 1;
-  info.wall_seconds = sim.wall_seconds;
+  const RunInfo info = SimulationInfo(sim, options.controls);
   const std::vector<std::string> files = WriteRunOutputs(dir, p, sim, info, figures);
   fmt::print("{}: simulated [{}, {}] in {:.3f} s ({} steps): J = {:.10g} (running {:.6g}, "
              "terminal {:.6g}), max constraint violation {:.2g}\n",

@@ -14,12 +14,18 @@
 namespace apps {
 
 SolveOutcome SolveLoaded(const LoadedProblem& p, bool log, ocp::ThreadBudget* threads,
-                         const Eigen::VectorXd& initial) {
+                         const Eigen::VectorXd& initial, const SolveHooks& hooks) {
   const auto start = std::chrono::steady_clock::now();
   SolveOutcome out;
   ocp::SolverOptions options = p.spec.solver.options;
   options.thread_budget = threads;
-  if (log) options.iteration_callback = ocp::PrintIterationLine;
+  options.cancel = hooks.cancel;
+  if (log || hooks.on_iteration) {
+    options.iteration_callback = [log, &hooks](const ocp::IterationRecord& r) {
+      if (log) ocp::PrintIterationLine(r);
+      if (hooks.on_iteration) hooks.on_iteration(r);
+    };
+  }
   // An initial state the constraints cannot absorb within initial_state.max_correction is the
   // file's fault (exit 2, like simulate), not an optimiser failure: check it before iterating.
   const Eigen::VectorXd start_c = initial.size() ? initial : p.problem.InitialCoefficients();
@@ -53,6 +59,12 @@ SolveOutcome SolveLoaded(const LoadedProblem& p, bool log, ocp::ThreadBudget* th
   info.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   info.threads = threads ? threads->capacity() : 1;
+  out.history = summary.iterations;
+  if (summary.termination_type == ocp::TerminationType::kInterrupted) {
+    out.interrupted = true;
+    out.error = "interrupted: " + summary.message;
+    return out;
+  }
   // A time limit that expired inside the first evaluation leaves no accepted point, but the
   // final solve of ocp::Solve (run after the limit is lifted) has simulated the initial guess:
   // those are the outputs, marked not converged (TIME_LIMIT). Any other failure there leaves

@@ -31,6 +31,7 @@ if(DMOC_SANITIZE)
   add_link_options(-fsanitize=${DMOC_SANITIZE})
 endif()
 option(DMOC_BUILD_BENCH "Build bench/ (benchmarks and the IPOPT baseline)" ON)
+option(DMOC_PYTHON "Build the Python module dmoc (python/) when pybind11 and numpy are found" ON)
 
 # Fuzzing (tests/fuzz, scripts/fuzz): every library built with AddressSanitizer,
 # UndefinedBehaviorSanitizer (aborting on the first report) and libFuzzer's coverage
@@ -57,6 +58,24 @@ enable_testing()
 set(_dirs common optim dae ocp design testing problems apps)
 if(DMOC_BUILD_BENCH)
   list(APPEND _dirs bench)
+endif()
+# The Python module: Debian's interpreter (/usr/bin/python3, whose dist-packages hold Debian's
+# numpy and pytest; a pyenv shim earlier on PATH has neither), its headers, numpy, pybind11.
+# Not in sanitizer or fuzz builds, whose libraries an unsanitized interpreter cannot load.
+if(DMOC_PYTHON AND NOT DMOC_SANITIZE AND NOT DMOC_FUZZ)
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
+  if(Python3_FOUND AND Python3_NumPy_FOUND)
+    find_package(pybind11 CONFIG)
+  endif()
+  if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND)
+    list(APPEND _dirs python)
+  else()
+    message(STATUS "dmoc: the Python module is not built (needs python3-dev, python3-numpy, "
+                   "pybind11-dev: scripts/packages)")
+  endif()
 endif()
 foreach(dir ${_dirs})
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)

@@ -167,7 +167,8 @@ Result Reference(const Problem& self, bool verbose) {
   });
 }
 
-int Batch(const std::string& manifest, int jobs, const std::string& out, bool verbose) {
+int Batch(const std::string& manifest, int jobs, const std::string& out, const std::string& shard,
+          bool verbose) {
   return Guarded(manifest, [&]() {
     if (jobs < 1) throw common::InputError("jobs", "must be at least 1, got " + std::to_string(jobs));
     apps::BatchOptions options;
@@ -175,6 +176,7 @@ int Batch(const std::string& manifest, int jobs, const std::string& out, bool ve
     options.jobs = jobs;
     options.out = out;
     options.quiet = !verbose;
+    options.shard = shard;
     py::gil_scoped_release release;  // not interruptible: a batch is resumed by running it again
     return apps::RunBatch(options);
   });
@@ -249,6 +251,7 @@ PYBIND11_MODULE(_dmoc, m) {
   m.def("_load", &Load, py::arg("file"), py::arg("overrides"),
         "Reads FILE with the --set assignments OVERRIDES (PATH=VALUE strings): a Problem, or a "
         "DesignProblem for a design file; see dmoc.load.");
-  m.def("_batch", &Batch, py::arg("manifest"), py::arg("jobs"), py::arg("out"),
-        py::arg("verbose"), "dmoc batch MANIFEST --jobs JOBS --out OUT; the exit code.");
+  m.def("_batch", &Batch, py::arg("manifest"), py::arg("jobs"), py::arg("out"), py::arg("shard"),
+        py::arg("verbose"),
+        "dmoc batch MANIFEST --jobs JOBS --out OUT [--shard SHARD]; the exit code.");
 }

@@ -59,9 +59,10 @@ def load(file, set=None):
     return _load(_os.fspath(file), _assignments(set))
 
 
-def batch(manifest, jobs=1, out=None, verbose=False):
+def batch(manifest, jobs=1, out=None, shard=None, verbose=False):
     """Runs `dmoc batch MANIFEST --jobs JOBS --out OUT` and returns results.csv's rows.
 
+    shard: "i/n" runs only shard i of n, as `--shard i/n` (docs/batches.md).
     Each row is a dict keyed by results.csv's header (status, J, ... as strings); a failed job
     is a row with its status, not an exception. The batch resumes like the command line's: a
     re-run on the same `out` skips the jobs already done. It releases the GIL but cannot be
@@ -71,6 +72,6 @@ def batch(manifest, jobs=1, out=None, verbose=False):
     if out is None:
         raise TypeError("batch() needs out=DIR, the directory of results.csv and the jobs")
     out = _os.fspath(out)
-    _batch(_os.fspath(manifest), int(jobs), out, bool(verbose))
+    _batch(_os.fspath(manifest), int(jobs), out, "" if shard is None else str(shard), bool(verbose))
     with open(_os.path.join(out, "results.csv"), newline="") as f:
         return list(_csv.DictReader(f))

@@ -113,3 +113,8 @@ def test_batch_runs_the_command_lines_batch(tmp_path):
         assert float(row["J"]) == solo.J  # results.csv writes the shortest exact text
     # A re-run skips the finished jobs and lists the same rows.
     assert dmoc.batch(str(manifest), jobs=1, out=str(tmp_path / "batch")) == rows
+    # Two shards run the two jobs between them, with the same J.
+    shards = [dmoc.batch(str(manifest), out=str(tmp_path / f"shard{i}"), shard=f"{i}/2")
+              for i in range(2)]
+    by_job = {row["job"]: row["J"] for shard in shards for row in shard}
+    assert by_job == {row["job"]: row["J"] for row in rows}

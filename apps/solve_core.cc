@@ -14,15 +14,21 @@
 namespace apps {
 
 SolveOutcome SolveLoaded(const LoadedProblem& p, bool log, ocp::ThreadBudget* threads,
-                         const Eigen::VectorXd& initial) {
+                         const Eigen::VectorXd& initial, const SolveHooks& hooks) {
   const auto start = std::chrono::steady_clock::now();
   SolveOutcome out;
   ocp::SolverOptions options = p.spec.solver.options;
   options.thread_budget = threads;
+  options.cancel = hooks.cancel;
   if (log && options.transcription == ocp::Transcription::kCollocation) {
     options.log_to_stdout = true;  // IPOPT's own columns (inf_pr, inf_du, mu, alpha)
-  } else if (log) {
-    options.iteration_callback = ocp::PrintIterationLine;
+  }
+  const bool print_lines = log && options.transcription != ocp::Transcription::kCollocation;
+  if (print_lines || hooks.on_iteration) {
+    options.iteration_callback = [print_lines, &hooks](const ocp::IterationRecord& r) {
+      if (print_lines) ocp::PrintIterationLine(r);
+      if (hooks.on_iteration) hooks.on_iteration(r);
+    };
   }
   // An initial state the constraints cannot absorb within initial_state.max_correction is the
   // file's fault (exit 2, like simulate), not an optimiser failure: check it before iterating.
@@ -58,6 +64,12 @@ SolveOutcome SolveLoaded(const LoadedProblem& p, bool log, ocp::ThreadBudget* th
   info.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   info.threads = threads ? threads->capacity() : 1;
+  out.history = summary.iterations;
+  if (summary.termination_type == ocp::TerminationType::kInterrupted) {
+    out.interrupted = true;
+    out.error = "interrupted: " + summary.message;
+    return out;
+  }
   // A time limit that expired inside the first evaluation leaves no accepted point, but the
   // final solve of ocp::Solve (run after the limit is lifted) has simulated the initial guess:
   // those are the outputs, marked not converged (TIME_LIMIT). Any other failure there leaves

@@ -1,6 +1,7 @@
 // dmoc check FILE: what the file builds, and whether it is sound, before anything is solved.
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
@@ -9,11 +10,13 @@
 #include "apps/design_file.h"
 #include "apps/loaded_problem.h"
 #include "apps/model_builder.h"
+#include "apps/problem_family.h"
 #include "apps/spec_node.h"
 #include "dae/derivative_checker.h"
 #include "ocp/problem/control_parameterization.h"
 #include "ocp/objective/gradient_check.h"
 #include "ocp/objective/ocp_objective.h"
+#include "ocp/objective/parametric_objective.h"
 
 namespace apps {
 namespace {
@@ -87,17 +90,30 @@ int RunGradientCheck(const LoadedProblem& p) {
   integrator.restart_at_continuous_breakpoints = true;
   fmt::print("gradient check integrated at rtol {:.2g}, atol {:.2g}, a restart at every node\n",
              integrator.rtol, integrator.atol);
-  ocp::OcpObjective objective(p.problem, integrator);
+  // With design variables or a free final time: z = [c, tf, p] of the family of problems
+  // (docs/free-time-and-codesign.md), its design components all checked.
+  std::unique_ptr<FileProblemFamily> family;
+  if (FileProblemFamily::Needed(s)) family = std::make_unique<FileProblemFamily>(p.tree, s.file, s);
+  auto make_objective = [&](const dae::IntegratorOptions& io) -> std::unique_ptr<ocp::Objective> {
+    if (family)
+      return std::make_unique<ocp::ParametricObjective>(family.get(), family->Space(), s.tf, io);
+    return std::make_unique<ocp::OcpObjective>(p.problem, io);
+  };
+  const std::unique_ptr<ocp::Objective> objective = make_objective(integrator);
   ocp::GradientCheckOptions gc;
   // h = 3e-2 (Richardson keeps the truncation O(h^4)) and a Taylor test over three decades that
   // stops at e = 1e-3, where the remainder is still far above J's noise.
   gc.fd_step = 3e-2;
   gc.taylor_steps = {1.0, 0.3, 0.1, 0.03, 0.01, 0.003, 0.001};
-  const int n = objective.num_parameters();
-  const int checked = std::min(n, 8);
-  for (int k = 0; k < checked; ++k) gc.components.push_back(k * (n - 1) / std::max(1, checked - 1));
-  const Eigen::VectorXd c = p.problem.InitialCoefficients();
-  const ocp::GradientCheckReport report = ocp::CheckGradient(&objective, c, gc);
+  const int n = objective->num_parameters();
+  const int nc = p.problem.MakeParameterization().num_parameters();
+  const int checked = std::min(nc, 8);
+  for (int k = 0; k < checked; ++k) gc.components.push_back(k * (nc - 1) / std::max(1, checked - 1));
+  for (int k = nc; k < n; ++k) gc.components.push_back(k);
+  const Eigen::VectorXd c =
+      family ? static_cast<ocp::ParametricObjective*>(objective.get())->Start()
+             : p.problem.InitialCoefficients();
+  const ocp::GradientCheckReport report = ocp::CheckGradient(objective.get(), c, gc);
   if (!report.ok) {
     fmt::print(stderr, "error: {}: gradient check: {}\n", s.file, report.error);
     return kExitNumericalFailure;
@@ -127,11 +143,11 @@ int RunGradientCheck(const LoadedProblem& p) {
   }
 
   // What the solver gets: the file's tolerances (and node crossings).
-  ocp::OcpObjective file_objective(p.problem, file_integrator);
+  const std::unique_ptr<ocp::Objective> file_objective = make_objective(file_integrator);
   double cost = 0.0;
   Eigen::VectorXd gradient;
   std::string error;
-  if (!file_objective.Evaluate(c, &cost, &gradient, &error)) {
+  if (!file_objective->Evaluate(c, &cost, &gradient, &error)) {
     fmt::print(stderr, "error: {}: gradient at the file's tolerances: {}\n", s.file, error);
     return kExitNumericalFailure;
   }

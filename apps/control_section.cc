@@ -16,10 +16,31 @@
 namespace apps {
 namespace {
 
+// horizon: {t0, tf} or, with a free final time, {t0, tf: free, start, lower, upper}
+// (docs/free-time-and-codesign.md §3): tf is then optimised in [lower, upper] from start.
+void ReadFreeFinalTime(const SpecNode& node, ProblemSpec* spec) {
+  node.ExpectMap({"t0", "tf", "start", "lower", "upper"});
+  spec->free_final_time = true;
+  const SpecNode start = node.Get("start"), lower = node.Get("lower"), upper = node.Get("upper");
+  spec->tf = start.Number();
+  spec->tf_lower = lower.Number();
+  spec->tf_upper = upper.Number();
+  if (!(spec->tf_lower > spec->t0))
+    lower.Fail("must be greater than t0 = " + FormatNumber(spec->t0) + ", got " +
+               FormatNumber(spec->tf_lower));
+  if (!(spec->tf_upper >= spec->tf_lower))
+    upper.Fail("must not be below lower = " + FormatNumber(spec->tf_lower) + ", got " +
+               FormatNumber(spec->tf_upper));
+  if (!(spec->tf >= spec->tf_lower && spec->tf <= spec->tf_upper))
+    start.Fail("must lie in [lower, upper] = [" + FormatNumber(spec->tf_lower) + ", " +
+               FormatNumber(spec->tf_upper) + "], got " + FormatNumber(spec->tf));
+}
+
 void ReadHorizon(const SpecNode& node, ProblemSpec* spec) {
-  node.ExpectMap({"t0", "tf"});
   spec->t0 = node.Number("t0", 0.0);
   const SpecNode tf = node.Get("tf");
+  if (tf.IsScalar() && tf.yaml().Scalar() == "free") return ReadFreeFinalTime(node, spec);
+  node.ExpectMap({"t0", "tf"});
   spec->tf = tf.Number();
   if (!(spec->tf > spec->t0)) {
     tf.Fail("must be greater than t0 = " + FormatNumber(spec->t0) + ", got " +

@@ -10,12 +10,17 @@ namespace {
 
 // One value per name, written as a single number (for all), a list (in the order of the
 // names) or a map name -> value (which must cover every name).
+// *paths: the path each value was read from.
 std::vector<double> PerName(const SpecNode& node, const std::vector<std::string>& names,
-                            bool non_negative) {
+                            bool non_negative, std::vector<std::string>* paths) {
   std::vector<double> out;
-  auto read = [&](const SpecNode& n) { return non_negative ? n.NonNegative() : n.Number(); };
+  auto read = [&](const SpecNode& n) {
+    paths->push_back(n.path());
+    return non_negative ? n.NonNegative() : n.Number();
+  };
   if (node.IsScalar()) {
     out.assign(names.size(), read(node));
+    paths->assign(names.size(), node.path());
   } else if (node.IsSequence()) {
     const std::vector<SpecNode> items = node.Items();
     if (items.size() != names.size()) {
@@ -42,20 +47,28 @@ std::vector<double> PerName(const SpecNode& node, const std::vector<std::string>
   return out;
 }
 
-void ReadCostTerm(const SpecNode& node, bool terminal, const ProblemSpec& spec,
+void ReadCostTerm(const SpecNode& node, bool terminal, ProblemSpec* spec_out,
                   std::vector<CostTermSpec>* out) {
+  const ProblemSpec& spec = *spec_out;
+  ProblemSpec* spec_mut = spec_out;
   CostTermSpec term;
   term.path = node.path();
   const SpecNode type = node.Get("type");
   const std::string t = type.String();
   const std::vector<std::string> running_types = {"control", "reaction", "position", "velocity"};
-  const std::vector<std::string> terminal_types = {"position", "velocity"};
+  const std::vector<std::string> terminal_types = {"position", "velocity", "final_time"};
   const std::vector<std::string>& types = terminal ? terminal_types : running_types;
   bool known = false;
   for (const std::string& k : types) known = known || k == t;
   if (!known) {
     type.Fail("unknown " + std::string(terminal ? "terminal" : "running") + " cost type '" + t +
               "'" + DidYouMean(t, types) + "; known: " + QuotedList(types));
+  }
+  if (t == "final_time") {
+    // h += weight * (tf - t0): not a square, kept apart (ProblemSpec::final_time_weight).
+    node.ExpectMap({"type", "weight"});
+    spec_mut->final_time_weight += node.Has("weight") ? node.Get("weight").NonNegative() : 1.0;
+    return;
   }
   // The key that names what the term squares, and the names it may list.
   std::string key;
@@ -100,10 +113,14 @@ void ReadCostTerm(const SpecNode& node, bool terminal, const ProblemSpec& spec,
     term.names = all;
   }
   if (node.Has("components")) term.components = node.Get("components").Names();
-  term.weights = node.Has("weight") ? PerName(node.Get("weight"), term.names, true)
-                                    : std::vector<double>(term.names.size(), 1.0);
-  term.targets = node.Has("target") ? PerName(node.Get("target"), term.names, false)
-                                    : std::vector<double>(term.names.size(), 0.0);
+  term.weights = node.Has("weight")
+                     ? PerName(node.Get("weight"), term.names, true, &term.weight_paths)
+                     : std::vector<double>(term.names.size(), 1.0);
+  term.targets = node.Has("target")
+                     ? PerName(node.Get("target"), term.names, false, &term.target_paths)
+                     : std::vector<double>(term.names.size(), 0.0);
+  term.weight_paths.resize(term.names.size());
+  term.target_paths.resize(term.names.size());
   out->push_back(term);
 }
 
@@ -111,12 +128,12 @@ void ReadCost(const SpecNode& node, ProblemSpec* spec) {
   node.ExpectMap({"running", "terminal"});
   if (node.Has("running")) {
     for (const SpecNode& item : node.Get("running").Items()) {
-      ReadCostTerm(item, false, *spec, &spec->running_cost);
+      ReadCostTerm(item, false, spec, &spec->running_cost);
     }
   }
   if (node.Has("terminal")) {
     for (const SpecNode& item : node.Get("terminal").Items()) {
-      ReadCostTerm(item, true, *spec, &spec->terminal_cost);
+      ReadCostTerm(item, true, spec, &spec->terminal_cost);
     }
   }
 }

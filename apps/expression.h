@@ -13,6 +13,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -34,10 +35,16 @@ class ExpressionError : public std::runtime_error {
 
 // How names are resolved: Resolve returns false for an unknown name; Names lists the known
 // ones for the "did you mean" hint.
+struct DualExpressionScope;
 struct ExpressionScope {
   std::function<bool(const std::string& name, double* value)> resolve;
   std::function<std::vector<std::string>()> names;
   bool dotted_names = false;  // "P.y" is one name (design files' state quantities)
+  // Parameter sensitivities (docs/free-time-and-codesign.md §2): when both are set, every number
+  // a SpecNode reads in this scope is also evaluated over `dual` and its derivative recorded in
+  // *tangents under the node's dotted path.
+  const DualExpressionScope* dual = nullptr;
+  std::map<std::string, double>* tangents = nullptr;
 };
 
 // The same over dual numbers: names resolve to values with derivatives (design files

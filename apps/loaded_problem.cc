@@ -115,7 +115,7 @@ void CheckNoOverflow(const LoadedProblem& p) {
 
 LoadedProblem LoadProblem(const std::string& file, const std::vector<std::string>& overrides) {
   LoadedProblem p;
-  p.spec = ReadProblemFile(file, overrides);
+  p.spec = ReadProblemFile(file, overrides, &p.tree);
   p.overrides = overrides;
   p.model = std::make_shared<const dae::DescriptorModel>(BuildModel(p.spec));
   p.problem = BuildProblem(p.spec, p.model);
@@ -131,9 +131,11 @@ namespace {
 constexpr int kSplineSamplesPerInterval = 4;  // OutputTimes: the node and 3 points inside
 }  // namespace
 
-std::vector<double> OutputTimes(const LoadedProblem& p) {
-  const std::vector<double> nodes = p.problem.MakeParameterization().nodes();
-  if (p.problem.control.kind != ocp::ControlKind::kCubicSpline) return nodes;
+std::vector<double> OutputTimes(const LoadedProblem& p) { return OutputTimes(p.problem); }
+
+std::vector<double> OutputTimes(const ocp::Problem& problem) {
+  const std::vector<double> nodes = problem.MakeParameterization().nodes();
+  if (problem.control.kind != ocp::ControlKind::kCubicSpline) return nodes;
   std::vector<double> t;
   for (size_t k = 0; k + 1 < nodes.size(); ++k) {
     for (int i = 0; i < kSplineSamplesPerInterval; ++i) {
@@ -151,6 +153,28 @@ std::unique_ptr<ocp::CostControl> InitialGuessControl(const LoadedProblem& p) {
 bool IsJsonPath(const std::string& path) {
   const std::string end = ".json";
   return path.size() >= end.size() && path.compare(path.size() - end.size(), end.size(), end) == 0;
+}
+
+std::vector<std::string> DesignOverridesFromSummary(const std::string& summary) {
+  std::ifstream in(summary);
+  if (!in) throw common::InputError(summary, "cannot be read");
+  const nlohmann::json s = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (s.is_discarded() || !s.is_object()) throw common::InputError(summary, "not valid JSON");
+  auto format = [](double x) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.17g", x);
+    return std::string(text);
+  };
+  std::vector<std::string> out;
+  if (s.contains("tf") && s["tf"].is_number())
+    out.push_back("horizon.start=" + format(s["tf"].get<double>()));
+  if (s.contains("variables") && s["variables"].is_object()) {
+    for (const auto& [name, value] : s["variables"].items()) {
+      if (!value.is_number()) throw common::InputError(summary, "variables." + name + ": not a number");
+      out.push_back("variables." + name + ".start=" + format(value.get<double>()));
+    }
+  }
+  return out;
 }
 
 Eigen::VectorXd CoefficientsFromSummary(const LoadedProblem& p, const std::string& summary) {

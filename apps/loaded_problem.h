@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
+
 #include "apps/problem_spec.h"
 #include "dae/control_function.h"
 #include "dae/descriptor_model.h"
@@ -21,6 +23,9 @@ struct LoadedProblem {
   std::vector<std::string> overrides;  // the --set assignments applied
   std::shared_ptr<const dae::DescriptorModel> model;
   ocp::Problem problem;
+  // The file's resolved tree (overrides applied, repeats expanded): read again at other values
+  // of its design variables and final time (apps/problem_family.h).
+  YAML::Node tree;
 };
 
 // Reads, overrides, parses, builds the model and the problem. Throws common::InputError with the
@@ -32,6 +37,7 @@ LoadedProblem LoadProblem(const std::string& file, const std::vector<std::string
 // also 3 equally spaced points inside each interval (its nodes alone would draw a spline of
 // 20 intervals as 20 straight pieces).
 std::vector<double> OutputTimes(const LoadedProblem& p);
+std::vector<double> OutputTimes(const ocp::Problem& problem);
 
 struct SimulationResult {
   bool ok = false;
@@ -63,6 +69,12 @@ std::unique_ptr<ocp::CostControl> CoefficientControl(const LoadedProblem& p,
 // naming the file when they are missing or the summary's control (kind, intervals, count)
 // differs from the problem's.
 Eigen::VectorXd CoefficientsFromSummary(const LoadedProblem& p, const std::string& summary);
+
+// The final time and design variables a solve of a file with a free tf or `variables:` wrote into
+// its summary.json ("tf", "variables"), as --set overrides of their starts, so that a replay
+// simulates the problem the coefficients belong to (empty when the summary has neither).
+// Throws common::InputError naming the file when it cannot be read.
+std::vector<std::string> DesignOverridesFromSummary(const std::string& summary);
 
 // Whether a --controls path names a summary.json (any *.json) rather than a CSV.
 bool IsJsonPath(const std::string& path);

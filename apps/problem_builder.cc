@@ -1,5 +1,8 @@
 #include "apps/problem_builder.h"
 
+#include <initializer_list>
+#include <set>
+
 #include "apps/model_builder.h"
 #include "apps/suggest.h"
 #include "common/input_error.h"
@@ -10,6 +13,7 @@ namespace {
 struct Selected {
   std::vector<int> indices;
   std::vector<double> weights, targets;
+  std::vector<int> names;  // the term's name each entry comes from
 };
 
 Selected SelectByName(const CostTermSpec& term, const std::vector<std::string>& names) {
@@ -18,6 +22,7 @@ Selected SelectByName(const CostTermSpec& term, const std::vector<std::string>& 
     s.indices.push_back(IndexOf(names, term.names[i]));
     s.weights.push_back(term.weights[i]);
     s.targets.push_back(term.targets[i]);
+    s.names.push_back(static_cast<int>(i));
   }
   return s;
 }
@@ -43,6 +48,7 @@ Selected SelectReactions(const ProblemSpec& spec, const CostTermSpec& term,
       s.indices.push_back(model.constraint_offset(k) + static_cast<int>(m));
       s.weights.push_back(term.weights[i]);
       s.targets.push_back(0.0);
+      s.names.push_back(static_cast<int>(i));
     }
   }
   return s;
@@ -98,6 +104,7 @@ ocp::Problem BuildProblem(const ProblemSpec& spec,
   p.control.initial_coefficients = spec.control.initial_coefficients;
   p.control.lower = spec.control.lower;
   p.control.upper = spec.control.upper;
+  p.final_time_weight = spec.final_time_weight;
 
   for (const CostTermSpec& term : spec.running_cost) {
     ocp::RunningTerm r;
@@ -148,6 +155,165 @@ ocp::Problem BuildProblem(const ProblemSpec& spec,
   }
   WithFile(spec.file, [&]() { p.Validate(); });
   return p;
+}
+
+namespace {
+
+// The derivatives by path, each looked up marked as used (what is left over is a number the
+// tangent does not cover).
+class PathTangents {
+ public:
+  explicit PathTangents(const std::map<std::string, double>& d) : d_(d) {}
+  double operator()(const std::string& path) {
+    used_.insert(path);
+    const auto it = d_.find(path);
+    return it == d_.end() ? 0.0 : it->second;
+  }
+  Eigen::Vector2d Vector(const std::string& path) {
+    return Eigen::Vector2d((*this)(path + ".0"), (*this)(path + ".1"));
+  }
+  // The first path with a nonzero derivative that was not looked up and does not start with
+  // one of `ignored` (numbers that do not enter J), or "".
+  std::string Uncovered(const std::vector<std::string>& ignored) const {
+    for (const auto& [path, value] : d_) {
+      if (value == 0.0 || used_.count(path)) continue;
+      bool skip = false;
+      for (const std::string& prefix : ignored) skip = skip || path.rfind(prefix, 0) == 0;
+      if (!skip) return path;
+    }
+    return "";
+  }
+
+ private:
+  const std::map<std::string, double>& d_;
+  std::set<std::string> used_;
+};
+
+Eigen::VectorXd Stack(std::initializer_list<Eigen::VectorXd> parts) {
+  Eigen::Index n = 0;
+  for (const Eigen::VectorXd& v : parts) n += v.size();
+  Eigen::VectorXd out(n);
+  n = 0;
+  for (const Eigen::VectorXd& v : parts) {
+    out.segment(n, v.size()) = v;
+    n += v.size();
+  }
+  return out;
+}
+
+Eigen::VectorXd Scalar(double x) { return Eigen::VectorXd::Constant(1, x); }
+
+void JointTangents(const ProblemSpec& spec, PathTangents& d, dae::ModelTangent* t) {
+  for (size_t k = 0; k < spec.joints.size(); ++k) {
+    const JointSpec& j = spec.joints[k];
+    switch (j.type) {
+      case JointType::kRevolute:
+        t->constraints[k] = Stack({d.Vector(j.path + ".point"), d.Vector(j.path + ".other_point")});
+        break;
+      case JointType::kTranslational:
+        break;  // no numbers: a moving one is left uncovered
+      case JointType::kLinear: {
+        Eigen::VectorXd dn(j.terms.size() + 1);
+        for (size_t i = 0; i < j.terms.size(); ++i)
+          dn[i] = d(j.path + ".terms." + j.terms[i].coordinate);
+        dn[j.terms.size()] = d(j.path + ".constant");
+        t->constraints[k] = dn;
+        break;
+      }
+    }
+  }
+}
+
+void ForceTangents(const ProblemSpec& spec, PathTangents& d, dae::ModelTangent* t) {
+  for (size_t k = 0; k < spec.forces.size(); ++k) {
+    const ForceSpec& f = spec.forces[k];
+    const Eigen::VectorXd points =
+        Stack({d.Vector(f.path + ".point"), d.Vector(f.path + ".other_point")});
+    switch (f.type) {
+      case ForceType::kSpring:
+        t->forces[k] = Stack({points, Scalar(d(f.path + ".stiffness")),
+                              Scalar(d(f.path + ".rest_length"))});
+        break;
+      case ForceType::kDamper:
+        t->forces[k] = Stack({points, Scalar(d(f.path + ".damping"))});
+        break;
+      case ForceType::kTorsional:
+        t->forces[k] = Stack({Scalar(d(f.path + ".stiffness")), Scalar(d(f.path + ".rest_angle")),
+                              Scalar(d(f.path + ".damping"))});
+        break;
+    }
+  }
+}
+
+template <class Term>
+void CostTangents(const std::vector<CostTermSpec>& specs, const std::vector<Term>& terms,
+                  const std::vector<std::vector<int>>& sources, PathTangents& d,
+                  std::vector<ocp::CostTermTangent>* out) {
+  out->resize(terms.size());
+  for (size_t k = 0; k < terms.size(); ++k) {
+    const std::vector<int>& source = sources[k];
+    ocp::CostTermTangent& t = (*out)[k];
+    t.weights.resize(source.size());
+    t.targets.resize(source.size());
+    for (size_t e = 0; e < source.size(); ++e) {
+      t.weights[e] = d(specs[k].weight_paths[source[e]]);
+      t.targets[e] = d(specs[k].target_paths[source[e]]);
+    }
+  }
+}
+
+}  // namespace
+
+ocp::ProblemTangent BuildProblemTangent(const ProblemSpec& spec, const ocp::Problem& problem,
+                                        const std::map<std::string, double>& tangents,
+                                        const std::string& variable) {
+  PathTangents d(tangents);
+  ocp::ProblemTangent t = ocp::ZeroProblemTangent(problem);
+  for (size_t i = 0; i < spec.bodies.size(); ++i) {
+    const BodySpec& b = spec.bodies[i];
+    t.model.mass_diagonal.segment<2>(3 * i).setConstant(d(b.path + ".mass"));
+    t.model.mass_diagonal[3 * i + 2] = d(b.path + ".inertia");
+    t.q0.segment<2>(3 * i) = d.Vector(b.path + ".position");
+    t.q0[3 * i + 2] = d(b.path + ".angle");
+    t.v0.segment<2>(3 * i) = d.Vector(b.path + ".velocity");
+    t.v0[3 * i + 2] = d(b.path + ".angular_velocity");
+  }
+  t.model.gravity = d.Vector("gravity");
+  JointTangents(spec, d, &t.model);
+  ForceTangents(spec, d, &t.model);
+  std::vector<std::vector<int>> running_sources, terminal_sources;
+  for (const CostTermSpec& term : spec.running_cost) {
+    running_sources.push_back(term.kind == CostKind::kReaction
+                                  ? SelectReactions(spec, term, *problem.model).names
+                                  : SelectByName(term, term.names).names);
+  }
+  for (const CostTermSpec& term : spec.terminal_cost)
+    terminal_sources.push_back(SelectByName(term, term.names).names);
+  CostTangents(spec.running_cost, problem.running_cost, running_sources, d, &t.running);
+  CostTangents(spec.terminal_cost, problem.terminal_cost, terminal_sources, d, &t.terminal);
+  // A translational joint keeps the relative angle the file starts with: a variable that moves
+  // those angles moves the joint.
+  for (const JointSpec& j : spec.joints) {
+    if (j.type != JointType::kTranslational) continue;
+    for (const std::string& body : {j.body, j.other}) {
+      const int i = IndexOf(spec.BodyNames(), body);
+      if (i >= 0 && t.q0[3 * i + 2] != 0.0)
+        throw common::InputError(spec.file + ": " + j.path,
+                                 "variable '" + variable + "' moves the initial angle of '" +
+                                     body + "', which this translational joint keeps; "
+                                     "sensitivities of translational joints are not implemented");
+    }
+  }
+  const std::string uncovered =
+      d.Uncovered({"parameters.", "variables.", "solver.", "control.initial_guess",
+                   "control.intervals", "initial_state.", "reference.", "description", "name"});
+  if (!uncovered.empty())
+    throw common::InputError(spec.file + ": " + uncovered,
+                             "depends on variable '" + variable +
+                                 "', and the sensitivities do not cover this entry (translational "
+                                 "joints, the horizon and the control bounds must not depend on a "
+                                 "design variable)");
+  return t;
 }
 
 }  // namespace apps

@@ -5,6 +5,7 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -145,19 +146,69 @@ YAML::Node LoadYamlFile(const std::string& file) {
   }
 }
 
+namespace {
+
+// variables: name -> {start, lower, upper, scale} (the entry syntax of design files), read in
+// the parameters' scope (before the variables join it).
+void ReadVariables(const SpecNode& node, const ProblemParameters& parameters, ProblemSpec* spec) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const std::vector<std::string> parameter_names = parameters.scope()->names();
+  for (const auto& [name, v] : node.Entries()) {
+    if (!IsValidParameterName(name) || name == "t")
+      v.Fail("'" + name + "' cannot be a variable name (letters, digits and _, not a function "
+             "name, not t)");
+    for (const std::string& p : parameter_names)
+      if (p == name) v.Fail("'" + name + "' is already a parameter");
+    v.ExpectMap({"start", "lower", "upper", "scale"});
+    VariableSpec var;
+    var.name = name;
+    var.path = v.path();
+    var.start = v.Get("start").Number();
+    var.lower = v.Has("lower") ? v.Get("lower").Number(true) : -kInf;
+    var.upper = v.Has("upper") ? v.Get("upper").Number(true) : kInf;
+    var.scale = v.Has("scale") ? v.Get("scale").Positive() : 1.0;
+    if (!(var.lower <= var.upper))
+      v.Fail("lower bound " + FormatNumber(var.lower) + " is above upper bound " +
+             FormatNumber(var.upper));
+    if (!(var.start >= var.lower && var.start <= var.upper))
+      v.Get("start").Fail("must lie in [lower, upper] = [" + FormatNumber(var.lower) + ", " +
+                          FormatNumber(var.upper) + "], got " + FormatNumber(var.start));
+    spec->variables.push_back(var);
+  }
+  if (spec->variables.empty()) node.Fail("declare at least one variable (or leave the key out)");
+}
+
+}  // namespace
+
 ProblemSpec ParseProblem(const YAML::Node& yaml, const std::string& file) {
+  return ParseProblem(yaml, file, ParseOptions());
+}
+
+ProblemSpec ParseProblem(const YAML::Node& yaml, const std::string& file,
+                         const ParseOptions& options) {
   const SpecNode root(yaml, file, "", nullptr);
   if (!root.IsMap()) {
     root.Fail("expected a problem (a map with bodies, joints, ...), got " + root.Describe());
   }
-  root.ExpectMap({"name", "description", "parameters", "gravity", "bodies", "joints", "forces",
-                  "inputs", "initial_state", "horizon", "control", "cost", "constraints", "solver",
-                  "reference"});
+  root.ExpectMap({"name", "description", "parameters", "variables", "gravity", "bodies",
+                  "joints", "forces", "inputs", "initial_state", "horizon", "control", "cost",
+                  "constraints", "solver", "reference"});
   ProblemParameters parameters;
   const ProblemFileTop top(root, parameters);
   ProblemSpec spec;
   spec.file = file;
   if (top.Has("parameters")) parameters.Read(top.At("parameters"));
+  if (top.Has("variables")) {
+    ReadVariables(top.At("variables"), parameters, &spec);
+    std::vector<std::pair<std::string, double>> values;
+    for (size_t k = 0; k < spec.variables.size(); ++k) {
+      const bool given = options.variable_values && k < options.variable_values->size();
+      values.emplace_back(spec.variables[k].name,
+                          given ? (*options.variable_values)[k] : spec.variables[k].start);
+    }
+    parameters.SetVariables(values);
+  }
+  if (!options.tangent_of.empty()) parameters.SeedTangent(options.tangent_of);
   spec.parameters = parameters.EvaluateAll();
   spec.name = top.Has("name") ? ProblemName(top.At("name")) : Stem(file);
   if (top.Has("description")) spec.description = top.At("description").String();
@@ -170,11 +221,24 @@ ProblemSpec ParseProblem(const YAML::Node& yaml, const std::string& file) {
   ReadConstraintSection(top, &spec);
   if (top.Has("reference")) ReadReference(top.At("reference"), &spec);
   spec.unused_parameters = parameters.Unused();
+  if (options.tangents) *options.tangents = parameters.tangents();
   return spec;
 }
 
 ProblemSpec ReadProblemFile(const std::string& file, const std::vector<std::string>& overrides) {
-  return ExpandAndParse(LoadYamlFile(file), file, overrides, ParseProblem);
+  return ExpandAndParse(LoadYamlFile(file), file, overrides,
+                        [](const YAML::Node& tree, const std::string& f) {
+                          return ParseProblem(tree, f);
+                        });
+}
+
+ProblemSpec ReadProblemFile(const std::string& file, const std::vector<std::string>& overrides,
+                            YAML::Node* tree) {
+  return ExpandAndParse(LoadYamlFile(file), file, overrides,
+                        [tree](const YAML::Node& resolved, const std::string& f) {
+                          *tree = YAML::Clone(resolved);
+                          return ParseProblem(resolved, f);
+                        });
 }
 
 }  // namespace apps

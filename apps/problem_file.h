@@ -4,6 +4,7 @@
 // Inf all throw common::InputError with where = "<file>: <dotted path>".
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,10 @@ namespace apps {
 // Loads `file`, applies the `--set` overrides (overrides.h) and expands the repeated entries
 // (repeat_expansion.h: parameter overrides before the expansion, the others after), parses.
 ProblemSpec ReadProblemFile(const std::string& file, const std::vector<std::string>& overrides);
+// The same, keeping the resolved tree (overrides applied, repeats expanded) in *tree, so that
+// the file can be read again at other values of its design variables (ParseProblem below).
+ProblemSpec ReadProblemFile(const std::string& file, const std::vector<std::string>& overrides,
+                            YAML::Node* tree);
 
 // Loads a YAML file; throws common::InputError for a missing file or a syntax error (with line and
 // column).
@@ -23,5 +28,15 @@ YAML::Node LoadYamlFile(const std::string& file);
 
 // Parses an already loaded (and overridden) tree; `file` names it in messages.
 ProblemSpec ParseProblem(const YAML::Node& root, const std::string& file);
+
+// Reading at other values of the design variables (`variables:`), and the parameter
+// sensitivities: the derivative of every number the file gives with respect to one variable.
+struct ParseOptions {
+  const std::vector<double>* variable_values = nullptr;  // in file order (null: their start)
+  std::string tangent_of;                        // a variable's name (empty: no tangents)
+  std::map<std::string, double>* tangents = nullptr;  // path -> d(number)/d(variable)
+};
+ProblemSpec ParseProblem(const YAML::Node& root, const std::string& file,
+                         const ParseOptions& options);
 
 }  // namespace apps

@@ -9,8 +9,47 @@ ProblemParameters::ProblemParameters() {
   scope_.names = [this]() {
     std::vector<std::string> names;
     for (const auto& entry : raw_) names.push_back(entry.first);
+    for (const auto& entry : variables_) names.push_back(entry.first);
     return names;
   };
+  dual_scope_.resolve = [this](const std::string& name, design::Dual* value) {
+    return ResolveDual(name, value);
+  };
+  dual_scope_.names = scope_.names;
+}
+
+void ProblemParameters::SetVariables(const std::vector<std::pair<std::string, double>>& values) {
+  variables_ = values;
+}
+
+void ProblemParameters::SeedTangent(const std::string& variable) {
+  seed_ = variable;
+  duals_.clear();
+  tangents_.clear();
+  scope_.dual = &dual_scope_;
+  scope_.tangents = &tangents_;
+}
+
+bool ProblemParameters::ResolveDual(const std::string& name, design::Dual* value) {
+  for (const auto& [key, v] : variables_) {
+    if (key == name) {
+      *value = design::Dual(v, key == seed_ ? 1.0 : 0.0);
+      return true;
+    }
+  }
+  const auto done = duals_.find(name);
+  if (done != duals_.end()) {
+    *value = done->second;
+    return true;
+  }
+  for (const auto& [key, node] : raw_) {
+    if (key != name) continue;
+    // The double pass has evaluated (and checked) every parameter that is used.
+    *value = EvaluateExpression(node.yaml().Scalar(), dual_scope_);
+    duals_[name] = *value;
+    return true;
+  }
+  return false;
 }
 
 void ProblemParameters::Read(const SpecNode& node) {
@@ -54,6 +93,12 @@ std::vector<std::string> ProblemParameters::Unused() const {
 }
 
 bool ProblemParameters::Resolve(const std::string& name, double* value, bool is_use) {
+  for (const auto& [key, v] : variables_) {
+    if (key == name) {
+      *value = v;
+      return true;
+    }
+  }
   bool known = false;
   for (const auto& entry : raw_) known = known || entry.first == name;
   if (!known) return false;

@@ -32,8 +32,17 @@ class ProblemParameters {
   // parameters that are used, in file order.
   std::vector<std::string> Unused() const;
 
+  // The design variables (`variables:`) with their current values: names every expression may
+  // use like parameters (a parameter may use them too). Before the first evaluation.
+  void SetVariables(const std::vector<std::pair<std::string, double>>& values);
+  // Parameter sensitivities: from now on every number read in scope() records its derivative
+  // with respect to `variable` (one of the variables) in tangents() (see ExpressionScope).
+  void SeedTangent(const std::string& variable);
+  const std::map<std::string, double>& tangents() const { return tangents_; }
+
  private:
   bool Resolve(const std::string& name, double* value, bool is_use);
+  bool ResolveDual(const std::string& name, design::Dual* value);
 
   std::vector<std::pair<std::string, SpecNode>> raw_;
   std::map<std::string, double> values_;
@@ -41,6 +50,11 @@ class ProblemParameters {
   std::set<std::string> used_;     // used by an expression outside the section
   std::map<std::string, std::set<std::string>> uses_;  // parameter -> the parameters it uses
   ExpressionScope scope_;
+  std::vector<std::pair<std::string, double>> variables_;
+  std::string seed_;
+  std::map<std::string, design::Dual> duals_;
+  DualExpressionScope dual_scope_;
+  std::map<std::string, double> tangents_;
 };
 
 }  // namespace apps

@@ -111,6 +111,19 @@ struct CostTermSpec {
   std::vector<std::string> components;
   std::vector<double> weights;  // one per name
   std::vector<double> targets;  // one per name (kControl, kReaction: 0)
+  // The dotted path each weight and target was read from (empty: a default), for the
+  // parameter sensitivities (their derivatives are recorded by path).
+  std::vector<std::string> weight_paths, target_paths;
+};
+
+// A design variable of a control problem (`variables:`, co-design): a name the expressions use
+// like a parameter, optimised with the control within [lower, upper]; scale is its typical size.
+struct VariableSpec {
+  std::string name;
+  std::string path;  // "variables.k"
+  double start = 0.0;
+  double lower = 0.0, upper = 0.0;  // -inf / +inf: unbounded
+  double scale = 1.0;
 };
 
 // One entry of `constraints:` (constraint_section.cc): lower <= g <= upper, g an expression of
@@ -144,7 +157,13 @@ struct ProblemSpec {
   std::vector<InputSpec> inputs;
   InitialStateSpec initial_state;
   double t0 = 0.0;
-  double tf = 1.0;
+  double tf = 1.0;  // with a free final time: its value in this spec (the start when read)
+  // horizon.tf: free (docs/free-time-and-codesign.md §3).
+  bool free_final_time = false;
+  double tf_lower = 0.0, tf_upper = 0.0;
+  std::vector<VariableSpec> variables;
+  // The terminal cost term final_time: J += final_time_weight * (tf - t0).
+  double final_time_weight = 0.0;
   ControlSpec control;
   std::vector<CostTermSpec> running_cost;
   std::vector<CostTermSpec> terminal_cost;

@@ -34,10 +34,17 @@ nlohmann::json MakeSummary(const LoadedProblem& p, const SimulationResult& sim,
   j["relative_gradient_norm"] = Number(info.relative_gradient_norm);
   j["wall_seconds"] = info.wall_seconds;
   j["max_constraint_violation"] = Number(sim.max_constraint_violation);
+  const double tf = std::isfinite(info.tf) ? info.tf : p.spec.tf;
   j["control"] = {{"parameterization", ocp::ControlKindName(p.spec.control.kind)},
                   {"intervals", p.spec.control.intervals},
                   {"t0", p.spec.t0},
-                  {"tf", p.spec.tf}};
+                  {"tf", tf}};
+  if (p.spec.free_final_time) j["tf"] = Number(tf);
+  if (!p.spec.variables.empty()) {
+    j["variables"] = nlohmann::json::object();
+    for (const auto& [name, value] : info.variables) j["variables"][name] = Number(value);
+  }
+  if (p.spec.final_time_weight > 0.0) j["J_final_time"] = Number(p.spec.final_time_weight * (tf - p.spec.t0));
   if (info.coefficients.size()) {
     j["control"]["coefficients"] =
         std::vector<double>(info.coefficients.data(),

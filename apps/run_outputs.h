@@ -3,7 +3,10 @@
 // is written atomically (outputs.h).
 #pragma once
 
+#include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -35,6 +38,10 @@ struct RunInfo {
   // solve with constraints: each at the returned point with its multiplier (summary.json
   // "constraints").
   std::vector<ocp::ConstraintReport> constraints;
+  // A free final time and the design variables at the solution (docs/free-time-and-codesign.md):
+  // summary.json "tf" and "variables" (NaN / empty: none).
+  double tf = std::nan("");
+  std::vector<std::pair<std::string, double>> variables;
 };
 
 // One column "constraint.<name>" per constraint of the problem: g along the trajectory (a

@@ -1,4 +1,8 @@
 // dmoc simulate FILE: one forward solve with the file's initial guess (or a control CSV).
+#include <filesystem>
+#include <string>
+#include <vector>
+
 #include <fmt/format.h>
 
 #include "apps/commands.h"
@@ -9,7 +13,13 @@
 namespace apps {
 
 int RunSimulate(const RunOptions& options) {
-  const LoadedProblem p = LoadProblem(options.file, options.overrides);
+  // A summary of a free-tf or co-design solve: its coefficients belong to its tf and variables.
+  std::vector<std::string> overrides = options.overrides;
+  if (!options.controls.empty() && IsJsonPath(options.controls) &&
+      !std::filesystem::is_directory(options.controls)) {
+    for (const std::string& o : DesignOverridesFromSummary(options.controls)) overrides.push_back(o);
+  }
+  const LoadedProblem p = LoadProblem(options.file, overrides);
   const FigureOptions figures =
       MakeFigureOptions(options.plot, options.plot_format, options.plot_columns, *p.model);
   // Its own default directory: a simulation never overwrites the solve's outputs.

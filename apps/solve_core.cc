@@ -5,10 +5,12 @@
 #include <cstdio>
 
 #include "apps/model_builder.h"
+#include "apps/problem_family.h"
 #include "dae/forward_integrator.h"
 #include "ocp/problem/control_parameterization.h"
 #include "ocp/solution.h"
 #include "ocp/solve.h"
+#include "ocp/solve_parametric.h"
 #include "ocp/solver_summary.h"
 
 namespace apps {
@@ -32,12 +34,26 @@ SolveOutcome SolveLoaded(const LoadedProblem& p, bool log, ocp::ThreadBudget* th
   });
   ocp::SolverSummary summary;
   ocp::Solution solution;
-  WithFile(p.spec.file, [&]() {
-    ocp::Solve(options, p.problem, OutputTimes(p), start_c, &summary,
-               &solution);
-  });
-
   RunInfo& info = out.info;
+  if (FileProblemFamily::Needed(p.spec)) {
+    // Co-design and free final time: the family of problems over [c, tf, variables].
+    const FileProblemFamily family(p.tree, p.spec.file, p.spec);
+    ocp::ParametricSolution result;
+    WithFile(p.spec.file, [&]() {
+      ocp::SolveParametric(options, family, family.Space(), p.spec.tf, start_c,
+                           [](const ocp::Problem& q) { return OutputTimes(q); }, &summary,
+                           &result);
+    });
+    solution = result.solution;
+    if (p.spec.free_final_time) info.tf = result.tf;
+    for (size_t k = 0; k < p.spec.variables.size(); ++k)
+      info.variables.emplace_back(p.spec.variables[k].name, result.variables[k]);
+  } else {
+    WithFile(p.spec.file, [&]() {
+      ocp::Solve(options, p.problem, OutputTimes(p), start_c, &summary, &solution);
+    });
+  }
+
   info.command = "solve";
   info.converged = summary.termination_type == ocp::TerminationType::kConverged;
   info.stop_reason = ocp::TerminationTypeName(summary.termination_type);

@@ -137,6 +137,13 @@ double SpecNode::Number(bool allow_infinite) const {
     value = std::numeric_limits<double>::quiet_NaN();
   } else {
     value = NumberIn(scope_ ? *scope_ : ExpressionScope{});
+    if (scope_ && scope_->dual && scope_->tangents) {
+      try {
+        (*scope_->tangents)[path_] = EvaluateExpression(text, *scope_->dual).d;
+      } catch (const ExpressionError& e) {
+        Fail(std::string("in its derivative: ") + e.what());
+      }
+    }
   }
   if (std::isnan(value) || (std::isinf(value) && !allow_infinite)) {
     Fail("must be finite, got " + FormatNumber(value) + Origin(node_, value));

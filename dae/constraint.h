@@ -42,6 +42,18 @@ class Constraint {
     Calc(ql, data);
   }
 
+  // The element's own data (joint points, coefficients: its "numbers") as seen by parameter
+  // sensitivities: num_numbers() of them, in an order each element documents. CalcNumberTangent
+  // gives the exact derivatives of phi and of the local Jacobian along dnumbers (a direction in
+  // that order) at the local coordinates ql: dphi (m) and djac (m x 3k). An element without
+  // numbers (the default) has no tangent.
+  virtual int num_numbers() const { return 0; }
+  virtual void CalcNumberTangent(const Eigen::VectorXd& ql, const Eigen::VectorXd& dnumbers,
+                                 Eigen::VectorXd* dphi, Eigen::MatrixXd* djac) const {
+    dphi->setZero(size());
+    djac->setZero(size(), ql.size());
+  }
+
  private:
   std::string name_;
 };

@@ -455,6 +455,17 @@ int DescriptorModel::num_constraints() const {
   return static_cast<int>(impl_->constraints.size());
 }
 
+const ForceElement& DescriptorModel::force_element(int k) const {
+  if (k < 0 || k >= num_force_elements()) {
+    throw common::InputError("DescriptorModel", "force element index " + std::to_string(k) + " out of range");
+  }
+  return *impl_->forces[k];
+}
+
+int DescriptorModel::num_force_elements() const { return static_cast<int>(impl_->forces.size()); }
+
+const Eigen::Vector2d& DescriptorModel::gravity() const { return impl_->gravity; }
+
 int DescriptorModel::constraint_offset(int k) const {
   if (k < 0 || k >= num_constraints()) {
     throw common::InputError("DescriptorModel", "constraint index " + std::to_string(k) + " out of range");

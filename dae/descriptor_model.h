@@ -84,6 +84,9 @@ class DescriptorModel {
   const Constraint& constraint(int k) const;
   int num_constraints() const;
   int constraint_offset(int k) const;  // first multiplier row of element k
+  const ForceElement& force_element(int k) const;
+  int num_force_elements() const;
+  const Eigen::Vector2d& gravity() const;
   const Input& input(int j) const;
   std::vector<std::string> coordinate_names() const;  // "rod.x", "rod.y", "rod.theta"
   std::vector<std::string> velocity_names() const;    // "rod.vx", "rod.vy", "rod.omega"

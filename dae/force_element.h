@@ -25,6 +25,14 @@ class ForceElement {
   // Potential energy (for energy checks); dampers return 0.
   virtual double PotentialEnergy(const Eigen::VectorXd& ql) const = 0;
   virtual void Calc(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl, ForceData* data) const = 0;
+  // The element's own data (points, stiffness, ...: its "numbers", in an order each element
+  // documents) and the exact derivative of its generalised forces along dnumbers at (ql, vl),
+  // for parameter sensitivities. An element without numbers (the default) has no tangent.
+  virtual int num_numbers() const { return 0; }
+  virtual void CalcNumberTangent(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl,
+                                 const Eigen::VectorXd& dnumbers, Eigen::VectorXd* dforce) const {
+    dforce->setZero(ql.size());
+  }
 
  private:
   std::string name_;

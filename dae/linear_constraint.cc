@@ -30,6 +30,7 @@ LinearConstraint::LinearConstraint(std::string name, std::vector<LinearTerm> ter
     const int b = static_cast<int>(std::find(bodies_.begin(), bodies_.end(), t.body) -
                                    bodies_.begin());
     row_[3 * b + t.coordinate] += t.coefficient;
+    term_local_.push_back(3 * b + t.coordinate);
   }
 }
 
@@ -44,6 +45,19 @@ void LinearConstraint::CalcFirstOrder(const Eigen::VectorXd& ql, ConstraintData*
   data->phi.resize(1);
   data->phi[0] = row_.dot(ql) - constant_;
   data->jac = row_;
+}
+
+
+void LinearConstraint::CalcNumberTangent(const Eigen::VectorXd& ql,
+                                         const Eigen::VectorXd& dnumbers, Eigen::VectorXd* dphi,
+                                         Eigen::MatrixXd* djac) const {
+  const int nt = static_cast<int>(term_local_.size());
+  dphi->setConstant(1, -dnumbers[nt]);
+  djac->setZero(1, ql.size());
+  for (int k = 0; k < nt; ++k) {
+    (*dphi)[0] += dnumbers[k] * ql[term_local_[k]];
+    (*djac)(0, term_local_[k]) += dnumbers[k];
+  }
 }
 
 }  // namespace dae

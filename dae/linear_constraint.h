@@ -29,10 +29,15 @@ class LinearConstraint : public Constraint {
   std::vector<std::string> multiplier_suffixes() const override { return {"f"}; }
   void Calc(const Eigen::VectorXd& ql, ConstraintData* data) const override;
   void CalcFirstOrder(const Eigen::VectorXd& ql, ConstraintData* data) const override;
+  // Numbers: the terms' coefficients in the order given, then the constant.
+  int num_numbers() const override { return static_cast<int>(term_local_.size()) + 1; }
+  void CalcNumberTangent(const Eigen::VectorXd& ql, const Eigen::VectorXd& dnumbers,
+                         Eigen::VectorXd* dphi, Eigen::MatrixXd* djac) const override;
 
  private:
   std::vector<int> bodies_;
   Eigen::RowVectorXd row_;  // coefficients on the local coordinates
+  std::vector<int> term_local_;  // the local coordinate of each term
   double constant_;
 };
 

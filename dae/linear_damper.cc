@@ -56,4 +56,27 @@ void LinearDamper::Calc(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl,
   }
 }
 
+
+// force = -c J_d^T J_d v: d(force) = -dc J_d^T w - c ((dJ_d)^T w + J_d^T dJ_d v), w = J_d v,
+// dJ_d = +-A' ds in the theta columns.
+void LinearDamper::CalcNumberTangent(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl,
+                                     const Eigen::VectorXd& dnumbers,
+                                     Eigen::VectorXd* dforce) const {
+  const int n = static_cast<int>(ql.size());
+  PointJacobian jd = PointJacobian::Zero(2, n), djd = PointJacobian::Zero(2, n);
+  const BodyPoint* points[2] = {&point_i_, &point_j_};
+  const double signs[2] = {1.0, -1.0};
+  for (int side = 0; side < 2; ++side) {
+    const BodyPoint& p = *points[side];
+    if (p.grounded()) continue;
+    jd.block<2, 2>(0, p.local) = signs[side] * Eigen::Matrix2d::Identity();
+    jd.col(p.local + 2) = signs[side] * p.ArmDerivative(ql);
+    djd.col(p.local + 2) =
+        signs[side] * (RotationDerivative(ql[p.local + 2]) * dnumbers.segment<2>(2 * side));
+  }
+  const Eigen::Vector2d w = jd * vl;
+  *dforce = -dnumbers[4] * jd.transpose() * w -
+            damping_ * (djd.transpose() * w + jd.transpose() * (djd * vl));
+}
+
 }  // namespace dae

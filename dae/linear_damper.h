@@ -26,6 +26,10 @@ class LinearDamper : public ForceElement {
   std::vector<int> bodies() const override { return bodies_; }
   double PotentialEnergy(const Eigen::VectorXd& ql) const override { return 0.0; }
   void Calc(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl, ForceData* data) const override;
+  // Numbers: [s_i.x, s_i.y, s_j.x, s_j.y, damping].
+  int num_numbers() const override { return 5; }
+  void CalcNumberTangent(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl,
+                         const Eigen::VectorXd& dnumbers, Eigen::VectorXd* dforce) const override;
 
  private:
   BodyPoint point_i_, point_j_;

@@ -82,4 +82,49 @@ void LinearSpring::Calc(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl,
   data->d_dv.setZero(n, n);
 }
 
+
+// force = -J_d^T g(d): d(force) = -(dJ_d)^T g - J_d^T dg, with dJ_d = +-A' ds in the theta
+// columns, dd = +-A ds (ds at a ground point) and dg = dk g / k + (d2V/dd2) dd - k dL0 d/|d|.
+void LinearSpring::CalcNumberTangent(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl,
+                                     const Eigen::VectorXd& dnumbers,
+                                     Eigen::VectorXd* dforce) const {
+  const int n = static_cast<int>(ql.size());
+  const Eigen::Vector2d d = point_i_.Position(ql) - point_j_.Position(ql);
+  const double len = d.norm();
+  const Eigen::Vector2d dir = len > 0.0 ? Eigen::Vector2d(d / len) : Eigen::Vector2d::Zero();
+  Eigen::Vector2d g_unit;  // g / k
+  Eigen::Matrix2d hd;      // d2V/dd2
+  if (rest_length_ > 0.0 && len > 0.0) {
+    g_unit = (len - rest_length_) * dir;
+    hd = stiffness_ * ((1.0 - rest_length_ / len) * Eigen::Matrix2d::Identity() +
+                       (rest_length_ / len) * dir * dir.transpose());
+  } else if (rest_length_ > 0.0) {
+    g_unit.setZero();
+    hd = stiffness_ * Eigen::Matrix2d::Identity();
+  } else {
+    g_unit = d;
+    hd = stiffness_ * Eigen::Matrix2d::Identity();
+  }
+  const Eigen::Vector2d g = stiffness_ * g_unit;
+  PointJacobian jd = PointJacobian::Zero(2, n), djd = PointJacobian::Zero(2, n);
+  Eigen::Vector2d dd = Eigen::Vector2d::Zero();
+  const BodyPoint* points[2] = {&point_i_, &point_j_};
+  const double signs[2] = {1.0, -1.0};
+  for (int side = 0; side < 2; ++side) {
+    const BodyPoint& p = *points[side];
+    const Eigen::Vector2d ds = dnumbers.segment<2>(2 * side);
+    if (p.grounded()) {
+      dd += signs[side] * ds;
+      continue;
+    }
+    const double theta = ql[p.local + 2];
+    dd += signs[side] * (Rotation(theta) * ds);
+    jd.block<2, 2>(0, p.local) = signs[side] * Eigen::Matrix2d::Identity();
+    jd.col(p.local + 2) = signs[side] * p.ArmDerivative(ql);
+    djd.col(p.local + 2) = signs[side] * (RotationDerivative(theta) * ds);
+  }
+  const Eigen::Vector2d dg = dnumbers[4] * g_unit + hd * dd - stiffness_ * dnumbers[5] * dir;
+  *dforce = -djd.transpose() * g - jd.transpose() * dg;
+}
+
 }  // namespace dae

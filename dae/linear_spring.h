@@ -29,6 +29,10 @@ class LinearSpring : public ForceElement {
   std::vector<int> bodies() const override { return bodies_; }
   double PotentialEnergy(const Eigen::VectorXd& ql) const override;
   void Calc(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl, ForceData* data) const override;
+  // Numbers: [s_i.x, s_i.y, s_j.x, s_j.y, stiffness, rest_length].
+  int num_numbers() const override { return 6; }
+  void CalcNumberTangent(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl,
+                         const Eigen::VectorXd& dnumbers, Eigen::VectorXd* dforce) const override;
 
  private:
   BodyPoint point_i_, point_j_;

@@ -61,4 +61,26 @@ void RevoluteJoint::Evaluate(const Eigen::VectorXd& ql, ConstraintData* data,
   }
 }
 
+
+// phi and the theta columns of the Jacobian are linear in the points: d phi = +-A ds (ds for a
+// ground point), d jac(:, theta) = +-A' ds.
+void RevoluteJoint::CalcNumberTangent(const Eigen::VectorXd& ql, const Eigen::VectorXd& dnumbers,
+                                      Eigen::VectorXd* dphi, Eigen::MatrixXd* djac) const {
+  dphi->setZero(2);
+  djac->setZero(2, ql.size());
+  const BodyPoint* points[2] = {&point_i_, &point_j_};
+  const double signs[2] = {1.0, -1.0};
+  for (int side = 0; side < 2; ++side) {
+    const BodyPoint& p = *points[side];
+    const Eigen::Vector2d ds = dnumbers.segment<2>(2 * side);
+    if (p.grounded()) {
+      *dphi += signs[side] * ds;
+      continue;
+    }
+    const double theta = ql[p.local + 2];
+    *dphi += signs[side] * (Rotation(theta) * ds);
+    djac->col(p.local + 2) += signs[side] * (RotationDerivative(theta) * ds);
+  }
+}
+
 }  // namespace dae

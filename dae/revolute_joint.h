@@ -31,6 +31,10 @@ class RevoluteJoint : public Constraint {
   std::vector<std::string> multiplier_suffixes() const override { return {"fx", "fy"}; }
   void Calc(const Eigen::VectorXd& ql, ConstraintData* data) const override;
   void CalcFirstOrder(const Eigen::VectorXd& ql, ConstraintData* data) const override;
+  // Numbers: [s_i.x, s_i.y, s_j.x, s_j.y].
+  int num_numbers() const override { return 4; }
+  void CalcNumberTangent(const Eigen::VectorXd& ql, const Eigen::VectorXd& dnumbers,
+                         Eigen::VectorXd* dphi, Eigen::MatrixXd* djac) const override;
 
   const BodyPoint& point_i() const { return point_i_; }
   const BodyPoint& point_j() const { return point_j_; }

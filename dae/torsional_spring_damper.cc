@@ -52,4 +52,14 @@ void TorsionalSpringDamper::Calc(const Eigen::VectorXd& ql, const Eigen::VectorX
   data->d_dv = -damping_ * sign_ * sign_.transpose();
 }
 
+
+void TorsionalSpringDamper::CalcNumberTangent(const Eigen::VectorXd& ql,
+                                              const Eigen::VectorXd& vl,
+                                              const Eigen::VectorXd& dnumbers,
+                                              Eigen::VectorXd* dforce) const {
+  const double dtau = -dnumbers[0] * (RelativeAngle(ql) - rest_angle_) +
+                      stiffness_ * dnumbers[1] - dnumbers[2] * RelativeAngle(vl);
+  *dforce = dtau * sign_;
+}
+
 }  // namespace dae

@@ -24,6 +24,10 @@ class TorsionalSpringDamper : public ForceElement {
   std::vector<int> bodies() const override { return bodies_; }
   double PotentialEnergy(const Eigen::VectorXd& ql) const override;
   void Calc(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl, ForceData* data) const override;
+  // Numbers: [stiffness, rest_angle, damping].
+  int num_numbers() const override { return 3; }
+  void CalcNumberTangent(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl,
+                         const Eigen::VectorXd& dnumbers, Eigen::VectorXd* dforce) const override;
 
  private:
   double RelativeAngle(const Eigen::VectorXd& x) const;  // theta_i - theta_j (or rates)

@@ -14,6 +14,7 @@
 #include "common/deadline.h"
 #include "dae/idas_util.h"
 #include "common/input_error.h"
+#include "dae/model_tangent.h"
 
 namespace ocp {
 
@@ -60,6 +61,7 @@ struct AdjointSolver::Impl {
     double h0 = 0.0;       // initial step of the current backward solve
     int quad_size = -1;    // size of the backward quadrature IDAS holds (-1: none)
     Eigen::VectorXd gauss_sum;  // the gradient integral of the current backward solve (Gauss)
+    Eigen::VectorXd sensitivity_sum;  // the parameter integrals, then the time-scaling one
     // The gradient integral by Gauss-Legendre on every backward step from IDAS's dense output,
     // unless AdjointOptions::quadrature_error_control asks for IDAS's quadrature.
     bool gauss() const { return !owner->options.quadrature_error_control; }
@@ -76,6 +78,20 @@ struct AdjointSolver::Impl {
   std::string callback_error;
   Eigen::VectorXd u, quad_r;
   common::Deadline deadline;
+  // Sensitivities (set_sensitivities): the totals of the current Solve.
+  const Problem* sens_problem = nullptr;
+  const std::vector<ProblemTangent>* tangents = nullptr;
+  bool time_scaling = false;
+  bool sensitivities() const { return tangents || time_scaling; }
+  int num_sensitivities() const {
+    return (tangents ? static_cast<int>(tangents->size()) : 0) + (time_scaling ? 1 : 0);
+  }
+  Eigen::VectorXd sensitivity_total;
+  dae::NVectorPtr fwd_y, fwd_yp;  // the forward solution at a Gauss point
+  Eigen::VectorXd sens_lambda, sens_accel, sens_u;
+  std::string sensitivity_error;  // of the current Solve
+  void SensitivityPoint(Segment* s, double t, int piece, const Eigen::VectorXd& a, double weight);
+  void BoundarySensitivity(const ForwardPoint& x, const ProjectedAdjoint& start, bool last);
 
   // The outputs a backward segment [tb, te] records: (tb, te), plus te on the last segment
   // (tb, the right limit, after the segment's solve).
@@ -409,6 +425,15 @@ void AdjointSolver::set_deadline(std::chrono::steady_clock::time_point deadline)
   impl_->deadline.Set(deadline);
 }
 AdjointDae& AdjointSolver::dae() { return impl_->adjoint; }
+void AdjointSolver::set_sensitivities(const Problem* problem,
+                                      const std::vector<ProblemTangent>* tangents,
+                                      bool time_scaling) {
+  if (tangents && !problem)
+    throw common::InputError("adjoint sensitivities", "tangents need their problem");
+  impl_->sens_problem = problem;
+  impl_->tangents = tangents && !tangents->empty() ? tangents : nullptr;
+  impl_->time_scaling = time_scaling;
+}
 
 namespace {
 
@@ -440,6 +465,8 @@ Eigen::VectorXd ControlTermsGradient(const CostFunctional& cost,
 
 void AdjointSolver::Impl::BeginSolve(const dae::ControlFunction& u) {
   control = &u;
+  sensitivity_total.setZero(num_sensitivities());
+  sensitivity_error.clear();
   cache_valid = false;
   callback_error.clear();
   deadline.Reset();
@@ -565,6 +592,7 @@ std::string AdjointSolver::Impl::ProjectAdjointStart(const Segment& s, bool last
     return std::string("projection of the adjoint: ") + e.what();
   }
   if (!start->a.allFinite()) return "the projected adjoint is not finite";
+  if (tangents) BoundarySensitivity(x, *start, last_segment);
   result->max_projection_residual = std::max(
       {result->max_projection_residual, start->position_residual, start->velocity_residual});
   cache_valid = false;  // the projection moved the AdjointDae's forward point
@@ -584,6 +612,7 @@ std::string AdjointSolver::Impl::IntegrateBackward(Segment* s, const ProjectedAd
   for (int attempt = 0; attempt < kAttempts; ++attempt) {
     *next_out = first_out;
     s->gauss_sum.setZero();
+    s->sensitivity_sum.setZero(num_sensitivities());
     const std::string err = Prepare(s, start, window.te, scale, attempt);
     if (!err.empty()) return err;
     current = s;
@@ -666,8 +695,74 @@ void AdjointSolver::Impl::GaussStep(Segment* s, void* bmem, double lo, double hi
       param.BasisValues(t, piece, phi);
       for (int j = 0; j < param.num_active(); ++j)
         s->gauss_sum.segment((local + j) * nu, nu) += (half * kGaussW[i] * phi[j]) * quad_r;
+      if (sensitivities())
+        SensitivityPoint(s, t, piece, dae::AsEigen(s->dky.get()), half * kGaussW[i]);
     }
     upper = lower;
+  }
+}
+
+// The sensitivity integrands at the Gauss point t of piece `piece` with the adjoint a, times
+// the rule's weight: per tangent g_p + a^T F_p, then a_q^T v + a_v^T M v' (the time scaling:
+// F_y' y' with q' = v, as the augmented system's v' and lambda stand for the forward's).
+void AdjointSolver::Impl::SensitivityPoint(Segment* s, double t, int piece,
+                                           const Eigen::VectorXd& a, double weight) {
+  const int nq = adjoint.nq(), nl = adjoint.nlambda();
+  const dae::DescriptorModel& model = adjoint.model();
+  if (!fwd_y) {
+    fwd_y = dae::MakeNVector(forward->size(), forward->sun_context());
+    fwd_yp = dae::MakeNVector(forward->size(), forward->sun_context());
+  }
+  if (!sensitivity_error.empty()) return;
+  if (IDAGetAdjY(s->mem, t, fwd_y.get(), fwd_yp.get()) < 0) {
+    sensitivity_error = "the forward solution at t = " + common::FormatShort(t) +
+                        " (IDAGetAdjY) for the parameter sensitivities";
+    return;
+  }
+  const auto y = dae::AsEigen(fwd_y.get());
+  const Eigen::VectorXd q = y.segment(0, nq), v = y.segment(nq, nq);
+  control->Eval(t, piece, &sens_u, nullptr);
+  try {
+    adjoint.augmented().Solve(q, v, sens_u, &sens_lambda, &sens_accel);
+  } catch (const std::exception& e) {
+    sensitivity_error = std::string("the parameter sensitivities: ") + e.what();
+    return;
+  }
+  int k = 0;
+  if (tangents) {
+    const Eigen::VectorXd mu = adjoint.ggl() ? Eigen::VectorXd(y.segment(2 * nq + nl, nl))
+                                             : Eigen::VectorXd();
+    for (const ProblemTangent& d : *tangents) {
+      const Eigen::VectorXd fp = dae::ResidualTangent(model, d.model, q, v, sens_accel,
+                                                      sens_lambda, adjoint.ggl() ? &mu : nullptr);
+      double value = a.dot(fp);
+      if (HasRunningCostTangent(d))
+        value += RunningCostTangent(*sens_problem, d, q, v, sens_lambda, sens_u);
+      s->sensitivity_sum[k++] += weight * value;
+    }
+  }
+  if (time_scaling) {
+    s->sensitivity_sum[k] +=
+        weight * (a.segment(0, nq).dot(v) +
+                  a.segment(nq, nq).dot(model.mass_diagonal().cwiseProduct(sens_accel)));
+  }
+}
+
+// At a segment end x whose adjoint start was projected: the boundary term of the Lagrangian
+// for a variation of p, -(nu1^T G_p v + nu2^T Phi_p) (the constraints themselves move, so the
+// state's variation is not admissible for the projection), plus h_p at tf.
+void AdjointSolver::Impl::BoundarySensitivity(const ForwardPoint& x,
+                                              const ProjectedAdjoint& start, bool last) {
+  Eigen::VectorXd dphi;
+  Eigen::MatrixXd dG;
+  for (size_t k = 0; k < tangents->size(); ++k) {
+    const ProblemTangent& d = (*tangents)[k];
+    dae::ConstraintTangent(adjoint.model(), d.model, x.q, &dphi, &dG);
+    double value = 0.0;
+    if (start.nu1.size()) value -= start.nu1.dot(dG * x.v);
+    if (start.nu2.size()) value -= start.nu2.dot(dphi);
+    if (last) value += TerminalCostTangent(*sens_problem, d, x.q, x.v);
+    sensitivity_total[k] += value;
   }
 }
 
@@ -702,6 +797,7 @@ std::string AdjointSolver::Impl::AccumulateGradient(Segment* s, Eigen::VectorXd*
   double tret = 0.0;
   if (IDAGetB(s->mem, s->which, &tret, s->yB.get(), s->ypB.get()) < 0) return "IDAGetB";
   *a_plus = dae::AsEigen(s->yB.get());
+  if (sensitivities()) sensitivity_total += s->sensitivity_sum;
   if (s->gauss()) {
     gradient->segment(param.index(s->first_basis, 0), s->nquad) += s->gauss_sum;
   } else {
@@ -726,6 +822,9 @@ AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorX
   int bad_segment = 0;
   const std::string mismatch = m.CheckRecording(eps, &bad_segment);
   if (!mismatch.empty()) return m.Failure(&result, bad_segment, mismatch);
+  if (m.sensitivities() && m.options.quadrature_error_control)
+    return m.Failure(&result, 0, "parameter and final-time sensitivities need the Gauss-Legendre "
+                                 "gradient integral (quadrature_error_control off)");
   m.BeginOutputs(output_times, trajectory);
 
   int next_out = static_cast<int>(output_times.size()) - 1;  // outputs are visited backward
@@ -749,6 +848,13 @@ AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorX
       m.RecordOutput(trajectory, next_out, a_plus, window.tb, s->first_piece);
     }
     if (void* bmem = IDAGetAdjIDABmem(s->mem, s->which)) result.stats.Add(dae::CollectStats(bmem));
+  }
+  if (!m.sensitivity_error.empty()) return m.Failure(&result, 0, m.sensitivity_error);
+  result.initial_adjoint = a_plus;
+  if (m.sensitivities()) {
+    const int np = m.tangents ? static_cast<int>(m.tangents->size()) : 0;
+    result.parameter_terms = m.sensitivity_total.head(np);
+    if (m.time_scaling) result.time_scaling_integral = m.sensitivity_total[np];
   }
   return result;
 }

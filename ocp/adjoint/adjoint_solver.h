@@ -44,6 +44,8 @@
 #include "ocp/problem/control_parameterization.h"
 #include "ocp/problem/cost_terms.h"
 #include "ocp/adjoint/adjoint_projector.h"
+#include "ocp/problem/problem.h"
+#include "ocp/problem/problem_tangent.h"
 
 namespace ocp {
 
@@ -79,6 +81,15 @@ struct AdjointResult {
   // !ok because the deadline (set_deadline) passed: message "time limit reached during the
   // backward solve at t = ...".
   bool time_limit = false;
+  // With sensitivities (AdjointSolver::set_sensitivities; docs/free-time-and-codesign.md §2, §3):
+  // per tangent, integral (g_p + a^T F_p) dt + h_p(x(tf)) - sum over tf and the projected
+  // breakpoints of (nu1^T G_p v + nu2^T Phi_p), everything of dJ/dp but the initial-state term
+  // -(a_q(t0)^T dq0 + a_v(t0)^T M dv0), which needs the consistent state's tangent;
+  Eigen::VectorXd parameter_terms;
+  // integral (a_q^T v + a_v^T M v') dt, for the free final time;
+  double time_scaling_integral = 0.0;
+  // and a(t0), the adjoint at the begin of the first segment.
+  Eigen::VectorXd initial_adjoint;
 };
 
 class AdjointSolver {
@@ -102,6 +113,15 @@ class AdjointSolver {
   // A wall-clock deadline, checked in the backward residual callback (the forward
   // integrator's own deadline covers IDAS's re-integrations); time_point::max(): none.
   void set_deadline(std::chrono::steady_clock::time_point deadline);
+
+  // Parameter sensitivities for the solves that follow: problem (whose model the forward
+  // integrator integrates) and one tangent per parameter (both must outlive the solver, or be
+  // reset); time_scaling also integrates AdjointResult::time_scaling_integral. The integrands
+  // are integrated by the Gauss-Legendre rule of the gradient (3. above), the forward solution
+  // at its points from IDAS's interpolation of the recording (IDAGetAdjY), lambda and v' from the
+  // augmented system; not with quadrature_error_control. Null tangents and false: none.
+  void set_sensitivities(const Problem* problem, const std::vector<ProblemTangent>* tangents,
+                         bool time_scaling);
 
   const AdjointOptions& options() const;
   void set_options(const AdjointOptions& options);

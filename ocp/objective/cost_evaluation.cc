@@ -71,7 +71,8 @@ CostEvaluation CostEvaluator::Evaluate(const CostControl& u, const std::vector<d
   const dae::ConsistentState& xf = forward_->segment_end_state(forward_->num_segments() - 1);
   e.terminal_cost = cost_.Terminal(xf.q, xf.v);
   e.running_cost = running_.RunningCost(*trajectory);
-  e.cost = e.terminal_cost + e.running_cost;
+  e.final_time_cost = problem_.final_time_weight * (problem_.tf - problem_.t0);
+  e.cost = e.terminal_cost + e.running_cost + e.final_time_cost;
   e.evaluated = true;
   if (!std::isfinite(e.cost)) {
     e.message = "the cost is not finite (J = " + std::to_string(e.cost) + ")";

@@ -1,9 +1,9 @@
 // The cost of a control: the one rule behind every J dmoc reports (the optimiser's objective
 // OcpObjective, the final solve of ocp::Solve, `dmoc simulate`, `dmoc check`, the benchmarks).
 //
-//     J = h(q(tf), v(tf)) + 1/2 integral_t0^tf r(q, v, lambda, u) dt
+//     J = h(q(tf), v(tf)) + 1/2 integral_t0^tf r(q, v, lambda, u) dt [+ w_T (tf - t0)]
 //
-// h and g = r / 2 are the problem's CostFunctional (cost_terms.h: the terminal terms carry their
+// (the last term: Problem::final_time_weight). h and g = r / 2 are the problem's CostFunctional (cost_terms.h: the terminal terms carry their
 // own 1/2, CostFunctional::Running returns g). How it is computed:
 //
 //  - the initial state is the problem's (q0, v0) made consistent for u(t0)
@@ -89,6 +89,7 @@ struct CostEvaluation {
   double cost = 0.0;           // J
   double running_cost = 0.0;   // 1/2 integral r dt
   double terminal_cost = 0.0;  // h(q(tf), v(tf))
+  double final_time_cost = 0.0;  // Problem::final_time_weight * (tf - t0), part of J
 };
 
 // J on an integrator the caller keeps (OcpObjective: the adjoint runs on its recording).

@@ -87,6 +87,8 @@ bool OcpObjective::Simulate(const Eigen::VectorXd& c, const std::vector<double>&
   if (e.evaluated) {
     terminal_cost_ = e.terminal_cost;
     running_cost_ = e.running_cost;
+    final_time_cost_ = e.final_time_cost;
+    initial_ = e.initial;
     *cost = e.cost;
   }
   if (!e.ok) {

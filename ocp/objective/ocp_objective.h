@@ -85,6 +85,9 @@ class OcpObjective : public Objective {
   // Of the last successful evaluation.
   double terminal_cost() const { return terminal_cost_; }
   double running_cost() const { return running_cost_; }
+  double final_time_cost() const { return final_time_cost_; }
+  // The consistent initial state of the last successful evaluation.
+  const dae::ConsistentState& last_initial_state() const { return initial_; }
   const AdjointResult& last_adjoint_result() const { return last_adjoint_; }
   // Accumulated over all evaluations.
   const dae::IntegratorStats& forward_stats() const { return forward_stats_; }
@@ -145,7 +148,8 @@ class OcpObjective : public Objective {
   // checkpoints during the backward solve, so it must stay alive until then.
   std::unique_ptr<ParameterizedControl> control_;
   EvaluationCounters counters_;
-  double terminal_cost_ = 0.0, running_cost_ = 0.0;
+  double terminal_cost_ = 0.0, running_cost_ = 0.0, final_time_cost_ = 0.0;
+  dae::ConsistentState initial_;
   AdjointResult last_adjoint_;
   dae::IntegratorStats forward_stats_, backward_stats_;
   double forward_seconds_ = 0.0, backward_seconds_ = 0.0;

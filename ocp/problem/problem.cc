@@ -27,6 +27,8 @@ void CheckFinite(const Eigen::VectorXd& x, const std::string& where, const std::
 void Problem::Validate() const {
   const std::string where = "problem '" + name + "'";
   if (!model) throw common::InputError(where, "has no model");
+  if (!(final_time_weight >= 0.0) || !std::isfinite(final_time_weight))
+    throw common::InputError(where, "the final-time weight must be finite and non-negative");
   const int nq = model->nq(), nlambda = model->nlambda(), nu = model->nu();
   if (nq <= 0) throw common::InputError(where, "the model has no bodies");
   if (nu <= 0) throw common::InputError(where, "the model has no control inputs");

@@ -50,6 +50,9 @@ struct Problem {
   // Hard constraints (constraint_terms.h); a problem with any is solved by the constrained
   // minimisers of optim/ (ocp/constrained_solve.h), not by ocp::Minimize.
   std::vector<TerminalConstraint> terminal_constraints;
+  // The cost term final_time: J += final_time_weight * (tf - t0) (>= 0; for a free final time,
+  // docs/free-time-and-codesign.md).
+  double final_time_weight = 0.0;
 
   // Throws common::InputError naming the culprit ("problem 'PD-2b'", "cost term '<name>'",
   // "control") on: missing or unfinalized model, tf <= t0, wrong sizes of q0/v0/initial guess/

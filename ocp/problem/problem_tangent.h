@@ -1,0 +1,45 @@
+// The derivative of an optimal control problem along one direction of its parameters p
+// (docs/free-time-and-codesign.md §2): of the model's data, of the initial state as the file
+// gives it (before the consistency projection) and of the cost terms' weights and targets.
+// Whoever builds the problem from p builds these too (apps/: the file's expressions in dual mode).
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "dae/model_tangent.h"
+#include "ocp/problem/cost_terms.h"
+#include "ocp/problem/problem.h"
+
+namespace ocp {
+
+struct CostTermTangent {
+  Eigen::VectorXd weights;  // d weights (empty: 0)
+  Eigen::VectorXd targets;  // d targets (empty: 0)
+};
+
+struct ProblemTangent {
+  dae::ModelTangent model;
+  Eigen::VectorXd q0, v0;  // d of Problem::InitialPositions() / InitialVelocities()
+  std::vector<CostTermTangent> running, terminal;  // one per term of the problem (empty: all 0)
+};
+
+// The zero tangent of problem (every vector sized).
+ProblemTangent ZeroProblemTangent(const Problem& problem);
+
+// Throws common::InputError when the tangent's sizes do not match the problem.
+void CheckTangent(const Problem& problem, const ProblemTangent& tangent);
+
+// The explicit derivative of g = r / 2 (running terms) at (q, v, lambda, u) and of h (terminal
+// terms) at (q, v) along the tangent's weights and targets: for a term
+// 1/2 sum w_i (x_i - target_i)^2 it is sum 1/2 dw_i (x_i - target_i)^2 - w_i (x_i - target_i) dtarget_i.
+double RunningCostTangent(const Problem& problem, const ProblemTangent& tangent,
+                          const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                          const Eigen::VectorXd& lambda, const Eigen::VectorXd& u);
+double TerminalCostTangent(const Problem& problem, const ProblemTangent& tangent,
+                           const Eigen::VectorXd& q, const Eigen::VectorXd& v);
+// Whether any running term's weight or target moves (then the adjoint integrates g_p).
+bool HasRunningCostTangent(const ProblemTangent& tangent);
+
+}  // namespace ocp

@@ -42,7 +42,7 @@ void FileProblemFamily::Build(const Eigen::VectorXd& p, double tf, ocp::Problem*
   const std::vector<double> values(p.data(), p.data() + p.size());
   ParseOptions options;
   options.variable_values = &values;
-  ProblemSpec spec = ParseProblem(tree_, file_, options);
+  ProblemSpec spec = ParseProblemWith(tree_, file_, options);
   spec.tf = tf;
   auto model = std::make_shared<const dae::DescriptorModel>(BuildModel(spec));
   *problem = BuildProblem(spec, model);
@@ -52,7 +52,7 @@ void FileProblemFamily::Build(const Eigen::VectorXd& p, double tf, ocp::Problem*
     ParseOptions seeded = options;
     seeded.tangent_of = v.name;
     seeded.tangents = &d;
-    ParseProblem(tree_, file_, seeded);
+    ParseProblemWith(tree_, file_, seeded);
     tangents->push_back(BuildProblemTangent(spec, *problem, d, v.name));
   }
 }

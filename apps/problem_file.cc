@@ -181,11 +181,11 @@ void ReadVariables(const SpecNode& node, const ProblemParameters& parameters, Pr
 }  // namespace
 
 ProblemSpec ParseProblem(const YAML::Node& yaml, const std::string& file) {
-  return ParseProblem(yaml, file, ParseOptions());
+  return ParseProblemWith(yaml, file, ParseOptions());
 }
 
-ProblemSpec ParseProblem(const YAML::Node& yaml, const std::string& file,
-                         const ParseOptions& options) {
+ProblemSpec ParseProblemWith(const YAML::Node& yaml, const std::string& file,
+                             const ParseOptions& options) {
   const SpecNode root(yaml, file, "", nullptr);
   if (!root.IsMap()) {
     root.Fail("expected a problem (a map with bodies, joints, ...), got " + root.Describe());

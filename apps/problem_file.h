@@ -36,7 +36,7 @@ struct ParseOptions {
   std::string tangent_of;                        // a variable's name (empty: no tangents)
   std::map<std::string, double>* tangents = nullptr;  // path -> d(number)/d(variable)
 };
-ProblemSpec ParseProblem(const YAML::Node& root, const std::string& file,
-                         const ParseOptions& options);
+ProblemSpec ParseProblemWith(const YAML::Node& root, const std::string& file,
+                             const ParseOptions& options);
 
 }  // namespace apps

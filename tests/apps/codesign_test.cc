@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "problems/reference/constrained_references.h"
 #include "tests/apps/run_dmoc.h"
 
 namespace apps_test {
@@ -44,10 +45,12 @@ TEST(Codesign, Mp3dSolvesForTheStiffnessAndTheControl) {
   EXPECT_GT(k, 1.0);
   EXPECT_LT(k, 199.0);
   EXPECT_LT(j, 0.6 * kMp3bCost);
-  // The values of this file's converged solve (rtol 1e-10), to the accuracy its stopping test
-  // gives them (J to 1e-9, k to 1e-6 relative between rtol 1e-9 and 1e-10).
-  EXPECT_NEAR(j, 43.03204112, 1e-7 * j);
-  EXPECT_NEAR(k, 19.50378, 2e-5 * k);
+  // Acceptance: J and k within 1e-5 relative of the independent minimal-coordinate collocation
+  // reference (docs/catalogue.md §7; measured 4e-10 and 6e-8).
+  const problems::ConstrainedReference* ref = problems::FindConstrainedReference("MP-3d");
+  ASSERT_NE(ref, nullptr);
+  EXPECT_NEAR(j, ref->J, 1e-5 * ref->J);
+  EXPECT_NEAR(k, ref->k, 1e-5 * ref->k);
 }
 
 }  // namespace

@@ -3,7 +3,10 @@
 // is written atomically (outputs.h).
 #pragma once
 
+#include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -39,6 +42,10 @@ struct RunInfo {
   // solve with transcription: collocation: the NLP's J, size, mesh and costate check
   // (summary.json "collocation"); used == false otherwise.
   ocp::collocation::CollocationReport collocation;
+  // A free final time and the design variables at the solution (docs/free-time-and-codesign.md):
+  // summary.json "tf" and "variables" (NaN / empty: none).
+  double tf = std::nan("");
+  std::vector<std::pair<std::string, double>> variables;
 };
 
 // One column "constraint.<name>" per constraint of the problem: g along the trajectory (a

@@ -467,6 +467,8 @@ int DescriptorModel::num_constraints() const {
   return static_cast<int>(impl_->constraints.size());
 }
 
+const Eigen::Vector2d& DescriptorModel::gravity() const { return impl_->gravity; }
+
 int DescriptorModel::constraint_offset(int k) const {
   if (k < 0 || k >= num_constraints()) {
     throw common::InputError("DescriptorModel", "constraint index " + std::to_string(k) + " out of range");

@@ -32,10 +32,15 @@ class LinearConstraint : public Constraint {
   // Linear: no third derivatives.
   void AddThirdOrder(const Eigen::VectorXd&, const Eigen::VectorXd&, const Eigen::VectorXd&,
                      Eigen::MatrixXd*) const override {}
+  // Numbers: the terms' coefficients in the order given, then the constant.
+  int num_numbers() const override { return static_cast<int>(term_local_.size()) + 1; }
+  void CalcNumberTangent(const Eigen::VectorXd& ql, const Eigen::VectorXd& dnumbers,
+                         Eigen::VectorXd* dphi, Eigen::MatrixXd* djac) const override;
 
  private:
   std::vector<int> bodies_;
   Eigen::RowVectorXd row_;  // coefficients on the local coordinates
+  std::vector<int> term_local_;  // the local coordinate of each term
   double constant_;
 };
 

@@ -31,6 +31,10 @@ class LinearSpring : public ForceElement {
   void Calc(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl, ForceData* data) const override;
   void AddSecondOrder(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl, const Eigen::VectorXd& y,
                       Eigen::MatrixXd* hqq, Eigen::MatrixXd* hqv, Eigen::MatrixXd* hvv) const override;
+  // Numbers: [s_i.x, s_i.y, s_j.x, s_j.y, stiffness, rest_length].
+  int num_numbers() const override { return 6; }
+  void CalcNumberTangent(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl,
+                         const Eigen::VectorXd& dnumbers, Eigen::VectorXd* dforce) const override;
 
  private:
   BodyPoint point_i_, point_j_;

@@ -34,6 +34,10 @@ class RevoluteJoint : public Constraint {
   // Only d3 Phi / dtheta^3 = -A'(theta) s (per side, signed) is non-zero.
   void AddThirdOrder(const Eigen::VectorXd& ql, const Eigen::VectorXd& w, const Eigen::VectorXd& y,
                      Eigen::MatrixXd* out) const override;
+  // Numbers: [s_i.x, s_i.y, s_j.x, s_j.y].
+  int num_numbers() const override { return 4; }
+  void CalcNumberTangent(const Eigen::VectorXd& ql, const Eigen::VectorXd& dnumbers,
+                         Eigen::VectorXd* dphi, Eigen::MatrixXd* djac) const override;
 
   const BodyPoint& point_i() const { return point_i_; }
   const BodyPoint& point_j() const { return point_j_; }

@@ -27,6 +27,10 @@ class TorsionalSpringDamper : public ForceElement {
   // Linear in (q, v): no second derivatives.
   void AddSecondOrder(const Eigen::VectorXd&, const Eigen::VectorXd&, const Eigen::VectorXd&,
                       Eigen::MatrixXd*, Eigen::MatrixXd*, Eigen::MatrixXd*) const override {}
+  // Numbers: [stiffness, rest_angle, damping].
+  int num_numbers() const override { return 3; }
+  void CalcNumberTangent(const Eigen::VectorXd& ql, const Eigen::VectorXd& vl,
+                         const Eigen::VectorXd& dnumbers, Eigen::VectorXd* dforce) const override;
 
  private:
   double RelativeAngle(const Eigen::VectorXd& x) const;  // theta_i - theta_j (or rates)

@@ -14,6 +14,7 @@
 #include "ocp/constrained_solve.h"
 #include "ocp/objective/constrained_control_problem.h"
 #include "ocp/solve.h"
+#include "problems/reference/constrained_references.h"
 #include "tests/apps/run_dmoc.h"
 
 namespace apps {
@@ -145,6 +146,25 @@ void SolveAndCheckPd2c(ocp::Method method, const std::vector<std::string>& overr
 
 TEST(Pd2c, IpoptMeetsTheTerminalEqualitiesAtAKktPoint) {
   SolveAndCheckPd2c(ocp::Method::kIpopt, {}, 1e-4);
+}
+
+// Acceptance against the independent minimal-coordinate reference (Radau IIA collocation,
+// problems/reference/constrained_references.h): J to 1e-5 relative (issue 15), the terminal
+// multipliers (same sign convention: grad J + nu^T grad g = 0) to 1e-3 relative.
+TEST(Pd2c, IpoptAgreesWithTheCollocationReference) {
+  const problems::ConstrainedReference* ref = problems::FindConstrainedReference("PD-2c");
+  ASSERT_NE(ref, nullptr);
+  LoadedProblem lp = LoadProblem(kPd2c, {});
+  ocp::SolverSummary s;
+  ocp::Solution sol;
+  ocp::Solve(lp.spec.solver.options, lp.problem, OutputTimes(lp), Eigen::VectorXd(), &s, &sol);
+  ASSERT_TRUE(sol.ok) << sol.message;
+  EXPECT_NEAR(sol.cost, ref->J, 1e-5 * ref->J);
+  ASSERT_EQ(s.constraints.size(), 2u);
+  for (int k = 0; k < 2; ++k)
+    EXPECT_NEAR(s.constraints[k].multiplier, ref->terminal_multiplier[k],
+                1e-3 * std::abs(ref->terminal_multiplier[k]))
+        << s.constraints[k].name;
 }
 
 TEST(Pd2c, GradientProjectionMeetsTheTerminalEqualitiesAtAKktPoint) {

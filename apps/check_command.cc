@@ -148,8 +148,7 @@ int RunGradientCheck(const LoadedProblem& p, std::FILE* out, std::FILE* err) {
   Eigen::VectorXd gradient;
   std::string error;
   if (!file_objective->Evaluate(c, &cost, &gradient, &error)) {
-    fmt::print(err, "error: {}: gradient at the file's tolerances: {}
-", s.file, error);
+    fmt::print(err, "error: {}: gradient at the file's tolerances: {}\n", s.file, error);
     return kExitNumericalFailure;
   }
   const double difference = (gradient - report.gradient).lpNorm<Eigen::Infinity>() /

@@ -4,7 +4,7 @@
 set(DMOC_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
 
 # A shared module links the static libraries: they need position-independent code.
-foreach(lib dmoc_app dmoc_dae dmoc_ocp dmoc_design dmoc_problems)
+foreach(lib dmoc_app dmoc_dae dmoc_ocp dmoc_optim dmoc_design dmoc_problems dmoc_problems_collocation)
   if(TARGET ${lib})
     set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   endif()

@@ -18,7 +18,8 @@ def solve(m, **kwargs):
 def test_two_solves_in_two_threads_at_once_give_the_j_of_one_by_one():
     alone = [solve(m).J for m in MASSES]
     # Both solves wait for each other at their first iteration: they are under way at once.
-    meet = threading.Barrier(len(MASSES), timeout=120)
+    # No timeout (no wall clock): a solve that fails before the barrier aborts it below.
+    meet = threading.Barrier(len(MASSES))
     met = []
 
     def at_first_iteration(record):
@@ -33,6 +34,7 @@ def test_two_solves_in_two_threads_at_once_give_the_j_of_one_by_one():
             together[k] = solve(MASSES[k], callback=at_first_iteration).J
         except Exception as e:  # noqa: BLE001 - reported below
             errors.append(e)
+            meet.abort()  # the other thread's wait raises instead of waiting for ever
 
     threads = [threading.Thread(target=run, args=(k,)) for k in range(len(MASSES))]
     for t in threads:

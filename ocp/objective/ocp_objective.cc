@@ -27,6 +27,20 @@ double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
+// Puts a CostFunctional back on scope exit. The adjoint solver reads the cost through a
+// reference to cost_, so a backward solve of another functional swaps it in for that solve.
+class ScopedCostRestore {
+ public:
+  explicit ScopedCostRestore(CostFunctional* cost) : cost_(cost), saved_(*cost) {}
+  ~ScopedCostRestore() { *cost_ = saved_; }
+  ScopedCostRestore(const ScopedCostRestore&) = delete;
+  ScopedCostRestore& operator=(const ScopedCostRestore&) = delete;
+
+ private:
+  CostFunctional* cost_;
+  const CostFunctional saved_;
+};
+
 }  // namespace
 
 OcpObjective::OcpObjective(const Problem& problem, const dae::IntegratorOptions& integrator,
@@ -319,12 +333,7 @@ bool OcpObjective::SolveGaussNewtonRows(const Eigen::VectorXd& c,
 
   // The adjoint solver reads the cost through a reference to cost_: swap in the functional,
   // restore after.
-  const CostFunctional saved = cost_;
-  struct Restore {
-    CostFunctional& cost;
-    const CostFunctional& saved;
-    ~Restore() { cost = saved; }
-  } restore{cost_, saved};
+  const ScopedCostRestore restore(&cost_);
   const auto bstart = std::chrono::steady_clock::now();
   bool ok = true;
   for (int k = begin; k < end && ok; ++k) {
@@ -368,12 +377,7 @@ bool OcpObjective::TerminalFunctionalGradients(
     // The adjoint solver reads the cost through a reference to cost_: swap in each functional
     // (squares over all of q and v with targets x(tf) - w, so that h_x = w at xf, as
     // RowFunctional), restore after.
-    const CostFunctional saved = cost_;
-    struct Restore {
-      CostFunctional& cost;
-      const CostFunctional& saved;
-      ~Restore() { cost = saved; }
-    } restore{cost_, saved};
+    const ScopedCostRestore restore(&cost_);
     std::vector<int> all(nq);
     for (int i = 0; i < nq; ++i) all[i] = i;
     for (int k = 0; k < w.rows() && ok; ++k) {

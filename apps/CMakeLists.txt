@@ -24,7 +24,7 @@ target_sources(dmoc_app PRIVATE ${_identity_cc})
 add_dependencies(dmoc_app dmoc_build_identity)
 target_link_libraries(dmoc_app PUBLIC dmoc_dae dmoc_design yaml-cpp nlohmann_json::nlohmann_json CLI11::CLI11
                       fmt::fmt PkgConfig::CAIRO Threads::Threads)
-foreach(lib dmoc_ocp dmoc_problems)
+foreach(lib dmoc_ocp dmoc_problems dmoc_problems_collocation)
   if(TARGET ${lib})
     target_link_libraries(dmoc_app PUBLIC ${lib})
     string(TOUPPER ${lib} _upper)

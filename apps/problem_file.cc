@@ -73,11 +73,13 @@ void ReadContinuation(const SpecNode& node, std::vector<double>* out) {
 
 
 void ReadReference(const SpecNode& r, ProblemSpec* spec) {
-  r.ExpectMap({"model", "shooting_intervals", "continuation"});
+  r.ExpectMap({"model", "shooting_intervals", "continuation", "collocation_intervals"});
   spec->reference_model = r.Get("model").String();
   if (r.Has("shooting_intervals"))
     spec->reference_shooting_intervals = r.Get("shooting_intervals").Integer(2);
   if (r.Has("continuation")) ReadContinuation(r.Get("continuation"), &spec->reference_continuation);
+  if (r.Has("collocation_intervals"))
+    spec->reference_collocation_intervals = r.Get("collocation_intervals").Integer(2);
 }
 
 }  // namespace

@@ -174,6 +174,8 @@ struct ProblemSpec {
   // scales of the terminal and lambda weights solved in turn; empty: the default ladder).
   int reference_shooting_intervals = 0;
   std::vector<double> reference_continuation;
+  // reference.collocation_intervals: the collocation reference's mesh (0: its default).
+  int reference_collocation_intervals = 0;
   // Parameters that no expression, range or substitution uses, directly or through a used
   // parameter (a typo, a leftover), in file order; LoadProblem warns about each on stderr.
   std::vector<std::string> unused_parameters;

@@ -2,11 +2,21 @@
 
 #include "apps/model_builder.h"
 #include "apps/reference_builder.h"
+#include "apps/reference_collocation_builder.h"
 #include "problems/reference/solve_reference.h"
 
 namespace apps {
 
+void CheckReferenceRepresentable(const LoadedProblem& p) {
+  if (NeedsCollocationReference(p.spec)) {
+    BuildCollocationCase(p);
+  } else {
+    BuildReferenceProblem(p);
+  }
+}
+
 ReferenceOutcome SolveReferenceLoaded(const LoadedProblem& p, bool verbose) {
+  if (NeedsCollocationReference(p.spec)) return SolveCollocationReferenceLoaded(p, verbose);
   const problems::ReferenceProblem rp = BuildReferenceProblem(p);
   problems::ReferenceOptions ro;
   ro.output_times = OutputTimes(p);

@@ -18,6 +18,16 @@ struct ReferenceOutcome {
 
 // With verbose, the reference solver's progress on stdout. Throws common::InputError naming the
 // file and element when the problem has no reference model or one it cannot represent.
+// Files with constraints, design variables, a free final time, control bounds or a final-time
+// cost go to the collocation reference (reference_collocation_builder.h), the others to the
+// Pontryagin reference (reference_builder.h).
 ReferenceOutcome SolveReferenceLoaded(const LoadedProblem& p, bool verbose);
+
+// The collocation reference's part of SolveReferenceLoaded.
+ReferenceOutcome SolveCollocationReferenceLoaded(const LoadedProblem& p, bool verbose);
+
+// Throws what SolveReferenceLoaded would for a file the reference cannot represent, before any
+// solve.
+void CheckReferenceRepresentable(const LoadedProblem& p);
 
 }  // namespace apps

@@ -5,6 +5,7 @@
 #include "apps/option_tables.h"
 #include "apps/outputs.h"
 #include "apps/plot.h"
+#include "apps/plot_constraints.h"
 #include "ocp/problem/control_parameterization.h"
 
 namespace apps {
@@ -99,7 +100,7 @@ nlohmann::json MakeSummary(const LoadedProblem& p, const SimulationResult& sim,
   for (const ColumnKind& kind : TrajectoryColumnKinds(*p.model)) units.push_back(kind.unit);
   for (const ConstraintSpec& c : p.spec.constraints) {
     columns.push_back("constraint." + c.name);
-    units.push_back("");
+    units.push_back(ConstraintUnit(p.spec, c));
   }
   j["columns"] = columns;
   j["column_units"] = units;
@@ -111,8 +112,9 @@ std::vector<std::string> WriteRunOutputs(const std::string& dir, const LoadedPro
                                          const FigureOptions& figures) {
   MakeDirectories(dir);
   std::vector<std::string> written;
+  const ExtraColumns constraint_columns = ConstraintColumns(p, sim.trajectory);
   WriteFileAtomically(dir + "/trajectory.csv",
-                      TrajectoryCsv(*p.model, sim.trajectory, ConstraintColumns(p, sim.trajectory)));
+                      TrajectoryCsv(*p.model, sim.trajectory, constraint_columns));
   written.push_back(dir + "/trajectory.csv");
   WriteFileAtomically(dir + "/summary.json", MakeSummary(p, sim, info).dump(2) + "\n");
   written.push_back(dir + "/summary.json");
@@ -120,6 +122,11 @@ std::vector<std::string> WriteRunOutputs(const std::string& dir, const LoadedPro
     for (const std::string& f :
          WriteTrajectoryPlots(dir, *p.model, sim.trajectory, p.spec.name, figures)) {
       written.push_back(f);
+    }
+    if (figures.columns.empty()) {
+      const std::string f = WriteConstraintPlot(dir, p.spec, sim.trajectory.t, constraint_columns,
+                                                p.spec.name, figures.format);
+      if (!f.empty()) written.push_back(f);
     }
   }
   return written;

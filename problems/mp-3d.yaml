@@ -65,3 +65,5 @@ solver:
   max_iterations: 200
   gradient_tolerance: 1e-6
   integrator: {formulation: ggl, rtol: 1e-10, atol: 1e-12}
+# `dmoc reference`: the minimal-coordinate Radau IIA collocation reference, k an unknown of it.
+reference: {model: manipulator}

@@ -48,3 +48,5 @@ solver:
   constraint_tolerance: 1e-8
   integrator: {formulation: ggl, rtol: 1e-9, atol: 1e-11, restart_at_continuous_nodes: false,
                checkpoint_steps: 1000}
+# `dmoc reference`: the minimal-coordinate Radau IIA collocation reference (terminal equalities).
+reference: {model: pendulum}

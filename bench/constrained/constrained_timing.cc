@@ -27,11 +27,20 @@ namespace {
 
 struct Row {
   std::string method, stop, note;
+  bool counts_solves = true;  // forward and backward solves apply (not to the reference)
   double seconds = NAN, J = NAN, tf = NAN, violation = NAN;
   int iterations = 0;
   long forward = 0, backward = 0;
   std::string variables;
 };
+
+Row Failed(const std::string& method, const std::string& stop, const std::string& note) {
+  Row r;
+  r.method = method;
+  r.stop = stop;
+  r.note = note;
+  return r;
+}
 
 double Seconds(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -73,10 +82,10 @@ Row Solve(const std::string& file, const std::string& method) {
     const apps::LoadedProblem p =
         apps::LoadProblem(file, {"solver.time_limit=300", "solver.method=" + method});
     const apps::SolveOutcome out = apps::SolveLoaded(p, false);
-    if (!out.ok) return Row{method, "failed", out.error};
+    if (!out.ok) return Failed(method, "failed", out.error);
     return Fill(method, Seconds(start), out.simulation, out.info);
   } catch (const common::InputError& e) {
-    return Row{method, "refused", e.what()};
+    return Failed(method, "refused", e.what());
   }
 }
 
@@ -85,11 +94,20 @@ Row Reference(const std::string& file) {
   try {
     const apps::LoadedProblem p = apps::LoadProblem(file, {});
     const apps::ReferenceOutcome out = apps::SolveReferenceLoaded(p, false);
-    if (!out.ok) return Row{"reference", "failed", out.error};
-    return Fill("reference (collocation)", Seconds(start), out.simulation, out.info);
+    if (!out.ok) return Failed("reference", "failed", out.error);
+    Row r = Fill("reference (collocation)", Seconds(start), out.simulation, out.info);
+    r.counts_solves = false;
+    return r;
   } catch (const common::InputError& e) {
-    return Row{"reference", "refused", e.what()};
+    return Failed("reference", "refused", e.what());
   }
+}
+
+std::string LoadAverage() {
+  std::ifstream in("/proc/loadavg");
+  std::string one, five, fifteen;
+  in >> one >> five >> fifteen;
+  return one + " " + five + " " + fifteen;
 }
 
 std::string Num(double x, const char* f = "{:.10g}") {
@@ -106,7 +124,9 @@ int main(int argc, char** argv) {
                    "each solve, all in this run, one after the other. `t/ref`: the solve's wall "
                    "time over the reference's. `err J`: J - J_ref / |J_ref| against the committed "
                    "reference (problems/reference/constrained_references.h). `viol`: largest "
-                   "violation of the file's constraints at the returned point.\n\n";
+                   "violation of the file's constraints at the returned point. Iterations of the "
+                   "reference: IPOPT's, both meshes. Load average at the start: " +
+                   LoadAverage() + ".\n\n";
   for (const char* id : {"PD-2c", "PD-2d", "MP-3c", "MP-3d"}) {
     std::string lower = id;
     for (char& c : lower) c = static_cast<char>(std::tolower(c));
@@ -126,12 +146,21 @@ int main(int argc, char** argv) {
                       "---|---|---|\n", id);
     for (const Row& r : rows) {
       const double err = committed ? (r.J - committed->J) / std::abs(committed->J) : NAN;
+      const bool ran = std::isfinite(r.seconds), solves = ran && r.counts_solves;
       md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
                         r.method, r.stop.empty() ? "-" : r.stop, Num(r.seconds, "{:.2f}"),
-                        Num(r.seconds / rows[0].seconds, "{:.1f}"), r.iterations, r.forward,
-                        r.backward, Num(r.J), Num(err, "{:.1e}"), Num(r.tf),
+                        Num(r.seconds / rows[0].seconds, "{:.1f}"),
+                        ran ? std::to_string(r.iterations) : "-",
+                        solves ? std::to_string(r.forward) : "-",
+                        solves ? std::to_string(r.backward) : "-", Num(r.J), Num(err, "{:.1e}"),
+                        Num(r.tf),
                         r.variables.empty() ? "-" : r.variables, Num(r.violation, "{:.1e}"));
-      if (!r.note.empty()) md += fmt::format("|  | {} |\n", r.note);
+      if (!r.note.empty()) {
+        std::string note = r.note;
+        const size_t at = note.find(file);
+        if (at != std::string::npos) note.replace(at, file.size(), "problems/" + lower + ".yaml");
+        md += fmt::format("|  | {} |\n", note);
+      }
     }
     md += "\n";
   }

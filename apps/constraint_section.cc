@@ -41,6 +41,7 @@ void Compile(const ProblemFileTop& top, const ProblemSpec& spec, const SpecNode&
     if (top.scope() && top.scope()->resolve(name, &value)) {
       constant_names.push_back(name);
       c->constants.push_back(value);
+      c->constant_names.push_back(name);
       return nstate + static_cast<int>(constant_names.size());
     }
     if (forbidden.empty()) forbidden = ForbiddenName(spec, name);

@@ -3,6 +3,7 @@
 #include <initializer_list>
 #include <set>
 
+#include "apps/constraint_tangent.h"
 #include "apps/model_builder.h"
 #include "apps/suggest.h"
 #include "common/input_error.h"
@@ -291,6 +292,8 @@ ocp::ProblemTangent BuildProblemTangent(const ProblemSpec& spec, const ocp::Prob
     terminal_sources.push_back(SelectByName(term, term.names).names);
   CostTangents(spec.running_cost, problem.running_cost, running_sources, d, &t.running);
   CostTangents(spec.terminal_cost, problem.terminal_cost, terminal_sources, d, &t.terminal);
+  t.terminal_constraints =
+      ConstraintTangents(spec, [&d](const std::string& path) { return d(path); }, variable);
   // A translational joint keeps the relative angle the file starts with: a variable that moves
   // those angles moves the joint.
   for (const JointSpec& j : spec.joints) {

@@ -3,6 +3,7 @@
 #include <map>
 #include <memory>
 
+#include "apps/constraint_tangent.h"
 #include "apps/model_builder.h"
 #include "apps/problem_builder.h"
 #include "apps/problem_file.h"
@@ -38,7 +39,8 @@ ocp::DesignSpace FileProblemFamily::Space() const {
 }
 
 void FileProblemFamily::Build(const Eigen::VectorXd& p, double tf, ocp::Problem* problem,
-                              std::vector<ocp::ProblemTangent>* tangents) const {
+                              std::vector<ocp::ProblemTangent>* tangents,
+                              std::vector<ocp::TerminalConstraintTangent>* final_time) const {
   const std::vector<double> values(p.data(), p.data() + p.size());
   ParseOptions options;
   options.variable_values = &values;
@@ -46,6 +48,7 @@ void FileProblemFamily::Build(const Eigen::VectorXd& p, double tf, ocp::Problem*
   spec.tf = tf;
   auto model = std::make_shared<const dae::DescriptorModel>(BuildModel(spec));
   *problem = BuildProblem(spec, model);
+  if (final_time) *final_time = FinalTimeConstraintTangents(spec);
   tangents->clear();
   for (const VariableSpec& v : spec.variables) {
     std::map<std::string, double> d;

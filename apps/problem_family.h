@@ -19,7 +19,8 @@ class FileProblemFamily : public ocp::ProblemFamily {
   // tree: the resolved tree of the file (ReadProblemFile's), spec: what it gave at the start.
   FileProblemFamily(YAML::Node tree, std::string file, const ProblemSpec& spec);
   void Build(const Eigen::VectorXd& p, double tf, ocp::Problem* problem,
-             std::vector<ocp::ProblemTangent>* tangents) const override;
+             std::vector<ocp::ProblemTangent>* tangents,
+             std::vector<ocp::TerminalConstraintTangent>* final_time) const override;
   // The file's variables and final time as the optimiser's design space.
   ocp::DesignSpace Space() const;
   // Whether the file has anything beyond the control to optimise.

@@ -136,6 +136,7 @@ struct ConstraintSpec {
   std::string expression;  // the text, for messages and outputs
   std::shared_ptr<const CompiledExpression> code;
   std::vector<double> constants;
+  std::vector<std::string> constant_names;  // the parameters behind constants, in slot order
   double lower = -INFINITY, upper = INFINITY;  // equal for `equals`
 };
 

@@ -45,6 +45,12 @@ nlohmann::json MakeSummary(const LoadedProblem& p, const SimulationResult& sim,
     j["variables"] = nlohmann::json::object();
     for (const auto& [name, value] : info.variables) j["variables"][name] = Number(value);
   }
+  if (std::isfinite(info.free_time_residual)) {
+    j["free_final_time"] = {{"H_tf", Number(info.hamiltonian_tf)},
+                            {"residual", Number(info.free_time_residual)},
+                            {"relative_residual", Number(info.free_time_relative)},
+                            {"relative_H_spread", Number(info.hamiltonian_relative_spread)}};
+  }
   if (p.spec.final_time_weight > 0.0) j["J_final_time"] = Number(p.spec.final_time_weight * (tf - p.spec.t0));
   if (info.coefficients.size()) {
     j["control"]["coefficients"] =
@@ -112,7 +118,8 @@ std::vector<std::string> WriteRunOutputs(const std::string& dir, const LoadedPro
                                          const FigureOptions& figures) {
   MakeDirectories(dir);
   std::vector<std::string> written;
-  const ExtraColumns constraint_columns = ConstraintColumns(p, sim.trajectory);
+  const ExtraColumns constraint_columns = ConstraintColumns(
+      info.solved_problem ? *info.solved_problem : p.problem, sim.trajectory);
   WriteFileAtomically(dir + "/trajectory.csv",
                       TrajectoryCsv(*p.model, sim.trajectory, constraint_columns));
   written.push_back(dir + "/trajectory.csv");
@@ -132,9 +139,9 @@ std::vector<std::string> WriteRunOutputs(const std::string& dir, const LoadedPro
   return written;
 }
 
-ExtraColumns ConstraintColumns(const LoadedProblem& p, const dae::Trajectory& trajectory) {
+ExtraColumns ConstraintColumns(const ocp::Problem& problem, const dae::Trajectory& trajectory) {
   ExtraColumns out;
-  for (const ocp::TerminalConstraint& c : p.problem.terminal_constraints) {
+  for (const ocp::TerminalConstraint& c : problem.terminal_constraints) {
     std::vector<double> values;
     for (size_t k = 0; k < trajectory.t.size(); ++k) {
       const Eigen::Index col = static_cast<Eigen::Index>(k);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cmath>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -46,11 +47,20 @@ struct RunInfo {
   // summary.json "tf" and "variables" (NaN / empty: none).
   double tf = std::nan("");
   std::vector<std::pair<std::string, double>> variables;
+  // A free tf: the free-final-time condition on the result (ocp::FreeTimeCondition,
+  // ocp/objective/hamiltonian.h), summary.json "free_final_time" (NaN: not computed).
+  double hamiltonian_tf = std::nan("");
+  double free_time_residual = std::nan("");
+  double free_time_relative = std::nan("");
+  double hamiltonian_relative_spread = std::nan("");
+  // The problem the solution solves when it is not the file's at its start (design variables,
+  // a free tf): its constraints give trajectory.csv's constraint columns. Null: p.problem.
+  std::shared_ptr<const ocp::Problem> solved_problem;
 };
 
 // One column "constraint.<name>" per constraint of the problem: g along the trajectory (a
 // terminal constraint's function at every output time; its value at tf is the constrained one).
-ExtraColumns ConstraintColumns(const LoadedProblem& p, const dae::Trajectory& trajectory);
+ExtraColumns ConstraintColumns(const ocp::Problem& problem, const dae::Trajectory& trajectory);
 
 // The summary as JSON (also what batch reads back). "integrator" holds every integrator option
 // of the file after --set (keys of option_tables.h) and the run's step counts; a solve also

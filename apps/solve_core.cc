@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <memory>
 
 #include "apps/model_builder.h"
 #include "apps/problem_family.h"
@@ -56,6 +57,13 @@ SolveOutcome SolveLoaded(const LoadedProblem& p, bool log, ocp::ThreadBudget* th
     });
     solution = result.solution;
     if (p.spec.free_final_time) info.tf = result.tf;
+    if (result.free_time.computed) {
+      info.hamiltonian_tf = result.free_time.hamiltonian_tf;
+      info.free_time_residual = result.free_time.residual;
+      info.free_time_relative = result.free_time.relative;
+      info.hamiltonian_relative_spread = result.free_time.relative_spread;
+    }
+    info.solved_problem = std::make_shared<const ocp::Problem>(result.problem);
     for (size_t k = 0; k < p.spec.variables.size(); ++k)
       info.variables.emplace_back(p.spec.variables[k].name, result.variables[k]);
   } else {

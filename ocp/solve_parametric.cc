@@ -1,7 +1,12 @@
 #include "ocp/solve_parametric.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "common/input_error.h"
+#include "ocp/constrained_parametric_solve.h"
 #include "ocp/minimizers/minimize.h"
+#include "ocp/objective/hamiltonian.h"
 
 namespace ocp {
 
@@ -12,20 +17,25 @@ void SolveParametric(const SolverOptions& options, const ProblemFamily& family,
                      SolverSummary* summary, ParametricSolution* out) {
   std::string error;
   if (!options.IsValid(&error)) throw common::InputError("solver options", error);
-  if (options.method != Method::kLbfgs)
+  if (options.method != Method::kLbfgs && !IsConstrainedMethod(options.method))
     throw common::InputError("solver.method",
                              "a problem with design variables or a free final time is solved "
-                             "with lbfgs (its bounds are box bounds), got '" +
+                             "with lbfgs (its bounds are box bounds), ipopt or "
+                             "gradient_projection, got '" +
                                  std::string(MethodName(options.method)) + "'");
   if (options.transcription != Transcription::kShooting)
     throw common::InputError("solver.transcription",
                              "a problem with design variables or a free final time is solved by "
                              "shooting; collocation does not transcribe them yet");
+  if (IsConstrainedMethod(options.method)) {
+    SolveConstrainedParametric(options, family, space, fixed_tf, initial_coefficients,
+                               output_times, summary, out);
+    return;
+  }
   ParametricObjective objective(&family, space, fixed_tf, options.integrator);
   if (!objective.problem().terminal_constraints.empty())
-    throw common::InputError("constraints",
-                             "hard constraints together with design variables or a free final "
-                             "time are not implemented yet (docs/free-time-and-codesign.md)");
+    throw common::InputError("solver.method",
+                             "lbfgs cannot impose constraints: use ipopt or gradient_projection");
   Eigen::VectorXd z = objective.Start();
   const int nc = objective.num_control_coefficients();
   if (initial_coefficients.size()) {
@@ -62,6 +72,24 @@ void SolveParametric(const SolverOptions& options, const ProblemFamily& family,
   s.backward_stats = final.backward_stats();
   s.forward_seconds = final.forward_seconds();
   s.backward_seconds = final.backward_seconds();
+  if (s.ok && space.free_final_time) {
+    const Problem& p = out->problem;
+    out->free_time = MakeFreeTimeCondition(Hamiltonian(p, s.trajectory, s.adjoint), 0.0,
+                                           p.final_time_weight, s.cost, p.tf - p.t0);
+  }
+}
+
+FreeTimeCondition MakeFreeTimeCondition(const Eigen::VectorXd& hamiltonian, double nu_dgdt,
+                                        double final_time_weight, double cost, double horizon) {
+  FreeTimeCondition c;
+  if (hamiltonian.size() == 0) return c;
+  const double scale = horizon / std::max(1.0, std::abs(cost));
+  c.computed = true;
+  c.hamiltonian_tf = hamiltonian[hamiltonian.size() - 1];
+  c.residual = final_time_weight + nu_dgdt + c.hamiltonian_tf;
+  c.relative = std::abs(c.residual) * scale;
+  c.relative_spread = (hamiltonian.array() - c.hamiltonian_tf).abs().maxCoeff() * scale;
+  return c;
 }
 
 }  // namespace ocp

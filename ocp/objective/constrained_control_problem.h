@@ -17,13 +17,13 @@
 
 #include <Eigen/Core>
 
+#include "ocp/objective/constrained_ocp.h"
 #include "ocp/objective/ocp_objective.h"
 #include "ocp/problem/problem.h"
-#include "optim/constrained_problem.h"
 
 namespace ocp {
 
-class ConstrainedControlProblem : public optim::ConstrainedProblem {
+class ConstrainedControlProblem : public ConstrainedOcp {
  public:
   // Validates the problem (common::InputError). start: the initial variables.
   ConstrainedControlProblem(const Problem& problem, const dae::IntegratorOptions& integrator,
@@ -50,11 +50,14 @@ class ConstrainedControlProblem : public optim::ConstrainedProblem {
   const Eigen::VectorXd& functional_values() const { return g_; }
   // Row r of the constrained problem: which functional, and its sign (+1: g - bound, -1:
   // bound - g).
-  int functional_of_row(int r) const { return rows_[r].functional; }
-  double sign_of_row(int r) const { return rows_[r].sign; }
+  int functional_of_row(int r) const override { return rows_[r].functional; }
+  double sign_of_row(int r) const override { return rows_[r].sign; }
   OcpObjective& objective() { return objective_; }
+  Eigen::VectorXd ApplyInverseGram(const Eigen::VectorXd& b) const override {
+    return objective_.ApplyInverseGram(b);
+  }
   // The message of the last failed Gradients (empty when it succeeded).
-  const std::string& gradient_error() const { return gradient_error_; }
+  const std::string& gradient_error() const override { return gradient_error_; }
 
  private:
   struct Row {

@@ -41,6 +41,27 @@ class ScopedCostRestore {
   const CostFunctional saved_;
 };
 
+// Sets the adjoint solver's sensitivities for a scope, then puts the objective's back.
+class ScopedSensitivities {
+ public:
+  ScopedSensitivities(AdjointSolver* adjoint, const Problem* problem,
+                      const std::vector<ProblemTangent>* tangents, bool time_scaling,
+                      const std::vector<ProblemTangent>* restore, bool restore_time_scaling)
+      : adjoint_(adjoint), problem_(problem), restore_(restore),
+        restore_time_scaling_(restore_time_scaling) {
+    adjoint_->set_sensitivities(problem, tangents, time_scaling);
+  }
+  ~ScopedSensitivities() { adjoint_->set_sensitivities(problem_, restore_, restore_time_scaling_); }
+  ScopedSensitivities(const ScopedSensitivities&) = delete;
+  ScopedSensitivities& operator=(const ScopedSensitivities&) = delete;
+
+ private:
+  AdjointSolver* adjoint_;
+  const Problem* problem_;
+  const std::vector<ProblemTangent>* restore_;
+  bool restore_time_scaling_;
+};
+
 }  // namespace
 
 OcpObjective::OcpObjective(const Problem& problem, const dae::IntegratorOptions& integrator,
@@ -362,22 +383,27 @@ bool OcpObjective::TerminalFunctionalGradients(
   const int nq = dm.nq();
   const dae::ConsistentState& xf = forward_->segment_end_state(forward_->num_segments() - 1);
   const auto bstart = std::chrono::steady_clock::now();
-  auto backward = [&](const char* what, Eigen::VectorXd* g) {
+  functional_adjoints_.clear();
+  auto backward = [&](const char* what, Eigen::VectorXd* g, AdjointResult* ar) {
     ++counters_.backward_solves;
-    const AdjointResult ar = adjoint_->Solve(*control_, g);
-    backward_stats_.Add(ar.stats);
-    if (ar.ok && g->allFinite()) return true;
-    if (error) *error = std::string(what) + ": " + (ar.ok ? std::string("not finite") : ar.message);
+    *ar = adjoint_->Solve(*control_, g);
+    backward_stats_.Add(ar->stats);
+    if (ar->ok && g->allFinite()) return true;
+    if (error)
+      *error = std::string(what) + ": " + (ar->ok ? std::string("not finite") : ar->message);
     return false;
   };
-  bool ok = !cost_gradient || backward("cost gradient", cost_gradient);
+  bool ok = !cost_gradient || backward("cost gradient", cost_gradient, &last_adjoint_);
   const Eigen::MatrixXd w = gradients(xf);
   jacobian->resize(w.rows(), num_parameters());
   if (ok && w.rows() > 0) {
     // The adjoint solver reads the cost through a reference to cost_: swap in each functional
     // (squares over all of q and v with targets x(tf) - w, so that h_x = w at xf, as
-    // RowFunctional), restore after.
+    // RowFunctional), restore after; the same for the sensitivities (set_sensitivities).
     const ScopedCostRestore restore(&cost_);
+    const ScopedSensitivities functional_sensitivities(
+        adjoint_.get(), &problem_, tangents_ ? &functional_tangents_ : nullptr, time_scaling_,
+        tangents_, time_scaling_);
     std::vector<int> all(nq);
     for (int i = 0; i < nq; ++i) all[i] = i;
     for (int k = 0; k < w.rows() && ok; ++k) {
@@ -391,12 +417,67 @@ bool OcpObjective::TerminalFunctionalGradients(
       on_v.targets = xf.v - w.row(k).tail(nq).transpose();
       cost_ = CostFunctional({}, {on_q, on_v}, nq, dm.nlambda(), dm.nu());
       Eigen::VectorXd row;
-      ok = backward("constraint gradient", &row);
+      functional_adjoints_.emplace_back();
+      ok = backward("constraint gradient", &row, &functional_adjoints_.back());
       if (ok) jacobian->row(k) = row.transpose();
     }
   }
   backward_seconds_ += Seconds(bstart);
   return ok;
+}
+
+void OcpObjective::set_sensitivities(const std::vector<ProblemTangent>* tangents,
+                                     bool time_scaling) {
+  tangents_ = tangents && !tangents->empty() ? tangents : nullptr;
+  time_scaling_ = time_scaling;
+  functional_tangents_.clear();
+  if (tangents_)
+    for (const ProblemTangent& t : *tangents_) functional_tangents_.push_back(WithoutCostTangent(t));
+  adjoint_->set_sensitivities(&problem_, tangents_, time_scaling_);
+}
+
+bool OcpObjective::LagrangianAdjoint(
+    const Eigen::VectorXd& c,
+    const std::function<Eigen::MatrixXd(const dae::ConsistentState&)>& gradients,
+    const Eigen::VectorXd& nu, const std::vector<double>& output_times,
+    AdjointTrajectory* adjoint, std::string* error) {
+  if (!RecordWithoutCost(c, "Lagrangian adjoint", error)) return false;
+  const dae::DescriptorModel& dm = *problem_.model;
+  const int nq = dm.nq();
+  const dae::ConsistentState& xf = forward_->segment_end_state(forward_->num_segments() - 1);
+  const Eigen::MatrixXd w = gradients(xf);
+  if (w.rows() != nu.size()) {
+    if (error) *error = "Lagrangian adjoint: " + std::to_string(nu.size()) + " multipliers for " +
+                        std::to_string(w.rows()) + " functionals";
+    return false;
+  }
+  const Eigen::VectorXd sum = w.transpose() * nu;
+  // J's terms plus one square per entry of q and v with targets x(tf) - sum, whose gradient
+  // at xf is sum (as in TerminalFunctionalGradients); no sensitivities are needed.
+  std::vector<TerminalTerm> terminal = problem_.terminal_cost;
+  TerminalTerm on_q, on_v;
+  on_q.name = on_v.name = "Lagrangian terminal functionals";
+  on_q.variable = Variable::kCoordinate;
+  on_v.variable = Variable::kVelocity;
+  for (int i = 0; i < nq; ++i) on_q.indices.push_back(i);
+  on_v.indices = on_q.indices;
+  on_q.weights = on_v.weights = Eigen::VectorXd::Ones(nq);
+  on_q.targets = xf.q - sum.head(nq);
+  on_v.targets = xf.v - sum.tail(nq);
+  terminal.push_back(on_q);
+  terminal.push_back(on_v);
+  const ScopedCostRestore restore(&cost_);
+  const ScopedSensitivities none(adjoint_.get(), &problem_, nullptr, false, tangents_,
+                                 time_scaling_);
+  cost_ = CostFunctional(problem_.running_cost, terminal, nq, dm.nlambda(), dm.nu());
+  const auto bstart = std::chrono::steady_clock::now();
+  ++counters_.backward_solves;
+  Eigen::VectorXd gradient;
+  const AdjointResult ar = adjoint_->Solve(*control_, &gradient, output_times, adjoint);
+  backward_stats_.Add(ar.stats);
+  backward_seconds_ += Seconds(bstart);
+  if (!ar.ok && error) *error = "Lagrangian adjoint: " + ar.message;
+  return ar.ok;
 }
 
 }  // namespace ocp

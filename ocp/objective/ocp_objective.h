@@ -64,6 +64,26 @@ class OcpObjective : public Objective {
       const Eigen::VectorXd& c,
       const std::function<Eigen::MatrixXd(const dae::ConsistentState&)>& gradients,
       Eigen::VectorXd* cost_gradient, Eigen::MatrixXd* jacobian, std::string* error);
+  // The backward solves of the last TerminalFunctionalGradients: the cost's is
+  // last_adjoint_result(), the functionals' these (one per row, in order).
+  const std::vector<AdjointResult>& last_functional_adjoints() const {
+    return functional_adjoints_;
+  }
+  // Parameter sensitivities of the backward solves (AdjointSolver::set_sensitivities) on this
+  // problem: the cost's solves with `tangents` (must outlive the objective, or be reset), a
+  // terminal functional's with their WithoutCostTangent (the cost's weights and targets are not
+  // the functional's). Null and false: none.
+  void set_sensitivities(const std::vector<ProblemTangent>* tangents, bool time_scaling);
+  // The adjoint of the Lagrangian J + sum_k nu_k g_k on output_times, on a new forward recording
+  // at c without the running-cost quadrature: J's running terms, its terminal terms and the
+  // terminal functionals (gradients(xf) as for TerminalFunctionalGradients) weighted by nu. The
+  // free-final-time condition is read off it (hamiltonian.h). False with *error when a solve
+  // failed.
+  bool LagrangianAdjoint(
+      const Eigen::VectorXd& c,
+      const std::function<Eigen::MatrixXd(const dae::ConsistentState&)>& gradients,
+      const Eigen::VectorXd& nu, const std::vector<double>& output_times,
+      AdjointTrajectory* adjoint, std::string* error);
   // Threads GaussNewton may borrow (ThreadBudget; not owned, may be null: none).
   void set_thread_budget(ThreadBudget* budget) { thread_budget_ = budget; }
   // To the forward integrator and the adjoint solver (their residual callbacks check it).
@@ -148,6 +168,10 @@ class OcpObjective : public Objective {
   // checkpoints during the backward solve, so it must stay alive until then.
   std::unique_ptr<ParameterizedControl> control_;
   EvaluationCounters counters_;
+  std::vector<AdjointResult> functional_adjoints_;
+  std::vector<ProblemTangent> functional_tangents_;  // set_sensitivities: without the cost's parts
+  const std::vector<ProblemTangent>* tangents_ = nullptr;
+  bool time_scaling_ = false;
   double terminal_cost_ = 0.0, running_cost_ = 0.0, final_time_cost_ = 0.0;
   dae::ConsistentState initial_;
   AdjointResult last_adjoint_;

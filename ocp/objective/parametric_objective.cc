@@ -19,7 +19,7 @@ ParametricObjective::ParametricObjective(const ProblemFamily* family, const Desi
   std::string error;
   const double tf = space_.free_final_time ? space_.tf_start : fixed_tf_;
   Problem problem;
-  family_->Build(space_.start, tf, &problem, &tangents_);
+  family_->Build(space_.start, tf, &problem, &tangents_, &final_time_tangents_);
   if (static_cast<int>(tangents_.size()) != nv)
     throw common::InputError("design space", "the family gives " +
                                                  std::to_string(tangents_.size()) +
@@ -27,8 +27,7 @@ ParametricObjective::ParametricObjective(const ProblemFamily* family, const Desi
                                                  " variables");
   objective_ = std::make_unique<OcpObjective>(problem, integrator_);
   for (const ProblemTangent& t : tangents_) CheckTangent(objective_->problem(), t);
-  objective_->adjoint_solver().set_sensitivities(&objective_->problem(), &tangents_,
-                                                 space_.free_final_time);
+  objective_->set_sensitivities(&tangents_, space_.free_final_time);
   current_p_ = space_.start;
   current_tf_ = tf;
   nc_ = objective_->num_parameters();
@@ -97,8 +96,9 @@ bool ParametricObjective::MoveTo(const Eigen::VectorXd& p, double tf, std::strin
   if (p == current_p_ && tf == current_tf_) return true;
   Problem problem;
   std::vector<ProblemTangent> tangents;
+  std::vector<TerminalConstraintTangent> final_time;
   try {
-    family_->Build(p, tf, &problem, &tangents);
+    family_->Build(p, tf, &problem, &tangents, &final_time);
     auto next = std::make_unique<OcpObjective>(problem, integrator_);
     for (const ProblemTangent& t : tangents) CheckTangent(next->problem(), t);
     next->set_first_running_cost_scale(objective_->first_running_cost_scale());
@@ -110,8 +110,8 @@ bool ParametricObjective::MoveTo(const Eigen::VectorXd& p, double tf, std::strin
     return false;
   }
   tangents_ = std::move(tangents);
-  objective_->adjoint_solver().set_sensitivities(&objective_->problem(), &tangents_,
-                                                 space_.free_final_time);
+  final_time_tangents_ = std::move(final_time);
+  objective_->set_sensitivities(&tangents_, space_.free_final_time);
   objective_->SetDeadline(deadline_);
   current_p_ = p;
   current_tf_ = tf;
@@ -137,15 +137,29 @@ bool ParametricObjective::Simulate(const Eigen::VectorXd& z, const std::vector<d
   AddCounters();
   if (!ok || !gradient) return ok;
 
-  const Problem& problem = objective_->problem();
-  const AdjointResult& r = objective_->last_adjoint_result();
   gradient->resize(num_parameters());
   gradient->head(nc_) = gc;
-  int k = nc_;
+  Eigen::VectorXd design;
+  if (!DesignGradient(objective_->last_adjoint_result(), objective_->running_cost(),
+                      objective_->problem().final_time_weight, &design, error))
+    return false;
+  gradient->tail(space_.size()) = design;
+  if (!gradient->allFinite()) {
+    if (error) *error = "the gradient is not finite";
+    return false;
+  }
+  return true;
+}
+
+bool ParametricObjective::DesignGradient(const AdjointResult& r, double running,
+                                         double final_time_weight, Eigen::VectorXd* out,
+                                         std::string* error) const {
+  const Problem& problem = objective_->problem();
+  out->resize(space_.size());
+  int k = 0;
   if (space_.free_final_time) {
     const double horizon = problem.tf - problem.t0;
-    (*gradient)[k++] =
-        (objective_->running_cost() - r.time_scaling_integral) / horizon + problem.final_time_weight;
+    (*out)[k++] = (running - r.time_scaling_integral) / horizon + final_time_weight;
   }
   const int nq = problem.model->nq();
   const Eigen::VectorXd& a0 = r.initial_adjoint;
@@ -161,11 +175,7 @@ bool ParametricObjective::Simulate(const Eigen::VectorXd& z, const std::vector<d
       if (error) *error = e.what();
       return false;
     }
-    (*gradient)[k++] = r.parameter_terms[j] - a0.segment(0, nq).dot(dq) - m_a_v.dot(dv);
-  }
-  if (!gradient->allFinite()) {
-    if (error) *error = "the gradient is not finite";
-    return false;
+    (*out)[k++] = r.parameter_terms[j] - a0.segment(0, nq).dot(dq) - m_a_v.dot(dv);
   }
   return true;
 }

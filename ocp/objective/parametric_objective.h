@@ -35,12 +35,14 @@ namespace ocp {
 class ProblemFamily {
  public:
   virtual ~ProblemFamily() = default;
-  // The problem at p with final time tf (the same control grid size for every tf) and one
-  // tangent per variable (d/dp_k of everything but tf). Throws common::InputError when p makes
-  // the problem invalid (a mass that becomes negative, an initial state that cannot be made
-  // consistent, ...).
+  // The problem at p with final time tf (the same control grid size for every tf), one
+  // tangent per variable (d/dp_k of everything but tf) and, when final_time is non-null, the
+  // explicit derivative of the terminal constraints with respect to tf (through the t their
+  // functions use; one per constraint). Throws common::InputError when p makes the problem
+  // invalid (a mass that becomes negative, an initial state that cannot be made consistent, ...).
   virtual void Build(const Eigen::VectorXd& p, double tf, Problem* problem,
-                     std::vector<ProblemTangent>* tangents) const = 0;
+                     std::vector<ProblemTangent>* tangents,
+                     std::vector<TerminalConstraintTangent>* final_time) const = 0;
 };
 
 // What of z is free besides c, with bounds and scales.
@@ -83,12 +85,28 @@ class ParametricObjective : public Objective {
   // The objective of the problem at the last evaluated (p, tf), and that problem.
   OcpObjective& current() { return *objective_; }
   const Problem& problem() const { return objective_->problem(); }
+  const DesignSpace& space() const { return space_; }
+  // Of that problem: the variables' tangents and the terminal constraints' explicit dependence
+  // on tf (ProblemFamily::Build).
+  const std::vector<ProblemTangent>& tangents() const { return tangents_; }
+  const std::vector<TerminalConstraintTangent>& final_time_tangents() const {
+    return final_time_tangents_;
+  }
+  // The (tf, p) part of a functional's gradient (space().size() entries) from its backward
+  // solve r on the current problem, with the sensitivities this objective sets: for J,
+  // running = its running cost and final_time_weight = the problem's; for a terminal
+  // functional, 0 and 0 (its explicit dependence on tf and p is the caller's). The formulas of
+  // the header's comment. False with *error when the initial state's tangent fails.
+  bool DesignGradient(const AdjointResult& r, double running, double final_time_weight,
+                      Eigen::VectorXd* out, std::string* error) const;
+  // Adds the solves of current() since the last call to counters() (Evaluate does it; a caller
+  // that runs current()'s methods itself calls it after them).
+  void AddCounters();
 
  private:
   // Rebuilds the problem and its objective when (p, tf) changed; false with *error when the
   // family refuses p (an invalid problem there).
   bool MoveTo(const Eigen::VectorXd& p, double tf, std::string* error);
-  void AddCounters();
 
   const ProblemFamily* family_;
   DesignSpace space_;
@@ -99,6 +117,7 @@ class ParametricObjective : public Objective {
   Eigen::VectorXd current_p_;
   double current_tf_ = 0.0;
   std::vector<ProblemTangent> tangents_;
+  std::vector<TerminalConstraintTangent> final_time_tangents_;
   std::unique_ptr<OcpObjective> objective_;
   EvaluationCounters counters_, counted_;  // totals; of objective_ already added
   std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();

@@ -50,6 +50,17 @@ void CheckTangent(const Problem& problem, const ProblemTangent& tangent) {
     throw common::InputError("problem tangent", "the initial state's size does not match");
   CheckTerms(problem.running_cost, tangent.running, "running");
   CheckTerms(problem.terminal_cost, tangent.terminal, "terminal");
+  if (!tangent.terminal_constraints.empty() &&
+      tangent.terminal_constraints.size() != problem.terminal_constraints.size())
+    throw common::InputError("problem tangent", "the terminal constraints' sizes do not match");
+}
+
+ProblemTangent WithoutCostTangent(const ProblemTangent& tangent) {
+  ProblemTangent out;
+  out.model = tangent.model;
+  out.q0 = tangent.q0;
+  out.v0 = tangent.v0;
+  return out;
 }
 
 double RunningCostTangent(const Problem& problem, const ProblemTangent& tangent,

@@ -4,6 +4,7 @@
 // Whoever builds the problem from p builds these too (apps/: the file's expressions in dual mode).
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -19,11 +20,25 @@ struct CostTermTangent {
   Eigen::VectorXd targets;  // d targets (empty: 0)
 };
 
+// The explicit derivative of a terminal constraint (constraint_terms.h) along the direction, at
+// a fixed end state: of its function g (through the parameters or the t it uses) and of its
+// bounds. The state's own variation is the adjoint's (docs/free-time-and-codesign.md §5).
+struct TerminalConstraintTangent {
+  std::function<double(const Eigen::VectorXd& q, const Eigen::VectorXd& v)> g;  // null: 0
+  double lower = 0.0, upper = 0.0;
+};
+
 struct ProblemTangent {
   dae::ModelTangent model;
   Eigen::VectorXd q0, v0;  // d of Problem::InitialPositions() / InitialVelocities()
   std::vector<CostTermTangent> running, terminal;  // one per term of the problem (empty: all 0)
+  // One per Problem::terminal_constraints entry (empty: all 0).
+  std::vector<TerminalConstraintTangent> terminal_constraints;
 };
+
+// The tangent without its cost terms' parts: what a constraint functional's adjoint sees (its
+// own explicit derivatives are terminal_constraints, added by the caller).
+ProblemTangent WithoutCostTangent(const ProblemTangent& tangent);
 
 // The zero tangent of problem (every vector sized).
 ProblemTangent ZeroProblemTangent(const Problem& problem);

@@ -188,3 +188,171 @@ TEST(ConstrainedCodesignGradients, SpringStiffnessWithTerminalEqualities) {
 
 }  // namespace
 }  // namespace apps_test
+
+namespace apps_test {
+namespace {
+
+// The row of trajectory.csv (parsed: column name -> values) closest to time t.
+struct Csv {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> rows;
+  double At(const std::string& column, double t) const {
+    int c = -1;
+    for (size_t k = 0; k < names.size(); ++k)
+      if (names[k] == column) c = static_cast<int>(k);
+    EXPECT_GE(c, 0) << column;
+    size_t best = 0;
+    for (size_t r = 0; r < rows.size(); ++r)
+      if (std::abs(rows[r][0] - t) < std::abs(rows[best][0] - t)) best = r;
+    EXPECT_NEAR(rows[best][0], t, 1e-12 * (1.0 + std::abs(t))) << "no output at t = " << t;
+    return c < 0 ? NAN : rows[best][c];
+  }
+};
+
+Csv ReadCsv(const std::string& path) {
+  Csv out;
+  const std::string text = ReadFile(path);
+  size_t begin = 0;
+  bool header = true;
+  while (begin < text.size()) {
+    size_t end = text.find('\n', begin);
+    if (end == std::string::npos) end = text.size();
+    const std::string line = text.substr(begin, end - begin);
+    begin = end + 1;
+    if (line.empty()) continue;
+    std::vector<std::string> cells;
+    size_t at = 0;
+    while (true) {
+      const size_t comma = line.find(',', at);
+      cells.push_back(line.substr(at, comma == std::string::npos ? std::string::npos : comma - at));
+      if (comma == std::string::npos) break;
+      at = comma + 1;
+    }
+    if (header) {
+      out.names = cells;
+      header = false;
+      continue;
+    }
+    std::vector<double> row;
+    for (const std::string& c : cells) row.push_back(std::stod(c));
+    out.rows.push_back(row);
+  }
+  return out;
+}
+
+// PD-2d solved by `dmoc solve` (IPOPT, the file's settings): the acceptance of issue 15 on its
+// outputs.
+TEST(Pd2d, MeetsTheCollocationReferenceAndTheFreeFinalTimeCondition) {
+  const problems::ConstrainedReference* ref = problems::FindConstrainedReference("PD-2d");
+  ASSERT_NE(ref, nullptr);
+  const std::string dir = MakeTempDir();
+  const RunResult r = RunDmoc("solve '" + kPd2d + "' --quiet --out '" + dir + "/out'");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const nlohmann::json s = nlohmann::json::parse(ReadFile(dir + "/out/summary.json"));
+  EXPECT_EQ(s["stop_reason"], "CONVERGENCE");
+  const double j = s["J"].get<double>(), tf = s["tf"].get<double>();
+  EXPECT_NEAR(j, ref->J, 1e-5 * ref->J);
+  EXPECT_NEAR(tf, ref->tf, 1e-5 * ref->tf);
+  EXPECT_NEAR(s["J_final_time"].get<double>(), tf, 1e-14);
+  // The terminal equalities, and their multipliers against the reference's (the same
+  // convention: dJ*/d target = -nu; measured within 7e-6 relative).
+  const nlohmann::json& c = s["constraints"];
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_NEAR(c[0]["value"].get<double>(), -M_PI / 2 + 1.0, 1e-8);
+  EXPECT_NEAR(c[1]["value"].get<double>(), 0.0, 1e-8);
+  for (int k = 0; k < 2; ++k)
+    EXPECT_NEAR(c[k]["multiplier"].get<double>(), ref->terminal_multiplier[k],
+                1e-4 * std::abs(ref->terminal_multiplier[k]))
+        << c[k]["name"];
+  // The free-final-time condition on the result: w + H(tf) = 0 with H from the Lagrangian's
+  // adjoint (measured 3.3e-6 of J per unit time, H constant along the optimum to 4.2e-6).
+  const nlohmann::json& h = s["free_final_time"];
+  EXPECT_LT(h["relative_residual"].get<double>(), 1e-4) << h.dump();
+  EXPECT_LT(h["relative_H_spread"].get<double>(), 1e-4) << h.dump();
+  EXPECT_NEAR(h["H_tf"].get<double>(), -1.0, 1e-4 * j / tf);
+  // u at the reference's sample times (the same fractions of the horizon: nodes of the grid),
+  // and the final state in trajectory.csv.
+  const Csv csv = ReadCsv(dir + "/out/trajectory.csv");
+  for (int i = 0; i < 5; ++i) {
+    const double t = ref->t_samples[i] / ref->tf * tf;
+    EXPECT_NEAR(csv.At("u", t), ref->u_samples[i][0], 1e-3 * ref->max_abs_u) << "t = " << t;
+  }
+  EXPECT_NEAR(csv.At("rod.theta", tf), -M_PI / 2 + 1.0, 1e-8);
+  EXPECT_NEAR(csv.At("constraint.omega_end", tf), 0.0, 1e-8);
+}
+
+// A time no control within the torque limit can reach the target in: INFEASIBLE (exit 1) with
+// the least-violation point written, tf at its upper bound.
+TEST(Pd2d, UnreachableInTheHorizonBoundIsInfeasible) {
+  const std::string dir = MakeTempDir();
+  const RunResult r = RunDmoc("solve '" + kPd2d + "' --quiet --set horizon.upper=0.3 --set "
+                              "horizon.start=0.3 --out '" + dir + "/out'");
+  ASSERT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("INFEASIBLE"), std::string::npos) << r.err;
+  const nlohmann::json s = nlohmann::json::parse(ReadFile(dir + "/out/summary.json"));
+  EXPECT_EQ(s["stop_reason"], "INFEASIBLE");
+  EXPECT_NEAR(s["tf"].get<double>(), 0.3, 1e-6);
+  EXPECT_GT(std::abs(s["constraints"][0]["value"].get<double>() - (-M_PI / 2 + 1.0)), 1e-2);
+}
+
+// PD-2c (20 intervals) with a torsional spring ground-rod of stiffness k in [-100, 200], a
+// design variable, and the hard terminal equalities.
+apps::LoadedProblem Pd2cWithSpring(const std::string& k) {
+  return LoadEdited(kPd2c, {"control.intervals=20"}, [&k](YAML::Node& t) {
+    if (k.empty()) {
+      t["variables"]["k"] = YAML::Load("{start: 0, lower: -100, upper: 200, scale: 100}");
+    } else {
+      t["parameters"]["k"] = k;
+    }
+    t["forces"]["spring"] =
+        YAML::Load("{type: torsional, body: rod, other: ground, stiffness: k, rest_angle: 0}");
+  });
+}
+
+double FixedSpringOptimum(double k) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.17g", k);
+  const apps::LoadedProblem lp = Pd2cWithSpring(text);
+  ocp::SolverSummary s;
+  ocp::Solution sol;
+  ocp::SolveConstrained(lp.spec.solver.options, lp.problem, apps::OutputTimes(lp),
+                        Eigen::VectorXd(), &s, &sol);
+  EXPECT_EQ(s.termination_type, ocp::TerminationType::kConverged) << s.message;
+  return sol.cost;
+}
+
+// Constraints with a design variable: the co-design optimum (k*, J*) against solves of the
+// fixed-k problem (SolveConstrained, no design variables) around it: J at k* is the co-design
+// J, and the parabola through k* - h, k*, k* + h has its vertex at k* (dJ*/dk = 0 there, to
+// 2e-6 of k*).
+TEST(ConstrainedCodesign, SpringOnPd2cAgainstFixedStiffnessSolves) {
+  const apps::LoadedProblem p = Pd2cWithSpring("");
+  const apps::FileProblemFamily family(p.tree, p.spec.file, p.spec);
+  ocp::SolverSummary summary;
+  ocp::ParametricSolution result;
+  ocp::SolveParametric(p.spec.solver.options, family, family.Space(), p.spec.tf,
+                       Eigen::VectorXd(), [](const ocp::Problem& q) { return apps::OutputTimes(q); },
+                       &summary, &result);
+  ASSERT_EQ(summary.termination_type, ocp::TerminationType::kConverged) << summary.message;
+  ASSERT_TRUE(result.solution.ok) << result.solution.message;
+  ASSERT_EQ(summary.constraints.size(), 2u);
+  EXPECT_NEAR(summary.constraints[0].value, -1.57, 1e-8);
+  EXPECT_NEAR(summary.constraints[1].value, 0.0, 1e-8);
+  const double k = result.variables[0], j = result.solution.cost;
+  EXPECT_GT(k, 10.0);  // interior (measured 50.13): the bounds are not what stops it
+  EXPECT_LT(k, 150.0);
+  EXPECT_FALSE(result.free_time.computed);  // tf is fixed
+  // The parabola's vertex is off k* by O(h^2 J'''/J'') (measured 2.9e-3 at h = 2, 7e-6 at
+  // h = 0.5).
+  const double h = 0.5;
+  const double j0 = FixedSpringOptimum(k), jm = FixedSpringOptimum(k - h),
+               jp = FixedSpringOptimum(k + h);
+  EXPECT_NEAR(j0, j, 1e-8 * j);
+  const double curvature = (jp - 2 * j0 + jm) / (h * h);
+  ASSERT_GT(curvature, 0.0);
+  const double vertex = k - (jp - jm) / (2 * h * curvature);
+  EXPECT_NEAR(vertex, k, 1e-4) << "J(k - h) " << jm << ", J(k) " << j0 << ", J(k + h) " << jp;
+}
+
+}  // namespace
+}  // namespace apps_test

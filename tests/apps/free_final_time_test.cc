@@ -102,6 +102,10 @@ TEST(FreeFinalTime, MinimumTimeSwingWithATerminalPenalty) {
   const int last = static_cast<int>(result.solution.trajectory.t.size()) - 1;
   EXPECT_DOUBLE_EQ(result.solution.trajectory.t[last], result.tf);
   const double h_tf = Hamiltonian(result.problem, result.solution, last);
+  // The solve's own report of the condition (ocp/objective/hamiltonian.h) is this H.
+  ASSERT_TRUE(result.free_time.computed);
+  EXPECT_NEAR(result.free_time.hamiltonian_tf, h_tf, 1e-12 * std::abs(h_tf));
+  EXPECT_NEAR(result.free_time.residual, 1.0 + h_tf, 1e-12 * std::abs(h_tf));
   // The control is constant on the last interval (at its bound), so H is constant there: at
   // its begin (the output grid's node before tf, right limits) it is H(tf) to the
   // integration's accuracy.
@@ -125,6 +129,8 @@ TEST(FreeFinalTime, SolveWritesTfAndRealTime) {
   EXPECT_NE(tf, 1.0);  // moved from its start
   EXPECT_DOUBLE_EQ(s["control"]["tf"].get<double>(), tf);
   EXPECT_NEAR(s["J_final_time"].get<double>(), tf, 1e-14);
+  ASSERT_TRUE(s.contains("free_final_time"));  // the condition on the returned point
+  EXPECT_TRUE(s["free_final_time"]["H_tf"].is_number());
   // trajectory.csv in real time: its last row is at tf.
   const std::string csv = ReadFile(dir + "/out/trajectory.csv");
   const size_t last_line = csv.rfind('\n', csv.size() - 2);

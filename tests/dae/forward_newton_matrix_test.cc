@@ -16,10 +16,21 @@
 
 // Heap allocations of this test binary (glibc: malloc interposed, so Eigen's allocations and
 // operator new are both counted), to check that the per-call paths of the residual and the
-// Jacobian allocate nothing.
+// Jacobian allocate nothing. Not under a sanitizer: ASan and TSan own malloc themselves, and a
+// second interposer calls into glibc before the sanitizer's runtime is initialised.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define DMOC_SANITIZER_OWNS_MALLOC 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define DMOC_SANITIZER_OWNS_MALLOC 1
+#endif
+
 namespace {
 std::size_t g_allocations = 0;
 }  // namespace
+#ifndef DMOC_SANITIZER_OWNS_MALLOC
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
@@ -37,6 +48,7 @@ void* realloc(void* p, std::size_t size) {
   return __libc_realloc(p, size);
 }
 }
+#endif
 
 namespace dae {
 namespace {
@@ -166,6 +178,9 @@ TEST_P(ForwardNewtonMatrixTest, ResidualAndJacobianDoNotAllocate) {
   std::vector<double> values(newton.nnz());
   std::string error;
   FillJacobianBlocks(model, q, v, lambda, u, ggl ? &mu : nullptr, &data, &blocks);
+#ifdef DMOC_SANITIZER_OWNS_MALLOC
+  GTEST_SKIP() << "allocations are not counted under a sanitizer (it owns malloc)";
+#endif
   const std::size_t before = g_allocations;
   for (int k = 0; k < 3; ++k) {
     ForwardResidual(model, ggl, y, yp, u, &data, r);

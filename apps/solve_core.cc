@@ -36,7 +36,8 @@ SolveOutcome SolveLoaded(const LoadedProblem& p, bool log, ocp::ThreadBudget* th
   // file's fault (exit 2, like simulate), not an optimiser failure: check it before iterating.
   const Eigen::VectorXd start_c = initial.size() ? initial : p.problem.InitialCoefficients();
   WithFile(p.spec.file, [&]() {
-    const ocp::ParameterizedControl guess(p.problem.MakeParameterization(), start_c);
+    const ocp::ControlParameterization parameterization = p.problem.MakeParameterization();
+    const ocp::ParameterizedControl guess(parameterization, start_c);
     dae::ForwardIntegrator(*p.model, options.integrator)
         .MakeConsistent(p.spec.t0, p.problem.InitialPositions(), p.problem.InitialVelocities(),
                         guess, p.problem.held_q, p.problem.held_v,

@@ -123,8 +123,10 @@ class ControlParameterization {
 // The parameterised control as a dae::ControlFunction for the integrators. Holds a copy of c.
 class ParameterizedControl : public CostControl {
  public:
+  // p must outlive the control (it is kept by reference); a temporary is refused at compile time.
   ParameterizedControl(const ControlParameterization& p, Eigen::VectorXd c)
       : p_(p), c_(std::move(c)) {}
+  ParameterizedControl(ControlParameterization&&, Eigen::VectorXd) = delete;
   int nu() const override { return p_.nu(); }
   std::vector<double> Breakpoints() const override { return p_.Breakpoints(); }
   // Piecewise linear: u is continuous at every node (only du/dt jumps); cubic spline: u, du/dt

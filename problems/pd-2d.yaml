@@ -44,3 +44,5 @@ solver:
   gradient_tolerance: 1e-6
   constraint_tolerance: 1e-9
   integrator: {formulation: ggl, rtol: 1e-10, atol: 1e-12}
+# `dmoc reference`: the minimal-coordinate Radau IIA collocation reference (free tf, torque bound).
+reference: {model: pendulum}

@@ -80,7 +80,7 @@ Row Solve(const std::string& file, const std::string& method) {
   const auto start = std::chrono::steady_clock::now();
   try {
     const apps::LoadedProblem p =
-        apps::LoadProblem(file, {"solver.time_limit=300", "solver.method=" + method});
+        apps::LoadProblem(file, {"solver.time_limit=120", "solver.method=" + method});
     const apps::SolveOutcome out = apps::SolveLoaded(p, false);
     if (!out.ok) return Failed(method, "failed", out.error);
     return Fill(method, Seconds(start), out.simulation, out.info);

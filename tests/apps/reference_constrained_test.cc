@@ -104,40 +104,10 @@ TEST(ConstrainedReference, Mp3dEqualsTheCommittedReference) {
       << s["variables"];
 }
 
-// PD-2d (the draft of problems/pd-2d.yaml, /work/notes/parameters-pd-2d.yaml): free tf, |u| <=
-// 150, J = tf + 1e-3/2 int u^2, terminal equalities.
-const char* const kPd2d = R"(name: pd-2d
-parameters: {m: 10, l: 1, theta0: -pi/2, theta_d: -pi/2 + 1.0, epsilon: 1e-3}
-bodies:
-  rod: {mass: m, inertia: m*l^2/3, position: [l*cos(theta0), l*sin(theta0)], angle: theta0}
-joints:
-  pin: {type: revolute, body: rod, point: [-l, 0], other: ground, other_point: [0, 0]}
-inputs:
-  u: {type: torque, body: rod}
-initial_state:
-  hold: [rod.theta, rod.omega]
-horizon: {t0: 0, tf: free, start: 1.0, lower: 0.2, upper: 3}
-control:
-  parameterization: cubic_spline
-  intervals: 100
-  initial_guess: {u: 0}
-  bounds: {u: [-150, 150]}
-cost:
-  running:
-    - {type: control, inputs: [u], weight: epsilon}
-  terminal:
-    - {type: final_time, weight: 1}
-constraints:
-  theta_end: {terminal: rod.theta, equals: theta_d}
-  omega_end: {terminal: rod.omega, equals: 0}
-solver: {method: ipopt}
-reference: {model: pendulum}
-)";
-
+// PD-2d: free tf, |u| <= 150, J = tf + 1e-3/2 int u^2, terminal equalities.
 TEST(ConstrainedReference, Pd2dFreeTimeEqualsTheCommittedReference) {
   const problems::ConstrainedReference* ref = problems::FindConstrainedReference("PD-2d");
-  const std::string file = MakeTempDir() + "/pd-2d.yaml";
-  WriteFile(file, kPd2d);
+  const std::string file = Source("problems/pd-2d.yaml");
   const apps::LoadedProblem p = apps::LoadProblem(file, {});
   const problems::CollocationCase c = apps::BuildCollocationCase(p).problem;
   const problems::CollocationCase want = problems::CollocationCase::Catalogue("PD-2d");

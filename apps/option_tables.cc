@@ -218,6 +218,13 @@ const FieldTable<ocp::collocation::CollocationOptions>& CollocationFields() {
                  "collocation: Radau IIA mesh intervals per control interval"),
       Positive<O>("collocation_tolerance", &O::tolerance,
                   "collocation: IPOPT's scaled KKT and constraint-violation tolerance"),
+      NonNegative<O>("collocation_refinement_tolerance", &O::refinement_tolerance,
+                     "collocation: refine the mesh until the NLP's J and the J of its control "
+                     "re-simulated by IDAS agree to this relative tolerance (0: no refinement)"),
+      Integer<O>("collocation_max_refinements", &O::max_refinements, 0,
+                 "collocation: at most this many refinements of the mesh"),
+      Integer<O>("collocation_max_subintervals", &O::max_subintervals, 1,
+                 "collocation: at most this many mesh intervals per control interval"),
   };
   return table;
 }

@@ -84,6 +84,9 @@ nlohmann::json MakeSummary(const LoadedProblem& p, const SimulationResult& sim,
     for (const auto& pass : r.passes)
       passes.push_back({{"intervals", pass.intervals}, {"iterations", pass.iterations},
                         {"nlp_cost", Number(pass.nlp_cost)},
+                        {"resimulated_cost", Number(pass.resimulated_cost)},
+                        {"estimated_error", Number(pass.estimated_error)},
+                        {"status", pass.status},
                         {"seconds", pass.seconds}});
     // J above is the re-simulated one (IDAS on the returned control); the NLP's beside it.
     j["collocation"] = {{"nlp_cost", Number(r.nlp_cost)},
@@ -98,6 +101,11 @@ nlohmann::json MakeSummary(const LoadedProblem& p, const SimulationResult& sim,
                         {"jacobian_nonzeros", r.jacobian_nonzeros},
                         {"hessian_nonzeros", r.hessian_nonzeros},
                         {"mesh_passes", passes},
+                        {"subintervals", r.subintervals},
+                        {"refinement", r.refined ? nlohmann::json(r.refinement_met ? "met" : "not met")
+                                                 : nlohmann::json("off")},
+                        {"ipopt_seconds", r.ipopt_seconds},
+                        {"setup_seconds", r.setup_seconds},
                         {"costate_relative_difference", Number(r.costate_difference)}};
   }
   j["multiplier_convention"] = kMultiplierConvention;

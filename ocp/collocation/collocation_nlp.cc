@@ -93,11 +93,19 @@ Eigen::VectorXd CollocationNlp::ControlAt(const Eigen::VectorXd& x, int point) c
 }
 
 void CollocationNlp::Evaluate(const Eigen::VectorXd& x, int point, Stage* stage) const {
-  stage->q = x.segment(q_index(point), nq_);
-  stage->v = x.segment(v_index(point), nq_);
-  stage->lambda = x.segment(lambda_index(point), nl_);
-  stage->mu = x.segment(mu_index(point), nl_);
-  stage->u = ControlAt(x, point);
+  EvaluateAt(x.segment(q_index(point), nq_), x.segment(v_index(point), nq_),
+             x.segment(lambda_index(point), nl_), x.segment(mu_index(point), nl_),
+             ControlAt(x, point), stage);
+}
+
+void CollocationNlp::EvaluateAt(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                                const Eigen::VectorXd& lambda, const Eigen::VectorXd& mu,
+                                const Eigen::VectorXd& u, Stage* stage) const {
+  stage->q = q;
+  stage->v = v;
+  stage->lambda = lambda;
+  stage->mu = mu;
+  stage->u = u;
   if (stage->data.f.size() == 0) stage->data = model_.CreateData();
   model_.Calc(stage->q, stage->v, stage->u, &stage->data);
   const auto& cmaps = elements_->constraints;
@@ -117,6 +125,23 @@ void CollocationNlp::Evaluate(const Eigen::VectorXd& x, int point, Stage* stage)
     stage->fq[e] = Gather(stage->q, fmaps[e]);
     stage->fv[e] = Gather(stage->v, fmaps[e]);
     model_.force_element(static_cast<int>(e)).Calc(stage->fq[e], stage->fv[e], &stage->force[e]);
+  }
+}
+
+void CollocationNlp::Dynamics(const Stage& stage, const Eigen::VectorXd& dq,
+                              const Eigen::VectorXd& dv, Eigen::VectorXd* rq,
+                              Eigen::VectorXd* rv) const {
+  *rq = dq - stage.v;
+  *rv = model_.mass_diagonal().cwiseProduct(dv) - stage.data.f;
+  for (size_t e = 0; e < elements_->constraints.size(); ++e) {
+    const auto& map = elements_->constraints[e];
+    const dae::ConstraintData& d = stage.constraint[e];
+    const Eigen::VectorXd jt_mu = d.jac.transpose() * stage.mu.segment(map.offset, map.size);
+    const Eigen::VectorXd jt_lam = d.jac.transpose() * stage.lambda.segment(map.offset, map.size);
+    for (size_t a = 0; a < map.coords.size(); ++a) {
+      (*rq)[map.coords[a]] += jt_mu[a];
+      (*rv)[map.coords[a]] -= jt_lam[a];
+    }
   }
 }
 
@@ -174,8 +199,8 @@ void CollocationNlp::ObjectiveGradient(const Eigen::VectorXd& x, Eigen::VectorXd
 void CollocationNlp::Constraints(const Eigen::VectorXd& x, Eigen::VectorXd* g) {
   g->resize(num_constraints());
   const RadauIIA& rule = Radau();
-  const Eigen::VectorXd& mass = model_.mass_diagonal();
   Stage stage;
+  Eigen::VectorXd rq, rv;
   for (int s = 0; s < num_points(); ++s) {
     const int i = s / 3, j = s % 3;
     const double h = mesh_.interval(i).h;
@@ -183,34 +208,30 @@ void CollocationNlp::Constraints(const Eigen::VectorXd& x, Eigen::VectorXd* g) {
     Eigen::VectorXd dq = Eigen::VectorXd::Zero(nq_), dv = Eigen::VectorXd::Zero(nq_);
     for (int k = 0; k < 4; ++k) {
       const double coef = rule.D(j, k) / h;
-      if (k == 0 && i == 0) {
-        dq += coef * q0_;
-        dv += coef * v0_;
-      } else {
-        const int p = k == 0 ? 3 * i - 1 : 3 * i + k - 1;
-        dq += coef * x.segment(q_index(p), nq_);
-        dv += coef * x.segment(v_index(p), nq_);
-      }
+      dq += coef * NodeQ(x, i, k);
+      dv += coef * NodeV(x, i, k);
     }
-    Eigen::VectorXd rq = dq - stage.v;
-    Eigen::VectorXd rv = mass.cwiseProduct(dv) - stage.data.f;
+    Dynamics(stage, dq, dv, &rq, &rv);
     const int r = row_index(s);
     for (size_t e = 0; e < elements_->constraints.size(); ++e) {
       const auto& map = elements_->constraints[e];
       const dae::ConstraintData& d = stage.constraint[e];
-      const Eigen::VectorXd mu = stage.mu.segment(map.offset, map.size);
-      const Eigen::VectorXd lam = stage.lambda.segment(map.offset, map.size);
-      const Eigen::VectorXd jt_mu = d.jac.transpose() * mu, jt_lam = d.jac.transpose() * lam;
-      for (size_t a = 0; a < map.coords.size(); ++a) {
-        rq[map.coords[a]] += jt_mu[a];
-        rv[map.coords[a]] -= jt_lam[a];
-      }
       g->segment(r + 2 * nq_ + map.offset, map.size) = d.phi;
       g->segment(r + 2 * nq_ + nl_ + map.offset, map.size) = d.jac * stage.cv[e];
     }
     g->segment(r, nq_) = rq;
     g->segment(r + nq_, nq_) = rv;
   }
+}
+
+Eigen::VectorXd CollocationNlp::NodeQ(const Eigen::VectorXd& x, int interval, int k) const {
+  if (k == 0 && interval == 0) return q0_;
+  return x.segment(q_index(3 * interval + k - 1), nq_);
+}
+
+Eigen::VectorXd CollocationNlp::NodeV(const Eigen::VectorXd& x, int interval, int k) const {
+  if (k == 0 && interval == 0) return v0_;
+  return x.segment(v_index(3 * interval + k - 1), nq_);
 }
 
 void CollocationNlp::JacobianValues(const Eigen::VectorXd& x, double* values) {

@@ -60,6 +60,11 @@ class CollocationNlp : public SparseNlp {
                        const Eigen::MatrixXd& lambda, const Eigen::VectorXd& c) const;
   Eigen::VectorXd Coefficients(const Eigen::VectorXd& x) const;
   void set_starting_point(const Eigen::VectorXd& x) { start_ = x; }
+  // The residual (R_q, R_v) of the collocated dynamics at tau = s in [0, 1] of mesh interval
+  // `interval`: q, v the interval's cubic, lambda, mu the quadratic through its stages, u the
+  // control there (collocation_nlp_defect.cc). Zero at the stages; between them it is the
+  // local defect that the mesh refinement weighs (mesh_refinement.h).
+  Eigen::VectorXd Defect(const Eigen::VectorXd& x, int interval, double s) const;
   // The running and terminal parts of the NLP's J at x.
   double RunningCost(const Eigen::VectorXd& x) const;
   double TerminalCost(const Eigen::VectorXd& x) const;
@@ -85,6 +90,14 @@ class CollocationNlp : public SparseNlp {
   struct Stage;     // one stage point's element evaluations
   struct Elements;  // global indices of every element's local coordinates
   void Evaluate(const Eigen::VectorXd& x, int point, Stage* stage) const;
+  void EvaluateAt(const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& lambda,
+                  const Eigen::VectorXd& mu, const Eigen::VectorXd& u, Stage* stage) const;
+  // R_q, R_v of a stage evaluated at (q, v, lambda, mu, u) with the state derivatives dq, dv.
+  void Dynamics(const Stage& stage, const Eigen::VectorXd& dq, const Eigen::VectorXd& dv,
+                Eigen::VectorXd* rq, Eigen::VectorXd* rv) const;
+  // q, v at point k (0: the interval's first node, 1..3: its stages) of a mesh interval.
+  Eigen::VectorXd NodeQ(const Eigen::VectorXd& x, int interval, int k) const;
+  Eigen::VectorXd NodeV(const Eigen::VectorXd& x, int interval, int k) const;
   Eigen::VectorXd ControlAt(const Eigen::VectorXd& x, int point) const;
   void EmitJacobian(const Eigen::VectorXd& x);
   void EmitStageJacobian(int point, const Stage& stage);

@@ -29,6 +29,14 @@ bool CollocationOptions::IsValid(std::string* error) const {
   if (subintervals < 1) return fail("subintervals = " + std::to_string(subintervals) + ": must be >= 1");
   if (!(tolerance > 0.0) || !std::isfinite(tolerance))
     return fail("tolerance = " + std::to_string(tolerance) + ": must be positive");
+  if (!(refinement_tolerance >= 0.0) || !std::isfinite(refinement_tolerance))
+    return fail("refinement_tolerance = " + std::to_string(refinement_tolerance) +
+                ": must be >= 0");
+  if (max_refinements < 0)
+    return fail("max_refinements = " + std::to_string(max_refinements) + ": must be >= 0");
+  if (max_subintervals < subintervals)
+    return fail("max_subintervals = " + std::to_string(max_subintervals) +
+                ": must be >= subintervals (" + std::to_string(subintervals) + ")");
   return true;
 }
 

@@ -21,6 +21,13 @@ struct CollocationOptions {
   int subintervals = 1;
   // IPOPT's scaled KKT tolerance and its constraint-violation tolerance.
   double tolerance = 1e-10;
+  // Mesh refinement (mesh_refinement.h): 0 solves on the mesh above only; > 0 refines it
+  // until the NLP's J and the J of its control re-simulated by IDAS agree to this relative
+  // tolerance (|J_nlp - J_sim| <= tol max(1, |J_sim|)), at most max_refinements times, no
+  // control interval split into more than max_subintervals.
+  double refinement_tolerance = 0.0;
+  int max_refinements = 6;
+  int max_subintervals = 64;
 
   bool IsValid(std::string* error) const;
 };

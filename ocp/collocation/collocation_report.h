@@ -16,7 +16,12 @@ struct MeshPass {
   int intervals = 0;           // mesh intervals
   int iterations = 0;          // IPOPT iterations
   double nlp_cost = std::numeric_limits<double>::quiet_NaN();
-  double seconds = 0.0;
+  // With refinement: J of the pass's control re-simulated by IDAS, and the sum of the
+  // interval estimates (mesh_refinement.h) against the measured |nlp_cost - resimulated_cost|.
+  double resimulated_cost = std::numeric_limits<double>::quiet_NaN();
+  double estimated_error = std::numeric_limits<double>::quiet_NaN();
+  std::string status;          // IPOPT's
+  double seconds = 0.0;        // IPOPT's wall time
 };
 
 struct CollocationReport {
@@ -26,7 +31,14 @@ struct CollocationReport {
   std::string start;  // where the trajectory unknowns started
   int mesh_intervals = 0;
   long variables = 0, constraints = 0, jacobian_nonzeros = 0, hessian_nonzeros = 0;
-  std::vector<MeshPass> passes;  // one per mesh solved (one: there is no refinement yet)
+  std::vector<MeshPass> passes;  // one per mesh solved, in order
+  // Refinement asked for (refinement_tolerance > 0) and whether its tolerance was met.
+  bool refined = false;
+  bool refinement_met = false;
+  std::vector<int> subintervals;  // the last mesh: subintervals per control interval
+  // Time split of the whole minimisation (wall): IPOPT over all passes, the rest (initial
+  // state, starting simulations, NLP set-up, re-simulations of the refinement checks).
+  double ipopt_seconds = 0.0, setup_seconds = 0.0;
   // Costate estimate at the mesh nodes t_1..t_K (columns): the multipliers of R_q and R_v of
   // the stage that ends at the node divided by its quadrature weight h b_3, in the sign and
   // layout of the adjoint (a_q, a_v of ocp/adjoint/adjoint_solver.h).

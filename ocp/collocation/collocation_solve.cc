@@ -3,12 +3,15 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <numeric>
 
 #include "common/deadline.h"
 #include "dae/forward_integrator.h"
 #include "ocp/collocation/collocation_nlp.h"
 #include "ocp/collocation/ipopt_sparse_solver.h"
+#include "ocp/collocation/mesh_refinement.h"
 #include "ocp/collocation/radau_iia.h"
+#include "ocp/objective/ocp_objective.h"
 
 namespace ocp {
 namespace collocation {
@@ -87,32 +90,17 @@ void CompareCostate(const AdjointTrajectory& adjoint, int nq, CollocationReport*
   if (compared > 0 && scale > 0.0) report->costate_difference = diff / scale;
 }
 
-void MinimizeByCollocation(const SolverOptions& options, const Problem& problem, Eigen::VectorXd* c,
-                           SolverSummary* summary, CollocationReport* report) {
-  const auto start = common::Now();
-  *summary = SolverSummary();
-  *report = CollocationReport();
-  report->used = true;
-  summary->num_parameters = static_cast<int>(c->size());
-  const ControlParameterization p = problem.MakeParameterization();
-  dae::ForwardIntegrator forward(*problem.model, options.integrator);
-  const ParameterizedControl control(p, *c);
-  const dae::ConsistentState x0 = forward.MakeConsistent(
-      problem.t0, problem.InitialPositions(), problem.InitialVelocities(), control,
-      problem.held_q, problem.held_v, problem.max_initial_correction);
+namespace {
 
-  CollocationNlp nlp(problem, CollocationMesh::Uniform(p, options.collocation.subintervals), x0);
-  nlp.set_starting_point(StartingPoint(problem, nlp, x0, *c, &forward, &report->start));
-  report->mesh_intervals = nlp.mesh().size();
-  report->variables = nlp.num_variables();
-  report->constraints = nlp.num_constraints();
-  report->jacobian_nonzeros = static_cast<long>(nlp.JacobianRows().size());
-  report->hessian_nonzeros = static_cast<long>(nlp.HessianRows().size());
-  Eigen::VectorXd xl, xu, gl, gu;
-  nlp.Bounds(&xl, &xu, &gl, &gu);
-  for (int k = nlp.control_index(); k < nlp.num_variables(); ++k)
-    summary->bounded = summary->bounded || std::isfinite(xl[k]) || std::isfinite(xu[k]);
+bool Cancelled(const SolverOptions& options) {
+  return options.cancel != nullptr && options.cancel->load();
+}
 
+double Seconds(common::TimePoint since) {
+  return std::chrono::duration<double>(common::Now() - since).count();
+}
+
+IpoptSettings Settings(const SolverOptions& options, common::TimePoint start) {
   IpoptSettings settings;
   settings.tolerance = options.collocation.tolerance;
   settings.constraint_tolerance = options.collocation.tolerance;
@@ -120,41 +108,132 @@ void MinimizeByCollocation(const SolverOptions& options, const Problem& problem,
   if (std::isfinite(options.time_limit_seconds))
     settings.deadline = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                     std::chrono::duration<double>(options.time_limit_seconds));
+  return settings;
+}
+
+// One IPOPT solve on nlp's mesh; its iterations are appended to summary's (numbered on from
+// the previous passes', times since `start`).
+IpoptOutcome SolvePass(const SolverOptions& options, const IpoptSettings& settings,
+                       common::TimePoint start, CollocationNlp* nlp,
+                       SolverSummary* summary) {
+  const int offset = summary->iterations.empty() ? 0 : summary->iterations.back().iteration + 1;
+  const double t0 = Seconds(start);
   double previous = std::numeric_limits<double>::quiet_NaN();
-  const IpoptOutcome out = SolveWithIpopt(&nlp, settings, [&](const IpoptIteration& it) {
+  return SolveWithIpopt(nlp, settings, [&](const IpoptIteration& it) {
     IterationRecord record;
-    record.iteration = it.iteration;
+    record.iteration = offset + it.iteration;
     record.cost = it.objective;
     record.cost_change = std::isfinite(previous) ? previous - it.objective : 0.0;
     record.gradient_norm = it.dual_infeasibility;
     record.relative_gradient_norm = it.dual_infeasibility / std::max(1.0, std::abs(it.objective));
     record.step_size = it.step;
-    record.cumulative_time_seconds = it.seconds;
+    record.cumulative_time_seconds = t0 + it.seconds;
     previous = it.objective;
     summary->iterations.push_back(record);
-    if (options.log_to_stdout) PrintIteration(it);
+    if (options.log_to_stdout) {
+      IpoptIteration shown = it;
+      shown.iteration = record.iteration;
+      shown.seconds = record.cumulative_time_seconds;
+      PrintIteration(shown);
+    }
     if (options.iteration_callback) options.iteration_callback(record);
   });
+}
 
+// J of c simulated by IDAS (forward only); NaN when the simulation fails.
+double ResimulatedCost(const SolverOptions& options, const Problem& problem,
+                       const Eigen::VectorXd& c) {
+  OcpObjective objective(problem, options.integrator);
+  double cost = std::numeric_limits<double>::quiet_NaN();
+  std::string error;
+  if (!objective.Evaluate(c, &cost, nullptr, &error)) return std::numeric_limits<double>::quiet_NaN();
+  return cost;
+}
+
+void FillSummary(const IpoptOutcome& out, int iterations, common::TimePoint start,
+                 SolverSummary* summary) {
   summary->termination_type = Termination(out);
-  summary->num_iterations = out.iterations;
-  summary->message = out.status + " after " + std::to_string(out.iterations) + " iterations";
-  if (out.x.size() == nlp.num_variables()) {
-    *c = nlp.Coefficients(out.x);
-    report->nlp_cost = nlp.Objective(out.x);
-    CostateEstimate(nlp, out.y, report);
-  }
-  report->status = out.status;
-  report->passes.push_back({report->mesh_intervals, out.iterations, report->nlp_cost, out.seconds});
+  summary->num_iterations = iterations;
+  summary->message = out.status + " after " + std::to_string(iterations) + " iterations";
   if (!summary->iterations.empty()) {
     summary->initial_cost = summary->iterations.front().cost;
     summary->initial_gradient_norm = summary->iterations.front().gradient_norm;
     summary->final_gradient_norm = summary->iterations.back().gradient_norm;
     summary->final_relative_gradient_norm = summary->iterations.back().relative_gradient_norm;
   }
+  summary->total_time_seconds = Seconds(start);
+}
+
+}  // namespace
+
+void MinimizeByCollocation(const SolverOptions& options, const Problem& problem, Eigen::VectorXd* c,
+                           SolverSummary* summary, CollocationReport* report) {
+  const auto start = common::Now();
+  *summary = SolverSummary();
+  *report = CollocationReport();
+  report->used = true;
+  report->refined = options.collocation.refinement_tolerance > 0.0;
+  summary->num_parameters = static_cast<int>(c->size());
+  const ControlParameterization p = problem.MakeParameterization();
+  dae::ForwardIntegrator forward(*problem.model, options.integrator);
+  const dae::ConsistentState x0 = forward.MakeConsistent(
+      problem.t0, problem.InitialPositions(), problem.InitialVelocities(),
+      ParameterizedControl(p, *c), problem.held_q, problem.held_v, problem.max_initial_correction);
+  const IpoptSettings settings = Settings(options, start);
+  const double tol = options.collocation.refinement_tolerance;
+  CollocationMesh mesh = CollocationMesh::Uniform(p, options.collocation.subintervals);
+  IpoptOutcome out;
+  int iterations = 0;
+  for (int pass = 0;; ++pass) {
+    CollocationNlp nlp(problem, mesh, x0);
+    nlp.set_starting_point(StartingPoint(problem, nlp, x0, *c, &forward, &report->start));
+    Eigen::VectorXd xl, xu, gl, gu;
+    nlp.Bounds(&xl, &xu, &gl, &gu);
+    for (int k = nlp.control_index(); k < nlp.num_variables(); ++k)
+      summary->bounded = summary->bounded || std::isfinite(xl[k]) || std::isfinite(xu[k]);
+    report->mesh_intervals = nlp.mesh().size();
+    report->subintervals = mesh.subintervals();
+    report->variables = nlp.num_variables();
+    report->constraints = nlp.num_constraints();
+    report->jacobian_nonzeros = static_cast<long>(nlp.JacobianRows().size());
+    report->hessian_nonzeros = static_cast<long>(nlp.HessianRows().size());
+    out = SolvePass(options, settings, start, &nlp, summary);
+    iterations += out.iterations;
+    report->ipopt_seconds += out.seconds;
+    MeshPass record;
+    record.intervals = report->mesh_intervals;
+    record.iterations = out.iterations;
+    record.status = out.status;
+    record.seconds = out.seconds;
+    const bool solved = out.x.size() == nlp.num_variables();
+    if (solved) {
+      *c = nlp.Coefficients(out.x);
+      report->nlp_cost = record.nlp_cost = nlp.Objective(out.x);
+      CostateEstimate(nlp, out.y, report);
+    }
+    report->status = out.status;
+    const bool go_on = report->refined && solved && out.converged && !Cancelled(options);
+    std::vector<double> eta;
+    if (go_on) {
+      eta = IntervalErrorEstimates(nlp, out.x, out.y);
+      record.estimated_error = std::accumulate(eta.begin(), eta.end(), 0.0);
+      record.resimulated_cost = ResimulatedCost(options, problem, *c);
+      report->refinement_met = std::abs(record.nlp_cost - record.resimulated_cost) <=
+                               tol * std::max(1.0, std::abs(record.resimulated_cost));
+    }
+    report->passes.push_back(record);
+    if (!go_on || report->refinement_met || pass >= options.collocation.max_refinements) break;
+    const std::vector<int> next = RefinedSubintervals(
+        mesh, eta, tol * std::max(1.0, std::abs(record.resimulated_cost)),
+        options.collocation.max_subintervals);
+    if (next == mesh.subintervals()) break;
+    mesh = CollocationMesh(p, next);
+  }
+  FillSummary(out, iterations, start, summary);
   summary->final_cost = report->nlp_cost;
-  summary->total_time_seconds =
-      std::chrono::duration<double>(common::Now() - start).count();
+  if (report->refined && !report->refinement_met && out.converged)
+    summary->message += "; the mesh refinement did not reach collocation_refinement_tolerance";
+  report->setup_seconds = summary->total_time_seconds - report->ipopt_seconds;
 }
 
 }  // namespace collocation

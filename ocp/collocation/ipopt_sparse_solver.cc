@@ -163,6 +163,15 @@ IpoptOutcome SolveWithIpopt(SparseNlp* nlp, const IpoptSettings& settings,
   app->Options()->SetStringValue("hessian_approximation", "exact");
   app->Options()->SetIntegerValue("print_level", settings.print_level);
   app->Options()->SetStringValue("sb", "yes");
+  // The KKT matrices of a collocation are block-banded chains (one interval's blocks coupled
+  // to the next through a node). MUMPS with PORD's ordering factors them with less fill than
+  // its automatic choice (AMF/QAMD here), and the least-squares estimate of the starting
+  // multipliers (a factorisation of a second matrix, for a start that is feasible anyway: the
+  // simulated trajectory) is skipped: y0 = 0. Measured: IPOPT's CPU time on MP-3b with 120
+  // intervals 1.25 -> 0.6 s, CH-4 with 40 intervals 0.51 -> 0.25 s, same iterations and J
+  // (docs/lifted-transcription.md §3).
+  app->Options()->SetIntegerValue("mumps_pivot_order", 4);
+  app->Options()->SetNumericValue("constr_mult_init_max", 0.0);
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     out.status = "IPOPT: initialisation failed";
     return out;

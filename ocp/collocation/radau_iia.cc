@@ -37,6 +37,22 @@ Eigen::Vector4d RadauIIA::Basis(double s) const {
   return l;
 }
 
+Eigen::Vector4d RadauIIA::BasisDerivative(double s) const {
+  Eigen::Vector4d d;
+  for (int k = 0; k < 4; ++k) {
+    double sum = 0.0;
+    for (int m = 0; m < 4; ++m) {
+      if (m == k) continue;
+      double prod = 1.0 / (tau[k] - tau[m]);
+      for (int l = 0; l < 4; ++l)
+        if (l != k && l != m) prod *= (s - tau[l]) / (tau[k] - tau[l]);
+      sum += prod;
+    }
+    d[k] = sum;
+  }
+  return d;
+}
+
 const RadauIIA& Radau() {
   static const RadauIIA rule;
   return rule;

@@ -18,6 +18,8 @@ struct RadauIIA {
   RadauIIA();
   // Values of the Lagrange basis on tau at s in [0, 1] (the collocation polynomial).
   Eigen::Vector4d Basis(double s) const;
+  // Their derivatives d/ds at s.
+  Eigen::Vector4d BasisDerivative(double s) const;
 };
 
 const RadauIIA& Radau();

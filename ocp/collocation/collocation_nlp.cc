@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "ocp/collocation/collocation_nlp_internal.h"
 #include "ocp/collocation/radau_iia.h"
@@ -56,13 +57,25 @@ CollocationNlp::CollocationNlp(const Problem& problem, CollocationMesh mesh,
     }
   }
   start_ = Eigen::VectorXd::Zero(num_variables());
-  // The patterns: every element block is emitted whatever its values, so any x gives them.
-  jacobian_.BeginRecord();
-  EmitJacobian(start_);
-  jacobian_.EndRecord();
-  hessian_.BeginRecord();
-  EmitHessian(start_, 1.0, Eigen::VectorXd::Zero(num_constraints()));
-  hessian_.EndRecord();
+  // The patterns: every element block is emitted whatever its values; the entries that are
+  // zero at two generic points (fixed pseudo-random x, multipliers) are structural zeros and
+  // left out (triplet_assembler.h).
+  std::mt19937 rng(20261220);
+  std::uniform_real_distribution<> generic(-1.0, 1.0);
+  auto random = [&](int n) {
+    Eigen::VectorXd r(n);
+    for (int k = 0; k < n; ++k) r[k] = generic(rng);
+    return r;
+  };
+  for (int pass = 0; pass < 2; ++pass) {
+    const Eigen::VectorXd x = random(num_variables()), y = random(num_constraints());
+    jacobian_.BeginRecord();
+    EmitJacobian(x);
+    jacobian_.EndRecord();
+    hessian_.BeginRecord();
+    EmitHessian(x, 1.0 + generic(rng) * 0.5, y);
+    hessian_.EndRecord();
+  }
 }
 
 CollocationNlp::~CollocationNlp() = default;

@@ -105,6 +105,7 @@ nlohmann::json MakeSummary(const LoadedProblem& p, const SimulationResult& sim,
                         {"refinement", r.refined ? nlohmann::json(r.refinement_met ? "met" : "not met")
                                                  : nlohmann::json("off")},
                         {"ipopt_seconds", r.ipopt_seconds},
+                        {"ipopt_cpu_seconds", r.ipopt_cpu_seconds},
                         {"setup_seconds", r.setup_seconds},
                         {"costate_relative_difference", Number(r.costate_difference)}};
   }

@@ -234,6 +234,18 @@ Json RunSolve(const CaseOptions& o) {
   j["backward_solves"] = info.backward_solves;
   j["gradient_norm"] = info.gradient_norm;
   j["solve_seconds"] = solve.ToJson();
+  if (info.collocation.used) {
+    // The lifted transcription's own split of the last repetition (wall): IPOPT, the rest.
+    const ocp::collocation::CollocationReport& r = info.collocation;
+    Json passes = Json::array();
+    for (const auto& pass : r.passes)
+      passes.push_back({{"intervals", pass.intervals}, {"iterations", pass.iterations},
+                        {"nlp_cost", pass.nlp_cost}, {"seconds", pass.seconds}});
+    j["collocation"] = {{"nlp_cost", r.nlp_cost},           {"mesh_intervals", r.mesh_intervals},
+                        {"variables", r.variables},         {"ipopt_seconds", r.ipopt_seconds},
+                        {"setup_seconds", r.setup_seconds},
+                        {"ipopt_cpu_seconds", r.ipopt_cpu_seconds}, {"passes", passes}};
+  }
   if (outcome.ok) {
     const dae::Trajectory& tr = outcome.simulation.trajectory;
     j["t"] = tr.t;

@@ -39,6 +39,7 @@ struct CollocationReport {
   // Time split of the whole minimisation (wall): IPOPT over all passes, the rest (initial
   // state, starting simulations, NLP set-up, re-simulations of the refinement checks).
   double ipopt_seconds = 0.0, setup_seconds = 0.0;
+  double ipopt_cpu_seconds = 0.0;  // IPOPT's process CPU time over all passes (std::clock)
   // Costate estimate at the mesh nodes t_1..t_K (columns): the multipliers of R_q and R_v of
   // the stage that ends at the node divided by its quadrature weight h b_3, in the sign and
   // layout of the adjoint (a_q, a_v of ocp/adjoint/adjoint_solver.h).

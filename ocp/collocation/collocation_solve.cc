@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <numeric>
 
 #include "common/deadline.h"
@@ -197,7 +198,9 @@ void MinimizeByCollocation(const SolverOptions& options, const Problem& problem,
     report->constraints = nlp.num_constraints();
     report->jacobian_nonzeros = static_cast<long>(nlp.JacobianRows().size());
     report->hessian_nonzeros = static_cast<long>(nlp.HessianRows().size());
+    const std::clock_t cpu = std::clock();
     out = SolvePass(options, settings, start, &nlp, summary);
+    report->ipopt_cpu_seconds += static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC;
     iterations += out.iterations;
     report->ipopt_seconds += out.seconds;
     MeshPass record;

@@ -30,14 +30,14 @@
 
 #include "dae/forward_integrator.h"
 #include "ocp/collocation/collocation_mesh.h"
-#include "ocp/collocation/sparse_nlp.h"
+#include "optim/sparse_nlp.h"
 #include "ocp/collocation/triplet_assembler.h"
 #include "ocp/problem/problem.h"
 
 namespace ocp {
 namespace collocation {
 
-class CollocationNlp : public SparseNlp {
+class CollocationNlp : public optim::SparseNlp {
  public:
   // problem: validated; x0: its consistent initial state (q, v at t0).
   CollocationNlp(const Problem& problem, CollocationMesh mesh, const dae::ConsistentState& x0);

@@ -9,7 +9,7 @@
 #include "common/deadline.h"
 #include "dae/forward_integrator.h"
 #include "ocp/collocation/collocation_nlp.h"
-#include "ocp/collocation/ipopt_sparse_solver.h"
+#include "optim/sparse_ipopt_solver.h"
 #include "ocp/collocation/mesh_refinement.h"
 #include "ocp/collocation/radau_iia.h"
 #include "ocp/objective/ocp_objective.h"
@@ -40,14 +40,14 @@ Eigen::VectorXd StartingPoint(const Problem& problem, const CollocationNlp& nlp,
   return nlp.Pack(x0.q.replicate(1, n), x0.v.replicate(1, n), x0.lambda.replicate(1, n), c);
 }
 
-TerminationType Termination(const IpoptOutcome& out) {
+TerminationType Termination(const optim::IpoptOutcome& out) {
   if (out.converged) return TerminationType::kConverged;
   if (out.time_limit) return TerminationType::kTimeLimit;
   if (out.iteration_limit) return TerminationType::kNoConvergence;
   return out.x.size() ? TerminationType::kNoProgress : TerminationType::kEvaluationFailure;
 }
 
-void PrintIteration(const IpoptIteration& it) {
+void PrintIteration(const optim::IpoptIteration& it) {
   if (it.iteration == 0)
     std::printf("%5s %18s %10s %10s %9s %9s %9s\n", "iter", "J (NLP)", "inf_pr", "inf_du",
                 "mu", "alpha", "time");
@@ -101,8 +101,8 @@ double Seconds(common::TimePoint since) {
   return std::chrono::duration<double>(common::Now() - since).count();
 }
 
-IpoptSettings Settings(const SolverOptions& options, common::TimePoint start) {
-  IpoptSettings settings;
+optim::IpoptSettings Settings(const SolverOptions& options, common::TimePoint start) {
+  optim::IpoptSettings settings;
   settings.tolerance = options.collocation.tolerance;
   settings.constraint_tolerance = options.collocation.tolerance;
   settings.max_iterations = options.max_iterations;
@@ -114,13 +114,13 @@ IpoptSettings Settings(const SolverOptions& options, common::TimePoint start) {
 
 // One IPOPT solve on nlp's mesh; its iterations are appended to summary's (numbered on from
 // the previous passes', times since `start`).
-IpoptOutcome SolvePass(const SolverOptions& options, const IpoptSettings& settings,
+optim::IpoptOutcome SolvePass(const SolverOptions& options, const optim::IpoptSettings& settings,
                        common::TimePoint start, CollocationNlp* nlp,
                        SolverSummary* summary) {
   const int offset = summary->iterations.empty() ? 0 : summary->iterations.back().iteration + 1;
   const double t0 = Seconds(start);
   double previous = std::numeric_limits<double>::quiet_NaN();
-  return SolveWithIpopt(nlp, settings, [&](const IpoptIteration& it) {
+  return optim::SolveWithIpopt(nlp, settings, [&](const optim::IpoptIteration& it) {
     IterationRecord record;
     record.iteration = offset + it.iteration;
     record.cost = it.objective;
@@ -132,7 +132,7 @@ IpoptOutcome SolvePass(const SolverOptions& options, const IpoptSettings& settin
     previous = it.objective;
     summary->iterations.push_back(record);
     if (options.log_to_stdout) {
-      IpoptIteration shown = it;
+      optim::IpoptIteration shown = it;
       shown.iteration = record.iteration;
       shown.seconds = record.cumulative_time_seconds;
       PrintIteration(shown);
@@ -151,7 +151,7 @@ double ResimulatedCost(const SolverOptions& options, const Problem& problem,
   return cost;
 }
 
-void FillSummary(const IpoptOutcome& out, int iterations, common::TimePoint start,
+void FillSummary(const optim::IpoptOutcome& out, int iterations, common::TimePoint start,
                  SolverSummary* summary) {
   summary->termination_type = Termination(out);
   summary->num_iterations = iterations;
@@ -180,10 +180,10 @@ void MinimizeByCollocation(const SolverOptions& options, const Problem& problem,
   const dae::ConsistentState x0 = forward.MakeConsistent(
       problem.t0, problem.InitialPositions(), problem.InitialVelocities(),
       ParameterizedControl(p, *c), problem.held_q, problem.held_v, problem.max_initial_correction);
-  const IpoptSettings settings = Settings(options, start);
+  const optim::IpoptSettings settings = Settings(options, start);
   const double tol = options.collocation.refinement_tolerance;
   CollocationMesh mesh = CollocationMesh::Uniform(p, options.collocation.subintervals);
-  IpoptOutcome out;
+  optim::IpoptOutcome out;
   int iterations = 0;
   for (int pass = 0;; ++pass) {
     CollocationNlp nlp(problem, mesh, x0);

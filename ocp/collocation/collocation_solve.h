@@ -1,6 +1,6 @@
 // The lifted transcription's minimisation (docs/lifted-transcription.md): the problem's control
 // coefficients c optimised together with the collocated trajectory by IPOPT in full Newton mode
-// (collocation_nlp.h, ipopt_sparse_solver.h), started from the forward simulation of the
+// (collocation_nlp.h, optim/sparse_ipopt_solver.h), started from the forward simulation of the
 // initial c. ocp::Solve calls it for `transcription: collocation` and then simulates the result
 // with IDAS like any other solve, so the J a solve reports is the re-simulated one and the NLP's
 // own J is in the report.

@@ -1,6 +1,7 @@
 // A SparseNlp solved by IPOPT in full Newton mode (exact Jacobian and Hessian of the
-// Lagrangian; MUMPS for the KKT systems). Belongs beside design's IPOPT minimiser in a shared
-// optimisation library once there is one (docs/lifted-transcription.md §5).
+// Lagrangian; MUMPS for the KKT systems): the lifted transcription's solver
+// (docs/lifted-transcription.md §3). Beside ipopt_minimizer.cc, which drives IPOPT for a
+// ConstrainedProblem with a quasi-Newton Hessian.
 #pragma once
 
 #include <chrono>
@@ -11,10 +12,9 @@
 
 #include <Eigen/Core>
 
-#include "ocp/collocation/sparse_nlp.h"
+#include "optim/sparse_nlp.h"
 
-namespace ocp {
-namespace collocation {
+namespace optim {
 
 struct IpoptSettings {
   double tolerance = 1e-10;         // IPOPT's scaled KKT tolerance `tol`
@@ -52,5 +52,4 @@ struct IpoptOutcome {
 IpoptOutcome SolveWithIpopt(SparseNlp* nlp, const IpoptSettings& settings,
                             const std::function<void(const IpoptIteration&)>& on_iteration);
 
-}  // namespace collocation
-}  // namespace ocp
+}  // namespace optim

@@ -4,15 +4,15 @@
 //     minimise f(x)  subject to  g_lower <= g(x) <= g_upper,  x_lower <= x <= x_upper.
 //
 // The Jacobian of g and the Hessian of the Lagrangian sigma f + y^T g (lower triangle) are
-// triplets on patterns that do not depend on x.
+// triplets on patterns that do not depend on x. Solved by optim/sparse_ipopt_solver.h (IPOPT in
+// full Newton mode); ocp/collocation/collocation_nlp.h is one.
 #pragma once
 
 #include <vector>
 
 #include <Eigen/Core>
 
-namespace ocp {
-namespace collocation {
+namespace optim {
 
 class SparseNlp {
  public:
@@ -38,5 +38,4 @@ class SparseNlp {
                              double* values) = 0;
 };
 
-}  // namespace collocation
-}  // namespace ocp
+}  // namespace optim

@@ -1,12 +1,11 @@
-#include "ocp/collocation/ipopt_sparse_solver.h"
+#include "optim/sparse_ipopt_solver.h"
 
 #include <cmath>
 
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
 
-namespace ocp {
-namespace collocation {
+namespace optim {
 
 namespace {
 
@@ -184,5 +183,4 @@ IpoptOutcome SolveWithIpopt(SparseNlp* nlp, const IpoptSettings& settings,
   return out;
 }
 
-}  // namespace collocation
-}  // namespace ocp
+}  // namespace optim

@@ -1,5 +1,6 @@
 #include "apps/plot_constraints.h"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -74,11 +75,14 @@ Figure ConstraintFigure(const ProblemSpec& spec, const std::vector<double>& t,
   Figure f;
   f.title = title + ": constraints";
   f.x_label = AxisLabel("t", "s");
-  for (size_t k = 0; k < spec.constraints.size() && k < columns.size(); ++k) {
-    const ConstraintSpec& c = spec.constraints[k];
+  for (const ConstraintSpec& c : spec.constraints) {
+    const auto column = std::find_if(columns.begin(), columns.end(), [&](const auto& entry) {
+      return entry.first == "constraint." + c.name;
+    });
+    if (column == columns.end()) continue;
     const std::string unit = ConstraintUnit(spec, c);
     Panel p;
-    const std::vector<double>& g = columns[k].second;
+    const std::vector<double>& g = column->second;
     p.title = fmt::format("{}: {}{}", c.name, c.expression,
                           g.empty() ? "" : fmt::format(" (at tf: {:.6g})", g.back()));
     p.y_label = unit.empty() ? c.name + " (its expression's unit)" : AxisLabel(c.name, unit);

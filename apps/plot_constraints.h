@@ -20,8 +20,8 @@ namespace apps {
 // to sign and an added constant, whatever the parameters' values; empty otherwise.
 std::string ConstraintUnit(const ProblemSpec& spec, const ConstraintSpec& c);
 
-// The figure: t the output times, columns as ConstraintColumns gives them (one per constraint
-// of spec, in order).
+// The figure: t the output times, columns as ConstraintColumns gives them (named
+// constraint.<name>; a constraint without its column is left out), panels in the file's order.
 Figure ConstraintFigure(const ProblemSpec& spec, const std::vector<double>& t,
                         const ExtraColumns& columns, const std::string& title);
 

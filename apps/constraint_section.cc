@@ -1,8 +1,12 @@
 // The constraints section of a problem file (apps/PROBLEM_FORMAT.md "constraints"): name ->
-// {terminal: <expression of the final state>, equals: v | lower: a, upper: b}. The expression
-// is compiled once over the state names (coordinates, velocities), t and the parameters it uses;
-// the bounds are expressions of the parameters. Read after the solver section: a problem with
+// {terminal: <expression of the final state>, equals: v | lower: a, upper: b} or
+// {path: <expression of the motion>, upper/lower/equals, grid: N} or
+// {integral: <expression of the motion>, upper/lower/equals}. A terminal expression is
+// compiled once over the state names (coordinates, velocities), t and the parameters it uses; a
+// path expression also over multipliers (J.fx ...) and inputs; the bounds are expressions of
+// the parameters; an integral's integrand like a path expression without t. Read after the solver section: a problem with
 // constraints needs a constrained method (ipopt, the default here, or gradient_projection).
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -65,6 +69,66 @@ void Compile(const ProblemFileTop& top, const ProblemSpec& spec, const SpecNode&
   }
 }
 
+// A path expression: slots for the names it uses, in order of first use (ConstraintSpec), the
+// parameters by value after them. Multiplier names are checked against the model later.
+void CompilePath(const ProblemFileTop& top, const ProblemSpec& spec, const SpecNode& where,
+                 ConstraintSpec* c) {
+  std::vector<std::string> known = spec.CoordinateNames();
+  for (const std::string& v : spec.VelocityNames()) known.push_back(v);
+  for (const std::string& u : spec.InputNames()) known.push_back(u);
+  known.push_back("t");
+  auto is_multiplier = [&](const std::string& name) {
+    const size_t dot = name.find('.');
+    if (dot == std::string::npos) return false;
+    for (const std::string& j : spec.JointNames())
+      if (name.compare(0, dot, j) == 0 && dot == j.size()) return true;
+    return false;
+  };
+  std::vector<std::string> constant_names;
+  std::vector<double> constant_values;
+  // Variables first (slots 0 ..), constants numbered from 1000000 and renumbered after.
+  constexpr int kConstantBase = 1000000;
+  auto slot = [&](const std::string& name) -> int {
+    for (size_t k = 0; k < c->slot_names.size(); ++k)
+      if (c->slot_names[k] == name) return static_cast<int>(k);
+    for (size_t k = 0; k < constant_names.size(); ++k)
+      if (constant_names[k] == name) return kConstantBase + static_cast<int>(k);
+    bool variable = is_multiplier(name);
+    for (const std::string& k : known) variable = variable || k == name;
+    if (variable) {
+      c->slot_names.push_back(name);
+      return static_cast<int>(c->slot_names.size()) - 1;
+    }
+    double value = 0.0;
+    if (top.scope() && top.scope()->resolve(name, &value)) {
+      constant_names.push_back(name);
+      constant_values.push_back(value);
+      return kConstantBase + static_cast<int>(constant_names.size()) - 1;
+    }
+    return -1;
+  };
+  auto names = [&] {
+    std::vector<std::string> all = known;
+    if (top.scope()) for (const std::string& p : top.scope()->names()) all.push_back(p);
+    return all;
+  };
+  // Two passes: the first finds the names (slot numbers of constants provisional), the
+  // second compiles with the constants after the variables.
+  try {
+    CompiledExpression(c->expression, slot, names, true);
+  } catch (const ExpressionError& e) {
+    where.Fail("'" + c->expression + "': " + e.what() + " (at character " +
+               std::to_string(e.position()) + ")");
+  }
+  const int nvar = static_cast<int>(c->slot_names.size());
+  auto final_slot = [&](const std::string& name) -> int {
+    const int k = slot(name);
+    return k >= kConstantBase ? nvar + (k - kConstantBase) : k;
+  };
+  c->constants = constant_values;
+  c->code = std::make_shared<const CompiledExpression>(c->expression, final_slot, names, true);
+}
+
 ConstraintSpec ReadConstraint(const ProblemFileTop& top, const ProblemSpec& spec,
                               const std::string& name, const SpecNode& node) {
   CheckName(node, name, "constraint");
@@ -72,19 +136,48 @@ ConstraintSpec ReadConstraint(const ProblemFileTop& top, const ProblemSpec& spec
     node.Fail("expected a constraint ({terminal: <expression>, equals: <value>} or lower/upper), "
               "got " + node.Describe());
   node.ExpectMap({"terminal", "path", "integral", "equals", "lower", "upper", "grid"});
-  for (const char* kind : {"path", "integral"})
-    if (node.Has(kind))
-      node.Get(kind).Fail(std::string("'") + kind +
-                          "' constraints are not implemented yet; this dmoc imposes terminal "
-                          "constraints only");
-  if (!node.Has("terminal")) node.Fail("missing 'terminal: <expression of the final state>'");
-  if (node.Has("grid")) node.Get("grid").Fail("'grid' belongs to path constraints");
+  const int kinds = int(node.Has("terminal")) + int(node.Has("path")) + int(node.Has("integral"));
+  if (kinds == 0)
+    node.Fail("missing 'terminal: <expression of the final state>', 'path: <expression>' or "
+              "'integral: <expression>'");
+  if (kinds > 1) node.Fail("give one of 'terminal', 'path' and 'integral'");
   ConstraintSpec c;
   c.name = name;
   c.path = node.path();
-  const SpecNode expr = node.Get("terminal");
-  c.expression = expr.String();
-  Compile(top, spec, expr, &c);
+  if (node.Has("terminal")) {
+    if (node.Has("grid")) node.Get("grid").Fail("'grid' belongs to path constraints");
+    const SpecNode expr = node.Get("terminal");
+    c.expression = expr.String();
+    Compile(top, spec, expr, &c);
+  } else if (node.Has("integral")) {
+    c.kind = "integral";
+    const SpecNode expr = node.Get("integral");
+    if (node.Has("grid")) node.Get("grid").Fail("'grid' belongs to path constraints");
+    if (spec.free_final_time || !spec.variables.empty())
+      expr.Fail("integral constraints together with a free final time or design variables are "
+                "not implemented yet");
+    c.expression = expr.String();
+    CompilePath(top, spec, expr, &c);
+    for (const std::string& n : c.slot_names)
+      if (n == "t")
+        expr.Fail("'" + c.expression + "' uses t: an integrand is a function of the "
+                  "coordinates, velocities, multipliers, inputs and parameters");
+  } else {
+    c.kind = "path";
+    const SpecNode expr = node.Get("path");
+    if (spec.free_final_time || !spec.variables.empty())
+      expr.Fail("path constraints together with a free final time or design variables are not "
+                "implemented yet");
+    c.expression = expr.String();
+    CompilePath(top, spec, expr, &c);
+    if (node.Has("grid")) {
+      const SpecNode g = node.Get("grid");
+      const double n = g.Number();
+      if (!(n >= 1) || n != std::floor(n) || n > 1e6)
+        g.Fail("expected a whole number of grid intervals >= 1, got " + FormatNumber(n));
+      c.grid = static_cast<int>(n);
+    }
+  }
   if (node.Has("equals")) {
     for (const char* key : {"lower", "upper"})
       if (node.Has(key))

@@ -74,11 +74,15 @@ Figure ConstraintFigure(const ProblemSpec& spec, const std::vector<double>& t,
   Figure f;
   f.title = title + ": constraints";
   f.x_label = AxisLabel("t", "s");
-  for (size_t k = 0; k < spec.constraints.size() && k < columns.size(); ++k) {
-    const ConstraintSpec& c = spec.constraints[k];
+  for (const ConstraintSpec& c : spec.constraints) {
+    // The column of c by name (an integral constraint has none).
+    const std::vector<double>* column = nullptr;
+    for (const auto& [name, values] : columns)
+      if (name == "constraint." + c.name) column = &values;
+    if (!column) continue;
+    const std::vector<double>& g = *column;
     const std::string unit = ConstraintUnit(spec, c);
     Panel p;
-    const std::vector<double>& g = columns[k].second;
     p.title = fmt::format("{}: {}{}", c.name, c.expression,
                           g.empty() ? "" : fmt::format(" (at tf: {:.6g})", g.back()));
     p.y_label = unit.empty() ? c.name + " (its expression's unit)" : AxisLabel(c.name, unit);

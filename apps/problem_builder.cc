@@ -88,6 +88,68 @@ ocp::TerminalFunction TerminalFunction(const ConstraintSpec& c, double tf) {
   };
 }
 
+// g(t, q, v, lambda, u) of a path constraint expression (ConstraintSpec's slot_names), its
+// gradient by one dual evaluation per variable slot. Throws common::InputError for a
+// multiplier name the model does not have.
+ocp::PointFunction PathFunction(const ProblemSpec& spec, const ConstraintSpec& c,
+                                const dae::DescriptorModel& model) {
+  enum Source { kQ, kV, kLambda, kU, kT };
+  struct Slot {
+    Source source;
+    int index;
+  };
+  std::vector<Slot> slots;
+  const std::vector<std::string> q = model.coordinate_names(), v = model.velocity_names(),
+                                 l = model.multiplier_names(), u = model.input_names();
+  for (const std::string& name : c.slot_names) {
+    if (name == "t") {
+      slots.push_back({kT, 0});
+    } else if (IndexOf(q, name) >= 0) {
+      slots.push_back({kQ, IndexOf(q, name)});
+    } else if (IndexOf(v, name) >= 0) {
+      slots.push_back({kV, IndexOf(v, name)});
+    } else if (IndexOf(u, name) >= 0) {
+      slots.push_back({kU, IndexOf(u, name)});
+    } else if (IndexOf(l, name) >= 0) {
+      slots.push_back({kLambda, IndexOf(l, name)});
+    } else {
+      throw common::InputError(spec.file + ": " + c.path + "." + c.kind,
+                               "'" + name + "' is no multiplier of the model" +
+                                   DidYouMean(name, l) + "; its multipliers: " + QuotedList(l));
+    }
+  }
+  return [code = c.code, constants = c.constants, slots](
+             double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+             const Eigen::VectorXd& lambda, const Eigen::VectorXd& u, Eigen::VectorXd* g_q,
+             Eigen::VectorXd* g_v, Eigen::VectorXd* g_lambda, Eigen::VectorXd* g_u) {
+    const int n = static_cast<int>(slots.size());
+    std::vector<double> values(n + constants.size());
+    for (int k = 0; k < n; ++k) {
+      const Slot& s = slots[k];
+      values[k] = s.source == kQ ? q[s.index] : s.source == kV ? v[s.index]
+                : s.source == kLambda ? lambda[s.index] : s.source == kU ? u[s.index] : t;
+    }
+    for (size_t i = 0; i < constants.size(); ++i) values[n + i] = constants[i];
+    if (g_q) g_q->setZero(q.size());
+    if (g_v) g_v->setZero(v.size());
+    if (g_lambda) g_lambda->setZero(lambda.size());
+    if (g_u) g_u->setZero(u.size());
+    if (g_q || g_v || g_lambda || g_u) {
+      std::vector<design::Dual> duals(values.begin(), values.end());
+      for (int k = 0; k < n; ++k) {
+        const Slot& s = slots[k];
+        Eigen::VectorXd* out = s.source == kQ ? g_q : s.source == kV ? g_v
+                             : s.source == kLambda ? g_lambda : s.source == kU ? g_u : nullptr;
+        if (!out) continue;
+        duals[k].d = 1.0;
+        (*out)[s.index] += code->Evaluate(duals.data()).d;
+        duals[k].d = 0.0;
+      }
+    }
+    return code->Evaluate(values.data());
+  };
+}
+
 }  // namespace
 
 ocp::Problem BuildProblem(const ProblemSpec& spec,
@@ -147,6 +209,30 @@ ocp::Problem BuildProblem(const ProblemSpec& spec,
     p.terminal_cost.push_back(h);
   }
   for (const ConstraintSpec& c : spec.constraints) {
+    if (c.kind == "integral") {
+      ocp::IntegralConstraint ic;
+      ic.name = c.name;
+      ic.g = [f = PathFunction(spec, c, *model)](
+                 const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                 const Eigen::VectorXd& lambda, const Eigen::VectorXd& u, Eigen::VectorXd* g_q,
+                 Eigen::VectorXd* g_v, Eigen::VectorXd* g_lambda, Eigen::VectorXd* g_u) {
+        return f(0.0, q, v, lambda, u, g_q, g_v, g_lambda, g_u);  // the reader refuses t
+      };
+      ic.lower = c.lower;
+      ic.upper = c.upper;
+      p.integral_constraints.push_back(ic);
+      continue;
+    }
+    if (c.kind == "path") {
+      ocp::PathConstraint pc;
+      pc.name = c.name;
+      pc.g = PathFunction(spec, c, *model);
+      pc.lower = c.lower;
+      pc.upper = c.upper;
+      pc.grid = c.grid;
+      p.path_constraints.push_back(pc);
+      continue;
+    }
     ocp::TerminalConstraint t;
     t.name = c.name;
     t.g = TerminalFunction(c, spec.tf);

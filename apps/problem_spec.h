@@ -130,13 +130,21 @@ struct VariableSpec {
 // the final state. Compiled once over the slots [q names, v names, t, constants]: slot k < nq is
 // q_k, nq <= k < 2 nq is v_(k - nq), 2 nq is t (= tf), and 2 nq + 1 + i holds constants[i] (the
 // parameters the expression uses, by value).
+//
+// A path constraint (`path:`) is compiled over slots named in slot_names, in the order the
+// expression first uses them (coordinates, velocities, multipliers "J.fx", inputs, t; the
+// parameters get constant slots after them, with their values in constants); the problem
+// builder maps each name to the model's q, v, lambda or u (and rejects unknown multipliers).
 struct ConstraintSpec {
   std::string name;
   std::string path;        // "constraints.theta_end"
+  std::string kind = "terminal";  // "terminal" | "path"
   std::string expression;  // the text, for messages and outputs
   std::shared_ptr<const CompiledExpression> code;
   std::vector<double> constants;
   std::vector<std::string> constant_names;  // the parameters behind constants, in slot order
+  std::vector<std::string> slot_names;  // path: the variable slots, then the constants follow
+  int grid = 0;                         // path: grid intervals (0: the control's nodes)
   double lower = -INFINITY, upper = INFINITY;  // equal for `equals`
 };
 
@@ -168,7 +176,7 @@ struct ProblemSpec {
   ControlSpec control;
   std::vector<CostTermSpec> running_cost;
   std::vector<CostTermSpec> terminal_cost;
-  std::vector<ConstraintSpec> constraints;  // terminal constraints, in file order
+  std::vector<ConstraintSpec> constraints;  // terminal and path constraints, in file order
   SolverSpec solver;
   std::string reference_model;  // empty: none
   // reference.shooting_intervals (0: the reference's default) and reference.continuation (the

@@ -95,9 +95,9 @@ std::optional<ForceSpec> TakeGroundSpring(const ProblemSpec& s, ProblemSpec* red
   return std::nullopt;
 }
 
-// The kind of a file constraint ("terminal", "path", "integral"); the reader
-// (constraint_section.cc) admits terminal constraints.
-std::string KindOf(const ConstraintSpec&) { return "terminal"; }
+// The kind of a file constraint ("terminal", "path", "integral"), as the reader
+// (constraint_section.cc) found it.
+std::string KindOf(const ConstraintSpec& c) { return c.kind; }
 
 void ReadSpring(const ReferenceMapper& base, const std::optional<ForceSpec>& spring,
                 problems::CollocationCase* c) {

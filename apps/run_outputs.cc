@@ -76,6 +76,9 @@ nlohmann::json MakeSummary(const LoadedProblem& p, const SimulationResult& sim,
       list.push_back({{"name", c.name}, {"kind", c.kind}, {"value", Number(c.value)},
                       {"lower", Number(c.lower)}, {"upper", Number(c.upper)},
                       {"multiplier", Number(c.multiplier)}, {"active", c.active}});
+    for (size_t k = 0; k < info.constraints.size(); ++k)
+      if (info.constraints[k].kind == "path")
+        list[k]["grid_points"] = info.constraints[k].grid_points;
     j["constraints"] = list;
   }
   if (info.collocation.used) {
@@ -104,10 +107,12 @@ nlohmann::json MakeSummary(const LoadedProblem& p, const SimulationResult& sim,
   std::vector<std::string> columns = TrajectoryColumns(*p.model);
   std::vector<std::string> units;  // one per column: what compare --plot labels its axes with
   for (const ColumnKind& kind : TrajectoryColumnKinds(*p.model)) units.push_back(kind.unit);
-  for (const ConstraintSpec& c : p.spec.constraints) {
-    columns.push_back("constraint." + c.name);
-    units.push_back(ConstraintUnit(p.spec, c));
-  }
+  for (const char* kind : {"terminal", "path"})  // ConstraintColumns' order
+    for (const ConstraintSpec& c : p.spec.constraints) {
+      if (c.kind != kind) continue;
+      columns.push_back("constraint." + c.name);
+      units.push_back(ConstraintUnit(p.spec, c));
+    }
   j["columns"] = columns;
   j["column_units"] = units;
   return j;
@@ -140,12 +145,23 @@ std::vector<std::string> WriteRunOutputs(const std::string& dir, const LoadedPro
 }
 
 ExtraColumns ConstraintColumns(const ocp::Problem& problem, const dae::Trajectory& trajectory) {
-  ExtraColumns out;
+  ExtraColumns out;  // the terminal constraints, then the path constraints (integrals: none)
+  const size_t nt = trajectory.t.size();
   for (const ocp::TerminalConstraint& c : problem.terminal_constraints) {
     std::vector<double> values;
-    for (size_t k = 0; k < trajectory.t.size(); ++k) {
+    for (size_t k = 0; k < nt; ++k) {
       const Eigen::Index col = static_cast<Eigen::Index>(k);
       values.push_back(c.g(trajectory.q.col(col), trajectory.v.col(col), nullptr, nullptr));
+    }
+    out.emplace_back("constraint." + c.name, values);
+  }
+  for (const ocp::PathConstraint& c : problem.path_constraints) {
+    std::vector<double> values;
+    for (size_t k = 0; k < nt; ++k) {
+      const Eigen::Index col = static_cast<Eigen::Index>(k);
+      values.push_back(c.g(trajectory.t[k], trajectory.q.col(col), trajectory.v.col(col),
+                           trajectory.lambda.col(col), trajectory.u.col(col), nullptr, nullptr,
+                           nullptr, nullptr));
     }
     out.emplace_back("constraint." + c.name, values);
   }

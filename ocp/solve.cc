@@ -345,7 +345,7 @@ void Solve(const SolverOptions& options, const Problem& problem,
   std::string error;
   if (!options.IsValid(&error)) throw common::InputError("solver options", error);
   if (options.transcription == Transcription::kCollocation &&
-      (IsConstrainedMethod(options.method) || !problem.terminal_constraints.empty()))
+      (IsConstrainedMethod(options.method) || problem.has_constraints()))
     throw common::InputError("solver options",
                              "transcription collocation does not impose constraints yet: use "
                              "transcription shooting (docs/lifted-transcription.md)");
@@ -353,7 +353,7 @@ void Solve(const SolverOptions& options, const Problem& problem,
     SolveConstrained(options, problem, output_times, initial_coefficients, summary, solution);
     return;
   }
-  if (!problem.terminal_constraints.empty())
+  if (problem.has_constraints())
     throw common::InputError("solver options",
                              std::string("method ") + MethodName(options.method) +
                                  " cannot impose constraints: use ipopt or gradient_projection");

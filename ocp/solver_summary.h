@@ -38,8 +38,12 @@ enum class TerminationType {
 // One constraint functional at the returned point (constrained methods only).
 struct ConstraintReport {
   std::string name;
-  std::string kind;  // "terminal"
-  double value = 0.0;  // g at the returned point
+  std::string kind;  // "terminal" | "path"
+  // g at the returned point; of a path constraint its largest grid value (the smallest for a
+  // lower bound alone), the multiplier the sum of its grid points' (~ the integral of the
+  // multiplier density).
+  double value = 0.0;
+  int grid_points = 0;  // path: the number of grid points
   double lower = 0.0, upper = 0.0;  // -inf / +inf where unbounded; equal for an equality
   // nu in grad J + sum nu_k grad g_k = 0 (the active ones): dJ*/d(bound) = -nu; >= 0 at an
   // active upper bound, <= 0 at an active lower bound.

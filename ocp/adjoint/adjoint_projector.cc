@@ -31,6 +31,15 @@ Eigen::VectorXd AdjointProjector::LambdaRate(const ForwardPoint& x) {
   return dae_->augmented().LambdaRate(x.q, x.v, x.u, x.u_dot, time_step);
 }
 
+Eigen::VectorXd AdjointProjector::GradientRate(const ForwardPoint& x) {
+  const CostFunctional& cost = dae_->cost();
+  const Eigen::VectorXd lambda_dot = LambdaRate(x);
+  if (cost.general_terms().empty()) return cost.LambdaGradientRate(lambda_dot);
+  Eigen::VectorXd lambda, accel;
+  dae_->augmented().Solve(x.q, x.v, x.u, &lambda, &accel);
+  return cost.LambdaGradientRate(x.q, x.v, lambda, x.u, accel, lambda_dot, x.u_dot, time_step);
+}
+
 void AdjointProjector::Terminal(const ForwardPoint& x, const Eigen::VectorXd& h_q,
                                 const Eigen::VectorXd& h_v, AdjointProjection projection,
                                 ProjectedAdjoint* out) {
@@ -51,7 +60,7 @@ Eigen::VectorXd AdjointProjector::VelocityLevelResidual(const ForwardPoint& x,
   AdjointDae& dae = *dae_;
   const Eigen::VectorXd minv = dae.model().mass_diagonal().cwiseInverse();
   Eigen::VectorXd wld = Eigen::VectorXd::Zero(dae.nlambda());
-  if (dae.cost().depends_on_lambda()) wld = dae.LambdaGradientRate(LambdaRate(x));
+  if (dae.cost().depends_on_lambda()) wld = GradientRate(x);
   dae.SetForwardPoint(x.q, x.v, dae.ForwardLambda(x.q, x.v, x.lambda, x.u), nullptr, x.u);
   const auto& b = dae.blocks();
   return b.phi_q_v_q * a_v +
@@ -103,8 +112,8 @@ void AdjointProjector::Project(const ForwardPoint& x, const Eigen::VectorXd& b_q
   const Eigen::VectorXd minv = dae.model().mass_diagonal().cwiseInverse();
   const Eigen::VectorXd ones = Eigen::VectorXd::Ones(nq);
 
-  Eigen::VectorXd wld = Eigen::VectorXd::Zero(nl);  // d/dt g_lambda^T = W lambda'
-  if (nl > 0 && dae.cost().depends_on_lambda()) wld = dae.LambdaGradientRate(LambdaRate(x));
+  Eigen::VectorXd wld = Eigen::VectorXd::Zero(nl);  // d/dt g_lambda^T (= W lambda' for squares)
+  if (nl > 0 && dae.cost().depends_on_lambda()) wld = GradientRate(x);
 
   // The same multipliers as the backward residual will see at this point.
   dae.SetForwardPoint(x.q, x.v, dae.ForwardLambda(x.q, x.v, x.lambda, x.u), nullptr, x.u);

@@ -78,6 +78,8 @@ class AdjointProjector {
 
   // lambda' along the forward solution through x (central difference, step `time_step`).
   Eigen::VectorXd LambdaRate(const ForwardPoint& x);
+  // d/dt g_lambda^T of the cost along the forward solution through x.
+  Eigen::VectorXd GradientRate(const ForwardPoint& x);
   double time_step = 1e-5;
   // Index 3: the velocity-level adjoint residual
   //   psi = Gv_q a_v + G M^-1 (-a_q - f_v^T a_v + g_v^T) - d/dt g_lambda^T

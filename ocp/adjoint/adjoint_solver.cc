@@ -78,6 +78,13 @@ struct AdjointSolver::Impl {
   std::string callback_error;
   Eigen::VectorXd u, quad_r;
   common::Deadline deadline;
+  // SolveFrom: the terminal gradient (h_q, h_v) at its start instead of the cost's, and the
+  // forward state (q, v) at its start time.
+  const Eigen::VectorXd* start_h_q = nullptr;
+  const Eigen::VectorXd* start_h_v = nullptr;
+  const Eigen::VectorXd* start_q = nullptr;
+  const Eigen::VectorXd* start_v = nullptr;
+  double start_t = NAN;
   // Sensitivities (set_sensitivities): the totals of the current Solve.
   const Problem* sens_problem = nullptr;
   const std::vector<ProblemTangent>* tangents = nullptr;
@@ -91,6 +98,8 @@ struct AdjointSolver::Impl {
   Eigen::VectorXd sens_lambda, sens_accel, sens_u;
   std::string sensitivity_error;  // of the current Solve
   void SensitivityPoint(Segment* s, double t, int piece, const Eigen::VectorXd& a, double weight);
+  Eigen::VectorXd GeneralControlGradient(Segment* s, double t, int piece);
+  std::string general_error;  // of the current Solve
   void BoundarySensitivity(const ForwardPoint& x, const ProjectedAdjoint& start, bool last);
 
   // The outputs a backward segment [tb, te] records: (tb, te), plus te on the last segment
@@ -467,6 +476,7 @@ void AdjointSolver::Impl::BeginSolve(const dae::ControlFunction& u) {
   control = &u;
   sensitivity_total.setZero(num_sensitivities());
   sensitivity_error.clear();
+  general_error.clear();
   cache_valid = false;
   callback_error.clear();
   deadline.Reset();
@@ -578,11 +588,26 @@ std::string AdjointSolver::Impl::ProjectAdjointStart(const Segment& s, bool last
   x.q = xe.q;
   x.v = xe.v;
   x.lambda = xe.lambda;
-  control->Eval(x.t, s.last_piece(), &x.u, &x.u_dot);
+  int piece = s.last_piece();
+  if (last_segment && start_q) {  // SolveFrom inside or at the end of the segment
+    x.t = start_t;
+    x.q = *start_q;
+    x.v = *start_v;
+    piece = s.PieceAt(std::nextafter(start_t, -INFINITY));
+    Eigen::VectorXd uu;
+    control->Eval(x.t, piece, &uu, nullptr);
+    x.lambda = adjoint.ForwardLambda(x.q, x.v, x.lambda, uu);
+  }
+  control->Eval(x.t, piece, &x.u, &x.u_dot);
   try {
     if (last_segment) {
       Eigen::VectorXd h_q, h_v;
-      cost.TerminalGradient(x.q, x.v, &h_q, &h_v);
+      if (start_h_q) {
+        h_q = *start_h_q;
+        h_v = *start_h_v;
+      } else {
+        cost.TerminalGradient(x.q, x.v, &h_q, &h_v);
+      }
       projector.Terminal(x, h_q, h_v, options.terminal, start);
       *scale = std::max(1.0, start->a.segment(0, 2 * adjoint.nq()).lpNorm<Eigen::Infinity>());
     } else {
@@ -693,6 +718,7 @@ void AdjointSolver::Impl::GaussStep(Segment* s, void* bmem, double lo, double hi
       quad_r.noalias() = -(adjoint.model().input_matrix().transpose() * a_v);
       double phi[kMaxActiveBasis];
       param.BasisValues(t, piece, phi);
+      if (!cost.general_terms().empty()) quad_r += GeneralControlGradient(s, t, piece);
       for (int j = 0; j < param.num_active(); ++j)
         s->gauss_sum.segment((local + j) * nu, nu) += (half * kGaussW[i] * phi[j]) * quad_r;
       if (sensitivities())
@@ -700,6 +726,38 @@ void AdjointSolver::Impl::GaussStep(Segment* s, void* bmem, double lo, double hi
     }
     upper = lower;
   }
+}
+
+// g_u of the cost's general terms at the Gauss point t (their part of the gradient integral;
+// the squares' part is exact, ControlTermsGradient): the forward state from IDAS's
+// interpolation of the recording, lambda from the augmented system.
+Eigen::VectorXd AdjointSolver::Impl::GeneralControlGradient(Segment* s, double t, int piece) {
+  const int nq = adjoint.nq(), nu = param.nu();
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(nu);
+  if (!fwd_y) {
+    fwd_y = dae::MakeNVector(forward->size(), forward->sun_context());
+    fwd_yp = dae::MakeNVector(forward->size(), forward->sun_context());
+  }
+  if (!general_error.empty()) return out;
+  if (IDAGetAdjY(s->mem, t, fwd_y.get(), fwd_yp.get()) < 0) {
+    general_error = "the forward solution at t = " + common::FormatShort(t) +
+                    " (IDAGetAdjY) for the gradient of a general running term";
+    return out;
+  }
+  const auto y = dae::AsEigen(fwd_y.get());
+  const Eigen::VectorXd q = y.segment(0, nq), v = y.segment(nq, nq);
+  Eigen::VectorXd u, lambda, g_u;
+  control->Eval(t, piece, &u, nullptr);
+  try {
+    adjoint.augmented().Solve(q, v, u, &lambda, nullptr);
+    for (const RunningFunction& f : cost.general_terms()) {
+      f(q, v, lambda, u, nullptr, nullptr, nullptr, &g_u);
+      out += g_u;
+    }
+  } catch (const std::exception& e) {
+    general_error = std::string("a general running term: ") + e.what();
+  }
+  return out;
 }
 
 // The sensitivity integrands at the Gauss point t of piece `piece` with the adjoint a, times
@@ -807,9 +865,45 @@ std::string AdjointSolver::Impl::AccumulateGradient(Segment* s, Eigen::VectorXd*
   return "";
 }
 
+AdjointResult AdjointSolver::SolveFrom(const ParameterizedControl& u, int segment, double t_p,
+                                       const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                                       const Eigen::VectorXd& h_q, const Eigen::VectorXd& h_v,
+                                       Eigen::VectorXd* gradient) {
+  Impl& m = *impl_;
+  AdjointResult result;
+  const int nq = m.adjoint.nq();
+  const dae::ForwardIntegrator& fwd = *m.forward;
+  const bool in_segment = segment >= 0 && segment < fwd.num_segments() &&
+                          t_p > fwd.segment_begin(segment) && t_p <= fwd.segment_end(segment);
+  if (!m.cost.running_terms().empty() || !m.cost.general_terms().empty() || m.sensitivities() ||
+      h_q.size() != nq ||
+      h_v.size() != nq || q.size() != nq || v.size() != nq || !in_segment) {
+    m.BeginSolve(u);
+    return m.Failure(&result, std::max(0, segment),
+                     "a point functional's adjoint needs a cost without running terms, no "
+                     "sensitivities, vectors of size nq and a start time in its segment");
+  }
+  m.start_h_q = &h_q;
+  m.start_h_v = &h_v;
+  m.start_q = &q;
+  m.start_v = &v;
+  m.start_t = t_p;
+  result = Solve(u, gradient, {}, nullptr, segment, t_p);
+  m.start_h_q = m.start_h_v = m.start_q = m.start_v = nullptr;
+  m.start_t = NAN;
+  return result;
+}
+
 AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorXd* gradient,
                                    const std::vector<double>& output_times,
                                    AdjointTrajectory* trajectory) {
+  return Solve(u, gradient, output_times, trajectory, -1, NAN);
+}
+
+AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorXd* gradient,
+                                   const std::vector<double>& output_times,
+                                   AdjointTrajectory* trajectory, int last_segment,
+                                   double t_start) {
   Impl& m = *impl_;
   AdjointResult result;
   m.BeginSolve(u);
@@ -817,11 +911,15 @@ AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorX
   const int nseg = fwd.num_segments();
   *gradient = ControlTermsGradient(m.cost, m.param, u.coefficients());
   if (nseg < 1) return m.Failure(&result, 0, "no recorded forward solution");
+  const int first_k = last_segment >= 0 ? last_segment : nseg - 1;
   const double t0 = fwd.segment_begin(0), tf = fwd.segment_end(nseg - 1);
   const double eps = 1e-12 * std::max({1.0, std::abs(t0), std::abs(tf)});
   int bad_segment = 0;
   const std::string mismatch = m.CheckRecording(eps, &bad_segment);
   if (!mismatch.empty()) return m.Failure(&result, bad_segment, mismatch);
+  if (!m.cost.general_terms().empty() && m.options.quadrature_error_control)
+    return m.Failure(&result, 0, "general running terms need the Gauss-Legendre gradient "
+                                 "integral (quadrature_error_control off)");
   if (m.sensitivities() && m.options.quadrature_error_control)
     return m.Failure(&result, 0, "parameter and final-time sensitivities need the Gauss-Legendre "
                                  "gradient integral (quadrature_error_control off)");
@@ -831,12 +929,13 @@ AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorX
   Eigen::VectorXd a_plus;
   double scale = 1.0;
   ProjectedAdjoint start;
-  for (int k = nseg - 1; k >= 0; --k) {
+  for (int k = first_k; k >= 0; --k) {
     Impl::Segment* s = m.segments[k].get();
     m.SetUpSegment(s);
     // Outputs on this segment, latest first: (tb, te), plus te on the last segment and tb (the
     // right limit) on every segment.
-    const Impl::OutputWindow window{fwd.segment_begin(k), fwd.segment_end(k), k == nseg - 1, eps};
+    const double te = k == first_k && !std::isnan(t_start) ? t_start : fwd.segment_end(k);
+    const Impl::OutputWindow window{fwd.segment_begin(k), te, k == first_k, eps};
     std::string error = m.ProjectAdjointStart(*s, window.last, a_plus, &start, &scale, &result);
     if (error.empty())
       error = m.IntegrateBackward(s, start, scale, window, output_times, trajectory, &next_out,
@@ -850,6 +949,7 @@ AdjointResult AdjointSolver::Solve(const ParameterizedControl& u, Eigen::VectorX
     if (void* bmem = IDAGetAdjIDABmem(s->mem, s->which)) result.stats.Add(dae::CollectStats(bmem));
   }
   if (!m.sensitivity_error.empty()) return m.Failure(&result, 0, m.sensitivity_error);
+  if (!m.general_error.empty()) return m.Failure(&result, 0, m.general_error);
   result.initial_adjoint = a_plus;
   if (m.sensitivities()) {
     const int np = m.tangents ? static_cast<int>(m.tangents->size()) : 0;

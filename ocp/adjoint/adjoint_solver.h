@@ -110,6 +110,19 @@ class AdjointSolver {
                       const std::vector<double>& output_times = {},
                       AdjointTrajectory* trajectory = nullptr);
 
+  // The gradient of a point functional h(q(t_p), v(t_p)) with respect to c through the state:
+  // the adjoint is zero after t_p, starts at t_p from the consistent terminal conditions of
+  // (h_q, h_v) (projected as at tf, at the forward state (q, v) there) and is integrated over
+  // segments segment .. 0, segment the one with t_p in (begin, end] (t_p may lie inside it: the
+  // backward problem on its forward memory starts at t_p). The cost must have no running terms
+  // (pass an empty one: its exact control-term integral covers the whole horizon) and no
+  // sensitivities may be set; a direct dependence of the functional on u(t_p) is the caller's
+  // (OcpObjective::PointFunctionalGradients).
+  AdjointResult SolveFrom(const ParameterizedControl& u, int segment, double t_p,
+                          const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                          const Eigen::VectorXd& h_q, const Eigen::VectorXd& h_v,
+                          Eigen::VectorXd* gradient);
+
   // A wall-clock deadline, checked in the backward residual callback (the forward
   // integrator's own deadline covers IDAS's re-integrations); time_point::max(): none.
   void set_deadline(std::chrono::steady_clock::time_point deadline);
@@ -128,6 +141,10 @@ class AdjointSolver {
   AdjointDae& dae();
 
  private:
+  // Solve over segments last_segment .. 0 (-1: all), the first from t_start (NaN: its end).
+  AdjointResult Solve(const ParameterizedControl& u, Eigen::VectorXd* gradient,
+                      const std::vector<double>& output_times, AdjointTrajectory* trajectory,
+                      int last_segment, double t_start);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -8,7 +8,11 @@
 #include <Eigen/SVD>
 #include <thread>
 
+#include <idas/idas.h>
+
+#include "common/format_number.h"
 #include "common/input_error.h"
+#include "dae/idas_util.h"
 
 namespace ocp {
 
@@ -478,6 +482,122 @@ bool OcpObjective::LagrangianAdjoint(
   backward_seconds_ += Seconds(bstart);
   if (!ar.ok && error) *error = "Lagrangian adjoint: " + ar.message;
   return ar.ok;
+// IDAS's adjoint module interpolates the recorded forward solution by cubic Hermite
+// interpolation between its stored steps (IDAAdjInit with IDA_HERMITE); the steps of a
+// segment's checkpoint interval are stored during the forward solve and stay loaded while no
+// backward solve needs another interval. IDAGetAdjY would read them, but its search starts from
+// an index shared by all IDAS memories (a static in IDAS) and may read past this memory's data;
+// so the stored points are read with IDAGetAdjDataPointHermite (from the first, at the
+// segment's begin, up to the first at or after t) and interpolated here by the same formula.
+// False when the loaded interval does not start at the segment's begin or ends before t (a
+// segment of several checkpoint intervals).
+bool OcpObjective::RecordedState(int segment, double t, Eigen::VectorXd* q, Eigen::VectorXd* v) {
+  void* mem = forward_->segment_memory(segment);
+  const int n = forward_->size(), nq = problem_.model->nq();
+  dae::NVectorPtr y0 = dae::MakeNVector(n, forward_->sun_context());
+  dae::NVectorPtr d0 = dae::MakeNVector(n, forward_->sun_context());
+  dae::NVectorPtr y1 = dae::MakeNVector(n, forward_->sun_context());
+  dae::NVectorPtr d1 = dae::MakeNVector(n, forward_->sun_context());
+  const double begin = forward_->segment_begin(segment), end = forward_->segment_end(segment);
+  const double eps = 1e-12 * std::max(1.0, std::abs(end));
+  double t0 = 0.0, t1 = 0.0;
+  if (IDAGetAdjDataPointHermite(mem, 0, &t0, y0.get(), d0.get()) != IDA_SUCCESS ||
+      std::abs(t0 - begin) > eps)
+    return false;
+  const int most = forward_->options().checkpoint_steps + 1;
+  for (int which = 1; which < most; ++which) {
+    if (IDAGetAdjDataPointHermite(mem, which, &t1, y1.get(), d1.get()) != IDA_SUCCESS) return false;
+    if (!(t1 > t0) || t1 > end + eps) return false;
+    if (t1 >= t) {
+      const double delta = t1 - t0, s = (t - t0) / delta;
+      const auto a = dae::AsEigen(y0.get()), b = dae::AsEigen(y1.get());
+      const auto da = dae::AsEigen(d0.get()), db = dae::AsEigen(d1.get());
+      const Eigen::VectorXd y = a + (t - t0) * da + s * s * (b - a - delta * da) +
+                                s * s * (t - t1) / delta * (delta * (db + da) - 2.0 * (b - a));
+      *q = y.segment(0, nq);
+      *v = y.segment(nq, nq);
+      return true;
+    }
+    std::swap(y0, y1);
+    std::swap(d0, d1);
+    t0 = t1;
+  }
+  return false;
+}
+
+bool OcpObjective::PointFunctionalGradients(const std::vector<PointStart>& points,
+                                            Eigen::MatrixXd* jacobian, std::string* error) {
+  const dae::DescriptorModel& dm = *problem_.model;
+  jacobian->setZero(static_cast<int>(points.size()), num_parameters());
+  if (!control_) {
+    if (error) *error = "point functional gradients: no recording";
+    return false;
+  }
+  // The backward problem of a point starts from the forward state IDAS's adjoint module
+  // interpolates at t, not from another solve's dense output: a start off it by more than the
+  // backward tolerances is inconsistent with the adjoint constraints there and fails IDAS's
+  // first steps (RecordedState; a point it cannot read is a failure, not a guess).
+  std::vector<PointStart> starts = points;
+  for (PointStart& p : starts) {
+    if (p.segment < 0 || p.segment >= forward_->num_segments()) continue;
+    if (p.t >= forward_->segment_end(p.segment)) {
+      p.q = forward_->segment_end_state(p.segment).q;
+      p.v = forward_->segment_end_state(p.segment).v;
+    } else if (!RecordedState(p.segment, p.t, &p.q, &p.v)) {
+      if (error)
+        *error = "path constraint gradient: the point t = " + common::FormatShort(p.t) +
+                 " lies in a forward segment of several checkpoint intervals (more than " +
+                 std::to_string(forward_->options().checkpoint_steps) +
+                 " steps): raise solver.integrator.checkpoint_steps";
+      return false;
+    }
+  }
+  const ScopedCostRestore restore(&cost_);
+  cost_ = CostFunctional({}, {}, dm.nq(), dm.nlambda(), dm.nu());
+  const auto bstart = std::chrono::steady_clock::now();
+  bool ok = true;
+  for (size_t k = 0; k < starts.size() && ok; ++k) {
+    if (starts[k].segment < 0) continue;
+    Eigen::VectorXd row;
+    ++counters_.backward_solves;
+    const PointStart& p = starts[k];
+    const AdjointResult ar = adjoint_->SolveFrom(*control_, p.segment, p.t, p.q, p.v, p.h_q,
+                                                 p.h_v, &row);
+    backward_stats_.Add(ar.stats);
+    ok = ar.ok && row.allFinite();
+    if (!ok && error)
+      *error = "path constraint gradient: " + (ar.ok ? std::string("not finite") : ar.message);
+    if (ok) jacobian->row(static_cast<Eigen::Index>(k)) = row.transpose();
+  }
+  backward_seconds_ += Seconds(bstart);
+  return ok;
+}
+
+bool OcpObjective::IntegralFunctionalGradients(const std::vector<RunningFunction>& functions,
+                                               Eigen::MatrixXd* jacobian, std::string* error) {
+  const dae::DescriptorModel& dm = *problem_.model;
+  jacobian->setZero(static_cast<int>(functions.size()), num_parameters());
+  if (!control_) {
+    if (error) *error = "integral functional gradients: no recording";
+    return false;
+  }
+  const ScopedCostRestore restore(&cost_);
+  const auto bstart = std::chrono::steady_clock::now();
+  bool ok = true;
+  for (size_t k = 0; k < functions.size() && ok; ++k) {
+    cost_ = CostFunctional({}, {}, dm.nq(), dm.nlambda(), dm.nu());
+    cost_.AddGeneral(functions[k]);
+    Eigen::VectorXd row;
+    ++counters_.backward_solves;
+    const AdjointResult ar = adjoint_->Solve(*control_, &row);
+    backward_stats_.Add(ar.stats);
+    ok = ar.ok && row.allFinite();
+    if (!ok && error)
+      *error = "integral constraint gradient: " + (ar.ok ? std::string("not finite") : ar.message);
+    if (ok) jacobian->row(static_cast<Eigen::Index>(k)) = row.transpose();
+  }
+  backward_seconds_ += Seconds(bstart);
+  return ok;
 }
 
 }  // namespace ocp

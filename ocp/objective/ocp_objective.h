@@ -84,6 +84,24 @@ class OcpObjective : public Objective {
       const std::function<Eigen::MatrixXd(const dae::ConsistentState&)>& gradients,
       const Eigen::VectorXd& nu, const std::vector<double>& output_times,
       AdjointTrajectory* adjoint, std::string* error);
+  // A point functional's state part: h(q, v) at time t in forward segment `segment` (t in
+  // (begin, end]), the forward state (q, v) there, with gradient (h_q, h_v); segment -1: at t0,
+  // where the state does not depend on c.
+  struct PointStart {
+    int segment = -1;
+    double t = 0.0;
+    Eigen::VectorXd q, v, h_q, h_v;
+  };
+  // On the recording of the last TerminalFunctionalGradients (same c; it serves any number of
+  // backward passes): row k of *jacobian = dh_k/dc through the state, by one backward solve
+  // over [t0, t_k] (AdjointSolver::SolveFrom, with an empty cost swapped in); zero for
+  // segment -1. False with *error when a solve failed.
+  bool PointFunctionalGradients(const std::vector<PointStart>& points, Eigen::MatrixXd* jacobian,
+                                std::string* error);
+  // On the same recording: row k of *jacobian = d/dc integral f_k dt, by one backward solve with
+  // f_k as the only (general) running term. False with *error when a solve failed.
+  bool IntegralFunctionalGradients(const std::vector<RunningFunction>& functions,
+                                   Eigen::MatrixXd* jacobian, std::string* error);
   // Threads GaussNewton may borrow (ThreadBudget; not owned, may be null: none).
   void set_thread_budget(ThreadBudget* budget) { thread_budget_ = budget; }
   // To the forward integrator and the adjoint solver (their residual callbacks check it).
@@ -144,6 +162,9 @@ class OcpObjective : public Objective {
     void AddTo(Eigen::MatrixXd* R) const;  // R += M(:, begin ..) S
   };
   void TakeWorkOf(OcpObjective* helper);
+  // The recorded forward state at t inside segment `segment` as IDAS's backward solves see it
+  // (the .cc); false when it cannot be read.
+  bool RecordedState(int segment, double t, Eigen::VectorXd* q, Eigen::VectorXd* v);
   RowFunctionals GaussNewtonFunctionals(const dae::ConsistentState& xf,
                                         const std::vector<TerminalResidual>& residuals) const;
   bool RecordWithoutCost(const Eigen::VectorXd& c, const char* what, std::string* error);

@@ -6,21 +6,36 @@
 
 namespace ocp {
 
-void ValidateConstraints(const std::vector<TerminalConstraint>& constraints) {
+namespace {
+
+template <class C>
+void ValidateCommon(const C& c, std::set<std::string>* names) {
+  if (c.name.empty()) throw common::InputError("constraint", "empty name");
+  const std::string where = "constraint '" + c.name + "'";
+  if (!names->insert(c.name).second) throw common::InputError(where, "defined twice");
+  if (!c.g) throw common::InputError(where, "no function");
+  if (std::isnan(c.lower) || std::isnan(c.upper))
+    throw common::InputError(where, "a bound is NaN");
+  if (c.lower > c.upper)
+    throw common::InputError(where, "lower bound above the upper bound (contradictory bounds)");
+  if (c.lower == -INFINITY && c.upper == INFINITY)
+    throw common::InputError(where, "no bound: give equals, lower or upper");
+  if (std::isinf(c.lower) && c.lower == c.upper)
+    throw common::InputError(where, "an equality with an infinite value");
+}
+
+}  // namespace
+
+void ValidateConstraints(const std::vector<TerminalConstraint>& constraints,
+                         const std::vector<PathConstraint>& path, int,
+                         const std::vector<IntegralConstraint>& integral) {
   std::set<std::string> names;
-  for (const TerminalConstraint& c : constraints) {
-    if (c.name.empty()) throw common::InputError("constraint", "empty name");
+  for (const IntegralConstraint& c : integral) ValidateCommon(c, &names);
+  for (const TerminalConstraint& c : constraints) ValidateCommon(c, &names);
+  for (const PathConstraint& c : path) {
+    ValidateCommon(c, &names);
     const std::string where = "constraint '" + c.name + "'";
-    if (!names.insert(c.name).second) throw common::InputError(where, "defined twice");
-    if (!c.g) throw common::InputError(where, "no function");
-    if (std::isnan(c.lower) || std::isnan(c.upper))
-      throw common::InputError(where, "a bound is NaN");
-    if (c.lower > c.upper)
-      throw common::InputError(where, "lower bound above the upper bound (contradictory bounds)");
-    if (c.lower == -INFINITY && c.upper == INFINITY)
-      throw common::InputError(where, "no bound: give equals, lower or upper");
-    if (std::isinf(c.lower) && c.lower == c.upper)
-      throw common::InputError(where, "an equality with an infinite value");
+    if (c.grid < 0) throw common::InputError(where, "grid must be >= 0");
   }
 }
 

@@ -1,6 +1,8 @@
-// Constraint functionals of an optimal control problem (docs/constrained-control.md §1):
+// Constraint functionals of an optimal control problem (docs/constrained-control.md §1, §6):
 //
 //     terminal:  lower <= g(q(tf), v(tf)) <= upper   (lower == upper: an equality)
+//     path:      lower <= g(t_i, q, v, lambda, u)(t_i) <= upper  at every point t_i of a grid
+//     integral:  lower <= integral_t0^tf f(q, v, lambda, u) dt <= upper
 //
 // g is any smooth function of the final coordinates and velocities with its exact gradient
 // (g_q, g_v); the problem file reader builds it from an expression in dual mode. Each
@@ -16,11 +18,20 @@
 
 #include <Eigen/Core>
 
+#include "ocp/problem/cost_terms.h"
+
 namespace ocp {
 
 // g at (q, v) and, for non-null outputs, its gradient (g_q, g_v; sized nq by the callee).
 using TerminalFunction = std::function<double(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                               Eigen::VectorXd* g_q, Eigen::VectorXd* g_v)>;
+
+// g at one point of the motion, lambda the augmented system's multipliers at (q, v, u), and,
+// for non-null outputs, its partial derivatives (sized by the callee).
+using PointFunction = std::function<double(
+    double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& lambda,
+    const Eigen::VectorXd& u, Eigen::VectorXd* g_q, Eigen::VectorXd* g_v,
+    Eigen::VectorXd* g_lambda, Eigen::VectorXd* g_u)>;
 
 struct TerminalConstraint {
   std::string name;  // names the constraint in messages and outputs ("theta_end")
@@ -30,8 +41,33 @@ struct TerminalConstraint {
   bool equality() const { return lower == upper; }
 };
 
+// A path constraint: one inequality (or equality) row per grid point t_i = t0 + i (tf - t0) /
+// grid, i = 0 .. grid (0: the control's nodes); each point functional's adjoint starts at t_i.
+struct PathConstraint {
+  std::string name;
+  PointFunction g;
+  double lower = -INFINITY;
+  double upper = INFINITY;
+  int grid = 0;  // intervals of the grid; 0: the control's
+  bool equality() const { return lower == upper; }
+};
+
+// An integral constraint: its value by Gauss-Legendre quadrature on the forward solve (8 points
+// per control interval), its gradient one adjoint solve with f as the running cost
+// (CostFunctional::AddGeneral). lambda: the augmented system's multipliers.
+struct IntegralConstraint {
+  std::string name;
+  RunningFunction g;
+  double lower = -INFINITY;
+  double upper = INFINITY;
+  bool equality() const { return lower == upper; }
+};
+
 // Throws common::InputError (where = "constraint '<name>'") for an empty name or function, a
-// NaN or a lower > upper, both bounds infinite, and duplicate names.
-void ValidateConstraints(const std::vector<TerminalConstraint>& constraints);
+// NaN or a lower > upper, both bounds infinite, and duplicate names (across both kinds); for a
+// path constraint also a grid < 0.
+void ValidateConstraints(const std::vector<TerminalConstraint>& constraints,
+                         const std::vector<PathConstraint>& path = {}, int intervals = 0,
+                         const std::vector<IntegralConstraint>& integral = {});
 
 }  // namespace ocp

@@ -212,9 +212,15 @@ const Eigen::VectorXd& Pick(Variable var, const Eigen::VectorXd& q, const Eigen:
 }
 }  // namespace
 
+void CostFunctional::AddGeneral(RunningFunction f) {
+  general_.push_back(std::move(f));
+  depends_on_lambda_ = true;
+}
+
 double CostFunctional::Running(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                const Eigen::VectorXd& lambda, const Eigen::VectorXd& u) const {
   double g = 0.0;
+  for (const RunningFunction& f : general_) g += f(q, v, lambda, u, nullptr, nullptr, nullptr, nullptr);
   for (const auto& t : running_) {
     const Eigen::VectorXd& x = Pick(t.variable, q, v, lambda, u);
     for (size_t i = 0; i < t.indices.size(); ++i) {
@@ -246,6 +252,33 @@ void CostFunctional::RunningGradient(const Eigen::VectorXd& q, const Eigen::Vect
     for (size_t i = 0; i < t.indices.size(); ++i)
       (*out)[t.indices[i]] += t.weights[i] * (x[t.indices[i]] - Target(t.targets, i));
   }
+  if (general_.empty()) return;
+  Eigen::VectorXd a, b, c, d;
+  for (const RunningFunction& f : general_) {
+    f(q, v, lambda, u, &a, &b, &c, &d);
+    if (g_q) *g_q += a;
+    if (g_v) *g_v += b;
+    if (g_lambda) *g_lambda += c;
+    if (g_u) *g_u += d;
+  }
+}
+
+Eigen::VectorXd CostFunctional::LambdaGradientRate(
+    const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& lambda,
+    const Eigen::VectorXd& u, const Eigen::VectorXd& v_dot, const Eigen::VectorXd& lambda_dot,
+    const Eigen::VectorXd& u_dot, double step) const {
+  Eigen::VectorXd out = LambdaGradientRate(lambda_dot);
+  if (general_.empty()) return out;
+  const Eigen::VectorXd ud = u_dot.size() ? u_dot : Eigen::VectorXd::Zero(u.size());
+  Eigen::VectorXd gp, gm;
+  for (const RunningFunction& f : general_) {
+    f(q + step * v, v + step * v_dot, lambda + step * lambda_dot, u + step * ud, nullptr,
+      nullptr, &gp, nullptr);
+    f(q - step * v, v - step * v_dot, lambda - step * lambda_dot, u - step * ud, nullptr,
+      nullptr, &gm, nullptr);
+    out += (gp - gm) / (2.0 * step);
+  }
+  return out;
 }
 
 Eigen::VectorXd CostFunctional::LambdaGradientRate(const Eigen::VectorXd& lambda_dot) const {

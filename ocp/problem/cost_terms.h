@@ -13,6 +13,7 @@
 // h_v (the terminal conditions, docs/design.md §4.2). Weights are >= 0, so J >= 0.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,14 @@ struct TerminalTerm {
   Eigen::VectorXd weights;
   Eigen::VectorXd targets;      // empty means 0
 };
+
+// A running term of any smooth function, g = f(q, v, lambda, u) (the integrand of J itself, no
+// one-half), with its gradient for non-null outputs (sized by the callee): the functional of an
+// integral constraint (constraint_terms.h), solved as the running cost of its own adjoint.
+using RunningFunction = std::function<double(
+    const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& lambda,
+    const Eigen::VectorXd& u, Eigen::VectorXd* g_q, Eigen::VectorXd* g_v,
+    Eigen::VectorXd* g_lambda, Eigen::VectorXd* g_u)>;
 
 // ---- building terms by name (throw common::InputError naming the unknown joint/coordinate) ----
 
@@ -89,10 +98,20 @@ class CostFunctional {
                        const Eigen::VectorXd& lambda, const Eigen::VectorXd& u,
                        Eigen::VectorXd* g_q, Eigen::VectorXd* g_v, Eigen::VectorXd* g_lambda,
                        Eigen::VectorXd* g_u) const;
-  // Time derivative of g_lambda along a trajectory with rates (q', v', lambda', u'): the terms
-  // are quadratic, so it is W lambda' (needed by the index-3 hidden adjoint constraint).
+  // Time derivative of g_lambda along a trajectory with rates (q', v', lambda', u'): the
+  // squares give W lambda'; general terms (AddGeneral) a central difference along the rates
+  // with time step `step` (needed by the hidden adjoint constraints at projections).
   Eigen::VectorXd LambdaGradientRate(const Eigen::VectorXd& lambda_dot) const;
+  Eigen::VectorXd LambdaGradientRate(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                                     const Eigen::VectorXd& lambda, const Eigen::VectorXd& u,
+                                     const Eigen::VectorXd& v_dot,
+                                     const Eigen::VectorXd& lambda_dot,
+                                     const Eigen::VectorXd& u_dot, double step = 1e-5) const;
   bool depends_on_lambda() const { return depends_on_lambda_; }
+  // Adds a general running term g = f(q, v, lambda, u) (counted as depending on lambda). The
+  // adjoint integrates its part of integral g_u phi_k dt by its Gauss rule (adjoint_solver.h).
+  void AddGeneral(RunningFunction f);
+  const std::vector<RunningFunction>& general_terms() const { return general_; }
 
   double Terminal(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const;
   void TerminalGradient(const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::VectorXd* h_q,
@@ -104,6 +123,7 @@ class CostFunctional {
  private:
   std::vector<RunningTerm> running_;
   std::vector<TerminalTerm> terminal_;
+  std::vector<RunningFunction> general_;
   int nq_, nlambda_, nu_;
   bool depends_on_lambda_ = false;
 };

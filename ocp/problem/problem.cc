@@ -74,7 +74,8 @@ void Problem::Validate() const {
     throw common::InputError(where, "has no cost terms");
   for (const auto& t : running_cost) ValidateTerm(t, nq, nlambda, nu);
   for (const auto& t : terminal_cost) ValidateTerm(t, nq);
-  ValidateConstraints(terminal_constraints);
+  ValidateConstraints(terminal_constraints, path_constraints, control.intervals,
+                      integral_constraints);
 }
 
 Eigen::VectorXd Problem::InitialPositions() const {

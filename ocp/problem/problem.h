@@ -50,6 +50,12 @@ struct Problem {
   // Hard constraints (constraint_terms.h); a problem with any is solved by the constrained
   // minimisers of optim/ (ocp/constrained_solve.h), not by ocp::Minimize.
   std::vector<TerminalConstraint> terminal_constraints;
+  std::vector<PathConstraint> path_constraints;
+  std::vector<IntegralConstraint> integral_constraints;
+  bool has_constraints() const {
+    return !terminal_constraints.empty() || !path_constraints.empty() ||
+           !integral_constraints.empty();
+  }
   // The cost term final_time: J += final_time_weight * (tf - t0) (>= 0; for a free final time,
   // docs/free-time-and-codesign.md).
   double final_time_weight = 0.0;

@@ -482,6 +482,8 @@ bool OcpObjective::LagrangianAdjoint(
   backward_seconds_ += Seconds(bstart);
   if (!ar.ok && error) *error = "Lagrangian adjoint: " + ar.message;
   return ar.ok;
+}
+
 // IDAS's adjoint module interpolates the recorded forward solution by cubic Hermite
 // interpolation between its stored steps (IDAAdjInit with IDA_HERMITE); the steps of a
 // segment's checkpoint interval are stored during the forward solve and stay loaded while no

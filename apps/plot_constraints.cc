@@ -83,7 +83,7 @@ Figure ConstraintFigure(const ProblemSpec& spec, const std::vector<double>& t,
     const std::string unit = ConstraintUnit(spec, c);
     Panel p;
     const std::vector<double>& g = column->second;
-    p.title = fmt::format("{}: {}{}", c.name, c.expression,
+    p.title = fmt::format("{} ({}): {}{}", c.name, c.kind, c.expression,
                           g.empty() ? "" : fmt::format(" (at tf: {:.6g})", g.back()));
     p.y_label = unit.empty() ? c.name + " (its expression's unit)" : AxisLabel(c.name, unit);
     p.series.push_back({"g(t)", t, g, false});

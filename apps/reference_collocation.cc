@@ -52,6 +52,7 @@ std::vector<ocp::ConstraintReport> ConstraintReports(const CollocationMapping& m
       rep.value = c.a * r.force_max + c.b;
       rep.multiplier = r.path_multiplier_integral / c.a;
       rep.active = r.force_max >= bound * (1.0 - 1e-6);
+      rep.grid_points = static_cast<int>(r.path_t.size());  // the collocation points
     }
     out.push_back(rep);
   }

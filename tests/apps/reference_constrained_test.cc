@@ -182,6 +182,43 @@ TEST(ConstrainedReference, RefusesUnequalControlBounds) {
                                   "by the same |u| <= b");
 }
 
+TEST(ConstrainedReference, Mp3cEqualsTheCommittedReference) {
+  const problems::ConstrainedReference* ref = problems::FindConstrainedReference("MP-3c");
+  const apps::LoadedProblem p = apps::LoadProblem(Source("problems/mp-3c.yaml"), {});
+  const problems::CollocationCase c = apps::BuildCollocationCase(p).problem;
+  const problems::CollocationCase want = problems::CollocationCase::Catalogue("MP-3c");
+  EXPECT_EQ(c.force_bound, want.force_bound);
+  EXPECT_EQ(c.terminal_state, want.terminal_state);
+  EXPECT_EQ(c.alpha, 0.0);
+  EXPECT_EQ(c.lambda_weight, want.lambda_weight);
+  const std::string out = MakeTempDir();
+  const nlohmann::json s = Reference("problems/mp-3c.yaml --plot", out);
+  ASSERT_TRUE(s.is_object());
+  EXPECT_LT(std::abs(s["J"].get<double>() - ref->J), 1e-6 * ref->J) << s["J"];
+  ASSERT_EQ(s["constraints"].size(), 5u);
+  for (int a = 0; a < 4; ++a)  // the control's kink at the arc's end limits these to 1e-3
+    EXPECT_LT(Relative(s["constraints"][a]["multiplier"].get<double>(),
+                       ref->terminal_multiplier[a]), 1e-3) << a;
+  const nlohmann::json& force = s["constraints"][4];
+  EXPECT_EQ(force["kind"], "path");
+  EXPECT_LT(force["value"].get<double>(), 24.0 + 1e-8);
+  EXPECT_GT(force["value"].get<double>(), 24.0 - 1e-6);
+  EXPECT_NEAR(force["multiplier"].get<double>(), ref->path_multiplier_integral, 1e-3);
+  EXPECT_TRUE(force["active"].get<bool>());
+  EXPECT_GT(ReadFile(out + "/constraints.png").size(), 1000u);
+}
+
+TEST(ConstrainedReference, RefusesAPathConstraintItDoesNotHave) {
+  ExpectRefused("problems/mp-3c.yaml --set 'constraints.shoulder.path=sqrt(elbow.fx^2 + elbow.fy^2)'",
+                "problems/mp-3c.yaml: constraints.shoulder: the reference's one path constraint is "
+                "an upper bound on sqrt(shoulder.fx^2 + shoulder.fy^2)");
+  ExpectRefused("problems/mp-3c.yaml --set 'constraints.shoulder.path=shoulder.fx^2 + shoulder.fy^2'",
+                "cannot represent 'shoulder.fx^2 + shoulder.fy^2'");
+  const std::string file = EditedCopy("mp-3c.yaml", "upper: F_max", "lower: 1");
+  ExpectRefused("'" + file + "'", "mp-3c.yaml: constraints.shoulder: the reference bounds "
+                                  "sqrt(shoulder.fx^2 + shoulder.fy^2) from above only");
+}
+
 TEST(ConstraintPlot, UnitsOfOneQuantityExpressions) {
   const apps::LoadedProblem p = apps::LoadProblem(
       Source("problems/pd-2c.yaml"),

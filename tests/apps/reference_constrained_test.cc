@@ -201,7 +201,10 @@ TEST(ConstrainedReference, Mp3cEqualsTheCommittedReference) {
                        ref->terminal_multiplier[a]), 1e-3) << a;
   const nlohmann::json& force = s["constraints"][4];
   EXPECT_EQ(force["kind"], "path");
-  EXPECT_LT(force["value"].get<double>(), 24.0 + 1e-8);
+  // The value is the largest force on the reference's fine output grid: the collocation holds
+  // the bound at its points only, and between them it overshoots by 2.9e-4 relative on 320
+  // intervals (measured), while its J is converged to ~1e-10 (docs/catalogue.md §7).
+  EXPECT_LT(force["value"].get<double>(), 24.0 * (1.0 + 1e-3));
   EXPECT_GT(force["value"].get<double>(), 24.0 - 1e-6);
   EXPECT_NEAR(force["multiplier"].get<double>(), ref->path_multiplier_integral, 1e-3);
   EXPECT_TRUE(force["active"].get<bool>());
@@ -214,7 +217,7 @@ TEST(ConstrainedReference, RefusesAPathConstraintItDoesNotHave) {
                 "an upper bound on sqrt(shoulder.fx^2 + shoulder.fy^2)");
   ExpectRefused("problems/mp-3c.yaml --set 'constraints.shoulder.path=shoulder.fx^2 + shoulder.fy^2'",
                 "cannot represent 'shoulder.fx^2 + shoulder.fy^2'");
-  const std::string file = EditedCopy("mp-3c.yaml", "upper: F_max", "lower: 1");
+  const std::string file = EditedCopy("mp-3c.yaml", "upper: F_max", "lower: F_max - 23");
   ExpectRefused("'" + file + "'", "mp-3c.yaml: constraints.shoulder: the reference bounds "
                                   "sqrt(shoulder.fx^2 + shoulder.fy^2) from above only");
 }

@@ -238,11 +238,21 @@ std::unique_ptr<ocp::CostControl> TabulatedControlFromCsv(const LoadedProblem& p
   const int tcol = table.Column("t");
   if (tcol < 0) throw common::InputError(csv, "no column 't'");
   if (table.rows.empty()) throw common::InputError(csv, "no rows");
+  // Every sample time inside the horizon is a breakpoint of the integration, so two of them
+  // closer than this cannot be told apart by IDAS; closer still, the linear pieces' rates
+  // (u_k - u_{k-1}) / h overflow.
+  const double min_spacing = 1e-12 * std::max({1.0, std::abs(p.spec.t0), std::abs(p.spec.tf)});
   std::vector<double> t;
   for (const auto& row : table.rows) {
     if (!t.empty() && !(row[tcol] > t.back())) {
-      throw common::InputError(csv, "t must increase, got " + std::to_string(row[tcol]) +
-                                     " after " + std::to_string(t.back()));
+      throw common::InputError(csv, "t must increase, got " + FormatNumber(row[tcol]) +
+                                     " after " + FormatNumber(t.back()));
+    }
+    if (!t.empty() && row[tcol] - t.back() < min_spacing) {
+      throw common::InputError(csv, "t increases by " + FormatNumber(row[tcol] - t.back()) +
+                                     " after " + FormatNumber(t.back()) + ", less than " +
+                                     FormatNumber(min_spacing) +
+                                     ": sample times this close cannot be integrated");
     }
     t.push_back(row[tcol]);
   }
@@ -254,6 +264,15 @@ std::unique_ptr<ocp::CostControl> TabulatedControlFromCsv(const LoadedProblem& p
       throw common::InputError(csv, "no column for input '" + inputs[j] + "' of " + p.spec.file);
     }
     for (size_t k = 0; k < table.rows.size(); ++k) u(j, k) = table.rows[k][col];
+    for (size_t k = 1; k < table.rows.size(); ++k) {
+      if (!std::isfinite((u(j, k) - u(j, k - 1)) / (t[k] - t[k - 1]))) {
+        throw common::InputError(csv, "input '" + inputs[j] + "' changes from " +
+                                          FormatNumber(u(j, k - 1)) + " to " +
+                                          FormatNumber(u(j, k)) + " between t = " +
+                                          FormatNumber(t[k - 1]) + " and " + FormatNumber(t[k]) +
+                                          ": its rate overflows");
+      }
+    }
   }
   return std::make_unique<TabulatedControl>(std::move(t), std::move(u), p.spec.t0, p.spec.tf);
 }

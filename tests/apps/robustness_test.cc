@@ -165,6 +165,19 @@ TEST_F(Robustness, NonFiniteValueInAControlsCsv) {
                    {"error: u.csv:3: column 't': must be finite, got 'inf'"});
 }
 
+// Found by fuzz_controls_csv: sample times 2.5e-321 apart made the linear pieces' rate infinite
+// (and a breakpoint IDAS cannot step to); so did a jump between huge values.
+TEST_F(Robustness, ControlsCsvSamplesTooCloseOrARateThatOverflows) {
+  WriteFile(dir_ + "/u.csv", "t,u\n0,1\n0.251e-320,-3\n1,0\n");
+  ExpectInputError("simulate '" + kPd2b + "' --out out --controls u.csv",
+                   {"error: u.csv: t increases by 2.51e-321 after 0, less than 1e-12: sample "
+                    "times this close cannot be integrated"});
+  WriteFile(dir_ + "/u.csv", "t,u\n0,1e308\n0.5,-1e308\n1,0\n");
+  ExpectInputError("simulate '" + kPd2b + "' --out out --controls u.csv",
+                   {"error: u.csv: input 'u' changes from 1e+308 to -1e+308 between t = 0 and "
+                    "0.5: its rate overflows"});
+}
+
 // "error: stoul", exit 1, before.
 TEST_F(Robustness, OverrideIndexBeyondEveryList) {
   ExpectInputError("check '" + kPd2b + "' --set joints.pin.point.99999999999999999999=1",

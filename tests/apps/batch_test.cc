@@ -60,16 +60,20 @@ jobs:
 )";
 constexpr int kGridJobs = 210;
 
-TEST(Batch, KilledHalfWayResumesWithEveryJobOnce) {
+// Starts `dmoc batch` on kGridManifest in a new directory (its problems/ linked in) and sends it
+// SIGKILL once `rows` jobs have their row; returns the directory. No wall-clock bound: the loop
+// ends when the rows are there or the batch exits (a hung batch is ctest's timeout), so a slow
+// or busy machine only makes the test take longer.
+std::string KillGridBatchAfter(int rows) {
   const std::string dir = MakeTempDir();
   // The manifest's relative paths are relative to the manifest: link the problems in.
-  ASSERT_EQ(::symlink((std::string(DMOC_SOURCE_DIR) + "/problems").c_str(),
+  EXPECT_EQ(::symlink((std::string(DMOC_SOURCE_DIR) + "/problems").c_str(),
                       (dir + "/problems").c_str()), 0);
   WriteFile(dir + "/grid.yaml", kGridManifest);
   const std::string out = dir + "/out";
-
   const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
+  EXPECT_GE(pid, 0);
+  if (pid < 0) return dir;
   if (pid == 0) {
     ::freopen("/dev/null", "w", stdout);
     ::freopen("/dev/null", "w", stderr);
@@ -77,22 +81,28 @@ TEST(Batch, KilledHalfWayResumesWithEveryJobOnce) {
             "--out", out.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  // Kill it once about half of the jobs are done.
-  // No wall-clock bound: the loop ends when the rows are there or the batch exits (a hung batch
-  // is ctest's timeout), so a slow or busy machine only makes the test take longer.
   int status = 0;
   bool exited = false;
-  while (CountRows(out + "/jobs") < kGridJobs / 2) {
+  while (CountRows(out + "/jobs") < rows) {
     if (::waitpid(pid, &status, WNOHANG) == pid) {
       exited = true;
       break;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  ASSERT_FALSE(exited) << "the batch ended before it could be killed";
-  ASSERT_EQ(::kill(pid, SIGKILL), 0);
-  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_FALSE(exited) << "the batch ended before it could be killed";
+  if (!exited) {
+    EXPECT_EQ(::kill(pid, SIGKILL), 0);
+    EXPECT_EQ(::waitpid(pid, &status, 0), pid);
+    EXPECT_TRUE(WIFSIGNALED(status));
+  }
+  return dir;
+}
+
+TEST(Batch, KilledHalfWayResumesWithEveryJobOnce) {
+  const std::string dir = KillGridBatchAfter(kGridJobs / 2);
+  if (::testing::Test::HasFailure()) return;
+  const std::string out = dir + "/out";
   const int finished = CountRows(out + "/jobs");
   EXPECT_GE(finished, kGridJobs / 2);
   EXPECT_LT(finished, kGridJobs) << "the kill came too late to test a resume";
@@ -277,34 +287,9 @@ TEST(Batch, AFailedJobIsRetriedOnAReRun) {
 // after a SIGKILL listed 2 of 4 finished jobs): killed at any moment, it lists every job that has
 // its row, and at most one more per thread (finished, its row not yet written).
 TEST(Batch, ResultsListEveryFinishedJobWhenKilled) {
-  const std::string dir = MakeTempDir();
-  ASSERT_EQ(::symlink((std::string(DMOC_SOURCE_DIR) + "/problems").c_str(),
-                      (dir + "/problems").c_str()), 0);
-  WriteFile(dir + "/grid.yaml", kGridManifest);
+  const std::string dir = KillGridBatchAfter(kGridJobs / 3);
+  if (::testing::Test::HasFailure()) return;
   const std::string out = dir + "/out";
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    ::freopen("/dev/null", "w", stdout);
-    ::freopen("/dev/null", "w", stderr);
-    ::execl(DMOC_BINARY, DMOC_BINARY, "batch", (dir + "/grid.yaml").c_str(), "--jobs", "2",
-            "--out", out.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  // No wall-clock bound: the loop ends when the rows are there or the batch exits (a hung batch
-  // is ctest's timeout), so a slow or busy machine only makes the test take longer.
-  int status = 0;
-  bool exited = false;
-  while (CountRows(out + "/jobs") < kGridJobs / 3) {
-    if (::waitpid(pid, &status, WNOHANG) == pid) {
-      exited = true;
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  ASSERT_FALSE(exited) << "the batch ended before it could be killed";
-  ASSERT_EQ(::kill(pid, SIGKILL), 0);
-  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
   std::string header;
   const std::multimap<int, std::string> listed = ReadResults(out + "/results.csv", &header);
   int with_row = 0;

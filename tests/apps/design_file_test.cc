@@ -18,8 +18,7 @@ namespace apps {
 namespace {
 
 using apps_test::RunDmoc;
-
-std::string Source(const std::string& relative) { return std::string(DMOC_SOURCE_DIR) + "/" + relative; }
+using apps_test::SourcePath;
 
 // Values and gradients of every functional of two problems agree at design b.
 void ExpectSameProblem(const design::DesignProblem& file, const design::DesignProblem& code,
@@ -48,7 +47,7 @@ void ExpectSameProblem(const design::DesignProblem& file, const design::DesignPr
 }
 
 TEST(DesignFileTest, Ds1FileIsTheCatalogueProblem) {
-  const design::DesignProblem file = ReadDesignFile(Source("problems/ds-1.yaml"));
+  const design::DesignProblem file = ReadDesignFile(SourcePath("problems/ds-1.yaml"));
   const design::DesignProblem code = design::Ds1Problem();
   EXPECT_EQ(file.variable_names, code.variable_names);
   EXPECT_EQ(file.start, code.start);
@@ -61,7 +60,7 @@ TEST(DesignFileTest, Ds1FileIsTheCatalogueProblem) {
 }
 
 TEST(DesignFileTest, Ds5FileIsTheCatalogueProblem) {
-  const design::DesignProblem file = ReadDesignFile(Source("problems/ds-5.yaml"));
+  const design::DesignProblem file = ReadDesignFile(SourcePath("problems/ds-5.yaml"));
   const design::DesignProblem code = design::Ds5Problem(72);
   EXPECT_EQ(file.scale, code.scale);
   ExpectSameProblem(file, code, Eigen::Vector3d(0.3, 0.0, 0.0));
@@ -125,7 +124,7 @@ TEST(DesignFileTest, BadInputIsOneLineExitTwoNothingWritten) {
 
 TEST(DesignFileTest, DriversLeavingAFreedomAreReported) {
   const std::string dir = apps_test::MakeTempDir();
-  std::string text = apps_test::ReadFile(Source("problems/ds-1.yaml"));
+  std::string text = apps_test::ReadFile(SourcePath("problems/ds-1.yaml"));
   // Without the base pivot O4 the drivers leave two degrees of freedom.
   const size_t at = text.find("    O4: {");
   const size_t end = text.find("  drivers:");
@@ -190,9 +189,9 @@ TEST(DesignFileTest, PlotAndParameterInputErrorsNameTheCulprit) {
 TEST(DesignFileTest, SetOverridesAParameter) {
   // The base length as a parameter: 10 in the file; the catalogue's DS-1 at the start design
   // has travel 4.62, a longer base changes it.
-  const design::DesignProblem file = ReadDesignFile(Source("problems/ds-1.yaml"));
+  const design::DesignProblem file = ReadDesignFile(SourcePath("problems/ds-1.yaml"));
   const design::DesignProblem longer =
-      ReadDesignFile(Source("problems/ds-1.yaml"), {"design.parameters.base=10.5"});
+      ReadDesignFile(SourcePath("problems/ds-1.yaml"), {"design.parameters.base=10.5"});
   const design::DesignEvaluation a(file.mechanism, file.grid, file.start, file.analysis);
   const design::DesignEvaluation b(longer.mechanism, longer.grid, longer.start, longer.analysis);
   EXPECT_NE(a.data().joints[3].s_j.x(), b.data().joints[3].s_j.x());

@@ -20,20 +20,6 @@
 namespace apps_test {
 namespace {
 
-std::string Source(const std::string& relative) {
-  return std::string(DMOC_SOURCE_DIR) + "/" + relative;
-}
-
-std::string EditedCopy(const std::string& file, const std::string& from, const std::string& to) {
-  std::string text = ReadFile(Source("problems/" + file));
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  const std::string path = MakeTempDir() + "/" + file;
-  WriteFile(path, text);
-  return path;
-}
-
 void ExpectRefused(const std::string& args, const std::string& fragment) {
   const std::string out = MakeTempDir() + "/out";
   const RunResult r = RunDmoc("reference " + args + " --quiet --out '" + out + "'");
@@ -53,7 +39,7 @@ double Relative(double a, double b) { return std::abs(a - b) / std::max(1.0, std
 
 // The file's problem is the catalogue's: every field the reference reads.
 TEST(ConstrainedReference, Pd2cFileMapsOntoTheCatalogueCase) {
-  const apps::LoadedProblem p = apps::LoadProblem(Source("problems/pd-2c.yaml"), {});
+  const apps::LoadedProblem p = apps::LoadProblem(SourcePath("problems/pd-2c.yaml"), {});
   ASSERT_TRUE(apps::NeedsCollocationReference(p.spec));
   const problems::CollocationCase c = apps::BuildCollocationCase(p).problem;
   const problems::CollocationCase want = problems::CollocationCase::Catalogue("PD-2c");
@@ -107,7 +93,7 @@ TEST(ConstrainedReference, Mp3dEqualsTheCommittedReference) {
 // PD-2d: free tf, |u| <= 150, J = tf + 1e-3/2 int u^2, terminal equalities.
 TEST(ConstrainedReference, Pd2dFreeTimeEqualsTheCommittedReference) {
   const problems::ConstrainedReference* ref = problems::FindConstrainedReference("PD-2d");
-  const std::string file = Source("problems/pd-2d.yaml");
+  const std::string file = SourcePath("problems/pd-2d.yaml");
   const apps::LoadedProblem p = apps::LoadProblem(file, {});
   const problems::CollocationCase c = apps::BuildCollocationCase(p).problem;
   const problems::CollocationCase want = problems::CollocationCase::Catalogue("PD-2d");
@@ -184,7 +170,7 @@ TEST(ConstrainedReference, RefusesUnequalControlBounds) {
 
 TEST(ConstrainedReference, Mp3cEqualsTheCommittedReference) {
   const problems::ConstrainedReference* ref = problems::FindConstrainedReference("MP-3c");
-  const apps::LoadedProblem p = apps::LoadProblem(Source("problems/mp-3c.yaml"), {});
+  const apps::LoadedProblem p = apps::LoadProblem(SourcePath("problems/mp-3c.yaml"), {});
   const problems::CollocationCase c = apps::BuildCollocationCase(p).problem;
   const problems::CollocationCase want = problems::CollocationCase::Catalogue("MP-3c");
   EXPECT_EQ(c.force_bound, want.force_bound);
@@ -224,7 +210,7 @@ TEST(ConstrainedReference, RefusesAPathConstraintItDoesNotHave) {
 
 TEST(ConstraintPlot, UnitsOfOneQuantityExpressions) {
   const apps::LoadedProblem p = apps::LoadProblem(
-      Source("problems/pd-2c.yaml"),
+      SourcePath("problems/pd-2c.yaml"),
       {"constraints.theta_end.terminal=-rod.theta"});
   EXPECT_EQ(apps::ConstraintUnit(p.spec, p.spec.constraints[0]), "rad");
   EXPECT_EQ(apps::ConstraintUnit(p.spec, p.spec.constraints[1]), "rad/s");

@@ -14,22 +14,6 @@
 namespace apps_test {
 namespace {
 
-std::string Source(const std::string& relative) {
-  return std::string(DMOC_SOURCE_DIR) + "/" + relative;
-}
-
-// `file` from problems/ with `from` replaced by `to` (which must occur), written to a new
-// directory; returns the copy's path.
-std::string EditedCopy(const std::string& file, const std::string& from, const std::string& to) {
-  std::string text = ReadFile(Source("problems/" + file));
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  const std::string path = MakeTempDir() + "/" + file;
-  WriteFile(path, text);
-  return path;
-}
-
 void ExpectRefused(const RunResult& r, const std::string& fragment) {
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
   EXPECT_EQ(CountLines(r.err), 1) << r.err;
@@ -85,7 +69,7 @@ TEST(Reference, RefusesAForceOnTheWrongMass) {
 TEST(Reference, EveryShippedFileMapsOntoItsModel) {
   for (const char* name : {"sm-1a", "sm-1b", "sm-1c", "pd-2a", "pd-2b", "mp-3a", "mp-3b", "ch-2",
                            "ch-4", "ch-8", "ch-16", "ch-32", "ch-64"}) {
-    const std::string file = Source(std::string("problems/") + name + ".yaml");
+    const std::string file = SourcePath(std::string("problems/") + name + ".yaml");
     try {
       const apps::LoadedProblem p = apps::LoadProblem(file, {});
       const problems::ReferenceProblem r = apps::BuildReferenceProblem(p);

@@ -16,12 +16,11 @@
 namespace apps {
 namespace {
 
-std::string Source(const std::string& relative) {
-  return std::string(DMOC_SOURCE_DIR) + "/" + relative;
-}
-std::string ChainFile(int n) { return Source("problems/ch-" + std::to_string(n) + ".yaml"); }
+using apps_test::SourcePath;
+
+std::string ChainFile(int n) { return SourcePath("problems/ch-" + std::to_string(n) + ".yaml"); }
 std::string WrittenOutChain(int n) {
-  return Source("tests/apps/data/chains_written_out/ch-" + std::to_string(n) + ".yaml");
+  return SourcePath("tests/apps/data/chains_written_out/ch-" + std::to_string(n) + ".yaml");
 }
 
 // The message of the InputError that reading `yaml` (as file "x.yaml") throws, "" if none.
@@ -262,9 +261,9 @@ TEST(RepeatExpansion, MalformedRepeatsAreErrorsNamingTheTemplate) {
 }
 
 TEST(RepeatExpansion, AFileWithoutRepeatsIsUnchanged) {
-  const ProblemSpec plain = ReadProblemFile(Source("problems/pd-2b.yaml"), {});
+  const ProblemSpec plain = ReadProblemFile(SourcePath("problems/pd-2b.yaml"), {});
   ProblemSpec direct =
-      ParseProblem(LoadYamlFile(Source("problems/pd-2b.yaml")), Source("problems/pd-2b.yaml"));
+      ParseProblem(LoadYamlFile(SourcePath("problems/pd-2b.yaml")), SourcePath("problems/pd-2b.yaml"));
   ExpectSameModel(plain, direct);
 }
 

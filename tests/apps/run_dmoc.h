@@ -40,6 +40,24 @@ inline void WriteFile(const std::string& path, const std::string& content) {
   std::ofstream(path) << content;
 }
 
+// `relative` inside the source tree.
+inline std::string SourcePath(const std::string& relative) {
+  return std::string(DMOC_SOURCE_DIR) + "/" + relative;
+}
+
+// `file` from problems/ with `from` replaced by `to` (which must occur), written to a new
+// directory; returns the copy's path.
+inline std::string EditedCopy(const std::string& file, const std::string& from,
+                              const std::string& to) {
+  std::string text = ReadFile(SourcePath("problems/" + file));
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  const std::string path = MakeTempDir() + "/" + file;
+  WriteFile(path, text);
+  return path;
+}
+
 // Runs `DMOC_BINARY args` in `dir` (the source tree when empty), capturing stdout and stderr.
 inline RunResult RunDmoc(const std::string& args, const std::string& dir = "") {
   const std::string tmp = MakeTempDir();

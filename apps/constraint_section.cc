@@ -1,6 +1,7 @@
 // The constraints section of a problem file (apps/PROBLEM_FORMAT.md "constraints"): name ->
 // {terminal: <expression of the final state>, equals: v | lower: a, upper: b} or
-// {path: <expression of the motion>, upper/lower/equals, grid: N} or
+// {path: <expression of the motion>, upper/lower/equals, grid: N (, aggregate: ks, rho: R,
+// windows: K)} or
 // {integral: <expression of the motion>, upper/lower/equals}. A terminal expression is
 // compiled once over the state names (coordinates, velocities), t and the parameters it uses; a
 // path expression also over multipliers (J.fx ...) and inputs; the bounds are expressions of
@@ -129,13 +130,43 @@ void CompilePath(const ProblemFileTop& top, const ProblemSpec& spec, const SpecN
   c->code = std::make_shared<const CompiledExpression>(c->expression, final_slot, names, true);
 }
 
+// A path constraint's {aggregate: ks, rho: R, windows: K} (PROBLEM_FORMAT.md): rho > 0 in
+// units of 1 / the expression, windows between 1 and the grid's points (checked with the grid
+// by ocp::ValidateConstraints).
+void ReadAggregate(const SpecNode& node, ConstraintSpec* c) {
+  if (!node.Has("aggregate")) {
+    for (const char* key : {"rho", "windows"})
+      if (node.Has(key))
+        node.Get(key).Fail(std::string("'") + key + "' belongs to 'aggregate: ks'");
+    return;
+  }
+  const SpecNode a = node.Get("aggregate");
+  if (a.String() != "ks") a.Fail("unknown aggregate '" + a.String() + "': the one known is ks");
+  if (!node.Has("rho")) a.Fail("'aggregate: ks' needs 'rho: <number > 0>'");
+  if (node.Has("equals")) a.Fail("an equality cannot be aggregated (KS bounds one side)");
+  const SpecNode rho = node.Get("rho");
+  c->aggregate_rho = rho.Number();
+  if (!(c->aggregate_rho > 0.0) || !std::isfinite(c->aggregate_rho))
+    rho.Fail("expected a finite rho > 0, got " + FormatNumber(c->aggregate_rho));
+  if (node.Has("windows")) {
+    const SpecNode w = node.Get("windows");
+    const double n = w.Number();
+    const int points = (c->grid > 0 ? c->grid : 0) + 1;
+    if (!(n >= 1) || n != std::floor(n) || (c->grid > 0 && n > points))
+      w.Fail("expected a whole number of windows between 1 and the grid's points, got " +
+             FormatNumber(n));
+    c->windows = static_cast<int>(n);
+  }
+}
+
 ConstraintSpec ReadConstraint(const ProblemFileTop& top, const ProblemSpec& spec,
                               const std::string& name, const SpecNode& node) {
   CheckName(node, name, "constraint");
   if (!node.IsMap())
     node.Fail("expected a constraint ({terminal: <expression>, equals: <value>} or lower/upper), "
               "got " + node.Describe());
-  node.ExpectMap({"terminal", "path", "integral", "equals", "lower", "upper", "grid"});
+  node.ExpectMap({"terminal", "path", "integral", "equals", "lower", "upper", "grid",
+                  "aggregate", "rho", "windows"});
   const int kinds = int(node.Has("terminal")) + int(node.Has("path")) + int(node.Has("integral"));
   if (kinds == 0)
     node.Fail("missing 'terminal: <expression of the final state>', 'path: <expression>' or "
@@ -145,14 +176,18 @@ ConstraintSpec ReadConstraint(const ProblemFileTop& top, const ProblemSpec& spec
   c.name = name;
   c.path = node.path();
   if (node.Has("terminal")) {
-    if (node.Has("grid")) node.Get("grid").Fail("'grid' belongs to path constraints");
+    for (const char* key : {"grid", "aggregate", "rho", "windows"})
+      if (node.Has(key))
+        node.Get(key).Fail(std::string("'") + key + "' belongs to path constraints");
     const SpecNode expr = node.Get("terminal");
     c.expression = expr.String();
     Compile(top, spec, expr, &c);
   } else if (node.Has("integral")) {
     c.kind = "integral";
     const SpecNode expr = node.Get("integral");
-    if (node.Has("grid")) node.Get("grid").Fail("'grid' belongs to path constraints");
+    for (const char* key : {"grid", "aggregate", "rho", "windows"})
+      if (node.Has(key))
+        node.Get(key).Fail(std::string("'") + key + "' belongs to path constraints");
     if (spec.free_final_time || !spec.variables.empty())
       expr.Fail("integral constraints together with a free final time or design variables are "
                 "not implemented yet");
@@ -177,6 +212,7 @@ ConstraintSpec ReadConstraint(const ProblemFileTop& top, const ProblemSpec& spec
         g.Fail("expected a whole number of grid intervals >= 1, got " + FormatNumber(n));
       c.grid = static_cast<int>(n);
     }
+    ReadAggregate(node, &c);
   }
   if (node.Has("equals")) {
     for (const char* key : {"lower", "upper"})

@@ -230,6 +230,8 @@ ocp::Problem BuildProblem(const ProblemSpec& spec,
       pc.lower = c.lower;
       pc.upper = c.upper;
       pc.grid = c.grid;
+      pc.aggregate_rho = c.aggregate_rho;
+      pc.windows = c.windows;
       p.path_constraints.push_back(pc);
       continue;
     }

@@ -145,6 +145,8 @@ struct ConstraintSpec {
   std::vector<std::string> constant_names;  // the parameters behind constants, in slot order
   std::vector<std::string> slot_names;  // path: the variable slots, then the constants follow
   int grid = 0;                         // path: grid intervals (0: the control's nodes)
+  double aggregate_rho = 0.0;           // path, aggregate: ks: its rho (0: one row per point)
+  int windows = 1;                      // path, aggregate: KS rows per bound
   double lower = -INFINITY, upper = INFINITY;  // equal for `equals`
 };
 

@@ -31,7 +31,7 @@ void RefuseDependentEqualities(const Problem& problem, ConstrainedControlProblem
 
 // One report per constraint (ConstraintReports for terminal ones; here also the path and
 // integral constraints): a path constraint's value is its largest grid value (the smallest
-// with a lower bound alone), its multiplier the sum of its points'.
+// with a lower bound alone), its multiplier the sum of its points' (or of its aggregates').
 std::vector<ConstraintReport> Reports(const Problem& problem, ConstrainedControlProblem* p,
                                       const optim::MinimizerSummary& s, const Kkt& kkt,
                                       const Eigen::VectorXd& g) {
@@ -68,6 +68,8 @@ std::vector<ConstraintReport> Reports(const Problem& problem, ConstrainedControl
   }
   auto report_of = [&](int row) -> ConstraintReport& {
     const int f = p->functional_of_row(row);
+    if (f >= p->first_aggregate_functional())
+      return out[np + p->aggregates()[f - p->first_aggregate_functional()].constraint];
     if (f >= p->first_integral_functional()) return out[ni + f - p->first_integral_functional()];
     return f < nt ? out[f] : out[np + p->path_points()[f - nt].constraint];
   };

@@ -119,6 +119,10 @@ struct AdjointSolver::Impl {
   std::string ProjectAdjointStart(const Segment& s, bool last_segment,
                                   const Eigen::VectorXd& a_plus, ProjectedAdjoint* start,
                                   double* scale, AdjointResult* result);
+  std::string JumpStart(const Segment& s, double t, bool at_end, const Eigen::VectorXd& q,
+                        const Eigen::VectorXd& v, const Eigen::VectorXd& a_plus,
+                        const Eigen::VectorXd* h_q, const Eigen::VectorXd* h_v,
+                        ProjectedAdjoint* start, double* scale, AdjointResult* result);
   std::string IntegrateBackward(Segment* s, const ProjectedAdjoint& start, double scale,
                                 const OutputWindow& window,
                                 const std::vector<double>& output_times,
@@ -891,6 +895,136 @@ AdjointResult AdjointSolver::SolveFrom(const ParameterizedControl& u, int segmen
   result = Solve(u, gradient, {}, nullptr, segment, t_p);
   m.start_h_q = m.start_h_v = m.start_q = m.start_v = nullptr;
   m.start_t = NAN;
+  return result;
+}
+
+// SolveFromPoints' adjoint start at time t of segment s: the points' (h_q, h_v) at t (null:
+// none there, the breakpoint conditions alone) added to the right-limit value a_plus and
+// projected consistently at the forward state (q, v) at t; at_end: t is the segment's end,
+// whose recorded end state and last control piece are the left limits there.
+std::string AdjointSolver::Impl::JumpStart(const Segment& s, double t, bool at_end,
+                                           const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                                           const Eigen::VectorXd& a_plus,
+                                           const Eigen::VectorXd* h_q, const Eigen::VectorXd* h_v,
+                                           ProjectedAdjoint* start, double* scale,
+                                           AdjointResult* result) {
+  const dae::ConsistentState& xe = forward->segment_end_state(s.k);
+  ForwardPoint x;
+  x.t = t;
+  x.q = q;
+  x.v = v;
+  x.lambda = xe.lambda;
+  const int piece = at_end ? s.last_piece() : s.PieceAt(std::nextafter(t, -INFINITY));
+  if (!at_end) {
+    Eigen::VectorXd uu;
+    control->Eval(t, piece, &uu, nullptr);
+    x.lambda = adjoint.ForwardLambda(q, v, xe.lambda, uu);
+  }
+  control->Eval(t, piece, &x.u, &x.u_dot);
+  const int nq = adjoint.nq();
+  try {
+    if (h_q) {
+      const Eigen::VectorXd m_av =
+          adjoint.model().mass_diagonal().cwiseProduct(a_plus.segment(nq, nq));
+      projector.Terminal(x, *h_q - a_plus.segment(0, nq), *h_v - m_av, options.terminal, start);
+    } else {
+      projector.Breakpoint(x, a_plus, options.breakpoints, start);
+    }
+  } catch (const std::exception& e) {
+    return std::string("projection of the adjoint: ") + e.what();
+  }
+  if (!start->a.allFinite()) return "the projected adjoint is not finite";
+  *scale = std::max(*scale, start->a.segment(0, 2 * nq).lpNorm<Eigen::Infinity>());
+  result->max_projection_residual = std::max(
+      {result->max_projection_residual, start->position_residual, start->velocity_residual});
+  cache_valid = false;  // the projection moved the AdjointDae's forward point
+  return "";
+}
+
+AdjointResult AdjointSolver::SolveFromPoints(const ParameterizedControl& u,
+                                             std::vector<PointJump> points,
+                                             Eigen::VectorXd* gradient) {
+  Impl& m = *impl_;
+  AdjointResult result;
+  const int nq = m.adjoint.nq();
+  const dae::ForwardIntegrator& fwd = *m.forward;
+  const int nseg = fwd.num_segments();
+  m.BeginSolve(u);
+  *gradient = Eigen::VectorXd::Zero(m.param.num_parameters());
+  if (nseg < 1) return m.Failure(&result, 0, "no recorded forward solution");
+  points.erase(std::remove_if(points.begin(), points.end(),
+                              [](const PointJump& p) { return p.segment < 0; }),
+               points.end());
+  bool valid = m.cost.running_terms().empty() && m.cost.general_terms().empty() &&
+               !m.sensitivities() && !m.options.quadrature_error_control;
+  for (const PointJump& p : points)
+    valid = valid && p.segment < nseg && p.t > fwd.segment_begin(p.segment) &&
+            p.t <= fwd.segment_end(p.segment) && p.q.size() == nq && p.v.size() == nq &&
+            p.h_q.size() == nq && p.h_v.size() == nq;
+  if (!valid)
+    return m.Failure(&result, 0,
+                     "a sum of point functionals' adjoint needs a cost without running terms, no "
+                     "sensitivities, the Gauss-Legendre gradient integral, vectors of size nq "
+                     "and every start time in its segment");
+  const double eps = 1e-12 * std::max({1.0, std::abs(fwd.segment_begin(0)),
+                                       std::abs(fwd.segment_end(nseg - 1))});
+  int bad_segment = 0;
+  const std::string mismatch = m.CheckRecording(eps, &bad_segment);
+  if (!mismatch.empty()) return m.Failure(&result, bad_segment, mismatch);
+  m.BeginOutputs({}, nullptr);
+  if (points.empty()) return result;
+  std::stable_sort(points.begin(), points.end(),
+                   [](const PointJump& a, const PointJump& b) { return a.t > b.t; });
+  Eigen::VectorXd a_plus = Eigen::VectorXd::Zero(m.adjoint.size());
+  double scale = 1.0;
+  size_t next = 0;  // the latest point not yet added
+  const std::vector<double> no_outputs;
+  int no_out = -1;
+  for (int k = points[0].segment; k >= 0; --k) {
+    Impl::Segment* s = m.segments[k].get();
+    m.SetUpSegment(s);
+    const double tb = fwd.segment_begin(k);
+    double te = next == 0 ? points[0].t : fwd.segment_end(k);
+    bool first_window = true;
+    // Windows (lo, te] between the segment's points, latest first.
+    for (;;) {
+      Eigen::VectorXd h_q = Eigen::VectorXd::Zero(nq), h_v = Eigen::VectorXd::Zero(nq);
+      const PointJump* at = nullptr;
+      for (; next < points.size() && points[next].segment == k && points[next].t >= te - eps;
+           ++next) {
+        h_q += points[next].h_q;
+        h_v += points[next].h_v;
+        at = &points[next];
+      }
+      const bool at_end = first_window && te >= fwd.segment_end(k) - eps;
+      const dae::ConsistentState& xe = fwd.segment_end_state(k);
+      const double lo =
+          next < points.size() && points[next].segment == k ? points[next].t : tb;
+      ProjectedAdjoint start;
+      std::string error = m.JumpStart(*s, te, at_end, at_end ? xe.q : at->q,
+                                      at_end ? xe.v : at->v, a_plus, at ? &h_q : nullptr,
+                                      at ? &h_v : nullptr, &start, &scale, &result);
+      const Impl::OutputWindow window{lo, te, first_window, eps};
+      if (error.empty())
+        error = m.IntegrateBackward(s, start, scale, window, no_outputs, nullptr, &no_out,
+                                    &result);
+      if (error.empty() && lo > tb) {  // a(lo+) from the step that passed lo
+        void* bmem = IDAGetAdjIDABmem(s->mem, s->which);
+        if (IDAGetDky(bmem, lo, 0, s->dky.get()) < 0) error = "IDAGetDky at a point";
+        a_plus = dae::AsEigen(s->dky.get());
+        gradient->segment(m.param.index(s->first_basis, 0), s->nquad) += s->gauss_sum;
+      } else if (error.empty()) {
+        error = m.AccumulateGradient(s, gradient, &a_plus);
+      }
+      if (!error.empty()) return m.Failure(&result, k, error);
+      if (void* bmem = IDAGetAdjIDABmem(s->mem, s->which))
+        result.stats.Add(dae::CollectStats(bmem));
+      if (lo <= tb) break;
+      te = lo;
+      first_window = false;
+    }
+  }
+  result.initial_adjoint = a_plus;
   return result;
 }
 

@@ -123,6 +123,24 @@ class AdjointSolver {
                           const Eigen::VectorXd& h_q, const Eigen::VectorXd& h_v,
                           Eigen::VectorXd* gradient);
 
+  // A sum of point functionals sum_j h_j(q(t_j), v(t_j)) through the state by ONE backward
+  // solve: the adjoint is linear in the terminal data, so the sum's adjoint is the sum of the
+  // points' adjoints (SolveFrom). It is zero after the latest t_j and jumps at every t_j:
+  // a(t_j-) is the consistent projection (as at tf) of b_q = a_q(t_j+) - h_q, b_v = M a_v(t_j+)
+  // - h_v, combined with the breakpoint conditions where t_j is a segment's end; inside a
+  // segment the backward problem is re-initialised at t_j on the same forward memory, a(t_j+)
+  // from IDAS's dense output of the step that passed t_j. A point's segment and state (q, v)
+  // as for SolveFrom (several points may share a time: their h add); segment -1 (at t0)
+  // contributes nothing. The same restrictions on the cost and sensitivities as SolveFrom,
+  // and the Gauss-Legendre gradient integral (quadrature_error_control off).
+  struct PointJump {
+    int segment = -1;
+    double t = 0.0;
+    Eigen::VectorXd q, v, h_q, h_v;
+  };
+  AdjointResult SolveFromPoints(const ParameterizedControl& u, std::vector<PointJump> points,
+                                Eigen::VectorXd* gradient);
+
   // A wall-clock deadline, checked in the backward residual callback (the forward
   // integrator's own deadline covers IDAS's re-integrations); time_point::max(): none.
   void set_deadline(std::chrono::steady_clock::time_point deadline);

@@ -36,6 +36,7 @@ ConstrainedControlProblem::ConstrainedControlProblem(const Problem& problem,
   for (size_t p = 0; p < path_.size(); ++p) {
     const PathConstraint& c = path_[p];
     const int grid = c.grid > 0 ? c.grid : intervals;
+    const int first_point = static_cast<int>(points_.size());
     for (int i = 0; i <= grid; ++i) {
       const int f = static_cast<int>(functionals_.size() + points_.size());
       PathPoint pt;
@@ -50,13 +51,23 @@ ConstrainedControlProblem::ConstrainedControlProblem(const Problem& problem,
       pt.piece = std::max(pt.segment, 0);
       points_.push_back(pt);
       times_.push_back(pt.t);
-      AddRows(c.name + "[" + std::to_string(i) + "]", f, c.lower, c.upper,
-              static_cast<int>(p), i);
+      if (!c.aggregated())
+        AddRows(c.name + "[" + std::to_string(i) + "]", f, c.lower, c.upper,
+                static_cast<int>(p), i);
     }
+    if (c.aggregated()) AddAggregates(static_cast<int>(p), first_point);
   }
   for (size_t j = 0; j < integral_.size(); ++j) {
     const IntegralConstraint& c = integral_[j];
     AddRows(c.name, first_integral_functional() + static_cast<int>(j), c.lower, c.upper, -1, -1);
+  }
+  for (size_t a = 0; a < aggregates_.size(); ++a) {
+    const Aggregate& ag = aggregates_[a];
+    const PathConstraint& c = path_[ag.constraint];
+    const std::string name = c.name + ".ks[" + std::to_string(a) + "]";
+    info_.push_back({name + (ag.side > 0 ? " <= upper" : " >= lower"), false, -1, -1});
+    rows_.push_back({first_aggregate_functional() + static_cast<int>(a), ag.side,
+                     ag.side > 0 ? c.upper : c.lower});
   }
   if (!integral_.empty()) {
     // 8-point Gauss-Legendre (exact for degree 15): the integrand is smooth on every control
@@ -104,6 +115,35 @@ void ConstrainedControlProblem::AddRows(const std::string& name, int f, double l
   }
 }
 
+// The windows of path constraint p's points (from first_point on; sizes differ by at most
+// one), one aggregate per window and finite bound.
+void ConstrainedControlProblem::AddAggregates(int p, int first_point) {
+  const PathConstraint& c = path_[p];
+  const int n = static_cast<int>(points_.size()) - first_point;
+  const int windows = std::clamp(c.windows, 1, n);
+  for (double side : {1.0, -1.0}) {
+    if (!std::isfinite(side > 0 ? c.upper : c.lower)) continue;
+    for (int w = 0; w < windows; ++w) {
+      const int begin = first_point + w * n / windows, end = first_point + (w + 1) * n / windows;
+      aggregates_.push_back({p, begin, end - begin, side});
+    }
+  }
+}
+
+// softmax(rho side g_i) over the aggregate's points (g: the functional values) (shifted by the largest exponent), and
+// *value = side KS(side g) = side (m + (1/rho) log sum exp(rho (side g_i - m))).
+Eigen::VectorXd ConstrainedControlProblem::AggregateWeights(const Aggregate& a,
+                                                            const Eigen::VectorXd& g,
+                                                            double* value) const {
+  const double rho = path_[a.constraint].aggregate_rho;
+  const Eigen::VectorXd x = a.side * g.segment(num_terminal_functionals() + a.first, a.count);
+  const double m = x.maxCoeff();
+  Eigen::VectorXd w = (rho * (x.array() - m)).exp().matrix();
+  const double sum = w.sum();
+  if (value) *value = a.side * (m + std::log(sum) / rho);
+  return w / sum;
+}
+
 std::vector<std::string> ConstrainedControlProblem::variable_names() const {
   std::vector<std::string> names;
   for (int k = 0; k < num_variables(); ++k) names.push_back("c" + std::to_string(k));
@@ -121,7 +161,8 @@ void ConstrainedControlProblem::PointState(const PathPoint& p, Eigen::VectorXd* 
 Eigen::VectorXd ConstrainedControlProblem::FunctionalValues() {
   dae::ForwardIntegrator& f = objective_.integrator();
   const dae::ConsistentState& xf = f.segment_end_state(f.num_segments() - 1);
-  Eigen::VectorXd g(functionals_.size() + points_.size() + integral_.size());
+  Eigen::VectorXd g(functionals_.size() + points_.size() + integral_.size() +
+                    aggregates_.size());
   for (size_t k = 0; k < functionals_.size(); ++k)
     g[k] = functionals_[k].g(xf.q, xf.v, nullptr, nullptr);
   AugmentedSystem& aug = objective_.adjoint_solver().dae().augmented();
@@ -143,6 +184,8 @@ Eigen::VectorXd ConstrainedControlProblem::FunctionalValues() {
       g[first + j] +=
           qp.weight * integral_[j].g(q, v, lambda, u, nullptr, nullptr, nullptr, nullptr);
   }
+  for (size_t a = 0; a < aggregates_.size(); ++a)
+    AggregateWeights(aggregates_[a], g, &g[first_aggregate_functional() + static_cast<int>(a)]);
   return g;
 }
 
@@ -196,11 +239,15 @@ void ConstrainedControlProblem::Gradients(const std::vector<int>& which,
   for (int r : which)
     if (std::find(needed.begin(), needed.end(), rows_[r].functional) == needed.end())
       needed.push_back(rows_[r].functional);
-  std::vector<int> terminal, path, integral;
-  for (int f : needed)
-    (f < num_terminal_functionals() ? terminal
-                                    : f < first_integral_functional() ? path : integral)
-        .push_back(f);
+  // 0 terminal, 1 path point, 2 integral, 3 aggregate
+  auto kind = [&](int f) {
+    return f < num_terminal_functionals() ? 0
+           : f < first_integral_functional() ? 1
+           : f < first_aggregate_functional() ? 2 : 3;
+  };
+  std::vector<int> lists[4];
+  for (int f : needed) lists[kind(f)].push_back(f);
+  const std::vector<int>&terminal = lists[0], &path = lists[1], &integral = lists[2];
   const int nq = objective_.problem().model->nq();
   auto gradients = [&](const dae::ConsistentState& xf) {
     Eigen::MatrixXd w(terminal.size(), 2 * nq);
@@ -211,7 +258,8 @@ void ConstrainedControlProblem::Gradients(const std::vector<int>& which,
     }
     return w;
   };
-  Eigen::MatrixXd s_terminal, s_path, s_integral;
+  Eigen::MatrixXd s_of[4];
+  Eigen::MatrixXd &s_terminal = s_of[0], &s_path = s_of[1], &s_integral = s_of[2];
   gradient_error_.clear();
   jacobian->resize(which.size(), num_variables());
   bool ok = objective_.TerminalFunctionalGradients(z_, gradients, cost_gradient, &s_terminal,
@@ -222,6 +270,7 @@ void ConstrainedControlProblem::Gradients(const std::vector<int>& which,
     for (int f : integral) functions.push_back(integral_[f - first_integral_functional()].g);
     ok = objective_.IntegralFunctionalGradients(functions, &s_integral, &gradient_error_);
   }
+  if (ok && !lists[3].empty()) ok = AggregateGradients(lists[3], &s_of[3]);
   if (!ok) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     cost_gradient->setConstant(num_variables(), nan);
@@ -230,10 +279,8 @@ void ConstrainedControlProblem::Gradients(const std::vector<int>& which,
   }
   for (size_t i = 0; i < which.size(); ++i) {
     const Row& row = rows_[which[i]];
-    const int f = row.functional;
-    const bool is_t = f < num_terminal_functionals(), is_p = !is_t && f < first_integral_functional();
-    const std::vector<int>& list = is_t ? terminal : is_p ? path : integral;
-    const Eigen::MatrixXd& s = is_t ? s_terminal : is_p ? s_path : s_integral;
+    const std::vector<int>& list = lists[kind(row.functional)];
+    const Eigen::MatrixXd& s = s_of[kind(row.functional)];
     const int k = static_cast<int>(std::find(list.begin(), list.end(), row.functional) -
                                    list.begin());
     jacobian->row(i) = row.sign * s.row(k);
@@ -303,6 +350,52 @@ bool ConstrainedControlProblem::PathGradients(const std::vector<int>& needed,
   rows->resize(static_cast<Eigen::Index>(needed.size()), num_variables());
   for (size_t k = 0; k < needed.size(); ++k)
     rows->row(static_cast<Eigen::Index>(k)) = path_cache_.row(needed[k] - nt);
+  return true;
+}
+
+// The gradients of the aggregates `needed` (functional indices) on the recording of
+// TerminalFunctionalGradients at z_: sum_i w_i dg_i/dz with w the softmax weights, the state
+// part by one backward solve per aggregate with the jumps w_i (h_q, h_v)_i, the direct part
+// sum_i w_i h_u,i phi(t_i). Points of weight below 1e-16 are left out (their share of the sum
+// is below rounding).
+bool ConstrainedControlProblem::AggregateGradients(const std::vector<int>& needed,
+                                                   Eigen::MatrixXd* rows) {
+  AugmentedSystem& aug = objective_.adjoint_solver().dae().augmented();
+  const ControlParameterization& param = objective_.parameterization();
+  rows->setZero(static_cast<Eigen::Index>(needed.size()), num_variables());
+  double phi[kMaxActiveBasis];
+  for (size_t k = 0; k < needed.size(); ++k) {
+    const Aggregate& a = aggregates_[needed[k] - first_aggregate_functional()];
+    const Eigen::VectorXd w = AggregateWeights(a, g_, nullptr);
+    std::vector<OcpObjective::PointStart> starts;
+    Eigen::VectorXd direct = Eigen::VectorXd::Zero(num_variables());
+    try {
+      for (int j = 0; j < a.count; ++j) {
+        if (!(w[j] >= 1e-16)) continue;
+        const PathPoint& p = points_[a.first + j];
+        OcpObjective::PointStart st;
+        Eigen::VectorXd u;
+        PointState(p, &st.q, &st.v, &u);
+        PointGradient pg;
+        EvaluatePointFunction(path_[p.constraint].g, &aug, p.t, st.q, st.v, u, &pg);
+        st.segment = p.segment;
+        st.t = p.t;
+        st.h_q = w[j] * pg.h_q;
+        st.h_v = w[j] * pg.h_v;
+        starts.push_back(st);
+        param.BasisValues(p.t, p.piece, phi);
+        for (int b = 0; b < param.num_active(); ++b)
+          for (int in = 0; in < param.nu(); ++in)
+            direct[param.index(param.first_basis(p.piece) + b, in)] += w[j] * phi[b] * pg.h_u[in];
+      }
+    } catch (const std::exception& e) {
+      gradient_error_ = std::string("aggregated path constraint gradient: ") + e.what();
+      return false;
+    }
+    Eigen::VectorXd state_part;
+    if (!objective_.PointSumGradient(starts, &state_part, &gradient_error_)) return false;
+    rows->row(static_cast<Eigen::Index>(k)) = (state_part + direct).transpose();
+  }
   return true;
 }
 

@@ -20,6 +20,10 @@
 //              are all more than path_active_margin * max(1, |bound|) inside their bounds keeps
 //              the gradient last computed for it (IPOPT asks for every row at every iterate;
 //              such a row's multiplier is zero), once it has one.
+// An aggregated path constraint (PathConstraint::aggregated) keeps its grid points as
+// functionals (their values are reported) but gives them no rows: its rows are KS aggregates
+// of runs of them, functionals after the integral ones, each gradient one backward solve with
+// a jump at every point of its run (OcpObjective::PointSumGradient).
 #pragma once
 
 #include <memory>
@@ -63,6 +67,17 @@ class ConstrainedControlProblem : public ConstrainedOcp {
   int first_integral_functional() const {
     return static_cast<int>(functionals_.size() + points_.size());
   }
+  int first_aggregate_functional() const {
+    return first_integral_functional() + static_cast<int>(integral_.size());
+  }
+  // An aggregate functional: the KS smooth maximum (side +1) or minimum (side -1) of the
+  // path points first .. first + count - 1 (indices into path_points()) of path constraint
+  // `constraint`, side * (1/rho) log sum exp(rho side g_i).
+  struct Aggregate {
+    int constraint = 0, first = 0, count = 0;
+    double side = 1.0;
+  };
+  const std::vector<Aggregate>& aggregates() const { return aggregates_; }
   // A path point: constraint index into Problem::path_constraints, grid index, time, its
   // index into the grid times, the forward segment and control piece with t in (begin, end]
   // (-1 and 0 at t0).
@@ -104,11 +119,16 @@ class ConstrainedControlProblem : public ConstrainedOcp {
   void AddRows(const std::string& name, int functional, double lower, double upper, int group,
                int grid_index);
   bool PathGradients(const std::vector<int>& needed, Eigen::MatrixXd* rows);
+  void AddAggregates(int constraint, int first_point);
+  Eigen::VectorXd AggregateWeights(const Aggregate& a, const Eigen::VectorXd& g,
+                                   double* value) const;
+  bool AggregateGradients(const std::vector<int>& needed, Eigen::MatrixXd* rows);
 
   std::vector<TerminalConstraint> functionals_;
   std::vector<PathConstraint> path_;
   std::vector<PathPoint> points_;
   std::vector<IntegralConstraint> integral_;
+  std::vector<Aggregate> aggregates_;
   struct QuadraturePoint {
     int time_index = 0, piece = 0;
     double t = 0.0, weight = 0.0;

@@ -527,20 +527,12 @@ bool OcpObjective::RecordedState(int segment, double t, Eigen::VectorXd* q, Eige
   return false;
 }
 
-bool OcpObjective::PointFunctionalGradients(const std::vector<PointStart>& points,
-                                            Eigen::MatrixXd* jacobian, std::string* error) {
-  const dae::DescriptorModel& dm = *problem_.model;
-  jacobian->setZero(static_cast<int>(points.size()), num_parameters());
-  if (!control_) {
-    if (error) *error = "point functional gradients: no recording";
-    return false;
-  }
-  // The backward problem of a point starts from the forward state IDAS's adjoint module
-  // interpolates at t, not from another solve's dense output: a start off it by more than the
-  // backward tolerances is inconsistent with the adjoint constraints there and fails IDAS's
-  // first steps (RecordedState; a point it cannot read is a failure, not a guess).
-  std::vector<PointStart> starts = points;
-  for (PointStart& p : starts) {
+// The backward problem of a point starts from the forward state IDAS's adjoint module
+// interpolates at t, not from another solve's dense output: a start off it by more than the
+// backward tolerances is inconsistent with the adjoint constraints there and fails IDAS's
+// first steps (RecordedState; a point it cannot read is a failure, not a guess).
+bool OcpObjective::RecordedStarts(std::vector<PointStart>* starts, std::string* error) {
+  for (PointStart& p : *starts) {
     if (p.segment < 0 || p.segment >= forward_->num_segments()) continue;
     if (p.t >= forward_->segment_end(p.segment)) {
       p.q = forward_->segment_end_state(p.segment).q;
@@ -554,6 +546,45 @@ bool OcpObjective::PointFunctionalGradients(const std::vector<PointStart>& point
       return false;
     }
   }
+  return true;
+}
+
+bool OcpObjective::PointSumGradient(const std::vector<PointStart>& points,
+                                    Eigen::VectorXd* gradient, std::string* error) {
+  const dae::DescriptorModel& dm = *problem_.model;
+  gradient->setZero(num_parameters());
+  if (!control_) {
+    if (error) *error = "point functional gradients: no recording";
+    return false;
+  }
+  std::vector<PointStart> starts = points;
+  if (!RecordedStarts(&starts, error)) return false;
+  std::vector<AdjointSolver::PointJump> jumps;
+  for (const PointStart& p : starts) jumps.push_back({p.segment, p.t, p.q, p.v, p.h_q, p.h_v});
+  const ScopedCostRestore restore(&cost_);
+  cost_ = CostFunctional({}, {}, dm.nq(), dm.nlambda(), dm.nu());
+  const auto bstart = std::chrono::steady_clock::now();
+  ++counters_.backward_solves;
+  const AdjointResult ar = adjoint_->SolveFromPoints(*control_, std::move(jumps), gradient);
+  backward_stats_.Add(ar.stats);
+  backward_seconds_ += Seconds(bstart);
+  const bool ok = ar.ok && gradient->allFinite();
+  if (!ok && error)
+    *error = "aggregated path constraint gradient: " +
+             (ar.ok ? std::string("not finite") : ar.message);
+  return ok;
+}
+
+bool OcpObjective::PointFunctionalGradients(const std::vector<PointStart>& points,
+                                            Eigen::MatrixXd* jacobian, std::string* error) {
+  const dae::DescriptorModel& dm = *problem_.model;
+  jacobian->setZero(static_cast<int>(points.size()), num_parameters());
+  if (!control_) {
+    if (error) *error = "point functional gradients: no recording";
+    return false;
+  }
+  std::vector<PointStart> starts = points;
+  if (!RecordedStarts(&starts, error)) return false;
   const ScopedCostRestore restore(&cost_);
   cost_ = CostFunctional({}, {}, dm.nq(), dm.nlambda(), dm.nu());
   const auto bstart = std::chrono::steady_clock::now();

@@ -98,6 +98,11 @@ class OcpObjective : public Objective {
   // segment -1. False with *error when a solve failed.
   bool PointFunctionalGradients(const std::vector<PointStart>& points, Eigen::MatrixXd* jacobian,
                                 std::string* error);
+  // On the same recording: *gradient = d/dc sum_k h_k through the state, by ONE backward solve
+  // with a jump at every point (AdjointSolver::SolveFromPoints; the points' h_q, h_v carry any
+  // weights). False with *error when the solve failed.
+  bool PointSumGradient(const std::vector<PointStart>& points, Eigen::VectorXd* gradient,
+                        std::string* error);
   // On the same recording: row k of *jacobian = d/dc integral f_k dt, by one backward solve with
   // f_k as the only (general) running term. False with *error when a solve failed.
   bool IntegralFunctionalGradients(const std::vector<RunningFunction>& functions,
@@ -165,6 +170,8 @@ class OcpObjective : public Objective {
   // The recorded forward state at t inside segment `segment` as IDAS's backward solves see it
   // (the .cc); false when it cannot be read.
   bool RecordedState(int segment, double t, Eigen::VectorXd* q, Eigen::VectorXd* v);
+  // Every start's (q, v) replaced by the recorded state at its t (false with *error if unreadable).
+  bool RecordedStarts(std::vector<PointStart>* starts, std::string* error);
   RowFunctionals GaussNewtonFunctionals(const dae::ConsistentState& xf,
                                         const std::vector<TerminalResidual>& residuals) const;
   bool RecordWithoutCost(const Eigen::VectorXd& c, const char* what, std::string* error);

@@ -1,6 +1,8 @@
 #include "ocp/problem/constraint_terms.h"
 
+#include <cmath>
 #include <set>
+#include <string>
 
 #include "common/input_error.h"
 
@@ -27,7 +29,7 @@ void ValidateCommon(const C& c, std::set<std::string>* names) {
 }  // namespace
 
 void ValidateConstraints(const std::vector<TerminalConstraint>& constraints,
-                         const std::vector<PathConstraint>& path, int,
+                         const std::vector<PathConstraint>& path, int intervals,
                          const std::vector<IntegralConstraint>& integral) {
   std::set<std::string> names;
   for (const IntegralConstraint& c : integral) ValidateCommon(c, &names);
@@ -36,6 +38,16 @@ void ValidateConstraints(const std::vector<TerminalConstraint>& constraints,
     ValidateCommon(c, &names);
     const std::string where = "constraint '" + c.name + "'";
     if (c.grid < 0) throw common::InputError(where, "grid must be >= 0");
+    if (!(c.aggregate_rho >= 0.0) || !std::isfinite(c.aggregate_rho))
+      throw common::InputError(where, "the aggregate's rho must be a finite number > 0");
+    if (!c.aggregated()) continue;
+    if (c.equality())
+      throw common::InputError(where, "an equality cannot be aggregated (KS bounds one side)");
+    const int points = (c.grid > 0 ? c.grid : intervals) + 1;
+    if (c.windows < 1 || (intervals > 0 && c.windows > points))
+      throw common::InputError(where, "windows must be between 1 and the grid's " +
+                                          std::to_string(points) + " points, got " +
+                                          std::to_string(c.windows));
   }
 }
 

@@ -43,13 +43,27 @@ struct TerminalConstraint {
 
 // A path constraint: one inequality (or equality) row per grid point t_i = t0 + i (tf - t0) /
 // grid, i = 0 .. grid (0: the control's nodes); each point functional's adjoint starts at t_i.
+//
+// With aggregate_rho > 0 the grid's rows are replaced by Kreisselmeier-Steinhauser aggregates
+// (docs/constrained-control.md §6.3): the grid points split into `windows` runs of consecutive
+// points (sizes differing by at most one), and each run gives one row per finite bound,
+//
+//     upper:  KS(g_i - upper) = (1/rho) log sum_i exp(rho (g_i - upper)) <= 0,
+//     lower:  KS(lower - g_i) <= 0,
+//
+// whose gradient is the softmax-weighted sum of the points' gradients: one backward solve per
+// row (AdjointSolver::SolveFromPoints), whatever the number of points. KS >= max, and KS <= max
+// + log(n) / rho: the aggregate is conservative by at most log(n) / rho. Not for equalities.
 struct PathConstraint {
   std::string name;
   PointFunction g;
   double lower = -INFINITY;
   double upper = INFINITY;
   int grid = 0;  // intervals of the grid; 0: the control's
+  double aggregate_rho = 0.0;  // > 0: KS aggregates with this rho (units: 1 / g); 0: one row per point
+  int windows = 1;             // aggregate rows per bound (runs of consecutive grid points)
   bool equality() const { return lower == upper; }
+  bool aggregated() const { return aggregate_rho > 0.0; }
 };
 
 // An integral constraint: its value by Gauss-Legendre quadrature on the forward solve (8 points
@@ -65,7 +79,8 @@ struct IntegralConstraint {
 
 // Throws common::InputError (where = "constraint '<name>'") for an empty name or function, a
 // NaN or a lower > upper, both bounds infinite, and duplicate names (across both kinds); for a
-// path constraint also a grid < 0.
+// path constraint also a grid < 0, and for an aggregated one an equality, a rho that is not
+// finite, or windows < 1 or above the grid's points (intervals: the control's, for grid 0).
 void ValidateConstraints(const std::vector<TerminalConstraint>& constraints,
                          const std::vector<PathConstraint>& path = {}, int intervals = 0,
                          const std::vector<IntegralConstraint>& integral = {});

@@ -84,8 +84,9 @@ std::vector<std::string> CatalogueFiles(const CatalogueOptions& o) {
   return ids;
 }
 
+// Absolute: a batch manifest's relative paths are relative to the manifest, in the work directory.
 std::string FileOf(const CatalogueOptions& o, const std::string& id) {
-  return o.source_dir + "/problems/" + id + ".yaml";
+  return fs::absolute(o.source_dir + "/problems/" + id + ".yaml").lexically_normal().string();
 }
 
 std::vector<std::string> TimeLimitSet(const CatalogueOptions& o) {
@@ -301,6 +302,75 @@ Json BatchComparison(const CatalogueOptions& o, const std::string& work, const s
   return b;
 }
 
+// A design file (a top-level `design:` block) has no control transcription.
+bool IsDesignFile(const CatalogueOptions& o, const std::string& id) {
+  std::ifstream in(FileOf(o, id));
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("design:", 0) == 0) return true;
+  }
+  return false;
+}
+
+// One `dmoc batch --jobs 2` whose manifest holds every control file twice, with
+// solver.transcription shooting and collocation: each file's J by both transcriptions (the
+// collocation's re-simulated by IDAS, as summary.json reports it), side by side.
+Json TranscriptionComparison(const CatalogueOptions& o, const std::string& work,
+                             const std::vector<std::string>& ids) {
+  static const char* const kTranscriptions[] = {"shooting", "collocation"};
+  std::vector<std::string> files;
+  for (const std::string& id : ids) {
+    if (!IsDesignFile(o, id)) files.push_back(id);
+  }
+  const std::string manifest = work + "/manifest-transcriptions.txt";
+  {
+    std::ofstream out(manifest);
+    out << "# dmoc_bench --catalogue --transcriptions: every control file by both transcriptions\n";
+    for (const std::string& id : files) {
+      for (const char* tr : kTranscriptions) {
+        out << FileOf(o, id) << " --set " << apps::SolverOverride("transcription", tr);
+        if (o.solve_time_limit_seconds > 0.0) {
+          out << " --set "
+              << apps::SolverOverride("time_limit", Format("%.17g", o.solve_time_limit_seconds));
+        }
+        out << "\n";
+      }
+    }
+  }
+  const std::string out = work + "/batch-transcriptions", log = out + ".log";
+  std::fprintf(stderr, "[batch] both transcriptions --jobs 2 (%zu jobs) ... ", 2 * files.size());
+  const ChildResult r = RunChild(
+      {o.dmoc_path, "batch", manifest, "--jobs", "2", "--out", out}, log, o.timeout_seconds);
+  std::fprintf(stderr, "%.2f s\n", r.wall_seconds);
+  const std::map<int, Json> rows = BatchRows(out);
+  Json per_file = Json::array();
+  for (size_t k = 0; k < files.size(); ++k) {
+    Json pf = {{"file", files[k]}};
+    for (size_t m = 0; m < 2; ++m) {
+      const int job = static_cast<int>(2 * k + m) + 1;  // jobs are numbered from 1
+      const auto it = rows.find(job);
+      const std::string tr = kTranscriptions[m];
+      if (it == rows.end()) {
+        pf["status_" + tr] = "no row";
+        continue;
+      }
+      pf["J_" + tr] = Number(it->second, "J");
+      pf["status_" + tr] = it->second.value("status", "");
+      pf["seconds_" + tr] = Number(it->second, "wall_seconds");
+      pf["iterations_" + tr] = Number(it->second, "iterations");
+      if (it->second.contains("error")) pf["error_" + tr] = it->second["error"];
+    }
+    const double js = Number(pf, "J_shooting"), jc = Number(pf, "J_collocation");
+    pf["J_difference"] = std::isfinite(js) && std::isfinite(jc) ? (jc - js) / std::max(1.0, std::abs(js))
+                                                              : kNan;
+    per_file.push_back(pf);
+  }
+  return {{"jobs", 2 * files.size()},
+          {"exit_code", r.exit_code},
+          {"wall_seconds", r.wall_seconds},
+          {"per_file", per_file}};
+}
+
 }  // namespace
 
 nlohmann::json RunCatalogueSolves(const CatalogueOptions& o) {
@@ -358,6 +428,9 @@ nlohmann::json RunCatalogueSolves(const CatalogueOptions& o) {
     batches.push_back(BatchComparison(o, work, "rest", rest, solo));
   }
   results["batches"] = batches;
+  if (o.both_transcriptions && !ids.empty()) {
+    results["transcriptions"] = TranscriptionComparison(o, work, ids);
+  }
 
   const auto load_end = LoadAverage();
   meta["load_average_end"] = {load_end[0], load_end[1], load_end[2]};
@@ -499,6 +572,35 @@ std::string CatalogueMarkdown(const nlohmann::json& r) {
       }
     }
     md << "\n";
+  }
+  if (r.contains("transcriptions")) {
+    const Json& tc = r["transcriptions"];
+    md << "## Both transcriptions per file: one `dmoc batch --jobs 2`\n\nEvery control file twice, "
+          "with `--set solver.transcription=shooting` and `=collocation` (the lifted "
+          "transcription's J is the one IDAS re-simulates at its control). diff = (J collocation "
+          "- J shooting) / max(1, |J shooting|). Batch wall time "
+       << Cell(tc, "wall_seconds", "%.1f") << " s.\n\n";
+    md << "| file | shooting: status, J, iter, s | collocation: status, J, iter, s | diff |\n"
+          "|---|---|---|---|\n";
+    std::vector<std::string> errors;
+    for (const Json& pf : tc.value("per_file", Json::array())) {
+      md << "| " << pf.value("file", "");
+      for (const char* tr : {"shooting", "collocation"}) {
+        const std::string t = tr;
+        md << " | " << pf.value("status_" + t, "") << ", " << Cell(pf, ("J_" + t).c_str(), "%.10g")
+           << ", " << Cell(pf, ("iterations_" + t).c_str(), "%.0f") << ", "
+           << Cell(pf, ("seconds_" + t).c_str(), "%.1f");
+        if (pf.contains("error_" + t) && pf["error_" + t].is_string() &&
+            !pf["error_" + t].get<std::string>().empty()) {
+          errors.push_back(pf.value("file", "") + " (" + t + "): " +
+                           OneLine(pf["error_" + t].get<std::string>()));
+        }
+      }
+      md << " | " << Cell(pf, "J_difference", "%.1e") << " |\n";
+    }
+    md << "\n";
+    for (const std::string& e : errors) md << "- " << e << "\n";
+    if (!errors.empty()) md << "\n";
   }
   return md.str();
 }

@@ -19,6 +19,8 @@
 //           (max(longest, sum / 2) / sum), and J of every job against the other run and the
 //           one-by-one solve. When the largest chains are in the set, the same again without
 //           them ("rest"), since one long job bounds the --jobs 2 time by itself.
+//   transcriptions (--transcriptions) one `dmoc batch --jobs 2` with every control file twice,
+//           `--set solver.transcription=shooting` and `=collocation`: each file's J by both.
 // Like every benchmark it compares and never fails: a failed solve is a row that says why.
 #pragma once
 
@@ -43,6 +45,8 @@ struct CatalogueOptions {
   bool batch_all = true;   // the batch over every selected file
   bool batch_rest = true;  // and over those not in batch_exclude (when any of them is selected)
   std::vector<std::string> batch_exclude = {"ch-32", "ch-64"};
+  // One more batch with every control file by both transcriptions (shooting, collocation).
+  bool both_transcriptions = false;
 };
 
 nlohmann::json RunCatalogueSolves(const CatalogueOptions& options);

@@ -2,7 +2,7 @@
 //   dmoc_bench [--quick] [--json F] [--markdown F] ...   runs every case, each in a child
 //                                                       process, and writes the results
 //   dmoc_bench --catalogue [--only IDS] [--batch MODE]   every shipped file through dmoc solve
-//                                                       and dmoc batch (catalogue_solves.h)
+//              [--transcriptions]                       and dmoc batch (catalogue_solves.h)
 //   dmoc_bench --case KIND --problem ID ... --result F   one case (what the children run)
 // Benchmarks compare, they never pass or fail: the exit code is 0 whenever results were
 // written, whatever they say.
@@ -80,6 +80,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"all", "rest", "both", "none"}));
   app.add_option("--batch-exclude", cat.batch_exclude,
                  "catalogue: file ids left out of the 'rest' batch (default ch-32 ch-64)");
+  app.add_flag("--transcriptions", cat.both_transcriptions,
+               "catalogue: one more dmoc batch with every control file by both transcriptions "
+               "(shooting, collocation), J per file side by side");
 
   bench::CaseOptions one;
   std::string result_path;

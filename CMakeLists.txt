@@ -49,6 +49,18 @@ if(DMOC_FUZZ)
 endif()
 include_directories(${PROJECT_SOURCE_DIR})
 
+# Precompiled headers, for the sanitizer stage's two cold builds (scripts/test-sanitizers turns
+# them on): each library parses the standard headers, Eigen and (apps) fmt, nlohmann/json and
+# yaml-cpp once instead of once per file. Off by default: ccache caches a build that uses them
+# only with its pch sloppiness settings, and incremental builds gain little.
+option(DMOC_PRECOMPILED_HEADERS "precompile the common headers of each library" OFF)
+function(dmoc_precompile_headers target)
+  if(DMOC_PRECOMPILED_HEADERS)
+    target_precompile_headers(${target} PRIVATE <algorithm> <chrono> <cmath> <functional> <map>
+                              <memory> <string> <vector> <Eigen/Dense> ${ARGN})
+  endif()
+endfunction()
+
 # Targets shared by every folder.
 set(DMOC_SUNDIALS_LIBS
     SUNDIALS::idas_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixsparse_shared

@@ -3,6 +3,7 @@
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 list(REMOVE_ITEM APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
 add_library(dmoc_app STATIC ${APP_SOURCES})
+dmoc_precompile_headers(dmoc_app <fmt/format.h> <nlohmann/json.hpp> <yaml-cpp/yaml.h>)
 target_include_directories(dmoc_app PUBLIC ${PROJECT_SOURCE_DIR})
 # The version a batch row records: a re-run reruns the jobs another version finished.
 target_compile_definitions(dmoc_app PRIVATE DMOC_VERSION="${PROJECT_VERSION}")

@@ -10,6 +10,7 @@ list(FILTER PROBLEMS_COLLOCATION_SOURCES INCLUDE REGEX "/reference/collocation_[
 list(FILTER PROBLEMS_SOURCES EXCLUDE REGEX "/reference/collocation_[^/]*\\.cc$")
 if(PROBLEMS_SOURCES)
   add_library(dmoc_problems STATIC ${PROBLEMS_SOURCES})
+  dmoc_precompile_headers(dmoc_problems)
   target_link_libraries(dmoc_problems PUBLIC Eigen3::Eigen SUNDIALS::cvodes_shared
                         SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
                         SUNDIALS::sunlinsoldense_shared)
@@ -19,6 +20,7 @@ endif()
 pkg_check_modules(IPOPT QUIET IMPORTED_TARGET ipopt)
 if(IPOPT_FOUND AND PROBLEMS_COLLOCATION_SOURCES AND TARGET dmoc_problems)
   add_library(dmoc_problems_collocation STATIC ${PROBLEMS_COLLOCATION_SOURCES})
+  dmoc_precompile_headers(dmoc_problems_collocation)
   target_link_libraries(dmoc_problems_collocation PUBLIC dmoc_problems PkgConfig::IPOPT)
 else()
   message(STATUS "problems: IPOPT not found, the collocation reference is left out")

@@ -10,6 +10,7 @@
 #include "common/deadline.h"
 #include "common/input_error.h"
 #include "ocp/constrained_solve.h"
+#include "ocp/collocation/collocation_constraints.h"
 #include "ocp/collocation/collocation_solve.h"
 #include "ocp/minimizers/lbfgs.h"
 #include "ocp/minimizers/minimize.h"
@@ -344,16 +345,14 @@ void Solve(const SolverOptions& options, const Problem& problem,
            SolverSummary* summary, Solution* solution) {
   std::string error;
   if (!options.IsValid(&error)) throw common::InputError("solver options", error);
-  if (options.transcription == Transcription::kCollocation &&
-      (IsConstrainedMethod(options.method) || problem.has_constraints()))
-    throw common::InputError("solver options",
-                             "transcription collocation does not impose constraints yet: use "
-                             "transcription shooting (docs/lifted-transcription.md)");
-  if (IsConstrainedMethod(options.method)) {
+  // The lifted transcription imposes the terminal constraints itself (NLP rows; the method
+  // keys are the shooting path's).
+  const bool collocation = options.transcription == Transcription::kCollocation;
+  if (!collocation && IsConstrainedMethod(options.method)) {
     SolveConstrained(options, problem, output_times, initial_coefficients, summary, solution);
     return;
   }
-  if (problem.has_constraints())
+  if (!collocation && problem.has_constraints())
     throw common::InputError("solver options",
                              std::string("method ") + MethodName(options.method) +
                                  " cannot impose constraints: use ipopt or gradient_projection");
@@ -390,8 +389,15 @@ void Solve(const SolverOptions& options, const Problem& problem,
   }
   solution->ok = objective.Simulate(c, output_times, &solution->trajectory, &solution->cost,
                                     &solution->gradient, &solution->adjoint, &solution->message);
-  if (summary->collocation.used && solution->ok)
+  if (summary->collocation.used && solution->ok) {
     collocation::CompareCostate(solution->adjoint, problem.model->nq(), &summary->collocation);
+    if (problem.has_constraints())
+      collocation::ApplyConstraintVerdict(
+          options,
+          collocation::ConstraintReports(options, problem, summary->collocation, c,
+                                         solution->trajectory),
+          summary);
+  }
   solution->terminal_cost = objective.terminal_cost();
   solution->running_cost = objective.running_cost();
   solution->forward_stats = objective.forward_stats();

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/input_error.h"
+#include "ocp/collocation/collocation_parametric_solve.h"
 #include "ocp/constrained_parametric_solve.h"
 #include "ocp/minimizers/minimize.h"
 #include "ocp/objective/hamiltonian.h"
@@ -17,16 +18,18 @@ void SolveParametric(const SolverOptions& options, const ProblemFamily& family,
                      SolverSummary* summary, ParametricSolution* out) {
   std::string error;
   if (!options.IsValid(&error)) throw common::InputError("solver options", error);
-  if (options.method != Method::kLbfgs && !IsConstrainedMethod(options.method))
+  if (options.transcription != Transcription::kCollocation && options.method != Method::kLbfgs &&
+      !IsConstrainedMethod(options.method))
     throw common::InputError("solver.method",
                              "a problem with design variables or a free final time is solved "
                              "with lbfgs (its bounds are box bounds), ipopt or "
                              "gradient_projection, got '" +
                                  std::string(MethodName(options.method)) + "'");
-  if (options.transcription != Transcription::kShooting)
-    throw common::InputError("solver.transcription",
-                             "a problem with design variables or a free final time is solved by "
-                             "shooting; collocation does not transcribe them yet");
+  if (options.transcription == Transcription::kCollocation) {
+    collocation::SolveParametricByCollocation(options, family, space, fixed_tf,
+                                              initial_coefficients, output_times, summary, out);
+    return;
+  }
   if (IsConstrainedMethod(options.method)) {
     SolveConstrainedParametric(options, family, space, fixed_tf, initial_coefficients,
                                output_times, summary, out);

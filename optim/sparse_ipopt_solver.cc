@@ -171,6 +171,7 @@ IpoptOutcome SolveWithIpopt(SparseNlp* nlp, const IpoptSettings& settings,
   // (docs/lifted-transcription.md §3).
   app->Options()->SetIntegerValue("mumps_pivot_order", 4);
   app->Options()->SetNumericValue("constr_mult_init_max", 0.0);
+  app->Options()->SetNumericValue("bound_relax_factor", settings.bound_relax_factor);
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     out.status = "IPOPT: initialisation failed";
     return out;

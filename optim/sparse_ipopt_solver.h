@@ -23,6 +23,10 @@ struct IpoptSettings {
   // Deadline (steady clock); checked after every iteration (IPOPT 3.11 has no wall-time limit).
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
   int print_level = 0;
+  // IPOPT's bound_relax_factor: every bound (of x and of g) is relaxed by this times
+  // max(1, |bound|) in the iteration, so an inequality may end violated by that much; 1e-8 is
+  // IPOPT's default.
+  double bound_relax_factor = 1e-8;
 };
 
 struct IpoptIteration {

@@ -76,11 +76,14 @@ Row Fill(const std::string& method, double seconds, const apps::SimulationResult
   return r;
 }
 
+// method "collocation": solver.transcription collocation (the lifted transcription, IPOPT with
+// exact derivatives; the method key does not apply to it).
 Row Solve(const std::string& file, const std::string& method) {
   const auto start = std::chrono::steady_clock::now();
   try {
-    const apps::LoadedProblem p =
-        apps::LoadProblem(file, {"solver.time_limit=120", "solver.method=" + method});
+    const std::string set = method == "collocation" ? "solver.transcription=collocation"
+                                                    : "solver.method=" + method;
+    const apps::LoadedProblem p = apps::LoadProblem(file, {"solver.time_limit=120", set});
     const apps::SolveOutcome out = apps::SolveLoaded(p, false);
     if (!out.ok) return Failed(method, "failed", out.error);
     return Fill(method, Seconds(start), out.simulation, out.info);
@@ -124,8 +127,11 @@ int main(int argc, char** argv) {
                    "each solve, all in this run, one after the other. `t/ref`: the solve's wall "
                    "time over the reference's. `err J`: J - J_ref / |J_ref| against the committed "
                    "reference (problems/reference/constrained_references.h). `viol`: largest "
-                   "violation of the file's constraints at the returned point. Iterations of the "
-                   "reference: IPOPT's, both meshes. Load average at the start: " +
+                   "violation of the file's constraints at the returned point (collocation: of the "
+                   "re-simulated control). `collocation`: `solver.transcription: collocation` on "
+                   "the file's control grid, one mesh interval per control interval. Iterations "
+                   "of the reference and of collocation: IPOPT's (the reference: both meshes). "
+                   "Load average at the start: " +
                    LoadAverage() + ".\n\n";
   for (const char* id : {"PD-2c", "PD-2d", "MP-3c", "MP-3d"}) {
     std::string lower = id;
@@ -137,6 +143,7 @@ int main(int argc, char** argv) {
     const std::string own = ocp::MethodName(apps::LoadProblem(file, {}).spec.solver.options.method);
     std::vector<std::string> methods = {"ipopt", "gradient_projection"};
     if (own != methods[0] && own != methods[1]) methods.push_back(own);
+    methods.push_back("collocation");
     for (const std::string& method : methods) {
       std::fprintf(stderr, "%s %s\n", id, method.c_str());
       rows.push_back(Solve(file, method));

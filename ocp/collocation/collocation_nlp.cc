@@ -4,6 +4,8 @@
 #include <limits>
 #include <random>
 
+#include "common/input_error.h"
+#include "ocp/adjoint/augmented_system.h"
 #include "ocp/collocation/collocation_nlp_internal.h"
 #include "ocp/collocation/radau_iia.h"
 
@@ -28,7 +30,7 @@ Eigen::VectorXd Gather(const Eigen::VectorXd& x, const std::vector<int>& idx) {
 }  // namespace
 
 CollocationNlp::CollocationNlp(const Problem& problem, CollocationMesh mesh,
-                               const dae::ConsistentState& x0)
+                               const dae::ConsistentState& x0, FreeFinalTime free_tf)
     : problem_(problem),
       model_(*problem.model),
       mesh_(std::move(mesh)),
@@ -40,7 +42,28 @@ CollocationNlp::CollocationNlp(const Problem& problem, CollocationMesh mesh,
       nl_(model_.nlambda()),
       nu_(model_.nu()),
       nc_(control_.num_parameters()),
+      nt_(static_cast<int>(problem.terminal_constraints.size())),
+      np_(static_cast<int>(problem.path_constraints.size())),
+      ni_(static_cast<int>(problem.integral_constraints.size())),
+      free_tf_(free_tf),
+      horizon_(problem.tf - problem.t0),
       elements_(std::make_unique<Elements>()) {
+  if (free_tf_.free && np_ + ni_ > 0)
+    throw common::InputError("constraints", "the collocation transcription takes path and "
+                                            "integral constraints on a fixed final time only");
+  if (np_ > 0) {
+    AugmentedSystem augmented(model_);
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(nu_), lambda;
+    augmented.Solve(q0_, v0_, u, &lambda0_, nullptr);
+    lambda_u_.resize(nl_, nu_);
+    for (int j = 0; j < nu_; ++j) {
+      u.setZero();
+      u[j] = 1.0;
+      augmented.Solve(q0_, v0_, u, &lambda, nullptr);
+      lambda_u_.col(j) = lambda - lambda0_;
+    }
+  }
+  control_.BasisValues(problem_.t0, 0, initial_basis_.data());
   for (int e = 0; e < model_.num_constraints(); ++e) {
     const dae::Constraint& c = model_.constraint(e);
     elements_->constraints.push_back({Coordinates(c.bodies()), model_.constraint_offset(e), c.size()});
@@ -57,6 +80,7 @@ CollocationNlp::CollocationNlp(const Problem& problem, CollocationMesh mesh,
     }
   }
   start_ = Eigen::VectorXd::Zero(num_variables());
+  if (free_tf_.free) start_[tf_index()] = problem_.tf;
   // The patterns: every element block is emitted whatever its values; the entries that are
   // zero at two generic points (fixed pseudo-random x, multipliers) are structural zeros and
   // left out (triplet_assembler.h).
@@ -68,7 +92,9 @@ CollocationNlp::CollocationNlp(const Problem& problem, CollocationMesh mesh,
     return r;
   };
   for (int pass = 0; pass < 2; ++pass) {
-    const Eigen::VectorXd x = random(num_variables()), y = random(num_constraints());
+    Eigen::VectorXd x = random(num_variables());
+    const Eigen::VectorXd y = random(num_constraints());
+    if (free_tf_.free) x[tf_index()] = problem_.tf * (1.0 + 0.25 * x[tf_index()]);
     jacobian_.BeginRecord();
     EmitJacobian(x);
     jacobian_.EndRecord();
@@ -90,7 +116,17 @@ Eigen::VectorXd CollocationNlp::Pack(const Eigen::MatrixXd& q, const Eigen::Matr
     x.segment(lambda_index(s), nl_) = lambda.col(s);
   }
   x.segment(control_index(), nc_) = c;
+  if (free_tf_.free) x[tf_index()] = problem_.tf;
   return x;
+}
+
+double CollocationNlp::FinalTime(const Eigen::VectorXd& x) const {
+  return free_tf_.free ? x[tf_index()] : problem_.tf;
+}
+
+double CollocationNlp::Step(const Eigen::VectorXd& x, int interval) const {
+  const double h = mesh_.interval(interval).h;
+  return free_tf_.free ? h * ((x[tf_index()] - problem_.t0) / horizon_) : h;
 }
 
 Eigen::VectorXd CollocationNlp::Coefficients(const Eigen::VectorXd& x) const {
@@ -165,14 +201,31 @@ void CollocationNlp::Bounds(Eigen::VectorXd* x_lower, Eigen::VectorXd* x_upper,
   *x_upper = Eigen::VectorXd::Constant(num_variables(), inf);
   x_lower->segment(control_index(), nc_) = control_.ExpandBounds(problem_.control.lower, -inf);
   x_upper->segment(control_index(), nc_) = control_.ExpandBounds(problem_.control.upper, inf);
+  if (free_tf_.free) {
+    (*x_lower)[tf_index()] = free_tf_.lower;
+    (*x_upper)[tf_index()] = free_tf_.upper;
+  }
   *g_lower = Eigen::VectorXd::Zero(num_constraints());
   *g_upper = Eigen::VectorXd::Zero(num_constraints());
+  for (int k = 0; k < nt_; ++k) {
+    (*g_lower)[terminal_row(k)] = problem_.terminal_constraints[k].lower;
+    (*g_upper)[terminal_row(k)] = problem_.terminal_constraints[k].upper;
+  }
+  for (int k = 0; k < np_; ++k) {
+    const PathConstraint& c = problem_.path_constraints[k];
+    g_lower->segment(path_row(k, -1), num_points() + 1).setConstant(c.lower);
+    g_upper->segment(path_row(k, -1), num_points() + 1).setConstant(c.upper);
+  }
+  for (int k = 0; k < ni_; ++k) {
+    (*g_lower)[integral_row(k)] = problem_.integral_constraints[k].lower;
+    (*g_upper)[integral_row(k)] = problem_.integral_constraints[k].upper;
+  }
 }
 
 double CollocationNlp::RunningCost(const Eigen::VectorXd& x) const {
   double sum = 0.0;
   for (int s = 0; s < num_points(); ++s) {
-    const double w = mesh_.interval(s / 3).h * Radau().b[s % 3];
+    const double w = Step(x, s / 3) * Radau().b[s % 3];
     sum += w * cost_.Running(x.segment(q_index(s), nq_), x.segment(v_index(s), nq_),
                              x.segment(lambda_index(s), nl_), ControlAt(x, s));
   }
@@ -181,7 +234,8 @@ double CollocationNlp::RunningCost(const Eigen::VectorXd& x) const {
 
 double CollocationNlp::TerminalCost(const Eigen::VectorXd& x) const {
   const int last = num_points() - 1;
-  return cost_.Terminal(x.segment(q_index(last), nq_), x.segment(v_index(last), nq_));
+  return cost_.Terminal(x.segment(q_index(last), nq_), x.segment(v_index(last), nq_)) +
+         problem_.final_time_weight * (FinalTime(x) - problem_.t0);
 }
 
 double CollocationNlp::Objective(const Eigen::VectorXd& x) {
@@ -192,7 +246,7 @@ void CollocationNlp::ObjectiveGradient(const Eigen::VectorXd& x, Eigen::VectorXd
   gradient->setZero(num_variables());
   Eigen::VectorXd gq, gv, gl, gu;
   for (int s = 0; s < num_points(); ++s) {
-    const double w = mesh_.interval(s / 3).h * Radau().b[s % 3];
+    const double w = Step(x, s / 3) * Radau().b[s % 3];
     cost_.RunningGradient(x.segment(q_index(s), nq_), x.segment(v_index(s), nq_),
                           x.segment(lambda_index(s), nl_), ControlAt(x, s), &gq, &gv, &gl, &gu);
     gradient->segment(q_index(s), nq_) += w * gq;
@@ -207,6 +261,10 @@ void CollocationNlp::ObjectiveGradient(const Eigen::VectorXd& x, Eigen::VectorXd
   cost_.TerminalGradient(x.segment(q_index(last), nq_), x.segment(v_index(last), nq_), &gq, &gv);
   gradient->segment(q_index(last), nq_) += gq;
   gradient->segment(v_index(last), nq_) += gv;
+  // The running cost is proportional to tf - t0 (every h_i is).
+  if (free_tf_.free)
+    (*gradient)[tf_index()] =
+        RunningCost(x) / (FinalTime(x) - problem_.t0) + problem_.final_time_weight;
 }
 
 void CollocationNlp::Constraints(const Eigen::VectorXd& x, Eigen::VectorXd* g) {
@@ -216,7 +274,7 @@ void CollocationNlp::Constraints(const Eigen::VectorXd& x, Eigen::VectorXd* g) {
   Eigen::VectorXd rq, rv;
   for (int s = 0; s < num_points(); ++s) {
     const int i = s / 3, j = s % 3;
-    const double h = mesh_.interval(i).h;
+    const double h = Step(x, i);
     Evaluate(x, s, &stage);
     Eigen::VectorXd dq = Eigen::VectorXd::Zero(nq_), dv = Eigen::VectorXd::Zero(nq_);
     for (int k = 0; k < 4; ++k) {
@@ -234,6 +292,24 @@ void CollocationNlp::Constraints(const Eigen::VectorXd& x, Eigen::VectorXd* g) {
     }
     g->segment(r, nq_) = rq;
     g->segment(r + nq_, nq_) = rv;
+  }
+  const int last = num_points() - 1;
+  for (int k = 0; k < nt_; ++k)
+    (*g)[terminal_row(k)] = problem_.terminal_constraints[k].g(
+        x.segment(q_index(last), nq_), x.segment(v_index(last), nq_), nullptr, nullptr);
+  FunctionalValues(x, g);
+}
+
+void CollocationNlp::StageRates(const Eigen::VectorXd& x, int point, Eigen::VectorXd* dq,
+                                Eigen::VectorXd* dv) const {
+  const int i = point / 3, j = point % 3;
+  const double h = Step(x, i);
+  *dq = Eigen::VectorXd::Zero(nq_);
+  *dv = Eigen::VectorXd::Zero(nq_);
+  for (int k = 0; k < 4; ++k) {
+    const double coef = Radau().D(j, k) / h;
+    *dq += coef * NodeQ(x, i, k);
+    *dv += coef * NodeV(x, i, k);
   }
 }
 

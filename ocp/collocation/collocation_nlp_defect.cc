@@ -34,8 +34,8 @@ Eigen::VectorXd CollocationNlp::Defect(const Eigen::VectorXd& x, int interval, d
     const Eigen::VectorXd qk = NodeQ(x, interval, k), vk = NodeV(x, interval, k);
     q += l[k] * qk;
     v += l[k] * vk;
-    dq += (dl[k] / mi.h) * qk;
-    dv += (dl[k] / mi.h) * vk;
+    dq += (dl[k] / Step(x, interval)) * qk;
+    dv += (dl[k] / Step(x, interval)) * vk;
   }
   const Eigen::Vector3d ls = StageBasis(s);
   Eigen::VectorXd lambda = Eigen::VectorXd::Zero(nl_), mu = lambda;

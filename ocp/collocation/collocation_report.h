@@ -48,6 +48,13 @@ struct CollocationReport {
   // max |estimate - a| / max |a| over the nodes on the adjoint's output grid and over both
   // blocks (a_q, a_v), against the adjoint of the re-simulated solution; NaN when not compared.
   double costate_difference = std::numeric_limits<double>::quiet_NaN();
+  // tf of the NLP's solution (a free tf's optimum, else the problem's) and the multipliers y of
+  // its terminal constraint rows (Lagrangian J + y^T g: the summary's convention).
+  double tf = std::numeric_limits<double>::quiet_NaN();
+  Eigen::VectorXd terminal_multipliers;
+  // Per path constraint the sum of its rows' y (~ the integral of the multiplier density), per
+  // integral constraint its row's y.
+  Eigen::VectorXd path_multipliers, integral_multipliers;
 };
 
 }  // namespace collocation

@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "common/deadline.h"
+#include "common/input_error.h"
 #include "dae/forward_integrator.h"
 #include "ocp/collocation/collocation_nlp.h"
 #include "optim/sparse_ipopt_solver.h"
@@ -44,6 +45,7 @@ TerminationType Termination(const optim::IpoptOutcome& out) {
   if (out.converged) return TerminationType::kConverged;
   if (out.time_limit) return TerminationType::kTimeLimit;
   if (out.iteration_limit) return TerminationType::kNoConvergence;
+  if (out.status.find("infeasible") != std::string::npos) return TerminationType::kInfeasible;
   return out.x.size() ? TerminationType::kNoProgress : TerminationType::kEvaluationFailure;
 }
 
@@ -58,7 +60,7 @@ void PrintIteration(const optim::IpoptIteration& it) {
 
 }  // namespace
 
-void CostateEstimate(const CollocationNlp& nlp, const Eigen::VectorXd& y,
+void CostateEstimate(const CollocationNlp& nlp, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
                      CollocationReport* report) {
   const int nq = nlp.v_index(0) - nlp.q_index(0);
   const int k = nlp.mesh().size();
@@ -67,8 +69,9 @@ void CostateEstimate(const CollocationNlp& nlp, const Eigen::VectorXd& y,
   report->costate_v.resize(nq, k);
   for (int i = 0; i < k; ++i) {
     const int point = 3 * i + 2;
-    const double weight = nlp.mesh().interval(i).h * Radau().b[2];
-    report->node_times[i] = nlp.mesh().StageTime(i, 2);
+    const double weight = nlp.Step(x, i) * Radau().b[2];
+    const double t0 = nlp.mesh().interval(0).t, ratio = nlp.Step(x, i) / nlp.mesh().interval(i).h;
+    report->node_times[i] = t0 + (nlp.mesh().StageTime(i, 2) - t0) * ratio;
     report->costate_q.col(i) = y.segment(nlp.row_index(point), nq) / weight;
     report->costate_v.col(i) = y.segment(nlp.row_index(point) + nq, nq) / weight;
   }
@@ -101,8 +104,24 @@ double Seconds(common::TimePoint since) {
   return std::chrono::duration<double>(common::Now() - since).count();
 }
 
-optim::IpoptSettings Settings(const SolverOptions& options, common::TimePoint start) {
+// IPOPT relaxes the constraint rows' bounds by bound_relax_factor max(1, |bound|): small enough
+// that an active inequality ends within a tenth of constraint_tolerance of its bound.
+double BoundRelaxation(const SolverOptions& options, const Problem& problem) {
+  double largest = 1.0;
+  auto add = [&](double lower, double upper) {
+    for (double b : {lower, upper})
+      if (std::isfinite(b)) largest = std::max(largest, std::abs(b));
+  };
+  for (const TerminalConstraint& c : problem.terminal_constraints) add(c.lower, c.upper);
+  for (const PathConstraint& c : problem.path_constraints) add(c.lower, c.upper);
+  for (const IntegralConstraint& c : problem.integral_constraints) add(c.lower, c.upper);
+  return std::min(1e-8, 0.1 * options.constraint_tolerance / largest);
+}
+
+optim::IpoptSettings Settings(const SolverOptions& options, const Problem& problem,
+                              common::TimePoint start) {
   optim::IpoptSettings settings;
+  if (problem.has_constraints()) settings.bound_relax_factor = BoundRelaxation(options, problem);
   settings.tolerance = options.collocation.tolerance;
   settings.constraint_tolerance = options.collocation.tolerance;
   settings.max_iterations = options.max_iterations;
@@ -168,7 +187,12 @@ void FillSummary(const optim::IpoptOutcome& out, int iterations, common::TimePoi
 }  // namespace
 
 void MinimizeByCollocation(const SolverOptions& options, const Problem& problem, Eigen::VectorXd* c,
-                           SolverSummary* summary, CollocationReport* report) {
+                           SolverSummary* summary, CollocationReport* report,
+                           FreeFinalTime free_tf) {
+  if (free_tf.free && options.collocation.refinement_tolerance > 0.0)
+    throw common::InputError("solver.collocation_refinement_tolerance",
+                             "the mesh refinement does not take a free final time yet (its "
+                             "re-simulation is on the problem's fixed horizon): leave it 0");
   const auto start = common::Now();
   *summary = SolverSummary();
   *report = CollocationReport();
@@ -180,13 +204,13 @@ void MinimizeByCollocation(const SolverOptions& options, const Problem& problem,
   const dae::ConsistentState x0 = forward.MakeConsistent(
       problem.t0, problem.InitialPositions(), problem.InitialVelocities(),
       ParameterizedControl(p, *c), problem.held_q, problem.held_v, problem.max_initial_correction);
-  const optim::IpoptSettings settings = Settings(options, start);
+  const optim::IpoptSettings settings = Settings(options, problem, start);
   const double tol = options.collocation.refinement_tolerance;
   CollocationMesh mesh = CollocationMesh::Uniform(p, options.collocation.subintervals);
   optim::IpoptOutcome out;
   int iterations = 0;
   for (int pass = 0;; ++pass) {
-    CollocationNlp nlp(problem, mesh, x0);
+    CollocationNlp nlp(problem, mesh, x0, free_tf);
     nlp.set_starting_point(StartingPoint(problem, nlp, x0, *c, &forward, &report->start));
     Eigen::VectorXd xl, xu, gl, gu;
     nlp.Bounds(&xl, &xu, &gl, &gu);
@@ -212,7 +236,19 @@ void MinimizeByCollocation(const SolverOptions& options, const Problem& problem,
     if (solved) {
       *c = nlp.Coefficients(out.x);
       report->nlp_cost = record.nlp_cost = nlp.Objective(out.x);
-      CostateEstimate(nlp, out.y, report);
+      report->tf = nlp.FinalTime(out.x);
+      report->terminal_multipliers = Eigen::VectorXd(nlp.num_terminal_rows());
+      for (int k = 0; k < nlp.num_terminal_rows(); ++k)
+        report->terminal_multipliers[k] = out.y[nlp.terminal_row(k)];
+      const int np = static_cast<int>(problem.path_constraints.size());
+      report->path_multipliers = Eigen::VectorXd::Zero(np);
+      for (int k = 0; k < np; ++k)
+        for (int s = -1; s < nlp.num_points(); ++s)
+          report->path_multipliers[k] += out.y[nlp.path_row(k, s)];
+      const int ni = static_cast<int>(problem.integral_constraints.size());
+      report->integral_multipliers = Eigen::VectorXd(ni);
+      for (int k = 0; k < ni; ++k) report->integral_multipliers[k] = out.y[nlp.integral_row(k)];
+      CostateEstimate(nlp, out.x, out.y, report);
     }
     report->status = out.status;
     const bool go_on = report->refined && solved && out.converged && !Cancelled(options);

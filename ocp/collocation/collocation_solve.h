@@ -10,6 +10,7 @@
 
 #include "ocp/adjoint/adjoint_solver.h"
 #include "ocp/collocation/collocation_mesh.h"
+#include "ocp/collocation/collocation_nlp.h"
 #include "ocp/collocation/collocation_report.h"
 #include "ocp/problem/problem.h"
 #include "ocp/solver_options.h"
@@ -21,12 +22,15 @@ namespace collocation {
 // *c: the initial coefficients on entry, the solution on return (the last iterate when IPOPT
 // stopped early; unchanged when the initial state cannot be simulated or IPOPT never iterated).
 // Fills *summary as the shooting minimisers do (termination, iteration log, costs: the NLP's
-// J) and *report.
+// J) and *report. The problem's terminal constraints are rows of the NLP (their multipliers in
+// the report); free_tf makes tf an unknown (problem.tf its start; report->tf the result), which
+// the mesh refinement does not take (common::InputError).
 void MinimizeByCollocation(const SolverOptions& options, const Problem& problem, Eigen::VectorXd* c,
-                           SolverSummary* summary, CollocationReport* report);
+                           SolverSummary* summary, CollocationReport* report,
+                           FreeFinalTime free_tf = {});
 
-// The costate estimate at the mesh nodes from IPOPT's multipliers y (CollocationReport).
-void CostateEstimate(const class CollocationNlp& nlp, const Eigen::VectorXd& y,
+// The costate estimate at the mesh nodes from IPOPT's solution x, y (CollocationReport).
+void CostateEstimate(const CollocationNlp& nlp, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
                      CollocationReport* report);
 
 // report->costate_difference against the adjoint of the re-simulated solution (layout

@@ -41,16 +41,110 @@ struct Fixture {
   Eigen::VectorXd x;
 };
 
-Fixture Make(const std::string& id, ControlKind kind, int intervals, int subintervals) {
+// A nonlinear terminal function of the pendulum's final state (rod: x, y, theta = q[0..2]):
+// g = x omega + sin(theta)^2 + vy, with its exact gradient.
+TerminalConstraint MixedTerminal() {
+  TerminalConstraint c;
+  c.name = "mixed";
+  c.lower = -50.0;
+  c.upper = 50.0;
+  c.g = [](const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::VectorXd* gq,
+           Eigen::VectorXd* gv) {
+    if (gq) {
+      *gq = Eigen::VectorXd::Zero(q.size());
+      *gv = Eigen::VectorXd::Zero(v.size());
+      (*gq)[0] = v[2];
+      (*gq)[2] = 2.0 * std::sin(q[2]) * std::cos(q[2]);
+      (*gv)[2] = q[0];
+      (*gv)[1] = 1.0;
+    }
+    return q[0] * v[2] + std::pow(std::sin(q[2]), 2) + v[1];
+  };
+  return c;
+}
+
+TerminalConstraint AngleTerminal() {
+  TerminalConstraint c;
+  c.name = "theta_end";
+  c.lower = c.upper = -1.57;
+  c.g = [](const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::VectorXd* gq,
+           Eigen::VectorXd* gv) {
+    if (gq) {
+      *gq = Eigen::VectorXd::Unit(q.size(), 2);
+      *gv = Eigen::VectorXd::Zero(v.size());
+    }
+    return q[2];
+  };
+  return c;
+}
+
+// A path constraint on the pendulum using t, q, v, lambda and u, and an integral constraint.
+PathConstraint MixedPath() {
+  PathConstraint c;
+  c.name = "force";
+  c.upper = 100.0;
+  c.g = [](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& l,
+           const Eigen::VectorXd& u, Eigen::VectorXd* gq, Eigen::VectorXd* gv, Eigen::VectorXd* gl,
+           Eigen::VectorXd* gu) {
+    const double norm = std::sqrt(l[0] * l[0] + l[1] * l[1] + 1.0);
+    if (gq) {
+      *gq = Eigen::VectorXd::Zero(q.size());
+      *gv = Eigen::VectorXd::Zero(v.size());
+      *gl = Eigen::VectorXd::Zero(l.size());
+      *gu = Eigen::VectorXd::Zero(u.size());
+      (*gl)[0] = l[0] / norm;
+      (*gl)[1] = l[1] / norm;
+      (*gu)[0] = 0.2 * u[0];
+      (*gq)[2] = 0.01 * t * v[2];
+      (*gv)[2] = 0.01 * t * q[2];
+    }
+    return norm + 0.1 * u[0] * u[0] + 0.01 * t * q[2] * v[2];
+  };
+  return c;
+}
+
+IntegralConstraint MixedIntegral() {
+  IntegralConstraint c;
+  c.name = "work";
+  c.lower = -1e3;
+  c.upper = 1e3;
+  c.g = [](const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& l,
+           const Eigen::VectorXd& u, Eigen::VectorXd* gq, Eigen::VectorXd* gv, Eigen::VectorXd* gl,
+           Eigen::VectorXd* gu) {
+    if (gq) {
+      *gq = Eigen::VectorXd::Zero(q.size());
+      *gv = Eigen::VectorXd::Zero(v.size());
+      *gl = Eigen::VectorXd::Zero(l.size());
+      *gu = Eigen::VectorXd::Zero(u.size());
+      (*gl)[0] = u[0];
+      (*gu)[0] = l[0];
+      (*gq)[2] = 2.0 * q[2];
+      (*gv)[0] = std::cos(v[0]);
+    }
+    return l[0] * u[0] + q[2] * q[2] + std::sin(v[0]);
+  };
+  return c;
+}
+
+// With terminal constraints (terminal = true: the pendulum's two above) and a free tf.
+Fixture Make(const std::string& id, ControlKind kind, int intervals, int subintervals,
+             bool terminal = false, FreeFinalTime free_tf = {}) {
   Fixture f;
   f.problem = MakeCatalogueProblem(id, kind, intervals);
+  if (terminal) f.problem.terminal_constraints = {AngleTerminal(), MixedTerminal()};
+  if (terminal && !free_tf.free) {
+    f.problem.path_constraints = {MixedPath()};
+    f.problem.integral_constraints = {MixedIntegral()};
+  }
+  f.problem.final_time_weight = free_tf.free ? 0.5 : 0.0;
   dae::ForwardIntegrator forward(*f.problem.model, dae::IntegratorOptions());
   const ControlParameterization p = f.problem.MakeParameterization();
   const ParameterizedControl u(p, f.problem.InitialCoefficients());
   const dae::ConsistentState x0 = forward.MakeConsistent(
       f.problem.t0, f.problem.InitialPositions(), f.problem.InitialVelocities(), u,
       f.problem.held_q, f.problem.held_v, f.problem.max_initial_correction);
-  f.nlp = std::make_unique<CollocationNlp>(f.problem, CollocationMesh::Uniform(p, subintervals), x0);
+  f.nlp = std::make_unique<CollocationNlp>(f.problem, CollocationMesh::Uniform(p, subintervals), x0,
+                                           free_tf);
   const int n = f.nlp->num_points();
   std::mt19937 rng(3);
   f.x = f.nlp->Pack(x0.q.replicate(1, n), x0.v.replicate(1, n), x0.lambda.replicate(1, n),
@@ -59,8 +153,9 @@ Fixture Make(const std::string& id, ControlKind kind, int intervals, int subinte
   return f;
 }
 
-void ExpectDerivatives(const std::string& id, ControlKind kind) {
-  Fixture f = Make(id, kind, 3, 2);
+void ExpectDerivatives(const std::string& id, ControlKind kind, bool terminal = false,
+                       FreeFinalTime free_tf = {}) {
+  Fixture f = Make(id, kind, 3, 2, terminal, free_tf);
   CollocationNlp& nlp = *f.nlp;
   const int n = nlp.num_variables(), m = nlp.num_constraints();
   std::mt19937 rng(5);
@@ -121,6 +216,18 @@ TEST(CollocationDerivatives, SlidingMasses) {
 }
 TEST(CollocationDerivatives, Manipulator) {
   ExpectDerivatives("MP-3b", ControlKind::kPiecewiseConstant);
+}
+// The terminal, path and integral constraint rows (their Hessians: central differences of the
+// exact gradients; the path row at t0 with the augmented system's lambda) and the free final
+// time's column (every h_i scales with tf - t0), with the final_time cost term.
+TEST(CollocationDerivatives, TerminalConstraintsAndFreeFinalTime) {
+  ExpectDerivatives("PD-2b", ControlKind::kCubicSpline, true);
+  FreeFinalTime free_tf;
+  free_tf.free = true;
+  free_tf.lower = 0.2;
+  free_tf.upper = 3.0;
+  ExpectDerivatives("PD-2b", ControlKind::kCubicSpline, true, free_tf);
+  ExpectDerivatives("MP-3b", ControlKind::kPiecewiseConstant, false, free_tf);
 }
 TEST(CollocationDerivatives, Chain) { ExpectDerivatives("CH-4", ControlKind::kCubicSpline); }
 

@@ -127,6 +127,7 @@ void CompilePath(const ProblemFileTop& top, const ProblemSpec& spec, const SpecN
     return k >= kConstantBase ? nvar + (k - kConstantBase) : k;
   };
   c->constants = constant_values;
+  c->constant_names = constant_names;
   c->code = std::make_shared<const CompiledExpression>(c->expression, final_slot, names, true);
 }
 
@@ -188,9 +189,6 @@ ConstraintSpec ReadConstraint(const ProblemFileTop& top, const ProblemSpec& spec
     for (const char* key : {"grid", "aggregate", "rho", "windows"})
       if (node.Has(key))
         node.Get(key).Fail(std::string("'") + key + "' belongs to path constraints");
-    if (spec.free_final_time || !spec.variables.empty())
-      expr.Fail("integral constraints together with a free final time or design variables are "
-                "not implemented yet");
     c.expression = expr.String();
     CompilePath(top, spec, expr, &c);
     for (const std::string& n : c.slot_names)
@@ -200,9 +198,6 @@ ConstraintSpec ReadConstraint(const ProblemFileTop& top, const ProblemSpec& spec
   } else {
     c.kind = "path";
     const SpecNode expr = node.Get("path");
-    if (spec.free_final_time || !spec.variables.empty())
-      expr.Fail("path constraints together with a free final time or design variables are not "
-                "implemented yet");
     c.expression = expr.String();
     CompilePath(top, spec, expr, &c);
     if (node.Has("grid")) {
@@ -213,6 +208,10 @@ ConstraintSpec ReadConstraint(const ProblemFileTop& top, const ProblemSpec& spec
       c.grid = static_cast<int>(n);
     }
     ReadAggregate(node, &c);
+    if (c.aggregate_rho > 0.0 && (spec.free_final_time || !spec.variables.empty()))
+      node.Get("aggregate").Fail("KS aggregates are not implemented together with a free final "
+                                 "time or design variables: leave 'aggregate' out (one row per "
+                                 "grid point)");
   }
   if (node.Has("equals")) {
     for (const char* key : {"lower", "upper"})

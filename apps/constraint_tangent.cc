@@ -37,6 +37,7 @@ std::vector<ocp::TerminalConstraintTangent> ConstraintTangents(
     const std::string& variable) {
   std::vector<ocp::TerminalConstraintTangent> out;
   for (const ConstraintSpec& c : spec.constraints) {
+    if (c.kind != "terminal") continue;
     std::vector<double> dc;
     for (const std::string& name : c.constant_names)
       dc.push_back(name == variable ? 1.0 : tangent("parameters." + name));
@@ -52,7 +53,7 @@ std::vector<ocp::TerminalConstraintTangent> ConstraintTangents(
 std::vector<ocp::TerminalConstraintTangent> FinalTimeConstraintTangents(const ProblemSpec& spec) {
   std::vector<ocp::TerminalConstraintTangent> out;
   for (const ConstraintSpec& c : spec.constraints)
-    out.push_back(Seeded(c, spec.tf, 1.0, std::vector<double>(c.constants.size(), 0.0)));
+    if (c.kind == "terminal") out.push_back(Seeded(c, spec.tf, 1.0, std::vector<double>(c.constants.size(), 0.0)));
   return out;
 }
 

@@ -1,4 +1,5 @@
-// The explicit derivatives of a file's terminal constraints for the co-design and free-final-
+// The explicit derivatives of a file's terminal constraints (one per terminal entry of
+// spec.constraints; the path and integral ones: BuildProblemTangent) for the co-design and free-final-
 // time sensitivities (docs/free-time-and-codesign.md §5): ocp::TerminalConstraintTangent of
 // each ConstraintSpec, at a fixed end state. A constraint's function is its compiled expression
 // over the slots [q, v, t, constants] (apps/constraint_section.cc), differentiated in dual mode

@@ -88,48 +88,65 @@ ocp::TerminalFunction TerminalFunction(const ConstraintSpec& c, double tf) {
   };
 }
 
-// g(t, q, v, lambda, u) of a path constraint expression (ConstraintSpec's slot_names), its
-// gradient by one dual evaluation per variable slot. Throws common::InputError for a
-// multiplier name the model does not have.
-ocp::PointFunction PathFunction(const ProblemSpec& spec, const ConstraintSpec& c,
+// Where each variable slot of a path constraint expression (ConstraintSpec's slot_names) reads
+// its value. Throws common::InputError for a multiplier name the model does not have.
+enum class Source { kQ, kV, kLambda, kU, kT };
+struct PathSlot {
+  Source source;
+  int index;
+};
+
+std::vector<PathSlot> PathSlots(const ProblemSpec& spec, const ConstraintSpec& c,
                                 const dae::DescriptorModel& model) {
-  enum Source { kQ, kV, kLambda, kU, kT };
-  struct Slot {
-    Source source;
-    int index;
-  };
-  std::vector<Slot> slots;
+  std::vector<PathSlot> slots;
   const std::vector<std::string> q = model.coordinate_names(), v = model.velocity_names(),
                                  l = model.multiplier_names(), u = model.input_names();
   for (const std::string& name : c.slot_names) {
     if (name == "t") {
-      slots.push_back({kT, 0});
+      slots.push_back({Source::kT, 0});
     } else if (IndexOf(q, name) >= 0) {
-      slots.push_back({kQ, IndexOf(q, name)});
+      slots.push_back({Source::kQ, IndexOf(q, name)});
     } else if (IndexOf(v, name) >= 0) {
-      slots.push_back({kV, IndexOf(v, name)});
+      slots.push_back({Source::kV, IndexOf(v, name)});
     } else if (IndexOf(u, name) >= 0) {
-      slots.push_back({kU, IndexOf(u, name)});
+      slots.push_back({Source::kU, IndexOf(u, name)});
     } else if (IndexOf(l, name) >= 0) {
-      slots.push_back({kLambda, IndexOf(l, name)});
+      slots.push_back({Source::kLambda, IndexOf(l, name)});
     } else {
       throw common::InputError(spec.file + ": " + c.path + "." + c.kind,
                                "'" + name + "' is no multiplier of the model" +
                                    DidYouMean(name, l) + "; its multipliers: " + QuotedList(l));
     }
   }
-  return [code = c.code, constants = c.constants, slots](
+  return slots;
+}
+
+template <class T>
+std::vector<T> SlotValues(const std::vector<PathSlot>& slots, const std::vector<double>& constants,
+                          double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                          const Eigen::VectorXd& lambda, const Eigen::VectorXd& u) {
+  const size_t n = slots.size();
+  std::vector<T> values(n + constants.size());
+  for (size_t k = 0; k < n; ++k) {
+    const PathSlot& s = slots[k];
+    values[k] = s.source == Source::kQ ? q[s.index] : s.source == Source::kV ? v[s.index]
+              : s.source == Source::kLambda ? lambda[s.index]
+              : s.source == Source::kU ? u[s.index] : t;
+  }
+  for (size_t i = 0; i < constants.size(); ++i) values[n + i] = constants[i];
+  return values;
+}
+
+// g(t, q, v, lambda, u) of a path constraint expression, its gradient by one dual evaluation
+// per variable slot.
+ocp::PointFunction PathFunction(const ProblemSpec& spec, const ConstraintSpec& c,
+                                const dae::DescriptorModel& model) {
+  return [code = c.code, constants = c.constants, slots = PathSlots(spec, c, model)](
              double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
              const Eigen::VectorXd& lambda, const Eigen::VectorXd& u, Eigen::VectorXd* g_q,
              Eigen::VectorXd* g_v, Eigen::VectorXd* g_lambda, Eigen::VectorXd* g_u) {
     const int n = static_cast<int>(slots.size());
-    std::vector<double> values(n + constants.size());
-    for (int k = 0; k < n; ++k) {
-      const Slot& s = slots[k];
-      values[k] = s.source == kQ ? q[s.index] : s.source == kV ? v[s.index]
-                : s.source == kLambda ? lambda[s.index] : s.source == kU ? u[s.index] : t;
-    }
-    for (size_t i = 0; i < constants.size(); ++i) values[n + i] = constants[i];
+    const std::vector<double> values = SlotValues<double>(slots, constants, t, q, v, lambda, u);
     if (g_q) g_q->setZero(q.size());
     if (g_v) g_v->setZero(v.size());
     if (g_lambda) g_lambda->setZero(lambda.size());
@@ -137,9 +154,10 @@ ocp::PointFunction PathFunction(const ProblemSpec& spec, const ConstraintSpec& c
     if (g_q || g_v || g_lambda || g_u) {
       std::vector<design::Dual> duals(values.begin(), values.end());
       for (int k = 0; k < n; ++k) {
-        const Slot& s = slots[k];
-        Eigen::VectorXd* out = s.source == kQ ? g_q : s.source == kV ? g_v
-                             : s.source == kLambda ? g_lambda : s.source == kU ? g_u : nullptr;
+        const PathSlot& s = slots[k];
+        Eigen::VectorXd* out = s.source == Source::kQ ? g_q : s.source == Source::kV ? g_v
+                             : s.source == Source::kLambda ? g_lambda
+                             : s.source == Source::kU ? g_u : nullptr;
         if (!out) continue;
         duals[k].d = 1.0;
         (*out)[s.index] += code->Evaluate(duals.data()).d;
@@ -147,6 +165,28 @@ ocp::PointFunction PathFunction(const ProblemSpec& spec, const ConstraintSpec& c
       }
     }
     return code->Evaluate(values.data());
+  };
+}
+
+// The derivative of a path expression at a fixed point with the t slots' derivative dt and the
+// constants' dc (the variable slots' zero); null when neither moves.
+ocp::PointPartial PathPartial(const ProblemSpec& spec, const ConstraintSpec& c,
+                              const dae::DescriptorModel& model, double dt,
+                              std::vector<double> dc) {
+  const std::vector<PathSlot> slots = PathSlots(spec, c, model);
+  bool moves = false;
+  for (const PathSlot& s : slots) moves = moves || (s.source == Source::kT && dt != 0.0);
+  for (double d : dc) moves = moves || d != 0.0;
+  if (!moves) return nullptr;
+  return [code = c.code, constants = c.constants, slots, dt, dc = std::move(dc)](
+             double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+             const Eigen::VectorXd& lambda, const Eigen::VectorXd& u) {
+    std::vector<design::Dual> values =
+        SlotValues<design::Dual>(slots, constants, t, q, v, lambda, u);
+    for (size_t k = 0; k < slots.size(); ++k)
+      if (slots[k].source == Source::kT) values[k].d = dt;
+    for (size_t i = 0; i < dc.size(); ++i) values[slots.size() + i].d = dc[i];
+    return code->Evaluate(values.data()).d;
   };
 }
 
@@ -227,6 +267,7 @@ ocp::Problem BuildProblem(const ProblemSpec& spec,
       ocp::PathConstraint pc;
       pc.name = c.name;
       pc.g = PathFunction(spec, c, *model);
+      pc.g_t = PathPartial(spec, c, *model, 1.0, std::vector<double>(c.constants.size(), 0.0));
       pc.lower = c.lower;
       pc.upper = c.upper;
       pc.grid = c.grid;
@@ -351,6 +392,28 @@ void CostTangents(const std::vector<CostTermSpec>& specs, const std::vector<Term
   }
 }
 
+// The explicit derivatives of the path and integral constraints along the variable: their
+// expressions with the constants seeded (1 for the variable itself, else the recorded
+// derivative of the parameter behind it), their bounds' recorded derivatives.
+void PointConstraintTangents(const ProblemSpec& spec, const dae::DescriptorModel& model,
+                             PathTangents& d, const std::string& variable,
+                             ocp::ProblemTangent* t) {
+  t->path_constraints.clear();
+  t->integral_constraints.clear();
+  for (const ConstraintSpec& c : spec.constraints) {
+    if (c.kind == "terminal") continue;
+    std::vector<double> dc;
+    for (const std::string& name : c.constant_names)
+      dc.push_back(name == variable ? 1.0 : d("parameters." + name));
+    ocp::PointConstraintTangent pt;
+    pt.g = PathPartial(spec, c, model, 0.0, dc);
+    const double equals = d(c.path + ".equals");
+    pt.lower = equals + d(c.path + ".lower");
+    pt.upper = equals + d(c.path + ".upper");
+    (c.kind == "path" ? t->path_constraints : t->integral_constraints).push_back(pt);
+  }
+}
+
 }  // namespace
 
 ocp::ProblemTangent BuildProblemTangent(const ProblemSpec& spec, const ocp::Problem& problem,
@@ -382,6 +445,7 @@ ocp::ProblemTangent BuildProblemTangent(const ProblemSpec& spec, const ocp::Prob
   CostTangents(spec.terminal_cost, problem.terminal_cost, terminal_sources, d, &t.terminal);
   t.terminal_constraints =
       ConstraintTangents(spec, [&d](const std::string& path) { return d(path); }, variable);
+  PointConstraintTangents(spec, *problem.model, d, variable, &t);
   // A translational joint keeps the relative angle the file starts with: a variable that moves
   // those angles moves the joint.
   for (const JointSpec& j : spec.joints) {

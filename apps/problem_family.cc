@@ -49,13 +49,6 @@ void FileProblemFamily::Build(const Eigen::VectorXd& p, double tf, ocp::Problem*
   spec.tf = tf;
   auto model = std::make_shared<const dae::DescriptorModel>(BuildModel(spec));
   *problem = BuildProblem(spec, model);
-  // The sensitivities cover terminal constraints (one explicit tangent per entry of
-  // spec.constraints): a file whose constraints include other kinds is refused, not solved
-  // without them.
-  if (problem->terminal_constraints.size() != spec.constraints.size())
-    throw common::InputError(file_ + ": constraints",
-                             "only terminal constraints are imposed together with design "
-                             "variables or a free final time (path and integral ones are not)");
   if (final_time) *final_time = FinalTimeConstraintTangents(spec);
   tangents->clear();
   for (const VariableSpec& v : spec.variables) {

@@ -100,7 +100,8 @@ void FinalSolve(ConstrainedParametricProblem* p, const Eigen::VectorXd& z,
   const int nc = objective.num_control_coefficients();
   double cost = 0.0;
   std::string message;
-  sol.ok = objective.Evaluate(z, &cost, nullptr, &message);  // moves to z's problem
+  Eigen::VectorXd values;
+  sol.ok = p->Evaluate(z, &cost, &values, &message);  // moves to z's problem, every functional
   out->problem = objective.problem();
   sol.problem = out->problem.name;
   sol.coefficients = z.head(nc);
@@ -114,14 +115,17 @@ void FinalSolve(ConstrainedParametricProblem* p, const Eigen::VectorXd& z,
   sol.terminal_cost = final.terminal_cost();
   sol.running_cost = final.running_cost();
   if (!sol.ok) return;
-  dae::ForwardIntegrator& f = final.integrator();
-  const dae::ConsistentState& xf = f.segment_end_state(f.num_segments() - 1);
-  const std::vector<TerminalConstraint>& functionals = out->problem.terminal_constraints;
-  Eigen::VectorXd g(functionals.size());
-  for (size_t k = 0; k < functionals.size(); ++k)
-    g[k] = functionals[k].g(xf.q, xf.v, nullptr, nullptr);
-  summary->constraints = ConstraintReports(out->problem, *p, s, kkt, g);
-  if (objective.space().free_final_time) {
+  std::vector<int> point_constraint;
+  for (const ParametricPathFunctionals::Point& pt : p->path_functionals().points())
+    point_constraint.push_back(pt.constraint);
+  summary->constraints =
+      ConstraintReports(out->problem, *p, s, kkt, p->functional_values(), point_constraint);
+  if (objective.space().free_final_time && !p->path_functionals().empty()) {
+    // The Lagrangian's adjoint would need the path points' and integrals' terms (a jump at
+    // every active point): the pointwise condition is not checked then.
+    summary->message += "; the free-final-time condition H(tf) is not checked with path or "
+                        "integral constraints";
+  } else if (objective.space().free_final_time) {
     std::string error;
     out->free_time = CheckFreeTime(p, *out, summary->constraints, &error);
     if (!out->free_time.computed) summary->message += "; the free-final-time check failed: " + error;

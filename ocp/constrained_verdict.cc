@@ -114,22 +114,48 @@ IterationRecord LastIteration(const optim::MinimizerSummary& s, const SolverSumm
 
 std::vector<ConstraintReport> ConstraintReports(const Problem& problem, const ConstrainedOcp& p,
                                                 const optim::MinimizerSummary& s, const Kkt& kkt,
-                                                const Eigen::VectorXd& g) {
+                                                const Eigen::VectorXd& g,
+                                                const std::vector<int>& point_constraint) {
   std::vector<ConstraintReport> out;
-  for (const TerminalConstraint& c : problem.terminal_constraints) {
+  auto add = [&](const std::string& name, const char* kind, double lower, double upper) {
     ConstraintReport r;
-    r.name = c.name;
-    r.kind = "terminal";
-    r.lower = c.lower;
-    r.upper = c.upper;
-    r.value = g[out.size()];
-    r.active = c.equality();
+    r.name = name;
+    r.kind = kind;
+    r.lower = lower;
+    r.upper = upper;
+    r.active = lower == upper;
     out.push_back(r);
+    return &out.back();
+  };
+  const int nt = static_cast<int>(problem.terminal_constraints.size());
+  const int np = static_cast<int>(point_constraint.size());
+  const int npc = static_cast<int>(problem.path_constraints.size());
+  for (int k = 0; k < nt; ++k) {
+    const TerminalConstraint& c = problem.terminal_constraints[k];
+    add(c.name, "terminal", c.lower, c.upper)->value = g[k];
   }
+  for (const PathConstraint& c : problem.path_constraints)
+    add(c.name, "path", c.lower, c.upper)->value = std::isfinite(c.upper) ? -INFINITY : INFINITY;
+  for (int i = 0; i < np; ++i) {
+    ConstraintReport& r = out[nt + point_constraint[i]];
+    const double v = g[nt + i];
+    r.value = std::isfinite(r.upper) ? std::max(r.value, v) : std::min(r.value, v);
+    ++r.grid_points;
+  }
+  for (size_t j = 0; j < problem.integral_constraints.size(); ++j) {
+    const IntegralConstraint& c = problem.integral_constraints[j];
+    add(c.name, "integral", c.lower, c.upper)->value = g[nt + np + static_cast<int>(j)];
+  }
+  auto report_of = [&](int row) -> ConstraintReport& {
+    const int f = p.functional_of_row(row);
+    if (f < nt) return out[f];
+    if (f < nt + np) return out[nt + point_constraint[f - nt]];
+    return out[nt + npc + (f - nt - np)];
+  };
   for (const optim::ActiveConstraint& a : s.active)  // within the minimiser's tolerance
-    if (a.index >= 0) out[p.functional_of_row(a.index)].active = true;
+    if (a.index >= 0) report_of(a.index).active = true;
   for (int row = 0; row < kkt.multipliers.size(); ++row)
-    out[p.functional_of_row(row)].multiplier += p.sign_of_row(row) * kkt.multipliers[row];
+    report_of(row).multiplier += p.sign_of_row(row) * kkt.multipliers[row];
   return out;
 }
 

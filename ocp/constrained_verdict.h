@@ -52,11 +52,15 @@ void FillConstrainedSummary(const SolverOptions& options, const ConstrainedOcp& 
 // own: IPOPT's, the gradient projection's).
 IterationRecord LastIteration(const optim::MinimizerSummary& s, const SolverSummary& summary);
 
-// One report per terminal functional of problem: its value g at the final solve, its bounds,
-// the multiplier of g (the rows' multipliers with their signs: psi_r = sign_r (g - bound_r));
-// active: an equality or a row the minimiser counts as active.
+// One report per constraint of problem: its value at the final solve, its bounds, the
+// multiplier of its functional (the rows' multipliers with their signs: psi_r = sign_r (g -
+// bound_r)); active: an equality or a row the minimiser counts as active. g: the functionals'
+// values (terminal ones, then path points, then integrals), point_constraint[i] the path
+// constraint of point i. A path constraint's value is its largest grid value (the smallest with
+// a lower bound alone), its multiplier the sum of its points'.
 std::vector<ConstraintReport> ConstraintReports(const Problem& problem, const ConstrainedOcp& p,
                                                 const optim::MinimizerSummary& s, const Kkt& kkt,
-                                                const Eigen::VectorXd& g);
+                                                const Eigen::VectorXd& g,
+                                                const std::vector<int>& point_constraint = {});
 
 }  // namespace ocp

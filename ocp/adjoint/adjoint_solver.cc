@@ -879,13 +879,12 @@ AdjointResult AdjointSolver::SolveFrom(const ParameterizedControl& u, int segmen
   const dae::ForwardIntegrator& fwd = *m.forward;
   const bool in_segment = segment >= 0 && segment < fwd.num_segments() &&
                           t_p > fwd.segment_begin(segment) && t_p <= fwd.segment_end(segment);
-  if (!m.cost.running_terms().empty() || !m.cost.general_terms().empty() || m.sensitivities() ||
-      h_q.size() != nq ||
+  if (!m.cost.running_terms().empty() || !m.cost.general_terms().empty() || h_q.size() != nq ||
       h_v.size() != nq || q.size() != nq || v.size() != nq || !in_segment) {
     m.BeginSolve(u);
     return m.Failure(&result, std::max(0, segment),
-                     "a point functional's adjoint needs a cost without running terms, no "
-                     "sensitivities, vectors of size nq and a start time in its segment");
+                     "a point functional's adjoint needs a cost without running terms, "
+                     "vectors of size nq and a start time in its segment");
   }
   m.start_h_q = &h_q;
   m.start_h_v = &h_v;

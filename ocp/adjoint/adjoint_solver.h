@@ -115,9 +115,11 @@ class AdjointSolver {
   // (h_q, h_v) (projected as at tf, at the forward state (q, v) there) and is integrated over
   // segments segment .. 0, segment the one with t_p in (begin, end] (t_p may lie inside it: the
   // backward problem on its forward memory starts at t_p). The cost must have no running terms
-  // (pass an empty one: its exact control-term integral covers the whole horizon) and no
-  // sensitivities may be set; a direct dependence of the functional on u(t_p) is the caller's
-  // (OcpObjective::PointFunctionalGradients).
+  // (pass an empty one: its exact control-term integral covers the whole horizon); a direct
+  // dependence of the functional on u(t_p) is the caller's (OcpObjective::
+  // PointFunctionalGradients). With sensitivities set (their tangents without cost parts), the
+  // result's parameter terms and time-scaling integral are those of [t0, t_p], the boundary
+  // term taken at t_p.
   AdjointResult SolveFrom(const ParameterizedControl& u, int segment, double t_p,
                           const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                           const Eigen::VectorXd& h_q, const Eigen::VectorXd& h_v,

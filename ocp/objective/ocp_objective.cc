@@ -586,9 +586,13 @@ bool OcpObjective::PointFunctionalGradients(const std::vector<PointStart>& point
   std::vector<PointStart> starts = points;
   if (!RecordedStarts(&starts, error)) return false;
   const ScopedCostRestore restore(&cost_);
+  const ScopedSensitivities functional_sensitivities(
+      adjoint_.get(), &problem_, tangents_ ? &functional_tangents_ : nullptr, time_scaling_,
+      tangents_, time_scaling_);
   cost_ = CostFunctional({}, {}, dm.nq(), dm.nlambda(), dm.nu());
   const auto bstart = std::chrono::steady_clock::now();
   bool ok = true;
+  point_adjoints_.assign(starts.size(), AdjointResult());
   for (size_t k = 0; k < starts.size() && ok; ++k) {
     if (starts[k].segment < 0) continue;
     Eigen::VectorXd row;
@@ -596,6 +600,7 @@ bool OcpObjective::PointFunctionalGradients(const std::vector<PointStart>& point
     const PointStart& p = starts[k];
     const AdjointResult ar = adjoint_->SolveFrom(*control_, p.segment, p.t, p.q, p.v, p.h_q,
                                                  p.h_v, &row);
+    point_adjoints_[k] = ar;
     backward_stats_.Add(ar.stats);
     ok = ar.ok && row.allFinite();
     if (!ok && error)
@@ -615,14 +620,19 @@ bool OcpObjective::IntegralFunctionalGradients(const std::vector<RunningFunction
     return false;
   }
   const ScopedCostRestore restore(&cost_);
+  const ScopedSensitivities functional_sensitivities(
+      adjoint_.get(), &problem_, tangents_ ? &functional_tangents_ : nullptr, time_scaling_,
+      tangents_, time_scaling_);
   const auto bstart = std::chrono::steady_clock::now();
   bool ok = true;
+  integral_adjoints_.assign(functions.size(), AdjointResult());
   for (size_t k = 0; k < functions.size() && ok; ++k) {
     cost_ = CostFunctional({}, {}, dm.nq(), dm.nlambda(), dm.nu());
     cost_.AddGeneral(functions[k]);
     Eigen::VectorXd row;
     ++counters_.backward_solves;
     const AdjointResult ar = adjoint_->Solve(*control_, &row);
+    integral_adjoints_[k] = ar;
     backward_stats_.Add(ar.stats);
     ok = ar.ok && row.allFinite();
     if (!ok && error)

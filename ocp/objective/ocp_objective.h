@@ -103,6 +103,11 @@ class OcpObjective : public Objective {
   // weights). False with *error when the solve failed.
   bool PointSumGradient(const std::vector<PointStart>& points, Eigen::VectorXd* gradient,
                         std::string* error);
+  // With sensitivities set (set_sensitivities), the point and integral functionals' backward
+  // solves carry them as the terminal functionals' do: the results of the last calls, one per
+  // point (a default result for segment -1) or function.
+  const std::vector<AdjointResult>& last_point_adjoints() const { return point_adjoints_; }
+  const std::vector<AdjointResult>& last_integral_adjoints() const { return integral_adjoints_; }
   // On the same recording: row k of *jacobian = d/dc integral f_k dt, by one backward solve with
   // f_k as the only (general) running term. False with *error when a solve failed.
   bool IntegralFunctionalGradients(const std::vector<RunningFunction>& functions,
@@ -196,7 +201,7 @@ class OcpObjective : public Objective {
   // checkpoints during the backward solve, so it must stay alive until then.
   std::unique_ptr<ParameterizedControl> control_;
   EvaluationCounters counters_;
-  std::vector<AdjointResult> functional_adjoints_;
+  std::vector<AdjointResult> functional_adjoints_, point_adjoints_, integral_adjoints_;
   std::vector<ProblemTangent> functional_tangents_;  // set_sensitivities: without the cost's parts
   const std::vector<ProblemTangent>* tangents_ = nullptr;
   bool time_scaling_ = false;

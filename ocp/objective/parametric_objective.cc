@@ -166,16 +166,23 @@ bool ParametricObjective::DesignGradient(const AdjointResult& r, double running,
   const Eigen::VectorXd m_a_v = problem.model->mass_diagonal().cwiseProduct(a0.segment(nq, nq));
   for (size_t j = 0; j < tangents_.size(); ++j) {
     Eigen::VectorXd dq, dv;
-    try {
-      dae::ConsistentStateTangent(*problem.model, tangents_[j].model,
-                                  objective_->last_initial_state(), problem.InitialPositions(),
-                                  problem.InitialVelocities(), tangents_[j].q0, tangents_[j].v0,
-                                  problem.held_q, problem.held_v, &dq, &dv);
-    } catch (const common::InputError& e) {
-      if (error) *error = e.what();
-      return false;
-    }
+    if (!InitialStateTangent(static_cast<int>(j), &dq, &dv, error)) return false;
     (*out)[k++] = r.parameter_terms[j] - a0.segment(0, nq).dot(dq) - m_a_v.dot(dv);
+  }
+  return true;
+}
+
+bool ParametricObjective::InitialStateTangent(int j, Eigen::VectorXd* dq, Eigen::VectorXd* dv,
+                                              std::string* error) const {
+  const Problem& problem = objective_->problem();
+  try {
+    dae::ConsistentStateTangent(*problem.model, tangents_[j].model,
+                                objective_->last_initial_state(), problem.InitialPositions(),
+                                problem.InitialVelocities(), tangents_[j].q0, tangents_[j].v0,
+                                problem.held_q, problem.held_v, dq, dv);
+  } catch (const common::InputError& e) {
+    if (error) *error = e.what();
+    return false;
   }
   return true;
 }

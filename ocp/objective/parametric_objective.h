@@ -99,6 +99,10 @@ class ParametricObjective : public Objective {
   // the header's comment. False with *error when the initial state's tangent fails.
   bool DesignGradient(const AdjointResult& r, double running, double final_time_weight,
                       Eigen::VectorXd* out, std::string* error) const;
+  // The derivative (dq0, dv0) of the consistent initial state of the last evaluation along
+  // variable j's tangent (dae::ConsistentStateTangent). False with *error when it fails.
+  bool InitialStateTangent(int j, Eigen::VectorXd* dq, Eigen::VectorXd* dv,
+                           std::string* error) const;
   // Adds the solves of current() since the last call to counters() (Evaluate does it; a caller
   // that runs current()'s methods itself calls it after them).
   void AddCounters();

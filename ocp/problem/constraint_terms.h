@@ -33,6 +33,11 @@ using PointFunction = std::function<double(
     const Eigen::VectorXd& u, Eigen::VectorXd* g_q, Eigen::VectorXd* g_v,
     Eigen::VectorXd* g_lambda, Eigen::VectorXd* g_u)>;
 
+// A partial derivative of a PointFunction (in t or along a parameter) at a fixed point.
+using PointPartial = std::function<double(double t, const Eigen::VectorXd& q,
+                                          const Eigen::VectorXd& v, const Eigen::VectorXd& lambda,
+                                          const Eigen::VectorXd& u)>;
+
 struct TerminalConstraint {
   std::string name;  // names the constraint in messages and outputs ("theta_end")
   TerminalFunction g;
@@ -62,6 +67,9 @@ struct PathConstraint {
   int grid = 0;  // intervals of the grid; 0: the control's
   double aggregate_rho = 0.0;  // > 0: KS aggregates with this rho (units: 1 / g); 0: one row per point
   int windows = 1;             // aggregate rows per bound (runs of consecutive grid points)
+  // dg/dt at a fixed state (for a free final time: the grid points move with tf); null: g does
+  // not use t.
+  PointPartial g_t;
   bool equality() const { return lower == upper; }
   bool aggregated() const { return aggregate_rho > 0.0; }
 };

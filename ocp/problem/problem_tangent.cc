@@ -53,6 +53,12 @@ void CheckTangent(const Problem& problem, const ProblemTangent& tangent) {
   if (!tangent.terminal_constraints.empty() &&
       tangent.terminal_constraints.size() != problem.terminal_constraints.size())
     throw common::InputError("problem tangent", "the terminal constraints' sizes do not match");
+  if (!tangent.path_constraints.empty() &&
+      tangent.path_constraints.size() != problem.path_constraints.size())
+    throw common::InputError("problem tangent", "the path constraints' sizes do not match");
+  if (!tangent.integral_constraints.empty() &&
+      tangent.integral_constraints.size() != problem.integral_constraints.size())
+    throw common::InputError("problem tangent", "the integral constraints' sizes do not match");
 }
 
 ProblemTangent WithoutCostTangent(const ProblemTangent& tangent) {

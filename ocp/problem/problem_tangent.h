@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "dae/model_tangent.h"
+#include "ocp/problem/constraint_terms.h"
 #include "ocp/problem/cost_terms.h"
 #include "ocp/problem/problem.h"
 
@@ -28,12 +29,23 @@ struct TerminalConstraintTangent {
   double lower = 0.0, upper = 0.0;
 };
 
+// The explicit derivative of a path or integral constraint (constraint_terms.h) along the
+// direction at a fixed point (t, q, v, lambda, u) of the motion: of its function (through the
+// parameters it uses; the multipliers' own dependence on the model is the caller's,
+// multiplier_tangent.h) and of its bounds.
+struct PointConstraintTangent {
+  PointPartial g;  // null: 0
+  double lower = 0.0, upper = 0.0;
+};
+
 struct ProblemTangent {
   dae::ModelTangent model;
   Eigen::VectorXd q0, v0;  // d of Problem::InitialPositions() / InitialVelocities()
   std::vector<CostTermTangent> running, terminal;  // one per term of the problem (empty: all 0)
   // One per Problem::terminal_constraints entry (empty: all 0).
   std::vector<TerminalConstraintTangent> terminal_constraints;
+  // One per Problem::path_constraints / integral_constraints entry (empty: all 0).
+  std::vector<PointConstraintTangent> path_constraints, integral_constraints;
 };
 
 // The tangent without its cost terms' parts: what a constraint functional's adjoint sees (its

@@ -11,9 +11,9 @@
 //   multipliers, and the free-final-time condition w + H(tf) = 0 on the result;
 // - PD-2c with its target angle a design variable: the co-design optimum against fixed-target
 //   solves around it (the envelope dJ*/d theta_d = 0 and J*(theta_d*) the co-design J);
-// - the outputs of a constrained free-tf solve (summary.json tf, constraints, free_final_time),
-//   an unreachable horizon (INFEASIBLE), and path or integral constraints with a free tf
-//   (exit 2).
+// - the outputs of a constrained free-tf solve (summary.json tf, constraints, free_final_time)
+//   and an unreachable horizon (INFEASIBLE). Path and integral constraints with a free tf or
+//   variables: constrained_codesign_path_test.cc.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -355,31 +355,6 @@ TEST(ConstrainedCodesign, SpringOnPd2cAgainstFixedStiffnessSolves) {
   ASSERT_GT(curvature, 0.0);
   const double vertex = k - (jp - jm) / (2 * h * curvature);
   EXPECT_NEAR(vertex, k, 1e-4) << "J(k - h) " << jm << ", J(k) " << j0 << ", J(k + h) " << jp;
-}
-
-}  // namespace
-}  // namespace apps_test
-
-namespace apps_test {
-namespace {
-
-// Path and integral constraints are not imposed together with a free tf (or design
-// variables): exit 2 naming the constraints, never a solve without them.
-TEST(ConstrainedCodesign, PathAndIntegralConstraintsWithAFreeTfAreRefused) {
-  for (const char* extra :
-       {"  effort: {integral: 'u^2', upper: 50}\n", "  force: {path: 'pin.fy', upper: 200}\n"}) {
-    std::string text = ReadFile(kPd2d);
-    const std::string anchor = "  omega_end: {terminal: rod.omega, equals: 0}\n";
-    const size_t at = text.find(anchor);
-    ASSERT_NE(at, std::string::npos);
-    text.insert(at + anchor.size(), extra);
-    const std::string dir = MakeTempDir();
-    WriteFile(dir + "/pd-2d.yaml", text);
-    const RunResult r = RunDmoc("solve '" + dir + "/pd-2d.yaml' --quiet --out '" + dir + "/out'");
-    EXPECT_EQ(r.exit_code, 2) << extra << r.out << r.err;
-    EXPECT_NE(r.err.find("constraints"), std::string::npos) << r.err;
-    EXPECT_FALSE(std::ifstream(dir + "/out/summary.json").good()) << "nothing written";
-  }
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 # Tests that take more than a few seconds carry the ctest label "slow" (ctest -LE slow skips them).
-set(SLOW_TESTS mp3c_test)
+set(SLOW_TESTS mp3c_test pd2e_test)
 file(GLOB TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 foreach(src ${TESTS})
   get_filename_component(name ${src} NAME_WE)

@@ -1,13 +1,12 @@
 // Path and integral constraints together with a free final time and design variables
 // (docs/free-time-and-codesign.md §6, docs/constrained-control.md §8):
 //
-// - every row of ocp::ConstrainedParametricProblem against Richardson-extrapolated central
-//   differences in c, tf and p (1e-6 relative) and the Taylor test: PD-2d with the mass and a
-//   ground spring's stiffness as variables, a bound on the pivot force, a range constraint whose
-//   expression uses t, a variable and the input, and an integral constraint whose integrand
-//   uses a variable and a multiplier; MP-3d (k) with a bound on the shoulder force;
-// - the PD-2d swing with a bound on the pivot force solved by `dmoc solve` against the
-//   independent collocation reference of the same file (`dmoc reference`).
+// every row of ocp::ConstrainedParametricProblem against Richardson-extrapolated central
+// differences in c, tf and p (1e-6 relative) and the Taylor test: PD-2d with the mass and a
+// ground spring's stiffness as variables, a bound on the pivot force, a range constraint whose
+// expression uses t, a variable and the input, and an integral constraint whose integrand uses
+// a variable and a multiplier; MP-3d (k) with a bound on the shoulder force. PD-2e solved:
+// pd2e_test.cc.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -16,7 +15,6 @@
 #include <vector>
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include "apps/loaded_problem.h"

@@ -136,8 +136,9 @@ void CheckRowGradients(const apps::LoadedProblem& p, double control_size, double
       ASSERT_TRUE(r.ok) << name << ": " << r.error;
       if (std::getenv("DMOC_TEST_VERBOSE")) std::printf("%s\n%s\n", name.c_str(), r.log.c_str());
       ExpectComponentsAgree(r, name, nc);
-      if (!options->taylor_steps.empty())
+      if (!options->taylor_steps.empty()) {
         EXPECT_NEAR(r.taylor_slope, 2.0, 0.1) << name << "\n" << r.log;
+      }
     }
   }
 }

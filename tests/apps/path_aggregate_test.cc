@@ -124,6 +124,39 @@ TEST(PathAggregate, IsTheSoftmaxWeightedSumOfThePointGradients) {
   }
 }
 
+// MP-3c's own structure (the file's tolerances, a grid of nodes and midpoints: two points per
+// forward segment) on 40 intervals, at a strongly peaked and a spread weighting: the aggregate's
+// one backward solve against the 81 point solves, weighted.
+TEST(PathAggregate, MatchesThePointGradientsOnMp3csGrid) {
+  for (const char* rho : {"1", "100"}) {
+    const std::vector<std::string> grid = {"control.intervals=40", "constraints.shoulder.grid=80"};
+    std::vector<std::string> sets = grid;
+    sets.push_back("constraints.shoulder.aggregate=ks");
+    sets.push_back(std::string("constraints.shoulder.rho=") + rho);
+    const LoadedProblem plain = LoadProblem(kMp3c, grid), agg = LoadProblem(kMp3c, sets);
+    const Eigen::VectorXd c =
+        Coefficients(static_cast<int>(plain.problem.InitialCoefficients().size()));
+    ocp::ConstrainedControlProblem pp(plain.problem, plain.spec.solver.options.integrator, c);
+    ocp::ConstrainedControlProblem pa(agg.problem, agg.spec.solver.options.integrator, c);
+    ASSERT_EQ(pp.constraints().size(), 4u + 81u);
+    ASSERT_EQ(pa.constraints().size(), 4u + 1u);
+    const Values vp = At(&pp, c);
+    At(&pa, c);
+    Eigen::VectorXd gp, ga;
+    Eigen::MatrixXd jp, ja;
+    pp.Gradients(AllRows(pp), &gp, &jp);
+    ASSERT_TRUE(pp.gradient_error().empty()) << pp.gradient_error();
+    pa.Gradients({4}, &ga, &ja);
+    ASSERT_TRUE(pa.gradient_error().empty()) << pa.gradient_error();
+    const Eigen::VectorXd x = vp.rows.segment(4, 81);
+    const Eigen::VectorXd w = (std::stod(rho) * (x.array() - x.maxCoeff())).exp().matrix();
+    const Eigen::VectorXd weighted = jp.middleRows(4, 81).transpose() * (w / w.sum());
+    EXPECT_LT((ja.row(0).transpose() - weighted).norm(), 1e-6 * weighted.norm())
+        << "rho " << rho << ": " << (ja.row(0).transpose() - weighted).norm() << " of "
+        << weighted.norm();
+  }
+}
+
 // The aggregate rows against central differences of their values along random directions, and
 // the Taylor remainder's ratio 4 per halving.
 TEST(PathAggregate, GradientsMatchCentralDifferencesAndTaylor) {

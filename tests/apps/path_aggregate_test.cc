@@ -216,6 +216,9 @@ TEST(PathAggregateInput, BadInputIsExit2NamingTheField) {
        "constraints.eq.aggregate: an equality cannot be aggregated"},
       {"'constraints.theta1_end={terminal: link1.theta, equals: 0, aggregate: ks}'",
        "constraints.theta1_end.aggregate: 'aggregate' belongs to path constraints"},
+      {s + "aggregate=ks --set " + s + "rho=10 --set 'horizon={t0: 0, tf: free, start: 1, "
+           "lower: 0.5, upper: 2}'",
+       s + "aggregate: KS aggregates are not implemented together with a free final time"},
   };
   for (const BadInput& c : cases) {
     const std::string dir = MakeTempDir();
